@@ -1,0 +1,17 @@
+# Finds every third-party package handpose builds against. All of them are Debian 12 packages,
+# installed by scripts/install-deps.sh.
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(TBB REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(PNG REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+if(HANDPOSE_BUILD_TOOLS)
+  find_package(CLI11 REQUIRED)
+endif()
+if(HANDPOSE_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()

@@ -1,0 +1,65 @@
+# The three helpers every CMakeLists.txt of the project uses:
+#   handpose_add_module(NAME <m> SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
+#     a library target handpose_<m> with the alias handpose::<m>, public headers in
+#     libhandpose/<m>/include/handpose/<m>/, exported and installed.
+#   handpose_add_tool(NAME <t> SOURCES ... DEPS ...)   an installed executable.
+#   handpose_add_test(NAME <t> SOURCES ... DEPS ...)   a GoogleTest executable registered with CTest.
+
+set(HANDPOSE_MODULES "" CACHE INTERNAL "Modules of libhandpose, bottom up")
+
+function(handpose_set_warnings target)
+  # -Wno-restrict: GCC 12 reports false -Wrestrict positives inside libstdc++'s string concatenation
+  # at -O2 (GCC bug 105329).
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-restrict)
+  if(HANDPOSE_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+function(handpose_add_sanitizers target)
+  if(HANDPOSE_SANITIZE)
+    target_compile_options(${target} PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer
+                                            -fno-sanitize-recover=undefined)
+    target_link_options(${target} PUBLIC -fsanitize=address,undefined)
+  endif()
+endfunction()
+
+function(handpose_add_module)
+  cmake_parse_arguments(ARG "" "NAME" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  set(target handpose_${ARG_NAME})
+  add_library(${target} ${ARG_SOURCES})
+  add_library(handpose::${ARG_NAME} ALIAS ${target})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${ARG_NAME} OUTPUT_NAME handpose_${ARG_NAME}
+                                             POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(${target} PUBLIC
+      $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_features(${target} PUBLIC cxx_std_20)
+  target_link_libraries(${target} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  handpose_set_warnings(${target})
+  handpose_add_sanitizers(${target})
+  install(TARGETS ${target} EXPORT handposeTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  set(HANDPOSE_MODULES ${HANDPOSE_MODULES} ${ARG_NAME} CACHE INTERNAL "Modules of libhandpose, bottom up")
+endfunction()
+
+function(handpose_add_tool)
+  cmake_parse_arguments(ARG "" "NAME" "SOURCES;DEPS" ${ARGN})
+  add_executable(${ARG_NAME} ${ARG_SOURCES})
+  target_link_libraries(${ARG_NAME} PRIVATE ${ARG_DEPS} CLI11::CLI11)
+  handpose_set_warnings(${ARG_NAME})
+  handpose_add_sanitizers(${ARG_NAME})
+  install(TARGETS ${ARG_NAME} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endfunction()
+
+function(handpose_add_test)
+  cmake_parse_arguments(ARG "" "NAME" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${ARG_NAME} ${ARG_SOURCES})
+  target_link_libraries(${ARG_NAME} PRIVATE ${ARG_DEPS} handpose::testing GTest::gtest GTest::gtest_main)
+  handpose_set_warnings(${ARG_NAME})
+  handpose_add_sanitizers(${ARG_NAME})
+  gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS "${ARG_LABELS}")
+endfunction()

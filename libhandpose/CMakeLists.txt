@@ -1,0 +1,3 @@
+# The library, one folder a module, bottom up: a module uses only those listed before it.
+add_subdirectory(core)
+add_subdirectory(eval)

@@ -1,0 +1,29 @@
+// Whole-file reads and atomic writes. Every file handpose writes goes through WriteFileAtomically: the
+// bytes land in a temporary file beside the target, are flushed to disk, and replace the target with a
+// rename, so a crash or a full disk never leaves a half-written file and never destroys the old one.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace handpose {
+
+// The whole content of a file. Throws Error naming the file if it is missing or unreadable.
+std::vector<std::uint8_t> ReadFileBytes(const std::filesystem::path& path);
+std::string ReadFileText(const std::filesystem::path& path);
+
+// Writes bytes to path atomically (temporary file, fsync, rename). Creates missing parent folders.
+void WriteFileAtomically(const std::filesystem::path& path, std::string_view bytes);
+void WriteFileAtomically(const std::filesystem::path& path, const std::vector<std::uint8_t>& bytes);
+
+// For libraries that write by path (matio, OpenCV): write(temporary) writes the file at a temporary
+// path beside path, which is then flushed and renamed over path. If write throws, the temporary is
+// removed and path is left as it was.
+void WriteFileThroughTemporary(const std::filesystem::path& path,
+                               const std::function<void(const std::filesystem::path& temporary)>& write);
+
+}  // namespace handpose

@@ -1,0 +1,175 @@
+#include "handpose/core/mat_file.h"
+
+#include <matio.h>
+
+#include <functional>
+#include <memory>
+
+#include "handpose/core/error.h"
+#include "handpose/core/file_io.h"
+
+namespace handpose {
+namespace {
+
+// matio reports problems on stderr through its logger; handpose reports them as exceptions instead.
+void SilenceMatioLog(int, char*) {}
+
+struct MatCloser {
+  void operator()(mat_t* mat) const { Mat_Close(mat); }
+};
+struct VarFreer {
+  void operator()(matvar_t* var) const { Mat_VarFree(var); }
+};
+using MatHandle = std::unique_ptr<mat_t, MatCloser>;
+using VarHandle = std::unique_ptr<matvar_t, VarFreer>;
+
+MatHandle OpenForReading(const std::filesystem::path& path) {
+  Mat_LogInitFunc("handpose", SilenceMatioLog);
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) ThrowFileError(path, "no such file");
+  MatHandle mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
+  if (!mat) ThrowFileError(path, "not a readable MATLAB .mat file");
+  return mat;
+}
+
+VarHandle ReadVariable(mat_t* mat, const std::filesystem::path& path, const std::string& name) {
+  VarHandle info(Mat_VarReadInfo(mat, name.c_str()));
+  if (!info) ThrowFileError(path, "has no variable '" + name + "'");
+  info.reset();
+  Mat_Rewind(mat);
+  VarHandle var(Mat_VarRead(mat, name.c_str()));
+  if (!var) ThrowFileError(path, "variable '" + name + "' cannot be read (truncated or damaged file)");
+  return var;
+}
+
+std::vector<std::size_t> Dims(const matvar_t* var) {
+  return std::vector<std::size_t>(var->dims, var->dims + var->rank);
+}
+
+template <typename T>
+void CopyAsDouble(const void* data, std::size_t count, std::vector<double>& out) {
+  const T* values = static_cast<const T*>(data);
+  out.assign(values, values + count);
+}
+
+std::string CharArrayText(const matvar_t* var) {
+  std::size_t count = 1;
+  for (int i = 0; i < var->rank; ++i) count *= var->dims[i];
+  std::string text;
+  if (var->data == nullptr) return text;
+  if (var->data_type == MAT_T_UINT16 || var->data_type == MAT_T_UTF16) {
+    const auto* chars = static_cast<const std::uint16_t*>(var->data);
+    for (std::size_t i = 0; i < count; ++i) text += static_cast<char>(chars[i] < 128 ? chars[i] : '?');
+  } else {
+    text.assign(static_cast<const char*>(var->data), count);
+  }
+  return text;
+}
+
+}  // namespace
+
+std::size_t MatArray::Count() const {
+  std::size_t count = 1;
+  for (std::size_t d : dims) count *= d;
+  return dims.empty() ? 0 : count;
+}
+
+std::size_t MatArray::Index(const std::vector<std::size_t>& subscript) const {
+  std::size_t index = 0;
+  std::size_t stride = 1;
+  for (std::size_t i = 0; i < dims.size(); ++i) {
+    index += (i < subscript.size() ? subscript[i] : 0) * stride;
+    stride *= dims[i];
+  }
+  return index;
+}
+
+std::vector<std::string> ListMatVariables(const std::filesystem::path& path) {
+  MatHandle mat = OpenForReading(path);
+  std::vector<std::string> names;
+  while (VarHandle var{Mat_VarReadNextInfo(mat.get())}) {
+    if (var->name) names.emplace_back(var->name);
+  }
+  return names;
+}
+
+MatArray ReadMatArray(const std::filesystem::path& path, const std::string& name) {
+  MatHandle mat = OpenForReading(path);
+  VarHandle var = ReadVariable(mat.get(), path, name);
+  if (var->isComplex) ThrowFileError(path, "variable '" + name + "' is complex, expected real numbers");
+  MatArray array;
+  array.dims = Dims(var.get());
+  const std::size_t count = array.Count();
+  if (count > 0 && var->data == nullptr) ThrowFileError(path, "variable '" + name + "' has no data");
+  if (var->nbytes != count * static_cast<std::size_t>(var->data_size)) {
+    ThrowFileError(path, "variable '" + name + "' holds " + std::to_string(var->nbytes) + " bytes, its dimensions need " +
+                             std::to_string(count * static_cast<std::size_t>(var->data_size)));
+  }
+  switch (var->class_type) {
+    case MAT_C_DOUBLE: CopyAsDouble<double>(var->data, count, array.data); break;
+    case MAT_C_SINGLE: CopyAsDouble<float>(var->data, count, array.data); break;
+    case MAT_C_INT8: CopyAsDouble<std::int8_t>(var->data, count, array.data); break;
+    case MAT_C_UINT8: CopyAsDouble<std::uint8_t>(var->data, count, array.data); break;
+    case MAT_C_INT16: CopyAsDouble<std::int16_t>(var->data, count, array.data); break;
+    case MAT_C_UINT16: CopyAsDouble<std::uint16_t>(var->data, count, array.data); break;
+    case MAT_C_INT32: CopyAsDouble<std::int32_t>(var->data, count, array.data); break;
+    case MAT_C_UINT32: CopyAsDouble<std::uint32_t>(var->data, count, array.data); break;
+    case MAT_C_INT64: CopyAsDouble<std::int64_t>(var->data, count, array.data); break;
+    case MAT_C_UINT64: CopyAsDouble<std::uint64_t>(var->data, count, array.data); break;
+    default: ThrowFileError(path, "variable '" + name + "' is not a numeric array");
+  }
+  return array;
+}
+
+std::vector<std::string> ReadMatStrings(const std::filesystem::path& path, const std::string& name) {
+  MatHandle mat = OpenForReading(path);
+  VarHandle var = ReadVariable(mat.get(), path, name);
+  if (var->class_type != MAT_C_CELL) ThrowFileError(path, "variable '" + name + "' is not a cell array");
+  std::size_t count = 1;
+  for (int i = 0; i < var->rank; ++i) count *= var->dims[i];
+  std::vector<std::string> strings;
+  for (std::size_t i = 0; i < count; ++i) {
+    const matvar_t* cell = Mat_VarGetCell(var.get(), static_cast<int>(i));
+    if (cell == nullptr || cell->class_type != MAT_C_CHAR) {
+      ThrowFileError(path, "variable '" + name + "' cell " + std::to_string(i) + " is not a string");
+    }
+    strings.push_back(CharArrayText(cell));
+  }
+  return strings;
+}
+
+void WriteMatFile(const std::filesystem::path& path, const std::vector<MatVariable>& variables) {
+  Mat_LogInitFunc("handpose", SilenceMatioLog);
+  WriteFileThroughTemporary(path, [&](const std::filesystem::path& temporary) {
+    MatHandle mat(Mat_CreateVer(temporary.c_str(), "MATLAB 5.0 MAT-file, written by handpose", MAT_FT_MAT5));
+    if (!mat) ThrowFileError(path, "cannot create .mat file");
+    for (const MatVariable& variable : variables) {
+      VarHandle var;
+      if (!variable.strings.empty()) {
+        std::size_t cell_dims[2] = {1, variable.strings.size()};
+        var.reset(Mat_VarCreate(variable.name.c_str(), MAT_C_CELL, MAT_T_CELL, 2, cell_dims, nullptr, 0));
+        for (std::size_t i = 0; i < variable.strings.size(); ++i) {
+          const std::string& text = variable.strings[i];
+          std::size_t text_dims[2] = {1, text.size()};
+          // MAT_F_DONT_COPY_DATA is not used: matio copies the characters, so the cell owns them.
+          matvar_t* chars = Mat_VarCreate(nullptr, MAT_C_CHAR, MAT_T_UINT8, 2, text_dims,
+                                          const_cast<char*>(text.data()), 0);
+          Mat_VarSetCell(var.get(), static_cast<int>(i), chars);
+        }
+      } else {
+        const MatArray& array = variable.array;
+        if (array.data.size() != array.Count()) {
+          ThrowFileError(path, "variable '" + variable.name + "': data size does not match its dimensions");
+        }
+        std::vector<std::size_t> dims = array.dims;
+        var.reset(Mat_VarCreate(variable.name.c_str(), MAT_C_DOUBLE, MAT_T_DOUBLE, static_cast<int>(dims.size()),
+                                dims.data(), const_cast<double*>(array.data.data()), MAT_F_DONT_COPY_DATA));
+      }
+      if (!var || Mat_VarWrite(mat.get(), var.get(), MAT_COMPRESSION_ZLIB) != 0) {
+        ThrowFileError(path, "cannot write variable '" + variable.name + "'");
+      }
+    }
+  });
+}
+
+}  // namespace handpose

@@ -1,0 +1,18 @@
+include(GoogleTest)
+
+# The small library every suite shares: where ../shared/data is, scratch folders, small fixtures.
+add_library(handpose_testing STATIC testing/test_data.cc testing/temp_dir.cc)
+add_library(handpose::testing ALIAS handpose_testing)
+target_include_directories(handpose_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(handpose_testing PUBLIC handpose::core GTest::gtest)
+target_compile_definitions(handpose_testing PRIVATE
+    HANDPOSE_SHARED_DATA_DIR="${HANDPOSE_SHARED_DATA_DIR}"
+    HANDPOSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    HANDPOSE_BINARY_DIR="${PROJECT_BINARY_DIR}")
+handpose_set_warnings(handpose_testing)
+handpose_add_sanitizers(handpose_testing)
+
+add_subdirectory(core)
+add_subdirectory(eval)
+add_subdirectory(tools)
+add_subdirectory(consumer)

@@ -1,0 +1,8 @@
+# One thin executable a tool: parse options, call the library, write files.
+add_library(handpose_tool_common STATIC common/run_tool.cc)
+target_include_directories(handpose_tool_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(handpose_tool_common PUBLIC handpose::core CLI11::CLI11)
+handpose_set_warnings(handpose_tool_common)
+handpose_add_sanitizers(handpose_tool_common)
+
+handpose_add_tool(NAME evaluate SOURCES evaluate/main.cc DEPS handpose::eval handpose_tool_common)

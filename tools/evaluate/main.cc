@@ -1,0 +1,67 @@
+// evaluate: accuracy of keypoint predictions against ground truth (NYU metrics), as a table on
+// stdout, an optional JSON report and an optional success-rate plot.
+//   evaluate joints --truth LABELS --pred PRED [--pred PRED2 ...] [--camera nyu|FILE]
+//                   [--plot out.png] [--report out.json]
+#include <cstdio>
+#include <iostream>
+
+#include "common/run_tool.h"
+#include "handpose/core/camera_presets.h"
+#include "handpose/core/error.h"
+#include "handpose/core/file_io.h"
+#include "handpose/eval/evaluation_report.h"
+#include "handpose/eval/load_joint_file.h"
+#include "handpose/eval/success_plot.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Evaluates keypoint predictions against ground truth with the NYU hand pose metrics.", "evaluate"};
+  app.require_subcommand(1);
+  CLI::App* joints = app.add_subcommand("joints", "Mean 3D/2D joint errors, per-joint errors, success-rate curves");
+  std::string truth_path;
+  std::vector<std::string> prediction_paths;
+  std::string camera_name = "nyu";
+  std::string plot_path;
+  std::string report_path;
+  int view = 1;
+  handpose::JointErrorOptions options;
+  joints->add_option("--truth", truth_path, "Ground truth: 14-joint uvd text file or joint_data.mat")
+      ->required()->check(CLI::ExistingFile);
+  joints->add_option("--pred", prediction_paths,
+                     "Predictions: 14-joint uvd text file, test_predictions.mat or joint_data.mat (repeatable)")
+      ->required()->check(CLI::ExistingFile);
+  joints->add_option("--camera", camera_name, "Camera preset (nyu, sr305) or camera file for uvd -> xyz")
+      ->capture_default_str();
+  joints->add_option("--view", view, "Camera of a joint_data.mat to evaluate (1-based)")->capture_default_str();
+  joints->add_option("--max-threshold-mm", options.max_threshold_mm, "Largest success-rate threshold (mm)")
+      ->capture_default_str();
+  joints->add_option("--plot", plot_path, "Write the success-rate plot to this PNG");
+  joints->add_option("--report", report_path, "Write the JSON report to this file");
+
+  return handpose::RunTool(app, argc, argv, [&] {
+    const handpose::Camera camera = handpose::LoadCamera(camera_name);
+    const handpose::JointFile truth = handpose::LoadJointFile(truth_path, view);
+    if (!truth.has_depth) throw handpose::Error(truth_path + ": ground truth must have depth (u, v, d)");
+    std::vector<handpose::NamedJointErrors> methods;
+    for (const std::string& path : prediction_paths) {
+      const handpose::JointFile prediction = handpose::LoadJointFile(path, view);
+      methods.push_back({prediction.name, handpose::EvaluateJoints(truth.uvd, prediction.uvd, prediction.has_depth,
+                                                                   camera.intrinsics, options)});
+    }
+    std::printf("%-36s %7s %10s %10s %8s %8s %8s\n", "method", "frames", "mean mm", "mean px", "<=20mm", "<=40mm",
+                "<=80mm");
+    for (const auto& method : methods) {
+      const handpose::JointErrors& e = method.errors;
+      if (e.has_depth) {
+        std::printf("%-36s %7d %10.3f %10.3f %8.3f %8.3f %8.3f\n", method.name.c_str(), e.frames, e.mean_error_mm,
+                    e.mean_error_px, e.SuccessAt(20), e.SuccessAt(40), e.SuccessAt(80));
+      } else {
+        std::printf("%-36s %7d %10s %10.3f %8s %8s %8s\n", method.name.c_str(), e.frames, "-", e.mean_error_px, "-",
+                    "-", "-");
+      }
+    }
+    if (!report_path.empty()) {
+      handpose::WriteFileAtomically(report_path, handpose::EvaluationReport(truth_path, methods).dump(2) + "\n");
+    }
+    if (!plot_path.empty()) handpose::WriteSuccessPlot(plot_path, methods);
+  });
+}

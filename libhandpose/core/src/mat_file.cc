@@ -2,6 +2,8 @@
 
 #include <matio.h>
 
+#include <algorithm>
+#include <fstream>
 #include <functional>
 #include <memory>
 
@@ -23,10 +25,43 @@ struct VarFreer {
 using MatHandle = std::unique_ptr<mat_t, MatCloser>;
 using VarHandle = std::unique_ptr<matvar_t, VarFreer>;
 
+// matio reads a level-5 file whose last compressed variable lost only its zlib trailer without
+// complaint. Walking the top-level element tags (type and byte count, after the 128-byte header) finds
+// any element that runs past the end of the file before matio is asked for data.
+void CheckLevel5Structure(const std::filesystem::path& path) {
+  constexpr std::uint64_t kHeaderSize = 128;
+  constexpr std::uint64_t kTagSize = 8;
+  constexpr std::uint32_t kMiCompressed = 15;
+  std::ifstream in(path, std::ios::binary);
+  const std::uint64_t size = std::filesystem::file_size(path);
+  if (size < kHeaderSize) ThrowFileError(path, "too short for a MATLAB .mat file (" + std::to_string(size) + " bytes)");
+  char header[kHeaderSize];
+  in.read(header, kHeaderSize);
+  const bool level5 = header[126] == 'I' && header[127] == 'M' && header[124] == 0 && header[125] == 1;
+  if (!level5) return;  // not a little-endian level-5 file: leave it to matio (it may be HDF5-based v7.3)
+  std::uint64_t offset = kHeaderSize;
+  int element = 0;
+  while (offset < size) {
+    ++element;
+    if (size - offset < kTagSize) ThrowFileError(path, "truncated inside the tag of element " + std::to_string(element));
+    std::uint32_t tag[2];
+    in.seekg(static_cast<std::streamoff>(offset));
+    in.read(reinterpret_cast<char*>(tag), sizeof(tag));
+    const std::uint64_t bytes = tag[1];
+    const std::uint64_t padded = tag[0] == kMiCompressed ? bytes : (bytes + 7) / 8 * 8;
+    if (bytes > size - offset - kTagSize) {
+      ThrowFileError(path, "truncated: element " + std::to_string(element) + " declares " + std::to_string(bytes) +
+                               " bytes, the file ends after " + std::to_string(size - offset - kTagSize));
+    }
+    offset += kTagSize + std::min(padded, size - offset - kTagSize);
+  }
+}
+
 MatHandle OpenForReading(const std::filesystem::path& path) {
   Mat_LogInitFunc("handpose", SilenceMatioLog);
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) ThrowFileError(path, "no such file");
+  CheckLevel5Structure(path);
   MatHandle mat(Mat_Open(path.c_str(), MAT_ACC_RDONLY));
   if (!mat) ThrowFileError(path, "not a readable MATLAB .mat file");
   return mat;
@@ -152,7 +187,7 @@ void WriteMatFile(const std::filesystem::path& path, const std::vector<MatVariab
           const std::string& text = variable.strings[i];
           std::size_t text_dims[2] = {1, text.size()};
           // MAT_F_DONT_COPY_DATA is not used: matio copies the characters, so the cell owns them.
-          matvar_t* chars = Mat_VarCreate(nullptr, MAT_C_CHAR, MAT_T_UINT8, 2, text_dims,
+          matvar_t* chars = Mat_VarCreate(nullptr, MAT_C_CHAR, MAT_T_UTF8, 2, text_dims,
                                           const_cast<char*>(text.data()), 0);
           Mat_VarSetCell(var.get(), static_cast<int>(i), chars);
         }

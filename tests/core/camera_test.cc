@@ -8,6 +8,7 @@
 #include "handpose/core/error.h"
 #include "handpose/core/point_cloud.h"
 #include "testing/temp_dir.h"
+#include "testing/test_data.h"
 
 namespace handpose {
 namespace {
@@ -110,6 +111,20 @@ TEST(PointCloud, BackProjectsValidPixelsOnly) {
   EXPECT_EQ(xyz.at<cv::Vec3f>(1, 2)[2], 1000.0f);
   EXPECT_EQ(xyz.at<cv::Vec3f>(0, 0)[2], 0.0f);
   EXPECT_THROW(DepthToPointCloud(NyuCameraIntrinsics(), depth), Error);
+}
+
+}  // namespace
+}  // namespace handpose
+
+namespace handpose {
+namespace {
+
+TEST(CameraPresets, ShippedCameraFilesMatchTheBuiltInPresets) {
+  for (const std::string& name : CameraPresetNames()) {
+    const Camera file = ReadCameraFile(testing::SourceDir() / "data" / "cameras" / (name + ".json"));
+    const Camera preset = CameraPreset(name);
+    EXPECT_EQ(CameraToJson(file), CameraToJson(preset)) << name;
+  }
 }
 
 }  // namespace

@@ -1,3 +1,4 @@
 # The library, one folder a module, bottom up: a module uses only those listed before it.
 add_subdirectory(core)
 add_subdirectory(eval)
+add_subdirectory(model)

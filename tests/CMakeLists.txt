@@ -14,5 +14,6 @@ handpose_add_sanitizers(handpose_testing)
 
 add_subdirectory(core)
 add_subdirectory(eval)
+add_subdirectory(model)
 add_subdirectory(tools)
 add_subdirectory(consumer)

@@ -1,7 +1,18 @@
 handpose_add_module(NAME model
   SOURCES
+    src/hand_keypoints.cc
+    src/hand_model.cc
+    src/hand_rig.cc
+    src/linear_blend_skinning.cc
+    src/fit_keypoint_sequence.cc
+    src/fit_keypoints.cc
     src/load_skinned_mesh.cc
+    src/nyu_keypoint_targets.cc
+    src/pose_coefficients.cc
+    src/pose_file.cc
+    src/reduced_pose.cc
     src/skeleton.cc
     src/skinned_mesh.cc
+    src/write_ply.cc
   PUBLIC_DEPS handpose::core OpenMeshCore
-  PRIVATE_DEPS assimp::assimp)
+  PRIVATE_DEPS assimp::assimp Ceres::ceres)

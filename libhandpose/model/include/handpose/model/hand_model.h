@@ -1,0 +1,67 @@
+// HandModel: everything the later stages need to pose a hand from the 42 coefficients: the skinned
+// mesh, the rig (which coefficient turns which joint), the 36 keypoints with their bounding spheres,
+// and posing functions for keypoints (templated, for solvers) and for the whole mesh (LBS).
+#pragma once
+
+#include <filesystem>
+#include <vector>
+
+#include "handpose/model/hand_keypoints.h"
+#include "handpose/model/hand_rig.h"
+#include "handpose/model/linear_blend_skinning.h"
+#include "handpose/model/load_skinned_mesh.h"
+
+namespace handpose {
+
+// LibHand's model unit: its palm (PALM_1 to PALM_2) is 0.61 units wide and 35.3 mm in the NYU labels.
+inline constexpr double kLibHandMillimetresPerUnit = 58.0;
+
+struct HandModelOptions {
+  // Millimetres per model unit; 0 picks kLibHandMillimetresPerUnit for files with LibHand's skeleton
+  // (the only rig the coefficients drive) and the file's own unit otherwise.
+  double millimetres_per_unit = 0;
+
+  void Check() const;
+};
+
+class HandModel {
+ public:
+  HandModel(ImportedSkinnedMesh mesh, std::vector<KeypointDefinition> keypoints);
+
+  const SkinnedMesh& mesh() const { return mesh_.skinned; }
+  const ImportedSkinnedMesh& imported() const { return mesh_; }
+  const HandRig& rig() const { return rig_; }
+  const std::vector<Keypoint>& keypoints() const { return keypoints_; }
+  // Index of a keypoint by name, or -1.
+  int FindKeypoint(const std::string& name) const;
+
+  // Camera-frame positions (mm) of all keypoints for the coefficients and per-user scale.
+  template <typename T>
+  void PoseKeypoints(const T* coefficients, const T& scale, std::vector<RigidTransform<T>>& joints,
+                     std::vector<Eigen::Matrix<T, 3, 1>>& positions) const {
+    rig_.Pose(coefficients, scale, joints);
+    positions.resize(keypoints_.size());
+    for (std::size_t k = 0; k < keypoints_.size(); ++k) {
+      positions[k] = joints[static_cast<std::size_t>(keypoints_[k].joint)] * keypoints_[k].local.cast<T>();
+    }
+  }
+  std::vector<Eigen::Vector3d> KeypointPositions(const PoseCoefficients& coefficients, double scale = 1.0) const;
+
+  // Camera-frame vertex positions (3 x V, mm) for the coefficients, by linear blend skinning.
+  void PoseMesh(const PoseCoefficients& coefficients, double scale, Eigen::Matrix3Xf& positions) const;
+
+  // P(C): sum over sphere pairs of different groups of max(0, r_i + r_j - d_ij), in mm (radii scale
+  // with the per-user scale). Zero without overlap, linear in the overlap.
+  double InterpenetrationPenalty(const PoseCoefficients& coefficients, double scale = 1.0) const;
+
+ private:
+  ImportedSkinnedMesh mesh_;
+  HandRig rig_;
+  std::vector<Keypoint> keypoints_;
+  LinearBlendSkinning skinning_;
+};
+
+// Loads a LibHand-style hand model (COLLADA or glTF) with the NYU keypoints.
+HandModel LoadHandModel(const std::filesystem::path& path, const HandModelOptions& options = {});
+
+}  // namespace handpose

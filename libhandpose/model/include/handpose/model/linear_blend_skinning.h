@@ -1,0 +1,38 @@
+// Linear blend skinning on the CPU: v' = sum_i w_i M_{j_i} v, with M_j = G_j * inverse_bind_j the
+// skinning matrix of joint j (G_j its posed mesh-from-joint transform). The influences are packed
+// once into flat arrays so that skinning a pose allocates nothing and streams through memory.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "handpose/model/skinned_mesh.h"
+
+namespace handpose {
+
+using SkinningMatrix = Eigen::Matrix<float, 3, 4>;
+
+// M_j = global[j] * inverse_bind_j for every joint.
+void ComputeSkinningMatrices(const Skeleton& skeleton, const std::vector<Eigen::Affine3d>& global,
+                             std::vector<SkinningMatrix>& skinning);
+
+class LinearBlendSkinning {
+ public:
+  explicit LinearBlendSkinning(const SkinnedMesh& mesh);
+
+  int vertex_count() const { return static_cast<int>(rest_.cols()); }
+  const Eigen::Matrix3Xf& rest_positions() const { return rest_; }
+
+  // Posed positions (3 x V, resized only if needed). skinning has one matrix per joint.
+  void Skin(const std::vector<SkinningMatrix>& skinning, Eigen::Matrix3Xf& positions) const;
+
+ private:
+  Eigen::Matrix3Xf rest_;
+  std::vector<int> offsets_;  // influences of vertex v are [offsets_[v], offsets_[v + 1])
+  std::vector<int> joints_;
+  std::vector<float> weights_;
+};
+
+}  // namespace handpose

@@ -1,0 +1,40 @@
+#include "handpose/model/linear_blend_skinning.h"
+
+namespace handpose {
+
+void ComputeSkinningMatrices(const Skeleton& skeleton, const std::vector<Eigen::Affine3d>& global,
+                             std::vector<SkinningMatrix>& skinning) {
+  skinning.resize(static_cast<std::size_t>(skeleton.size()));
+  for (int j = 0; j < skeleton.size(); ++j) {
+    const Eigen::Affine3d m = global[static_cast<std::size_t>(j)] * skeleton.joint(j).inverse_bind;
+    skinning[static_cast<std::size_t>(j)] = m.matrix().topRows<3>().cast<float>();
+  }
+}
+
+LinearBlendSkinning::LinearBlendSkinning(const SkinnedMesh& mesh) : rest_(RestPositions(mesh)) {
+  offsets_.reserve(mesh.influences.size() + 1);
+  offsets_.push_back(0);
+  for (const auto& vertex : mesh.influences) {
+    for (const BoneInfluence& influence : vertex) {
+      joints_.push_back(influence.joint);
+      weights_.push_back(influence.weight);
+    }
+    offsets_.push_back(static_cast<int>(joints_.size()));
+  }
+}
+
+void LinearBlendSkinning::Skin(const std::vector<SkinningMatrix>& skinning, Eigen::Matrix3Xf& positions) const {
+  const Eigen::Index count = rest_.cols();
+  if (positions.cols() != count) positions.resize(3, count);
+  for (Eigen::Index v = 0; v < count; ++v) {
+    // Blend the matrices, then transform once: fewer operations than blending transformed points.
+    SkinningMatrix blended = weights_[static_cast<std::size_t>(offsets_[v])] *
+                             skinning[static_cast<std::size_t>(joints_[static_cast<std::size_t>(offsets_[v])])];
+    for (int i = offsets_[v] + 1; i < offsets_[v + 1]; ++i) {
+      blended.noalias() += weights_[static_cast<std::size_t>(i)] * skinning[static_cast<std::size_t>(joints_[static_cast<std::size_t>(i)])];
+    }
+    positions.col(v).noalias() = blended.leftCols<3>() * rest_.col(v) + blended.col(3);
+  }
+}
+
+}  // namespace handpose

@@ -1,0 +1,135 @@
+// hand-model: inspect, pose and fit the hand model.
+//   hand-model info --model FILE [--report out.json]
+//   hand-model pose --model FILE --coeffs FILE [--line N] [--scale S] --out mesh.ply [--keypoints out.json]
+//   hand-model fit-keypoints --model FILE --labels LABELS [--camera nyu|FILE] [--dof 42|23]
+//                            [--frames N] [--coeffs out.txt] [--report out.json]
+#include <cstdio>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "common/run_tool.h"
+#include "handpose/core/camera_presets.h"
+#include "handpose/core/error.h"
+#include "handpose/core/file_io.h"
+#include "handpose/core/joints_text.h"
+#include "handpose/model/fit_keypoint_sequence.h"
+#include "handpose/model/hand_model.h"
+#include "handpose/model/nyu_keypoint_targets.h"
+#include "handpose/model/pose_file.h"
+#include "handpose/model/write_ply.h"
+
+namespace {
+
+nlohmann::json ModelInfo(const handpose::HandModel& model) {
+  const handpose::ImportedSkinnedMesh& imported = model.imported();
+  nlohmann::json joints = nlohmann::json::array();
+  for (const handpose::Joint& joint : imported.skinned.skeleton.joints()) joints.push_back(joint.name);
+  nlohmann::json keypoints = nlohmann::json::array();
+  for (const handpose::Keypoint& keypoint : model.keypoints()) keypoints.push_back(keypoint.name);
+  return {{"vertices", imported.source_vertex_count},
+          {"mesh_vertices", imported.skinned.vertex_count()},
+          {"faces", imported.skinned.source_face_count},
+          {"triangles", imported.skinned.triangle_count()},
+          {"detached_triangles", imported.detached_triangles},
+          {"joints", joints},
+          {"keypoints", keypoints},
+          {"max_influences", imported.skinned.MaxInfluences()},
+          {"millimetres_per_unit", imported.millimetres_per_unit}};
+}
+
+nlohmann::json KeypointsJson(const handpose::HandModel& model, const std::vector<Eigen::Vector3d>& positions) {
+  nlohmann::json json = nlohmann::json::object();
+  for (std::size_t k = 0; k < positions.size(); ++k) {
+    json[model.keypoints()[k].name] = {positions[k].x(), positions[k].y(), positions[k].z()};
+  }
+  return json;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Inspects, poses and fits the hand model.", "hand-model"};
+  app.require_subcommand(1);
+  std::string model_path, report_path, coeffs_path, out_path, keypoints_path, labels_path, camera_name = "nyu";
+  int line = 1, dof = 42, frame_count = 0;
+  double scale = 1.0;
+
+  CLI::App* info = app.add_subcommand("info", "Counts of the model: vertices, faces, joints, keypoints, influences");
+  info->add_option("--model", model_path, "Hand model (COLLADA .dae or glTF .glb)")->required()->check(CLI::ExistingFile);
+  info->add_option("--report", report_path, "Write the counts as JSON to this file");
+
+  CLI::App* pose = app.add_subcommand("pose", "Poses the mesh with coefficients; writes a PLY and the keypoints");
+  pose->add_option("--model", model_path, "Hand model")->required()->check(CLI::ExistingFile);
+  pose->add_option("--coeffs", coeffs_path, "Coefficient file (42 numbers a line)")->required()->check(CLI::ExistingFile);
+  pose->add_option("--line", line, "Which pose of the file (1-based)")->capture_default_str();
+  pose->add_option("--scale", scale, "Per-user scale")->capture_default_str();
+  pose->add_option("--out", out_path, "Posed mesh, PLY")->required();
+  pose->add_option("--keypoints", keypoints_path, "Posed keypoints (camera frame, mm), JSON");
+
+  CLI::App* fit = app.add_subcommand("fit-keypoints", "Fits coefficients and a per-user scale to 14-joint labels");
+  fit->add_option("--model", model_path, "Hand model")->required()->check(CLI::ExistingFile);
+  fit->add_option("--labels", labels_path, "14-joint uvd labels (text format)")->required()->check(CLI::ExistingFile);
+  fit->add_option("--camera", camera_name, "Camera preset or file for uvd -> xyz")->capture_default_str();
+  fit->add_option("--dof", dof, "Degrees of freedom: 42 (all coefficients) or 23 (the IK reduction)")
+      ->check(CLI::IsMember({42, 23}))->capture_default_str();
+  fit->add_option("--frames", frame_count, "Fit only the first N frames (0 = all)")->capture_default_str();
+  fit->add_option("--coeffs", coeffs_path, "Write the fitted coefficients (one line a frame)");
+  fit->add_option("--report", report_path, "Write residuals as JSON");
+
+  return handpose::RunTool(app, argc, argv, [&] {
+    const handpose::HandModel model = handpose::LoadHandModel(model_path);
+    if (*info) {
+      const nlohmann::json json = ModelInfo(model);
+      std::cout << json.dump(2) << std::endl;
+      if (!report_path.empty()) handpose::WriteFileAtomically(report_path, json.dump(2) + "\n");
+    } else if (*pose) {
+      const std::vector<handpose::PoseCoefficients> poses = handpose::ReadPoseFile(coeffs_path);
+      if (line < 1 || line > static_cast<int>(poses.size())) {
+        throw handpose::Error(coeffs_path + ": has " + std::to_string(poses.size()) + " poses, --line " +
+                              std::to_string(line) + " asked for");
+      }
+      const handpose::PoseCoefficients& coefficients = poses[static_cast<std::size_t>(line - 1)];
+      Eigen::Matrix3Xf positions;
+      model.PoseMesh(coefficients, scale, positions);
+      handpose::WritePly(out_path, positions, handpose::Triangles(model.mesh()));
+      if (!keypoints_path.empty()) {
+        handpose::WriteFileAtomically(keypoints_path,
+                                      KeypointsJson(model, model.KeypointPositions(coefficients, scale)).dump(2) + "\n");
+      }
+    } else {
+      const handpose::Camera camera = handpose::LoadCamera(camera_name);
+      handpose::JointFrames labels = handpose::ReadJointsText(labels_path);
+      if (frame_count > 0 && frame_count < static_cast<int>(labels.size())) labels.resize(static_cast<std::size_t>(frame_count));
+      std::vector<std::vector<handpose::KeypointTarget>> targets;
+      for (std::size_t f = 0; f < labels.size(); ++f) {
+        try {
+          targets.push_back(handpose::NyuEvaluationTargets(model, labels[f], camera.intrinsics));
+        } catch (const handpose::Error& e) {
+          throw handpose::Error(labels_path + ": frame " + std::to_string(f + 1) + ": " + e.what());
+        }
+      }
+      handpose::KeypointSequenceFitOptions options;
+      options.frame.reduced = dof == 23;
+      handpose::ProgressPrinter progress("fitting", std::cerr, handpose::StandardErrorIsTerminal());
+      const handpose::KeypointSequenceFit result =
+          handpose::FitKeypointSequence(model, targets, options, progress.Callback());
+      progress.Finish();
+      std::printf("frames %zu, dof %d, scale %.4f, mean keypoint residual %.3f mm (worst frame %.3f mm)\n",
+                  result.frames.size(), dof, result.scale, result.mean_error_mm, result.max_frame_error_mm);
+      if (!coeffs_path.empty()) {
+        std::vector<handpose::PoseCoefficients> poses;
+        for (const handpose::KeypointFit& frame : result.frames) poses.push_back(frame.coefficients);
+        handpose::WritePoseFile(coeffs_path, poses);
+      }
+      if (!report_path.empty()) {
+        nlohmann::json per_frame = nlohmann::json::array();
+        for (const handpose::KeypointFit& frame : result.frames) per_frame.push_back(frame.mean_error_mm);
+        const nlohmann::json json = {{"frames", result.frames.size()},   {"dof", dof},
+                                     {"scale", result.scale},           {"mean_error_mm", result.mean_error_mm},
+                                     {"max_frame_error_mm", result.max_frame_error_mm}, {"per_frame_mm", per_frame}};
+        handpose::WriteFileAtomically(report_path, json.dump(2) + "\n");
+      }
+    }
+  });
+}

@@ -12,6 +12,13 @@ target_compile_definitions(handpose_testing PRIVATE
 handpose_set_warnings(handpose_testing)
 handpose_add_sanitizers(handpose_testing)
 
+# Fixtures of the model module (the shared LibHand model).
+add_library(handpose_testing_model STATIC testing/libhand_model.cc)
+add_library(handpose::testing_model ALIAS handpose_testing_model)
+target_link_libraries(handpose_testing_model PUBLIC handpose_testing handpose::model)
+handpose_set_warnings(handpose_testing_model)
+handpose_add_sanitizers(handpose_testing_model)
+
 add_subdirectory(core)
 add_subdirectory(eval)
 add_subdirectory(model)

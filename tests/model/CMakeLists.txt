@@ -1,6 +1,12 @@
 handpose_add_test(NAME model_tests
   SOURCES
     fit_keypoints_test.cc
+    hand_keypoints_test.cc
+    hand_rig_test.cc
     load_skinned_mesh_test.cc
-  DEPS handpose::model
+    pose_coefficients_test.cc
+    pose_file_test.cc
+    reduced_pose_test.cc
+    skinned_mesh_test.cc
+  DEPS handpose::model handpose::testing_model
   LABELS model)

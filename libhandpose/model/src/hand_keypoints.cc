@@ -84,6 +84,20 @@ std::vector<KeypointDefinition> ReadKeypointDefinitions(const std::filesystem::p
   return definitions;
 }
 
+double SphereOverlapPenalty(const std::vector<Keypoint>& keypoints, const std::vector<Eigen::Vector3d>& centres,
+                            double scale) {
+  CheckInput(centres.size() == keypoints.size(), "SphereOverlapPenalty", "one centre per keypoint is needed");
+  double penalty = 0;
+  for (std::size_t i = 0; i < keypoints.size(); ++i) {
+    for (std::size_t j = i + 1; j < keypoints.size(); ++j) {
+      if (keypoints[i].group == keypoints[j].group) continue;
+      const double overlap = scale * (keypoints[i].radius_mm + keypoints[j].radius_mm) - (centres[i] - centres[j]).norm();
+      if (overlap > 0) penalty += overlap;
+    }
+  }
+  return penalty;
+}
+
 std::vector<Keypoint> PlaceKeypoints(const ImportedSkinnedMesh& mesh, const std::vector<KeypointDefinition>& definitions) {
   const Skeleton& skeleton = mesh.skinned.skeleton;
   std::vector<Eigen::Affine3d> rest;

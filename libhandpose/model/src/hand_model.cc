@@ -44,16 +44,7 @@ void HandModel::PoseMesh(const PoseCoefficients& coefficients, double scale, Eig
 }
 
 double HandModel::InterpenetrationPenalty(const PoseCoefficients& coefficients, double scale) const {
-  const std::vector<Eigen::Vector3d> centres = KeypointPositions(coefficients, scale);
-  double penalty = 0;
-  for (std::size_t i = 0; i < keypoints_.size(); ++i) {
-    for (std::size_t j = i + 1; j < keypoints_.size(); ++j) {
-      if (keypoints_[i].group == keypoints_[j].group) continue;
-      const double overlap = scale * (keypoints_[i].radius_mm + keypoints_[j].radius_mm) - (centres[i] - centres[j]).norm();
-      if (overlap > 0) penalty += overlap;
-    }
-  }
-  return penalty;
+  return SphereOverlapPenalty(keypoints_, KeypointPositions(coefficients, scale), scale);
 }
 
 HandModel LoadHandModel(const std::filesystem::path& path, const HandModelOptions& options) {

@@ -39,6 +39,11 @@ struct Keypoint {
   double radius_mm = 0;
 };
 
+// P(C) of posed keypoints: sum over sphere pairs of different groups of max(0, s (r_i + r_j) - d_ij),
+// in mm (s the per-user scale). Zero without overlap, linear in the overlap.
+double SphereOverlapPenalty(const std::vector<Keypoint>& keypoints, const std::vector<Eigen::Vector3d>& centres,
+                            double scale = 1.0);
+
 // Places the definitions on an imported mesh. Throws Error naming a keypoint whose bone is missing.
 std::vector<Keypoint> PlaceKeypoints(const ImportedSkinnedMesh& mesh, const std::vector<KeypointDefinition>& definitions);
 

@@ -50,8 +50,7 @@ class HandModel {
   // Camera-frame vertex positions (3 x V, mm) for the coefficients, by linear blend skinning.
   void PoseMesh(const PoseCoefficients& coefficients, double scale, Eigen::Matrix3Xf& positions) const;
 
-  // P(C): sum over sphere pairs of different groups of max(0, r_i + r_j - d_ij), in mm (radii scale
-  // with the per-user scale). Zero without overlap, linear in the overlap.
+  // P(C) (SphereOverlapPenalty) at the posed keypoints.
   double InterpenetrationPenalty(const PoseCoefficients& coefficients, double scale = 1.0) const;
 
  private:

@@ -1,0 +1,64 @@
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "handpose/core/file_io.h"
+#include "testing/temp_dir.h"
+#include "testing/test_data.h"
+#include "tools/run_command.h"
+
+namespace handpose {
+namespace {
+
+using testing::RunTool;
+
+const char* kModel = "libhand/hand_palm_parent_medium_wrist_dec_0.05_right.dae";
+
+TEST(HandModelTool, InfoReportsTheCounts) {
+  const auto model = testing::SharedDataFile(kModel);
+  if (!model) GTEST_SKIP() << testing::MissingSharedData(kModel);
+  testing::TempDir dir;
+  const auto result = RunTool("hand-model", "info --model " + model->string() + " --report " + (dir / "info.json").string());
+  ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
+  const nlohmann::json info = nlohmann::json::parse(ReadFileText(dir / "info.json"));
+  EXPECT_EQ(info["vertices"], 1722);
+  EXPECT_EQ(info["faces"], 3381);
+  EXPECT_EQ(info["joints"].size(), 22u);
+  EXPECT_EQ(info["keypoints"].size(), 36u);
+  EXPECT_EQ(info["max_influences"], 9);
+}
+
+TEST(HandModelTool, PoseWritesAMeshAndKeypoints) {
+  const auto model = testing::SharedDataFile(kModel);
+  if (!model) GTEST_SKIP() << testing::MissingSharedData(kModel);
+  testing::TempDir dir;
+  std::string pose = "0 0 600";
+  for (int i = 3; i < 42; ++i) pose += i == 17 ? " -0.7" : " 0";
+  testing::WriteBytes(dir / "pose.txt", pose + "\n");
+  const auto result = RunTool("hand-model", "pose --model " + model->string() + " --coeffs " + (dir / "pose.txt").string() +
+                                                " --out " + (dir / "hand.ply").string() + " --keypoints " +
+                                                (dir / "keypoints.json").string());
+  ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
+  const std::string ply = ReadFileText(dir / "hand.ply");
+  EXPECT_EQ(ply.rfind("ply\nformat binary_little_endian 1.0\n", 0), 0u);
+  EXPECT_NE(ply.find("element face 3382"), std::string::npos);
+  const nlohmann::json keypoints = nlohmann::json::parse(ReadFileText(dir / "keypoints.json"));
+  EXPECT_EQ(keypoints.size(), 36u);
+  EXPECT_NEAR(keypoints["PALM_6"][2].get<double>(), 600, 80);
+}
+
+TEST(HandModelTool, BadCoefficientsAreOneLine) {
+  const auto model = testing::SharedDataFile(kModel);
+  if (!model) GTEST_SKIP() << testing::MissingSharedData(kModel);
+  testing::TempDir dir;
+  testing::WriteBytes(dir / "pose.txt", "0 0 600 nan\n");
+  const auto result = RunTool("hand-model", "pose --model " + model->string() + " --coeffs " + (dir / "pose.txt").string() +
+                                                " --out " + (dir / "hand.ply").string());
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_EQ(std::count(result.stderr_text.begin(), result.stderr_text.end(), '\n'), 1) << result.stderr_text;
+  EXPECT_NE(result.stderr_text.find("pose.txt: line 1"), std::string::npos) << result.stderr_text;
+  EXPECT_FALSE(std::filesystem::exists(dir / "hand.ply"));
+}
+
+}  // namespace
+}  // namespace handpose

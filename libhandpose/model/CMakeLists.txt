@@ -2,8 +2,10 @@ handpose_add_module(NAME model
   SOURCES
     src/hand_keypoints.cc
     src/hand_model.cc
+    src/hand_model_file.cc
     src/hand_rig.cc
     src/linear_blend_skinning.cc
+    src/decimate_skinned_mesh.cc
     src/fit_keypoint_sequence.cc
     src/fit_keypoints.cc
     src/load_skinned_mesh.cc
@@ -14,5 +16,5 @@ handpose_add_module(NAME model
     src/skeleton.cc
     src/skinned_mesh.cc
     src/write_ply.cc
-  PUBLIC_DEPS handpose::core OpenMeshCore
+  PUBLIC_DEPS handpose::core OpenMeshCore OpenMeshTools
   PRIVATE_DEPS assimp::assimp Ceres::ceres)

@@ -33,10 +33,9 @@ TEST(HandKeypoints, EmbeddedDefinitionsEqualTheSharedCsv) {
 TEST(HandKeypoints, RestPositionsAreBoneHeadPlusOffsetInMillimetres) {
   const HandModel* model = LibHandRightModel();
   if (!model) GTEST_SKIP() << testing::MissingSharedData(testing::kLibHandRightModel);
-  const ImportedSkinnedMesh& mesh = model->imported();
   std::vector<Eigen::Affine3d> rest;
-  mesh.skinned.skeleton.ForwardKinematics(mesh.skinned.skeleton.RestLocalTransforms(), Eigen::Affine3d::Identity(), rest);
-  const Eigen::Affine3d model_to_source = mesh.source_to_model.inverse();
+  model->mesh().skeleton.ForwardKinematics(model->mesh().skeleton.RestLocalTransforms(), Eigen::Affine3d::Identity(), rest);
+  const Eigen::Affine3d model_to_source = model->source().source_to_model.inverse();
   for (std::size_t k = 0; k < model->keypoints().size(); ++k) {
     const Keypoint& keypoint = model->keypoints()[k];
     const KeypointDefinition& definition = NyuKeypointDefinitions()[k];
@@ -85,7 +84,8 @@ TEST(HandKeypoints, BadDefinitionFilesNameTheLine) {
   const HandModel* model = LibHandRightModel();
   if (!model) return;
   std::vector<KeypointDefinition> unknown_bone = {{"X", "F1", "finger9joint1", Eigen::Vector3d::Zero(), 0.1}};
-  EXPECT_THROW(PlaceKeypoints(model->imported(), unknown_bone), Error);
+  const auto path = testing::SharedDataFile(testing::kLibHandRightModel);
+  EXPECT_THROW(PlaceKeypoints(LoadSkinnedMesh(*path, {kLibHandMillimetresPerUnit}), unknown_bone), Error);
 }
 
 TEST(Interpenetration, ZeroWithoutOverlapLinearInItAndBlindWithinAGroup) {

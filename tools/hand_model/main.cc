@@ -1,6 +1,7 @@
 // hand-model: inspect, pose and fit the hand model.
 //   hand-model info --model FILE [--report out.json]
 //   hand-model pose --model FILE --coeffs FILE [--line N] [--scale S] --out mesh.ply [--keypoints out.json]
+//   hand-model decimate --model FILE --triangles N --out model.hand [--report out.json]
 //   hand-model fit-keypoints --model FILE --labels LABELS [--camera nyu|FILE] [--dof 42|23]
 //                            [--frames N] [--coeffs out.txt] [--report out.json]
 #include <cstdio>
@@ -13,7 +14,9 @@
 #include "handpose/core/error.h"
 #include "handpose/core/file_io.h"
 #include "handpose/core/joints_text.h"
+#include "handpose/model/decimate_skinned_mesh.h"
 #include "handpose/model/fit_keypoint_sequence.h"
+#include "handpose/model/hand_model_file.h"
 #include "handpose/model/hand_model.h"
 #include "handpose/model/nyu_keypoint_targets.h"
 #include "handpose/model/pose_file.h"
@@ -22,20 +25,20 @@
 namespace {
 
 nlohmann::json ModelInfo(const handpose::HandModel& model) {
-  const handpose::ImportedSkinnedMesh& imported = model.imported();
+  const handpose::SkinnedMesh& mesh = model.mesh();
   nlohmann::json joints = nlohmann::json::array();
-  for (const handpose::Joint& joint : imported.skinned.skeleton.joints()) joints.push_back(joint.name);
+  for (const handpose::Joint& joint : mesh.skeleton.joints()) joints.push_back(joint.name);
   nlohmann::json keypoints = nlohmann::json::array();
   for (const handpose::Keypoint& keypoint : model.keypoints()) keypoints.push_back(keypoint.name);
-  return {{"vertices", imported.source_vertex_count},
-          {"mesh_vertices", imported.skinned.vertex_count()},
-          {"faces", imported.skinned.source_face_count},
-          {"triangles", imported.skinned.triangle_count()},
-          {"detached_triangles", imported.detached_triangles},
+  return {{"vertices", model.source().source_vertex_count},
+          {"mesh_vertices", mesh.vertex_count()},
+          {"faces", mesh.source_face_count},
+          {"triangles", mesh.triangle_count()},
+          {"detached_triangles", model.source().detached_triangles},
           {"joints", joints},
           {"keypoints", keypoints},
-          {"max_influences", imported.skinned.MaxInfluences()},
-          {"millimetres_per_unit", imported.millimetres_per_unit}};
+          {"max_influences", mesh.MaxInfluences()},
+          {"millimetres_per_unit", model.source().millimetres_per_unit}};
 }
 
 nlohmann::json KeypointsJson(const handpose::HandModel& model, const std::vector<Eigen::Vector3d>& positions) {
@@ -67,6 +70,13 @@ int main(int argc, char** argv) {
   pose->add_option("--out", out_path, "Posed mesh, PLY")->required();
   pose->add_option("--keypoints", keypoints_path, "Posed keypoints (camera frame, mm), JSON");
 
+  int target_triangles = 3381;
+  CLI::App* decimate = app.add_subcommand("decimate", "Simplifies the mesh (quadric decimation), keeping skin weights");
+  decimate->add_option("--model", model_path, "Hand model")->required()->check(CLI::ExistingFile);
+  decimate->add_option("--triangles", target_triangles, "Triangles of the result")->capture_default_str();
+  decimate->add_option("--out", out_path, "Decimated model, handpose .hand file")->required();
+  decimate->add_option("--report", report_path, "Write counts and the geometric error as JSON");
+
   CLI::App* fit = app.add_subcommand("fit-keypoints", "Fits coefficients and a per-user scale to 14-joint labels");
   fit->add_option("--model", model_path, "Hand model")->required()->check(CLI::ExistingFile);
   fit->add_option("--labels", labels_path, "14-joint uvd labels (text format)")->required()->check(CLI::ExistingFile);
@@ -97,6 +107,19 @@ int main(int argc, char** argv) {
         handpose::WriteFileAtomically(keypoints_path,
                                       KeypointsJson(model, model.KeypointPositions(coefficients, scale)).dump(2) + "\n");
       }
+    } else if (*decimate) {
+      handpose::DecimationOptions options;
+      options.target_triangles = target_triangles;
+      handpose::DecimationReport report;
+      const handpose::SkinnedMesh decimated = handpose::DecimateSkinnedMesh(model.mesh(), options, &report);
+      handpose::HandModelSource source = model.source();
+      source.source_vertex_count = decimated.vertex_count();
+      handpose::WriteHandModelFile(out_path, handpose::HandModel(decimated, model.keypoints(), source));
+      const nlohmann::json json = {{"triangles_before", report.triangles_before}, {"triangles_after", report.triangles_after},
+                                   {"vertices_before", report.vertices_before},   {"vertices_after", report.vertices_after},
+                                   {"max_error_mm", report.max_error_mm},         {"mean_error_mm", report.mean_error_mm}};
+      std::cout << json.dump(2) << std::endl;
+      if (!report_path.empty()) handpose::WriteFileAtomically(report_path, json.dump(2) + "\n");
     } else {
       const handpose::Camera camera = handpose::LoadCamera(camera_name);
       handpose::JointFrames labels = handpose::ReadJointsText(labels_path);

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "handpose/core/error.h"
+#include "handpose/model/hand_model_file.h"
 
 namespace handpose {
 
@@ -11,9 +12,18 @@ void HandModelOptions::Check() const {
              "millimetres_per_unit must be >= 0 (0 = automatic)");
 }
 
-HandModel::HandModel(ImportedSkinnedMesh mesh, std::vector<KeypointDefinition> keypoints)
-    : mesh_(std::move(mesh)), rig_(mesh_.skinned.skeleton), keypoints_(PlaceKeypoints(mesh_, keypoints)),
-      skinning_(mesh_.skinned) {}
+HandModel::HandModel(SkinnedMesh mesh, std::vector<Keypoint> keypoints, HandModelSource source)
+    : mesh_(std::move(mesh)), source_(source), rig_(mesh_.skeleton), keypoints_(std::move(keypoints)), skinning_(mesh_) {
+  mesh_.Check("hand model");
+  for (const Keypoint& keypoint : keypoints_) {
+    CheckInput(keypoint.joint >= 0 && keypoint.joint < mesh_.skeleton.size(), "hand model",
+               "keypoint " + keypoint.name + " is attached to a joint that does not exist");
+  }
+}
+
+HandModel::HandModel(const ImportedSkinnedMesh& mesh, const std::vector<KeypointDefinition>& keypoints)
+    : HandModel(mesh.skinned, PlaceKeypoints(mesh, keypoints),
+                {mesh.source_vertex_count, mesh.detached_triangles, mesh.millimetres_per_unit, mesh.source_to_model}) {}
 
 int HandModel::FindKeypoint(const std::string& name) const {
   for (std::size_t k = 0; k < keypoints_.size(); ++k) {
@@ -34,7 +44,7 @@ void HandModel::PoseMesh(const PoseCoefficients& coefficients, double scale, Eig
   rig_.Pose(coefficients.data(), scale, joints);
   std::vector<SkinningMatrix> skinning(joints.size());
   for (std::size_t j = 0; j < joints.size(); ++j) {
-    const Joint& joint = mesh_.skinned.skeleton.joint(static_cast<int>(j));
+    const Joint& joint = mesh_.skeleton.joint(static_cast<int>(j));
     Eigen::Matrix<double, 3, 4> m;
     m.leftCols<3>() = joints[j].linear * joint.inverse_bind.linear();
     m.col(3) = joints[j].linear * joint.inverse_bind.translation() + joints[j].translation;
@@ -49,21 +59,18 @@ double HandModel::InterpenetrationPenalty(const PoseCoefficients& coefficients, 
 
 HandModel LoadHandModel(const std::filesystem::path& path, const HandModelOptions& options) {
   options.Check();
+  if (path.extension() == ".hand") return ReadHandModelFile(path);
   MeshImportOptions import;
   import.millimetres_per_unit = options.millimetres_per_unit;
-  if (import.millimetres_per_unit == 0) {
-    // Probe the skeleton: a LibHand rig is in LibHand units.
-    const ImportedSkinnedMesh probe = LoadSkinnedMesh(path);
-    const bool libhand = probe.skinned.skeleton.Find("finger5joint1") >= 0 && probe.skinned.skeleton.Find("metacarpals") >= 0;
-    if (!libhand) return HandModel(probe, NyuKeypointDefinitions());
+  // LibHand's COLLADA files say "1 metre" a unit but are drawn at 58 mm a unit.
+  if (import.millimetres_per_unit == 0 && path.extension() == ".dae") {
     import.millimetres_per_unit = kLibHandMillimetresPerUnit;
   }
+  const ImportedSkinnedMesh mesh = LoadSkinnedMesh(path, import);
   try {
-    return HandModel(LoadSkinnedMesh(path, import), NyuKeypointDefinitions());
+    return HandModel(mesh, NyuKeypointDefinitions());
   } catch (const Error& e) {
-    const std::string message = e.what();
-    if (message.rfind(path.string(), 0) == 0) throw;
-    ThrowFileError(path, message);
+    ThrowFileError(path, e.what());
   }
 }
 

@@ -17,19 +17,31 @@ namespace handpose {
 inline constexpr double kLibHandMillimetresPerUnit = 58.0;
 
 struct HandModelOptions {
-  // Millimetres per model unit; 0 picks kLibHandMillimetresPerUnit for files with LibHand's skeleton
-  // (the only rig the coefficients drive) and the file's own unit otherwise.
+  // Millimetres per model unit of imported files; 0 picks kLibHandMillimetresPerUnit for COLLADA
+  // (LibHand's files) and the file's own unit (metres) for glTF.
   double millimetres_per_unit = 0;
 
   void Check() const;
 };
 
+// Where a model came from, for reports and for mapping raw-space keypoint offsets.
+struct HandModelSource {
+  // Distinct vertex positions of the source file and triangles detached at non-manifold spots
+  // (ImportedSkinnedMesh); for models read from handpose's own files, those of the mesh itself.
+  int source_vertex_count = 0;
+  int detached_triangles = 0;
+  double millimetres_per_unit = 1;
+  Eigen::Affine3d source_to_model = Eigen::Affine3d::Identity();
+};
+
 class HandModel {
  public:
-  HandModel(ImportedSkinnedMesh mesh, std::vector<KeypointDefinition> keypoints);
+  HandModel(SkinnedMesh mesh, std::vector<Keypoint> keypoints, HandModelSource source);
+  // An imported mesh with keypoints placed from their definitions.
+  HandModel(const ImportedSkinnedMesh& mesh, const std::vector<KeypointDefinition>& keypoints);
 
-  const SkinnedMesh& mesh() const { return mesh_.skinned; }
-  const ImportedSkinnedMesh& imported() const { return mesh_; }
+  const SkinnedMesh& mesh() const { return mesh_; }
+  const HandModelSource& source() const { return source_; }
   const HandRig& rig() const { return rig_; }
   const std::vector<Keypoint>& keypoints() const { return keypoints_; }
   // Index of a keypoint by name, or -1.
@@ -54,13 +66,15 @@ class HandModel {
   double InterpenetrationPenalty(const PoseCoefficients& coefficients, double scale = 1.0) const;
 
  private:
-  ImportedSkinnedMesh mesh_;
+  SkinnedMesh mesh_;
+  HandModelSource source_;
   HandRig rig_;
   std::vector<Keypoint> keypoints_;
   LinearBlendSkinning skinning_;
 };
 
-// Loads a LibHand-style hand model (COLLADA or glTF) with the NYU keypoints.
+// Loads a hand model: handpose's own .hand file (hand_model_file.h), or a LibHand-style COLLADA or
+// glTF file, which gets the NYU keypoints.
 HandModel LoadHandModel(const std::filesystem::path& path, const HandModelOptions& options = {});
 
 }  // namespace handpose

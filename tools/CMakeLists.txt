@@ -7,3 +7,4 @@ handpose_add_sanitizers(handpose_tool_common)
 
 handpose_add_tool(NAME evaluate SOURCES evaluate/main.cc DEPS handpose::eval handpose_tool_common)
 handpose_add_tool(NAME hand-model SOURCES hand_model/main.cc DEPS handpose::model handpose_tool_common)
+handpose_add_tool(NAME make-hand-model SOURCES make_hand_model/main.cc DEPS handpose::model handpose_tool_common)

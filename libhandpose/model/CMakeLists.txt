@@ -1,5 +1,6 @@
 handpose_add_module(NAME model
   SOURCES
+    src/generate_default_hand.cc
     src/hand_keypoints.cc
     src/hand_model.cc
     src/hand_model_file.cc
@@ -15,6 +16,10 @@ handpose_add_module(NAME model
     src/reduced_pose.cc
     src/skeleton.cc
     src/skinned_mesh.cc
+    src/surface_nets.cc
     src/write_ply.cc
   PUBLIC_DEPS handpose::core OpenMeshCore OpenMeshTools
   PRIVATE_DEPS assimp::assimp Ceres::ceres)
+target_compile_definitions(handpose_model PRIVATE
+    HANDPOSE_INSTALLED_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/handpose"
+    HANDPOSE_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -2,6 +2,7 @@ handpose_add_test(NAME model_tests
   SOURCES
     decimate_skinned_mesh_test.cc
     fit_keypoints_test.cc
+    generate_default_hand_test.cc
     hand_keypoints_test.cc
     hand_rig_test.cc
     load_skinned_mesh_test.cc

@@ -59,11 +59,12 @@ int main(int argc, char** argv) {
   double scale = 1.0;
 
   CLI::App* info = app.add_subcommand("info", "Counts of the model: vertices, faces, joints, keypoints, influences");
-  info->add_option("--model", model_path, "Hand model (COLLADA .dae or glTF .glb)")->required()->check(CLI::ExistingFile);
+  info->add_option("--model", model_path, "Hand model: .hand, COLLADA .dae or glTF .glb (default: the embedded default hand)")
+      ->check(CLI::ExistingFile);
   info->add_option("--report", report_path, "Write the counts as JSON to this file");
 
   CLI::App* pose = app.add_subcommand("pose", "Poses the mesh with coefficients; writes a PLY and the keypoints");
-  pose->add_option("--model", model_path, "Hand model")->required()->check(CLI::ExistingFile);
+  pose->add_option("--model", model_path, "Hand model (default: the embedded default hand)")->check(CLI::ExistingFile);
   pose->add_option("--coeffs", coeffs_path, "Coefficient file (42 numbers a line)")->required()->check(CLI::ExistingFile);
   pose->add_option("--line", line, "Which pose of the file (1-based)")->capture_default_str();
   pose->add_option("--scale", scale, "Per-user scale")->capture_default_str();
@@ -72,13 +73,13 @@ int main(int argc, char** argv) {
 
   int target_triangles = 3381;
   CLI::App* decimate = app.add_subcommand("decimate", "Simplifies the mesh (quadric decimation), keeping skin weights");
-  decimate->add_option("--model", model_path, "Hand model")->required()->check(CLI::ExistingFile);
+  decimate->add_option("--model", model_path, "Hand model (default: the embedded default hand)")->check(CLI::ExistingFile);
   decimate->add_option("--triangles", target_triangles, "Triangles of the result")->capture_default_str();
   decimate->add_option("--out", out_path, "Decimated model, handpose .hand file")->required();
   decimate->add_option("--report", report_path, "Write counts and the geometric error as JSON");
 
   CLI::App* fit = app.add_subcommand("fit-keypoints", "Fits coefficients and a per-user scale to 14-joint labels");
-  fit->add_option("--model", model_path, "Hand model")->required()->check(CLI::ExistingFile);
+  fit->add_option("--model", model_path, "Hand model (default: the embedded default hand)")->check(CLI::ExistingFile);
   fit->add_option("--labels", labels_path, "14-joint uvd labels (text format)")->required()->check(CLI::ExistingFile);
   fit->add_option("--camera", camera_name, "Camera preset or file for uvd -> xyz")->capture_default_str();
   fit->add_option("--dof", dof, "Degrees of freedom: 42 (all coefficients) or 23 (the IK reduction)")
@@ -88,7 +89,8 @@ int main(int argc, char** argv) {
   fit->add_option("--report", report_path, "Write residuals as JSON");
 
   return handpose::RunTool(app, argc, argv, [&] {
-    const handpose::HandModel model = handpose::LoadHandModel(model_path);
+    const handpose::HandModel model =
+        handpose::LoadHandModel(model_path.empty() ? handpose::DefaultHandModelPath() : std::filesystem::path(model_path));
     if (*info) {
       const nlohmann::json json = ModelInfo(model);
       std::cout << json.dump(2) << std::endl;

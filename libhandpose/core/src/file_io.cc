@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <random>
 
 #include "handpose/core/error.h"
@@ -24,6 +25,12 @@ Container ReadWhole(const std::filesystem::path& path) {
   if (!in) ThrowFileError(path, "cannot open for reading: " + ErrnoText());
   in.seekg(0, std::ios::end);
   const std::streamoff size = in.tellg();
+  if (size < 0) {
+    // Not seekable (a pipe, /dev/stdin): read until the end.
+    in.clear();
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    return Container(text.begin(), text.end());
+  }
   in.seekg(0, std::ios::beg);
   Container data(static_cast<std::size_t>(size), 0);
   if (size > 0 && !in.read(reinterpret_cast<char*>(data.data()), size)) {

@@ -1,6 +1,7 @@
 #include "handpose/model/hand_model.h"
 
 #include <cmath>
+#include <cstdlib>
 
 #include "handpose/core/error.h"
 #include "handpose/model/hand_model_file.h"
@@ -55,6 +56,21 @@ void HandModel::PoseMesh(const PoseCoefficients& coefficients, double scale, Eig
 
 double HandModel::InterpenetrationPenalty(const PoseCoefficients& coefficients, double scale) const {
   return SphereOverlapPenalty(keypoints_, KeypointPositions(coefficients, scale), scale);
+}
+
+std::filesystem::path DefaultHandModelPath() {
+  constexpr const char* kFileName = "default_hand.hand";
+  std::vector<std::filesystem::path> places;
+  if (const char* dir = std::getenv("HANDPOSE_DATA_DIR"); dir != nullptr && *dir != '\0') places.emplace_back(dir);
+  places.emplace_back(HANDPOSE_INSTALLED_DATA_DIR);
+  places.emplace_back(HANDPOSE_SOURCE_DATA_DIR);
+  std::string searched;
+  for (const std::filesystem::path& place : places) {
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(place / kFileName, ec)) return place / kFileName;
+    searched += (searched.empty() ? "" : ", ") + place.string();
+  }
+  throw Error(std::string("the default hand model ") + kFileName + " is in none of: " + searched);
 }
 
 HandModel LoadHandModel(const std::filesystem::path& path, const HandModelOptions& options) {

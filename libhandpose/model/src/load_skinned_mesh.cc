@@ -12,8 +12,6 @@
 #include <map>
 #include <unordered_map>
 
-#include <OpenMesh/Core/System/omstream.hh>
-
 #include "handpose/core/error.h"
 
 namespace handpose {
@@ -81,20 +79,6 @@ std::string ColladaSkeletonRoot(const std::filesystem::path& path) {
   }
   return {};
 }
-
-// OpenMesh reports rejected faces on its error stream; handpose counts them instead of printing.
-class QuietOpenMeshErrors {
- public:
-  QuietOpenMeshErrors() : was_enabled_(omerr().is_enabled()) { omerr().disable(); }
-  ~QuietOpenMeshErrors() {
-    if (was_enabled_) omerr().enable();
-  }
-  QuietOpenMeshErrors(const QuietOpenMeshErrors&) = delete;
-  QuietOpenMeshErrors& operator=(const QuietOpenMeshErrors&) = delete;
-
- private:
-  bool was_enabled_;
-};
 
 struct VertexKey {
   float position[3];
@@ -224,38 +208,23 @@ ImportedSkinnedMesh LoadSkinnedMesh(const std::filesystem::path& path, const Mes
   result.source_vertex_count = static_cast<int>(out.n_vertices());
   // A mirroring bind shape flips the winding; restore outward-facing triangles.
   const bool mirrored = bind_shape.linear().determinant() < 0;
-  // Real scans and artists' meshes have a few triangles OpenMesh cannot attach (LibHand: 7, around
-  // spots where the surface touches itself). Such a triangle gets its own copies of its vertices, as
-  // OpenMesh's own file readers do; the copies keep position and weights, so skinning and rendering
-  // are unchanged. OpenMesh would print a line for each; the guard silences it.
-  const QuietOpenMeshErrors quiet;
-  const auto add_triangle = [&](std::array<TriangleMesh::VertexHandle, 3> corners) {
-    if (out.add_face(corners[0], corners[1], corners[2]).is_valid()) return;
-    for (auto& corner : corners) {
-      const TriangleMesh::Point point = out.point(corner);
-      result.skinned.influences.push_back(result.skinned.influences[static_cast<std::size_t>(corner.idx())]);
-      corner = out.add_vertex(point);
-    }
-    out.add_face(corners[0], corners[1], corners[2]);
-    ++result.detached_triangles;
-  };
+  std::vector<std::array<int, 3>> triangles;
   for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
     const aiFace& face = mesh->mFaces[f];
     if (face.mNumIndices < 3) continue;
     for (unsigned k = 1; k + 1 < face.mNumIndices; ++k) {
-      std::array<TriangleMesh::VertexHandle, 3> corners = {
-          TriangleMesh::VertexHandle(file_to_merged[face.mIndices[0]]),
-          TriangleMesh::VertexHandle(file_to_merged[face.mIndices[k]]),
-          TriangleMesh::VertexHandle(file_to_merged[face.mIndices[k + 1]])};
+      std::array<int, 3> corners = {file_to_merged[face.mIndices[0]], file_to_merged[face.mIndices[k]],
+                                    file_to_merged[face.mIndices[k + 1]]};
       if (mirrored) std::swap(corners[1], corners[2]);
       if (corners[0] == corners[1] || corners[1] == corners[2] || corners[0] == corners[2]) {
         ++result.degenerate_triangles;
         continue;
       }
-      add_triangle(corners);
+      triangles.push_back(corners);
     }
     ++result.skinned.source_face_count;
   }
+  result.detached_triangles = AddTrianglesDetachingNonManifold(result.skinned, triangles);
   out.update_normals();
   result.skinned.Check(path.string());
   return result;

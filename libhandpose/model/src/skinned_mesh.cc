@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <OpenMesh/Core/System/omstream.hh>
+
 #include "handpose/core/error.h"
 
 namespace handpose {
@@ -51,6 +53,47 @@ Eigen::Matrix3Xi Triangles(const SkinnedMesh& mesh) {
     for (const auto vertex : mesh.mesh.fv_range(face)) triangles(corner++, face.idx()) = vertex.idx();
   }
   return triangles;
+}
+
+namespace {
+
+// OpenMesh reports rejected faces on its error stream; handpose counts them instead of printing.
+class QuietOpenMeshErrors {
+ public:
+  QuietOpenMeshErrors() : was_enabled_(omerr().is_enabled()) { omerr().disable(); }
+  ~QuietOpenMeshErrors() {
+    if (was_enabled_) omerr().enable();
+  }
+  QuietOpenMeshErrors(const QuietOpenMeshErrors&) = delete;
+  QuietOpenMeshErrors& operator=(const QuietOpenMeshErrors&) = delete;
+
+ private:
+  bool was_enabled_;
+};
+
+}  // namespace
+
+int AddTrianglesDetachingNonManifold(SkinnedMesh& mesh, const std::vector<std::array<int, 3>>& triangles) {
+  const QuietOpenMeshErrors quiet;
+  TriangleMesh& out = mesh.mesh;
+  int detached = 0;
+  for (const std::array<int, 3>& triangle : triangles) {
+    std::array<TriangleMesh::VertexHandle, 3> corners;
+    for (int c = 0; c < 3; ++c) {
+      CheckInput(triangle[static_cast<std::size_t>(c)] >= 0 && triangle[static_cast<std::size_t>(c)] < static_cast<int>(out.n_vertices()),
+                 "mesh", "a triangle names a vertex that does not exist");
+      corners[static_cast<std::size_t>(c)] = TriangleMesh::VertexHandle(triangle[static_cast<std::size_t>(c)]);
+    }
+    if (out.add_face(corners[0], corners[1], corners[2]).is_valid()) continue;
+    for (auto& corner : corners) {
+      const TriangleMesh::Point point = out.point(corner);
+      mesh.influences.push_back(mesh.influences[static_cast<std::size_t>(corner.idx())]);
+      corner = out.add_vertex(point);
+    }
+    out.add_face(corners[0], corners[1], corners[2]);
+    ++detached;
+  }
+  return detached;
 }
 
 SkinnedMesh LimitInfluences(const SkinnedMesh& mesh, int max_influences) {

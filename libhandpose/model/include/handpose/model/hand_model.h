@@ -73,6 +73,11 @@ class HandModel {
   LinearBlendSkinning skinning_;
 };
 
+// The embedded default model, data/default_hand.hand (make-hand-model's output): looked for in
+// $HANDPOSE_DATA_DIR, then in the installed share/handpose, then in the source tree. Throws Error
+// naming the places searched when it is in none.
+std::filesystem::path DefaultHandModelPath();
+
 // Loads a hand model: handpose's own .hand file (hand_model_file.h), or a LibHand-style COLLADA or
 // glTF file, which gets the NYU keypoints.
 HandModel LoadHandModel(const std::filesystem::path& path, const HandModelOptions& options = {});

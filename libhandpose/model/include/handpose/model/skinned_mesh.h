@@ -4,6 +4,7 @@
 // take a fixed 4 ask for LimitInfluences.
 #pragma once
 
+#include <array>
 #include <vector>
 
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
@@ -41,12 +42,11 @@ Eigen::Matrix3Xf RestPositions(const SkinnedMesh& mesh);
 // Triangles as a 3 x F matrix of vertex indices.
 Eigen::Matrix3Xi Triangles(const SkinnedMesh& mesh);
 
-struct InfluenceLimitReport {
-  // Largest and mean displacement (mm) that dropping the weakest influences causes over a pose set.
-  double max_error_mm = 0;
-  double mean_error_mm = 0;
-  int vertices_changed = 0;
-};
+// Adds triangles (vertex indices) to mesh.mesh. Real meshes have a few triangles OpenMesh cannot
+// attach (LibHand: 7, at spots where the surface touches itself); such a triangle gets its own copies
+// of its vertices, as OpenMesh's own file readers do. The copies keep position and influences, so
+// skinning and rendering are unchanged. Returns the number of triangles detached that way.
+int AddTrianglesDetachingNonManifold(SkinnedMesh& mesh, const std::vector<std::array<int, 3>>& triangles);
 
 // Keeps at most max_influences per vertex (the strongest), renormalised to sum 1.
 SkinnedMesh LimitInfluences(const SkinnedMesh& mesh, int max_influences);

@@ -5,6 +5,8 @@ handpose_add_module(NAME model
     src/hand_model.cc
     src/hand_model_file.cc
     src/hand_rig.cc
+    src/influence_limit_error.cc
+    src/libhand_pose.cc
     src/linear_blend_skinning.cc
     src/decimate_skinned_mesh.cc
     src/fit_keypoint_sequence.cc
@@ -14,11 +16,13 @@ handpose_add_module(NAME model
     src/pose_coefficients.cc
     src/pose_file.cc
     src/reduced_pose.cc
+    src/scale_finger_lengths.cc
     src/skeleton.cc
     src/skinned_mesh.cc
     src/surface_nets.cc
     src/write_ply.cc
   PUBLIC_DEPS handpose::core OpenMeshCore OpenMeshTools
+  # opencv_core for LibHand pose files (cv::FileStorage)
   PRIVATE_DEPS assimp::assimp Ceres::ceres)
 target_compile_definitions(handpose_model PRIVATE
     HANDPOSE_INSTALLED_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/handpose"

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "handpose/model/hand_model.h"
+#include "handpose/model/scale_finger_lengths.h"
 #include "testing/libhand_model.h"
 #include "testing/test_data.h"
 
@@ -109,6 +110,34 @@ TEST(HandRig, RejectsSkeletonsWithoutLibHandJoints) {
   const auto path = testing::SharedDataFile("webxr/generic-hand-right.glb");
   if (!path) GTEST_SKIP() << testing::MissingSharedData("webxr/generic-hand-right.glb");
   EXPECT_THROW(LoadHandModel(*path), Error);
+}
+
+}  // namespace
+}  // namespace handpose
+
+namespace handpose {
+namespace {
+
+TEST(ScaleFingerLengths, LengthensOnlyTheChosenFinger) {
+  const HandModel model = LoadHandModel(DefaultHandModelPath());
+  PoseCoefficients rest = PoseCoefficients::Zero();
+  rest[coeff::kPositionZ] = 500;
+  FingerLengths lengths;
+  EXPECT_EQ(ScaleFingerLengths(model, lengths).KeypointPositions(rest), model.KeypointPositions(rest));
+  lengths.factor[2] = 1.2;  // F2, the middle finger
+  const HandModel longer = ScaleFingerLengths(model, lengths);
+  const auto a = model.KeypointPositions(rest), b = longer.KeypointPositions(rest);
+  const auto at = [&](const std::vector<Eigen::Vector3d>& points, const char* name) {
+    return points[static_cast<std::size_t>(model.FindKeypoint(name))];
+  };
+  const double before = (at(a, "F3_KNU3_A") - at(a, "F3_KNU1_B")).norm();
+  const double after = (at(b, "F3_KNU3_A") - at(b, "F3_KNU1_B")).norm();
+  EXPECT_GT(after, 1.1 * before);
+  EXPECT_LT(after, 1.25 * before);
+  EXPECT_EQ(at(a, "F4_KNU3_A"), at(b, "F4_KNU3_A"));
+  EXPECT_EQ(at(a, "TH_KNU3_A"), at(b, "TH_KNU3_A"));
+  lengths.factor[0] = 3.0;
+  EXPECT_THROW(ScaleFingerLengths(model, lengths), Error);
 }
 
 }  // namespace

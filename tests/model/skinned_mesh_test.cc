@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "handpose/core/error.h"
+#include "handpose/model/influence_limit_error.h"
 #include "handpose/model/linear_blend_skinning.h"
 #include "testing/libhand_model.h"
 #include "testing/test_data.h"
@@ -90,6 +91,11 @@ TEST(LimitInfluences, KeepsTheStrongestRenormalisedAndBoundsTheError) {
   const SkinnedMesh limited = LimitInfluences(model->mesh(), 4);
   EXPECT_EQ(limited.MaxInfluences(), 4);
   limited.Check("limited");
+  const InfluenceLimitError error = MeasureInfluenceLimitError(*model, 4, 50);
+  EXPECT_GT(error.vertices_changed, 0);
+  EXPECT_GT(error.max_error_mm, 0.0);
+  EXPECT_LT(error.mean_error_mm, 1.0) << "dropping the weakest influences moves vertices a little";
+  EXPECT_EQ(MeasureInfluenceLimitError(*model, 9, 5).vertices_changed, 0);
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include "handpose/model/decimate_skinned_mesh.h"
 #include "handpose/model/fit_keypoint_sequence.h"
 #include "handpose/model/hand_model_file.h"
+#include "handpose/model/influence_limit_error.h"
 #include "handpose/model/hand_model.h"
 #include "handpose/model/nyu_keypoint_targets.h"
 #include "handpose/model/pose_file.h"
@@ -26,6 +27,7 @@ namespace {
 
 nlohmann::json ModelInfo(const handpose::HandModel& model) {
   const handpose::SkinnedMesh& mesh = model.mesh();
+  const handpose::InfluenceLimitError limit = handpose::MeasureInfluenceLimitError(model, 4);
   nlohmann::json joints = nlohmann::json::array();
   for (const handpose::Joint& joint : mesh.skeleton.joints()) joints.push_back(joint.name);
   nlohmann::json keypoints = nlohmann::json::array();
@@ -38,6 +40,9 @@ nlohmann::json ModelInfo(const handpose::HandModel& model) {
           {"joints", joints},
           {"keypoints", keypoints},
           {"max_influences", mesh.MaxInfluences()},
+          {"limit_4_influences", {{"vertices_changed", limit.vertices_changed},
+                                  {"max_error_mm", limit.max_error_mm},
+                                  {"mean_error_mm", limit.mean_error_mm}}},
           {"millimetres_per_unit", model.source().millimetres_per_unit}};
 }
 

@@ -1,0 +1,98 @@
+#include "handpose/model/libhand_pose.h"
+
+#include <array>
+#include <cmath>
+#include <optional>
+
+#include <opencv2/core.hpp>
+
+#include "handpose/core/error.h"
+
+namespace handpose {
+namespace {
+
+// For each LibHand joint, the coefficient holding its bend, side and twist (-1: none).
+const std::map<std::string, std::array<int, 3>>& JointCoefficients() {
+  static const std::map<std::string, std::array<int, 3>> table = [] {
+    std::map<std::string, std::array<int, 3>> t;
+    t["root"] = {-1, -1, -1};
+    t["metacarpals"] = {-1, -1, -1};
+    t["carpals"] = {coeff::kWristPhi, coeff::kWristTheta, -1};
+    t["finger5joint1"] = {coeff::kThumbPhi, coeff::kThumbTheta, coeff::kThumbTwist};
+    t["finger5joint2"] = {coeff::kThumbK1Phi, coeff::kThumbK1Theta, -1};
+    t["finger5joint3"] = {coeff::kThumbK2Phi, -1, -1};
+    const char* roots[coeff::kFingerCount] = {"Bone", "Bone.001", "Bone.002", "Bone.003"};
+    for (int f = 0; f < coeff::kFingerCount; ++f) {
+      const std::string finger = "finger" + std::to_string(f + 1);
+      t[roots[f]] = {coeff::FingerRootPhi(f), coeff::FingerRootTheta(f), -1};
+      t[finger + "joint1"] = {coeff::FingerPhi(f), coeff::FingerTheta(f), coeff::FingerTwist(f)};
+      t[finger + "joint2"] = {coeff::FingerKnuckleMid(f), -1, -1};
+      t[finger + "joint3"] = {coeff::FingerKnuckleEnd(f), -1, -1};
+    }
+    return t;
+  }();
+  return table;
+}
+
+std::optional<std::vector<double>> ReadNumbers(const cv::FileNode& node) {
+  if (!node.isSeq()) return std::nullopt;
+  std::vector<double> values;
+  for (const cv::FileNode& item : node) {
+    if (!item.isReal() && !item.isInt()) return std::nullopt;
+    values.push_back(static_cast<double>(item));
+  }
+  return values;
+}
+
+}  // namespace
+
+LibHandPose ReadLibHandPose(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) ThrowFileError(path, "no such file");
+  cv::FileStorage storage;
+  try {
+    if (!storage.open(path.string(), cv::FileStorage::READ)) ThrowFileError(path, "not a readable OpenCV YAML/XML file");
+  } catch (const cv::Exception& e) {
+    ThrowFileError(path, std::string("not a readable OpenCV YAML/XML file: ") + e.err);
+  }
+  LibHandPose pose;
+  const cv::FileNode joints = storage["hand_joints"];
+  if (joints.empty() || !joints.isMap()) ThrowFileError(path, "has no hand_joints section");
+  for (const cv::FileNode& joint : joints) {
+    const std::string name = joint.name();
+    std::string canonical = name;
+    if (canonical.rfind("Bone_", 0) == 0) canonical[4] = '.';
+    if (JointCoefficients().count(canonical) == 0) ThrowFileError(path, "unknown joint '" + name + "' in hand_joints");
+    const auto values = ReadNumbers(joint);
+    if (!values || values->size() != 3 || !std::isfinite((*values)[0]) || !std::isfinite((*values)[1]) ||
+        !std::isfinite((*values)[2])) {
+      ThrowFileError(path, "joint '" + name + "' must hold three finite angles (bend, side, twist)");
+    }
+    pose.joints[canonical] = Eigen::Vector3d((*values)[0], (*values)[1], (*values)[2]);
+  }
+  const cv::FileNode rotation = storage["rotation"];
+  if (!rotation.empty()) {
+    const auto values = ReadNumbers(rotation);
+    if (!values || values->size() != 9) ThrowFileError(path, "'rotation' must hold nine numbers (3x3, row-major)");
+    for (int i = 0; i < 9; ++i) pose.rotation(i / 3, i % 3) = (*values)[static_cast<std::size_t>(i)];
+  }
+  return pose;
+}
+
+LibHandPoseCoefficients LibHandPoseToCoefficients(const LibHandPose& pose, const PoseCoefficients& base) {
+  LibHandPoseCoefficients result{base, {}};
+  static const char* kComponents[3] = {"bend", "side", "twist"};
+  for (const auto& [joint, angles] : pose.joints) {
+    const std::array<int, 3>& targets = JointCoefficients().at(joint);
+    for (int c = 0; c < 3; ++c) {
+      if (targets[static_cast<std::size_t>(c)] >= 0) {
+        result.coefficients[targets[static_cast<std::size_t>(c)]] = angles[c];
+      } else if (angles[c] != 0) {
+        result.dropped.push_back({joint, kComponents[c], angles[c]});
+      }
+    }
+  }
+  return result;
+}
+
+}  // namespace handpose

@@ -40,18 +40,24 @@ std::vector<Eigen::Vector3d> HandModel::KeypointPositions(const PoseCoefficients
   return positions;
 }
 
-void HandModel::PoseMesh(const PoseCoefficients& coefficients, double scale, Eigen::Matrix3Xf& positions) const {
-  std::vector<RigidTransform<double>> joints;
-  rig_.Pose(coefficients.data(), scale, joints);
-  std::vector<SkinningMatrix> skinning(joints.size());
-  for (std::size_t j = 0; j < joints.size(); ++j) {
+void HandModel::PoseMesh(const PoseCoefficients& coefficients, double scale, Eigen::Matrix3Xf& positions,
+                         PoseWorkspace& workspace) const {
+  rig_.Pose(coefficients.data(), scale, workspace.joints);
+  workspace.skinning.resize(workspace.joints.size());
+  for (std::size_t j = 0; j < workspace.joints.size(); ++j) {
     const Joint& joint = mesh_.skeleton.joint(static_cast<int>(j));
-    Eigen::Matrix<double, 3, 4> m;
-    m.leftCols<3>() = joints[j].linear * joint.inverse_bind.linear();
-    m.col(3) = joints[j].linear * joint.inverse_bind.translation() + joints[j].translation;
-    skinning[j] = m.cast<float>();
+    const RigidTransform<double>& global = workspace.joints[j];
+    Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+    m.topLeftCorner<3, 3>() = global.linear * joint.inverse_bind.linear();
+    m.topRightCorner<3, 1>() = global.linear * joint.inverse_bind.translation() + global.translation;
+    workspace.skinning[j] = m.cast<float>();
   }
-  skinning_.Skin(skinning, positions);
+  skinning_.Skin(workspace.skinning, positions);
+}
+
+void HandModel::PoseMesh(const PoseCoefficients& coefficients, double scale, Eigen::Matrix3Xf& positions) const {
+  PoseWorkspace workspace;
+  PoseMesh(coefficients, scale, positions, workspace);
 }
 
 double HandModel::InterpenetrationPenalty(const PoseCoefficients& coefficients, double scale) const {

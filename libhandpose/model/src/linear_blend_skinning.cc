@@ -7,11 +7,13 @@ void ComputeSkinningMatrices(const Skeleton& skeleton, const std::vector<Eigen::
   skinning.resize(static_cast<std::size_t>(skeleton.size()));
   for (int j = 0; j < skeleton.size(); ++j) {
     const Eigen::Affine3d m = global[static_cast<std::size_t>(j)] * skeleton.joint(j).inverse_bind;
-    skinning[static_cast<std::size_t>(j)] = m.matrix().topRows<3>().cast<float>();
+    skinning[static_cast<std::size_t>(j)] = m.matrix().cast<float>();
   }
 }
 
-LinearBlendSkinning::LinearBlendSkinning(const SkinnedMesh& mesh) : rest_(RestPositions(mesh)) {
+LinearBlendSkinning::LinearBlendSkinning(const SkinnedMesh& mesh) : rest_(4, mesh.vertex_count()) {
+  rest_.topRows<3>() = RestPositions(mesh);
+  rest_.row(3).setOnes();
   offsets_.reserve(mesh.influences.size() + 1);
   offsets_.push_back(0);
   for (const auto& vertex : mesh.influences) {
@@ -27,13 +29,15 @@ void LinearBlendSkinning::Skin(const std::vector<SkinningMatrix>& skinning, Eige
   const Eigen::Index count = rest_.cols();
   if (positions.cols() != count) positions.resize(3, count);
   for (Eigen::Index v = 0; v < count; ++v) {
-    // Blend the matrices, then transform once: fewer operations than blending transformed points.
-    SkinningMatrix blended = weights_[static_cast<std::size_t>(offsets_[v])] *
-                             skinning[static_cast<std::size_t>(joints_[static_cast<std::size_t>(offsets_[v])])];
-    for (int i = offsets_[v] + 1; i < offsets_[v + 1]; ++i) {
+    const Eigen::Vector4f rest = rest_.col(v);
+    const int first = offsets_[static_cast<std::size_t>(v)];
+    const int last = offsets_[static_cast<std::size_t>(v) + 1];
+    // Blend the matrices' columns weighted, then transform once (4 SIMD multiply-adds a column).
+    Eigen::Matrix4f blended = weights_[static_cast<std::size_t>(first)] * skinning[static_cast<std::size_t>(joints_[static_cast<std::size_t>(first)])];
+    for (int i = first + 1; i < last; ++i) {
       blended.noalias() += weights_[static_cast<std::size_t>(i)] * skinning[static_cast<std::size_t>(joints_[static_cast<std::size_t>(i)])];
     }
-    positions.col(v).noalias() = blended.leftCols<3>() * rest_.col(v) + blended.col(3);
+    positions.col(v) = (blended * rest).head<3>();
   }
 }
 

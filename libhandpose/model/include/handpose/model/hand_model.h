@@ -59,7 +59,14 @@ class HandModel {
   }
   std::vector<Eigen::Vector3d> KeypointPositions(const PoseCoefficients& coefficients, double scale = 1.0) const;
 
+  // Buffers PoseMesh reuses between calls, so that posing in a loop allocates nothing.
+  struct PoseWorkspace {
+    std::vector<RigidTransform<double>> joints;
+    std::vector<SkinningMatrix> skinning;
+  };
   // Camera-frame vertex positions (3 x V, mm) for the coefficients, by linear blend skinning.
+  void PoseMesh(const PoseCoefficients& coefficients, double scale, Eigen::Matrix3Xf& positions,
+                PoseWorkspace& workspace) const;
   void PoseMesh(const PoseCoefficients& coefficients, double scale, Eigen::Matrix3Xf& positions) const;
 
   // P(C) (SphereOverlapPenalty) at the posed keypoints.

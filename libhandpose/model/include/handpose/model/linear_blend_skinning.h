@@ -12,7 +12,9 @@
 
 namespace handpose {
 
-using SkinningMatrix = Eigen::Matrix<float, 3, 4>;
+// Homogeneous 4x4 (last row 0 0 0 1): a 4x4 float matrix times a 4-vector is four SIMD multiply-adds,
+// which measured 3x faster than blending 3x4 matrices (docs/results.md).
+using SkinningMatrix = Eigen::Matrix4f;
 
 // M_j = global[j] * inverse_bind_j for every joint.
 void ComputeSkinningMatrices(const Skeleton& skeleton, const std::vector<Eigen::Affine3d>& global,
@@ -23,13 +25,13 @@ class LinearBlendSkinning {
   explicit LinearBlendSkinning(const SkinnedMesh& mesh);
 
   int vertex_count() const { return static_cast<int>(rest_.cols()); }
-  const Eigen::Matrix3Xf& rest_positions() const { return rest_; }
+  Eigen::Matrix3Xf rest_positions() const { return rest_.topRows<3>(); }
 
   // Posed positions (3 x V, resized only if needed). skinning has one matrix per joint.
   void Skin(const std::vector<SkinningMatrix>& skinning, Eigen::Matrix3Xf& positions) const;
 
  private:
-  Eigen::Matrix3Xf rest_;
+  Eigen::Matrix4Xf rest_;  // homogeneous (w = 1)
   std::vector<int> offsets_;  // influences of vertex v are [offsets_[v], offsets_[v + 1])
   std::vector<int> joints_;
   std::vector<float> weights_;

@@ -1,0 +1,12 @@
+# Google Benchmark programs: speed is measured here, never in tests. docs/results.md records the
+# figures with the machine. Run: build/benchmarks/<name> [--benchmark_filter=...]
+find_package(benchmark REQUIRED)
+
+function(handpose_add_benchmark name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE handpose::handpose benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE HANDPOSE_SHARED_DATA_DIR="${HANDPOSE_SHARED_DATA_DIR}")
+  handpose_set_warnings(${name})
+endfunction()
+
+handpose_add_benchmark(model_benchmark model_benchmark.cc)

@@ -10,3 +10,4 @@ function(handpose_add_benchmark name)
 endfunction()
 
 handpose_add_benchmark(model_benchmark model_benchmark.cc)
+handpose_add_benchmark(render_benchmark render_benchmark.cc)

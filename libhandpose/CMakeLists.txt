@@ -2,3 +2,4 @@
 add_subdirectory(core)
 add_subdirectory(eval)
 add_subdirectory(model)
+add_subdirectory(render)

@@ -19,8 +19,16 @@ target_link_libraries(handpose_testing_model PUBLIC handpose_testing handpose::m
 handpose_set_warnings(handpose_testing_model)
 handpose_add_sanitizers(handpose_testing_model)
 
+# Fixtures of the render module (the CPU reference rasteriser).
+add_library(handpose_testing_render STATIC testing/reference_rasterizer.cc)
+add_library(handpose::testing_render ALIAS handpose_testing_render)
+target_link_libraries(handpose_testing_render PUBLIC handpose_testing_model handpose::render)
+handpose_set_warnings(handpose_testing_render)
+handpose_add_sanitizers(handpose_testing_render)
+
 add_subdirectory(core)
 add_subdirectory(eval)
 add_subdirectory(model)
+add_subdirectory(render)
 add_subdirectory(tools)
 add_subdirectory(consumer)

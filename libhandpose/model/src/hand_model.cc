@@ -66,6 +66,12 @@ double HandModel::InterpenetrationPenalty(const PoseCoefficients& coefficients, 
 
 std::filesystem::path DefaultHandModelPath() {
   constexpr const char* kFileName = "default_hand.hand";
+  // A user's own choice of default (e.g. LibHand's model where its files are present).
+  if (const char* model = std::getenv("HANDPOSE_HAND_MODEL"); model != nullptr && *model != '\0') {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(model, ec)) throw Error(std::string("HANDPOSE_HAND_MODEL=") + model + ": no such file");
+    return model;
+  }
   std::vector<std::filesystem::path> places;
   if (const char* dir = std::getenv("HANDPOSE_DATA_DIR"); dir != nullptr && *dir != '\0') places.emplace_back(dir);
   places.emplace_back(HANDPOSE_INSTALLED_DATA_DIR);

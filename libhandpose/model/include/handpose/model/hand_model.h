@@ -80,9 +80,10 @@ class HandModel {
   LinearBlendSkinning skinning_;
 };
 
-// The embedded default model, data/default_hand.hand (make-hand-model's output): looked for in
-// $HANDPOSE_DATA_DIR, then in the installed share/handpose, then in the source tree. Throws Error
-// naming the places searched when it is in none.
+// The default model: the file named by $HANDPOSE_HAND_MODEL when set (LibHand's .dae where its files
+// are present), otherwise the embedded data/default_hand.hand (make-hand-model's output), looked for
+// in $HANDPOSE_DATA_DIR, the installed share/handpose and the source tree. Throws Error naming the
+// places searched when it is in none.
 std::filesystem::path DefaultHandModelPath();
 
 // Loads a hand model: handpose's own .hand file (hand_model_file.h), or a LibHand-style COLLADA or

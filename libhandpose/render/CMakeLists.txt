@@ -1,0 +1,7 @@
+handpose_add_module(NAME render
+  SOURCES
+    src/depth_renderer.cc
+    src/egl_context.cc
+    src/gl_program.cc
+  PUBLIC_DEPS handpose::model
+  PRIVATE_DEPS PkgConfig::EGL PkgConfig::GLESV2 opencv_core)

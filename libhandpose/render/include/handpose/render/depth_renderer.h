@@ -1,0 +1,75 @@
+// Renders the skinned hand model as metric depth on the GPU (OpenGL ES 3.2 through EGL): skinning in
+// the vertex shader (the strongest 4 influences a vertex, renormalised; influence_limit_error.h
+// measures what that moves), bone matrices of every pose in a float texture, a
+// perspective projection with the sensor's intrinsics, and z in millimetres written to a 32-bit float
+// target (0 where there is no hand). Many poses go into one framebuffer in one instanced draw: pose k
+// fills tile k of a grid, each tile showing a region of interest of the camera image at a chosen
+// resolution, which is how the fitting stage scores a whole swarm at once. One pose at the camera's
+// full resolution is the special case of one tile.
+#pragma once
+
+#include <memory>
+#include <span>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <opencv2/core/mat.hpp>
+
+#include "handpose/core/camera.h"
+#include "handpose/model/hand_model.h"
+#include "handpose/render/egl_context.h"
+
+namespace handpose {
+
+struct DepthRendererOptions {
+  // Most poses one RenderTiles call takes.
+  int max_poses = 64;
+  // Near and far planes (mm). With a 32-bit float depth buffer the ordering precision is far below a
+  // millimetre over 200-2000 mm; the depth written out is the exact interpolated z, not the buffer.
+  float near_mm = 50;
+  float far_mm = 5000;
+
+  void Check() const;
+};
+
+// What every tile shows: a region of the camera image (pixels of the full image, x, y, width,
+// height), scaled to tile_width x tile_height. Tiles are laid out tiles_per_row to a row.
+struct TileLayout {
+  CameraIntrinsics camera;
+  // Pose of the model frame's camera relative to this camera: x_this = camera_from_model * x.
+  Eigen::Isometry3d camera_from_model = Eigen::Isometry3d::Identity();
+  cv::Rect region;  // empty: the whole image
+  int tile_width = 0;   // 0: region width
+  int tile_height = 0;  // 0: region height
+  int tiles_per_row = 8;
+
+  void Check() const;
+};
+
+class DepthRenderer {
+ public:
+  // The context must be current on this thread whenever the renderer is used.
+  DepthRenderer(const EglContext& context, const HandModel& model, const DepthRendererOptions& options = {});
+  ~DepthRenderer();
+  DepthRenderer(const DepthRenderer&) = delete;
+  DepthRenderer& operator=(const DepthRenderer&) = delete;
+
+  // One pose at the camera's full resolution: CV_32FC1 depth in mm, 0 = no hand.
+  cv::Mat Render(const PoseCoefficients& pose, double scale, const CameraIntrinsics& camera);
+
+  // Poses into tiles; the result stays on the GPU until ReadTiles.
+  void RenderTiles(std::span<const PoseCoefficients> poses, double scale, const TileLayout& layout);
+  // Waits until the GPU has finished the last RenderTiles (for timing; reading back waits anyway).
+  void Finish() const;
+  // The framebuffer of the last RenderTiles: CV_32FC1, tiles_per_row * tile_width wide; image rows
+  // top-down. For tests and pictures; the fitting stage reduces on the GPU instead.
+  cv::Mat ReadTiles() const;
+  // Tile k of a ReadTiles result.
+  cv::Mat Tile(const cv::Mat& tiles, int k) const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace handpose

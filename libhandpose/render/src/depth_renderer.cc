@@ -1,0 +1,309 @@
+#include "handpose/render/depth_renderer.h"
+
+#include <GLES3/gl32.h>
+
+#include <cmath>
+
+#include <opencv2/core.hpp>
+
+#include "gl_program.h"
+#include "handpose/core/error.h"
+
+namespace handpose {
+namespace {
+
+constexpr int kInfluences = 4;
+
+// Window coordinates of a camera-frame point in tile (col, row):
+//   window_x = (fx x / z + cx + 0.5 - region.x) * sx + col * tile_width   (pixel centres at integers)
+// written in clip space (multiplied by w = z). GL's window y grows upwards and its first row is read
+// back first, so window y = image v keeps image rows top-down in the read-back buffer.
+const char* kVertexShader = R"(#version 320 es
+precision highp float;
+precision highp int;
+layout(location = 0) in vec3 position;
+layout(location = 1) in vec4 joints;
+layout(location = 2) in vec4 weights;
+uniform highp sampler2D bones;      // texel (4 j + c, pose): column c of joint j's skinning matrix
+uniform mat4 camera_from_model;
+uniform vec4 intrinsics;            // fx, fy, cx, cy
+uniform vec4 region;                // x, y, width, height (pixels of the camera image)
+uniform vec2 tile_size;             // pixels
+uniform vec2 framebuffer_size;      // pixels
+uniform int tiles_per_row;
+uniform vec2 near_far;              // mm
+out float depth_mm;
+flat out vec4 tile_rectangle;       // window x0, y0, x1, y1 of this pose's tile
+
+mat4 Bone(int pose, int joint) {
+  return mat4(texelFetch(bones, ivec2(4 * joint + 0, pose), 0), texelFetch(bones, ivec2(4 * joint + 1, pose), 0),
+              texelFetch(bones, ivec2(4 * joint + 2, pose), 0), texelFetch(bones, ivec2(4 * joint + 3, pose), 0));
+}
+
+void main() {
+  int pose = gl_InstanceID;
+  mat4 skin = weights.x * Bone(pose, int(joints.x)) + weights.y * Bone(pose, int(joints.y)) +
+              weights.z * Bone(pose, int(joints.z)) + weights.w * Bone(pose, int(joints.w));
+  vec4 p = camera_from_model * (skin * vec4(position, 1.0));
+  float z = p.z;
+  vec2 scale = tile_size / region.zw;
+  vec2 tile = vec2(float(pose % tiles_per_row), float(pose / tiles_per_row)) * tile_size;
+  vec2 window_times_z = (vec2(intrinsics.x * p.x, intrinsics.y * p.y) + (intrinsics.zw + 0.5 - region.xy) * z) * scale + tile * z;
+  float n = near_far.x, f = near_far.y;
+  gl_Position = vec4(2.0 * window_times_z / framebuffer_size - z, ((f + n) * z - 2.0 * f * n) / (f - n), z);
+  depth_mm = z;
+  tile_rectangle = vec4(tile, tile + tile_size);
+}
+)";
+
+const char* kFragmentShader = R"(#version 320 es
+precision highp float;
+in float depth_mm;
+flat in vec4 tile_rectangle;
+layout(location = 0) out float depth;
+void main() {
+  // A triangle reaching past its tile's edge must not draw into the neighbour.
+  if (gl_FragCoord.x < tile_rectangle.x || gl_FragCoord.y < tile_rectangle.y ||
+      gl_FragCoord.x >= tile_rectangle.z || gl_FragCoord.y >= tile_rectangle.w) discard;
+  depth = depth_mm;
+}
+)";
+
+}  // namespace
+
+void DepthRendererOptions::Check() const {
+  CheckInput(max_poses >= 1 && max_poses <= 4096, "DepthRendererOptions", "max_poses must lie in [1, 4096]");
+  CheckInput(near_mm > 0 && far_mm > near_mm, "DepthRendererOptions", "need 0 < near_mm < far_mm");
+}
+
+void TileLayout::Check() const {
+  camera.Check();
+  CheckInput(tiles_per_row >= 1, "TileLayout", "tiles_per_row must be >= 1");
+  CheckInput(tile_width >= 0 && tile_height >= 0, "TileLayout", "tile sizes must be >= 0");
+  CheckInput(region.width >= 0 && region.height >= 0, "TileLayout", "the region must have a non-negative size");
+}
+
+struct DepthRenderer::State {
+  const EglContext* context = nullptr;
+  const HandModel* model = nullptr;
+  DepthRendererOptions options;
+  GLuint program = 0;
+  GLuint vertex_array = 0;
+  GLuint buffers[2] = {0, 0};  // vertices (position, joints, weights), triangle indices
+  GLsizei index_count = 0;
+  GLuint bone_texture = 0;
+  GLuint framebuffer = 0;
+  GLuint color = 0;
+  GLuint depth = 0;
+  int framebuffer_width = 0;
+  int framebuffer_height = 0;
+  int joint_count = 0;
+  // The last layout, for ReadTiles and Tile.
+  int tile_width = 0;
+  int tile_height = 0;
+  int tiles_per_row = 1;
+  int tiles_used = 0;
+  std::vector<float> bone_data;
+  std::vector<RigidTransform<double>> joints;
+
+  void EnsureFramebuffer(int width, int height) {
+    if (width == framebuffer_width && height == framebuffer_height) return;
+    GLint max_size = 0;
+    glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
+    if (width > max_size || height > max_size) {
+      throw Error("render: a " + std::to_string(width) + "x" + std::to_string(height) +
+                  " tile framebuffer exceeds the GL's limit of " + std::to_string(max_size));
+    }
+    if (framebuffer == 0) glGenFramebuffers(1, &framebuffer);
+    if (color == 0) glGenRenderbuffers(1, &color);
+    if (depth == 0) glGenRenderbuffers(1, &depth);
+    glBindRenderbuffer(GL_RENDERBUFFER, color);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_R32F, width, height);
+    glBindRenderbuffer(GL_RENDERBUFFER, depth);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, width, height);
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+      throw Error("render: the GL cannot render to a 32-bit float framebuffer (EXT_color_buffer_float missing?)");
+    }
+    gl::CheckGl("creating the tile framebuffer");
+    framebuffer_width = width;
+    framebuffer_height = height;
+  }
+};
+
+DepthRenderer::DepthRenderer(const EglContext& context, const HandModel& model, const DepthRendererOptions& options)
+    : state_(std::make_unique<State>()) {
+  options.Check();
+  state_->context = &context;
+  state_->model = &model;
+  state_->options = options;
+  context.MakeCurrent();
+  state_->program = gl::LinkProgram(kVertexShader, kFragmentShader, "skinned depth");
+
+  // Vertex data: position (3), joints (4, as floats), weights (4) of the strongest 4 influences.
+  const SkinnedMesh limited = LimitInfluences(model.mesh(), kInfluences);
+  const Eigen::Matrix3Xf rest = RestPositions(limited);
+  std::vector<float> vertices;
+  vertices.reserve(static_cast<std::size_t>(rest.cols()) * 11);
+  for (Eigen::Index v = 0; v < rest.cols(); ++v) {
+    for (int c = 0; c < 3; ++c) vertices.push_back(rest(c, v));
+    const auto& influences = limited.influences[static_cast<std::size_t>(v)];
+    for (int i = 0; i < kInfluences; ++i) {
+      vertices.push_back(i < static_cast<int>(influences.size()) ? static_cast<float>(influences[static_cast<std::size_t>(i)].joint) : 0.0f);
+    }
+    for (int i = 0; i < kInfluences; ++i) {
+      vertices.push_back(i < static_cast<int>(influences.size()) ? influences[static_cast<std::size_t>(i)].weight : 0.0f);
+    }
+  }
+  const Eigen::Matrix3Xi triangles = Triangles(limited);
+  std::vector<GLuint> indices(triangles.data(), triangles.data() + triangles.size());
+  state_->index_count = static_cast<GLsizei>(indices.size());
+  state_->joint_count = limited.skeleton.size();
+
+  glGenVertexArrays(1, &state_->vertex_array);
+  glBindVertexArray(state_->vertex_array);
+  glGenBuffers(2, state_->buffers);
+  glBindBuffer(GL_ARRAY_BUFFER, state_->buffers[0]);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(float)), vertices.data(), GL_STATIC_DRAW);
+  constexpr GLsizei kStride = 11 * sizeof(float);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, kStride, reinterpret_cast<void*>(0));
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, kStride, reinterpret_cast<void*>(3 * sizeof(float)));
+  glEnableVertexAttribArray(2);
+  glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, kStride, reinterpret_cast<void*>(7 * sizeof(float)));
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, state_->buffers[1]);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(GLuint)), indices.data(), GL_STATIC_DRAW);
+  glBindVertexArray(0);
+
+  glGenTextures(1, &state_->bone_texture);
+  glBindTexture(GL_TEXTURE_2D, state_->bone_texture);
+  glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA32F, 4 * state_->joint_count, options.max_poses);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  gl::CheckGl("uploading the hand model");
+}
+
+DepthRenderer::~DepthRenderer() {
+  State& s = *state_;
+  if (s.context == nullptr) return;
+  s.context->MakeCurrent();
+  glDeleteProgram(s.program);
+  glDeleteVertexArrays(1, &s.vertex_array);
+  glDeleteBuffers(2, s.buffers);
+  glDeleteTextures(1, &s.bone_texture);
+  if (s.framebuffer != 0) glDeleteFramebuffers(1, &s.framebuffer);
+  if (s.color != 0) glDeleteRenderbuffers(1, &s.color);
+  if (s.depth != 0) glDeleteRenderbuffers(1, &s.depth);
+}
+
+void DepthRenderer::RenderTiles(std::span<const PoseCoefficients> poses, double scale, const TileLayout& layout) {
+  layout.Check();
+  State& s = *state_;
+  CheckInput(!poses.empty() && static_cast<int>(poses.size()) <= s.options.max_poses, "DepthRenderer",
+             "RenderTiles takes 1 to " + std::to_string(s.options.max_poses) + " poses, got " + std::to_string(poses.size()));
+  CheckInput(std::isfinite(scale) && scale > 0, "DepthRenderer", "the scale must be positive");
+  for (std::size_t p = 0; p < poses.size(); ++p) CheckPoseCoefficients(poses[p], "DepthRenderer pose " + std::to_string(p));
+  const cv::Rect region = layout.region.area() > 0 ? layout.region : cv::Rect(0, 0, layout.camera.width, layout.camera.height);
+  s.tile_width = layout.tile_width > 0 ? layout.tile_width : region.width;
+  s.tile_height = layout.tile_height > 0 ? layout.tile_height : region.height;
+  s.tiles_per_row = std::min<int>(layout.tiles_per_row, static_cast<int>(poses.size()));
+  s.tiles_used = static_cast<int>(poses.size());
+  const int rows = (s.tiles_used + s.tiles_per_row - 1) / s.tiles_per_row;
+  s.context->MakeCurrent();
+  s.EnsureFramebuffer(s.tiles_per_row * s.tile_width, rows * s.tile_height);
+
+  // Skinning matrices of every pose, column by column, one texture row a pose.
+  const SkinnedMesh& mesh = s.model->mesh();
+  s.bone_data.assign(static_cast<std::size_t>(poses.size()) * static_cast<std::size_t>(s.joint_count) * 16, 0.0f);
+  for (std::size_t p = 0; p < poses.size(); ++p) {
+    s.model->rig().Pose(poses[p].data(), scale, s.joints);
+    for (int j = 0; j < s.joint_count; ++j) {
+      const Joint& joint = mesh.skeleton.joint(j);
+      const RigidTransform<double>& global = s.joints[static_cast<std::size_t>(j)];
+      Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
+      m.topLeftCorner<3, 3>() = (global.linear * joint.inverse_bind.linear()).cast<float>();
+      m.topRightCorner<3, 1>() = (global.linear * joint.inverse_bind.translation() + global.translation).cast<float>();
+      float* out = &s.bone_data[(p * static_cast<std::size_t>(s.joint_count) + static_cast<std::size_t>(j)) * 16];
+      for (int c = 0; c < 4; ++c) {
+        for (int r = 0; r < 4; ++r) out[4 * c + r] = m(r, c);
+      }
+    }
+  }
+  glBindTexture(GL_TEXTURE_2D, s.bone_texture);
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, 4 * s.joint_count, static_cast<GLsizei>(poses.size()), GL_RGBA, GL_FLOAT,
+                  s.bone_data.data());
+
+  glBindFramebuffer(GL_FRAMEBUFFER, s.framebuffer);
+  glViewport(0, 0, s.framebuffer_width, s.framebuffer_height);
+  const GLfloat background[4] = {0, 0, 0, 0};
+  glClearBufferfv(GL_COLOR, 0, background);
+  glClearBufferfi(GL_DEPTH_STENCIL, 0, 1.0f, 0);
+  glClear(GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_CULL_FACE);
+  glUseProgram(s.program);
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, s.bone_texture);
+  glUniform1i(glGetUniformLocation(s.program, "bones"), 0);
+  const Eigen::Matrix4f camera_from_model = layout.camera_from_model.matrix().cast<float>();
+  glUniformMatrix4fv(glGetUniformLocation(s.program, "camera_from_model"), 1, GL_FALSE, camera_from_model.data());
+  glUniform4f(glGetUniformLocation(s.program, "intrinsics"), static_cast<float>(layout.camera.fx),
+              static_cast<float>(layout.camera.fy), static_cast<float>(layout.camera.cx), static_cast<float>(layout.camera.cy));
+  glUniform4f(glGetUniformLocation(s.program, "region"), static_cast<float>(region.x), static_cast<float>(region.y),
+              static_cast<float>(region.width), static_cast<float>(region.height));
+  glUniform2f(glGetUniformLocation(s.program, "tile_size"), static_cast<float>(s.tile_width), static_cast<float>(s.tile_height));
+  glUniform2f(glGetUniformLocation(s.program, "framebuffer_size"), static_cast<float>(s.framebuffer_width),
+              static_cast<float>(s.framebuffer_height));
+  glUniform1i(glGetUniformLocation(s.program, "tiles_per_row"), s.tiles_per_row);
+  glUniform2f(glGetUniformLocation(s.program, "near_far"), s.options.near_mm, s.options.far_mm);
+  glBindVertexArray(s.vertex_array);
+  glDrawElementsInstanced(GL_TRIANGLES, s.index_count, GL_UNSIGNED_INT, nullptr, static_cast<GLsizei>(poses.size()));
+  glBindVertexArray(0);
+  gl::CheckGl("rendering the tiles");
+}
+
+void DepthRenderer::Finish() const {
+  state_->context->MakeCurrent();
+  glFinish();
+}
+
+cv::Mat DepthRenderer::ReadTiles() const {
+  const State& s = *state_;
+  CheckInput(s.framebuffer != 0, "DepthRenderer", "nothing rendered yet");
+  s.context->MakeCurrent();
+  glBindFramebuffer(GL_FRAMEBUFFER, s.framebuffer);
+  // GLES guarantees RGBA/float reads of float targets; a single-channel read is used when offered.
+  GLint format = 0, type = 0;
+  glGetIntegerv(GL_IMPLEMENTATION_COLOR_READ_FORMAT, &format);
+  glGetIntegerv(GL_IMPLEMENTATION_COLOR_READ_TYPE, &type);
+  cv::Mat depth(s.framebuffer_height, s.framebuffer_width, CV_32FC1);
+  if (format == GL_RED && type == GL_FLOAT) {
+    glReadPixels(0, 0, s.framebuffer_width, s.framebuffer_height, GL_RED, GL_FLOAT, depth.ptr<float>());
+  } else {
+    cv::Mat rgba(s.framebuffer_height, s.framebuffer_width, CV_32FC4);
+    glReadPixels(0, 0, s.framebuffer_width, s.framebuffer_height, GL_RGBA, GL_FLOAT, rgba.ptr<float>());
+    cv::extractChannel(rgba, depth, 0);
+  }
+  gl::CheckGl("reading the tiles back");
+  return depth;
+}
+
+cv::Mat DepthRenderer::Tile(const cv::Mat& tiles, int k) const {
+  const State& s = *state_;
+  CheckInput(k >= 0 && k < s.tiles_used, "DepthRenderer", "tile " + std::to_string(k) + " was not rendered");
+  return tiles(cv::Rect((k % s.tiles_per_row) * s.tile_width, (k / s.tiles_per_row) * s.tile_height, s.tile_width, s.tile_height));
+}
+
+cv::Mat DepthRenderer::Render(const PoseCoefficients& pose, double scale, const CameraIntrinsics& camera) {
+  TileLayout layout;
+  layout.camera = camera;
+  layout.tiles_per_row = 1;
+  RenderTiles(std::span<const PoseCoefficients>(&pose, 1), scale, layout);
+  return ReadTiles();
+}
+
+}  // namespace handpose

@@ -1,0 +1,131 @@
+#include "handpose/render/depth_renderer.h"
+
+#include <gtest/gtest.h>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "handpose/core/camera_presets.h"
+#include "handpose/core/error.h"
+#include "handpose/core/random.h"
+#include "testing/libhand_model.h"
+#include "testing/reference_rasterizer.h"
+#include "testing/test_data.h"
+
+namespace handpose {
+namespace {
+
+const HandModel& DefaultHand() {
+  static const HandModel model = LoadHandModel(DefaultHandModelPath());
+  return model;
+}
+
+PoseCoefficients SomePose(double z, int variant) {
+  PoseCoefficients pose = PoseCoefficients::Zero();
+  pose.segment<3>(coeff::kPositionX) << 15.0 * variant, -10, z;
+  pose.segment<3>(coeff::kOrientationX) << 0.2 * variant, 0.3, -0.1;
+  pose[coeff::FingerKnuckleMid(1)] = -0.3 * variant;
+  pose[coeff::FingerPhi(3)] = -0.5;
+  pose[coeff::kThumbK1Phi] = -0.3;
+  return pose;
+}
+
+// Pixels whose 3x3 neighbourhood is hand in both images: away from silhouettes, where a half-pixel
+// difference in coverage rules is not a depth error.
+cv::Mat Interior(const cv::Mat& a, const cv::Mat& b) {
+  cv::Mat both = (a > 0) & (b > 0);
+  cv::erode(both, both, cv::Mat::ones(3, 3, CV_8U));
+  return both;
+}
+
+TEST(DepthRenderer, AgreesWithTheCpuReferenceWithinAMillimetre) {
+  const EglContext context;
+  const HandModel& model = DefaultHand();
+  DepthRenderer renderer(context, model);
+  const CameraIntrinsics camera = NyuCameraIntrinsics();
+  // The GPU skins with 4 influences; the default hand has no more, so the reference uses the same mesh.
+  for (int variant = 0; variant < 3; ++variant) {
+    const PoseCoefficients pose = SomePose(400 + 300 * variant, variant);
+    const cv::Mat gpu = renderer.Render(pose, 1.0, camera);
+    Eigen::Matrix3Xf vertices;
+    model.PoseMesh(pose, 1.0, vertices);
+    const cv::Mat cpu = testing::RasterizeDepth(vertices, Triangles(model.mesh()), camera);
+    const cv::Mat interior = Interior(gpu, cpu);
+    ASSERT_GT(cv::countNonZero(interior), 2000) << "the hand must be in view";
+    cv::Mat difference;
+    cv::absdiff(gpu, cpu, difference);
+    double worst = 0;
+    cv::minMaxLoc(difference, nullptr, &worst, nullptr, nullptr, interior);
+    EXPECT_LT(worst, 1.0) << "variant " << variant;
+    // Silhouettes agree too, up to edge pixels.
+    const int gpu_pixels = cv::countNonZero(gpu > 0), cpu_pixels = cv::countNonZero(cpu > 0);
+    EXPECT_NEAR(gpu_pixels, cpu_pixels, 0.02 * cpu_pixels);
+  }
+}
+
+TEST(DepthRenderer, LibHandRendersLikeTheReferenceToo) {
+  const HandModel* libhand = testing::LibHandRightModel();
+  if (!libhand) GTEST_SKIP() << testing::MissingSharedData(testing::kLibHandRightModel);
+  const EglContext context;
+  DepthRenderer renderer(context, *libhand);
+  const CameraIntrinsics camera = NyuCameraIntrinsics();
+  const PoseCoefficients pose = SomePose(600, 1);
+  const cv::Mat gpu = renderer.Render(pose, 1.0, camera);
+  // The reference skins with the same 4 influences as the GPU.
+  const HandModel limited(LimitInfluences(libhand->mesh(), 4), libhand->keypoints(), libhand->source());
+  Eigen::Matrix3Xf vertices;
+  limited.PoseMesh(pose, 1.0, vertices);
+  const cv::Mat cpu = testing::RasterizeDepth(vertices, Triangles(limited.mesh()), camera);
+  cv::Mat difference;
+  cv::absdiff(gpu, cpu, difference);
+  const cv::Mat interior = Interior(gpu, cpu);
+  const int off = cv::countNonZero((difference > 1.0) & interior);
+  std::printf("LibHand: %d of %d interior pixels differ by more than 1 mm\n", off, cv::countNonZero(interior));
+  EXPECT_LT(off, cv::countNonZero(interior) / 500);
+}
+
+TEST(DepthRenderer, ATileHoldsTheSameDepthAsThePoseRenderedAlone) {
+  const EglContext context;
+  const HandModel& model = DefaultHand();
+  DepthRenderer renderer(context, model);
+  TileLayout layout;
+  layout.camera = NyuCameraIntrinsics();
+  layout.region = cv::Rect(160, 80, 320, 320);
+  layout.tile_width = 64;
+  layout.tile_height = 64;
+  layout.tiles_per_row = 4;
+  std::vector<PoseCoefficients> poses;
+  for (int k = 0; k < 7; ++k) poses.push_back(SomePose(500 + 40 * k, k % 3));
+  renderer.RenderTiles(poses, 1.0, layout);
+  const cv::Mat tiles = renderer.ReadTiles();
+  ASSERT_EQ(tiles.cols, 4 * 64);
+  ASSERT_EQ(tiles.rows, 2 * 64);
+  std::vector<cv::Mat> tile_images;
+  for (int k = 0; k < 7; ++k) tile_images.push_back(renderer.Tile(tiles, k).clone());
+  for (int k = 0; k < 7; ++k) {
+    renderer.RenderTiles(std::span<const PoseCoefficients>(&poses[static_cast<std::size_t>(k)], 1), 1.0, layout);
+    const cv::Mat alone = renderer.ReadTiles();
+    const cv::Mat& tile = tile_images[static_cast<std::size_t>(k)];
+    // Same pixels; depth equal up to float rounding of the framebuffer-size terms (a micrometre).
+    EXPECT_EQ(cv::countNonZero(alone > 0), cv::countNonZero(tile > 0)) << "tile " << k;
+    EXPECT_LT(cv::norm(alone, tile, cv::NORM_INF), 1e-3) << "tile " << k;
+    EXPECT_GT(cv::countNonZero(tile > 0), 100) << "tile " << k << " shows the hand";
+  }
+}
+
+TEST(DepthRenderer, RejectsBadRequests) {
+  const EglContext context;
+  DepthRenderer renderer(context, DefaultHand(), {4, 50, 5000});
+  TileLayout layout;
+  layout.camera = NyuCameraIntrinsics();
+  std::vector<PoseCoefficients> too_many(5, SomePose(500, 0));
+  EXPECT_THROW(renderer.RenderTiles(too_many, 1.0, layout), Error);
+  PoseCoefficients nan_pose = SomePose(500, 0);
+  nan_pose[coeff::kThumbPhi] = std::nan("");
+  EXPECT_THROW(renderer.Render(nan_pose, 1.0, layout.camera), Error);
+  EXPECT_THROW(renderer.ReadTiles(), Error) << "nothing rendered yet";
+  EXPECT_THROW(DepthRenderer(context, DefaultHand(), {0, 50, 5000}), Error);
+}
+
+}  // namespace
+}  // namespace handpose

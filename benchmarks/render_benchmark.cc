@@ -14,7 +14,7 @@ void BM_RenderTiles(benchmark::State& state) {
   static const HandModel model = LoadHandModel(DefaultHandModelPath());
   const int poses = static_cast<int>(state.range(0));
   const int size = static_cast<int>(state.range(1));
-  DepthRenderer renderer(context, model, {poses, 50, 5000});
+  DepthRenderer renderer(context, model, {std::max(poses, 1), 50, 5000});
   std::vector<PoseCoefficients> swarm(static_cast<std::size_t>(poses), PoseCoefficients::Zero());
   for (int k = 0; k < poses; ++k) {
     swarm[static_cast<std::size_t>(k)].segment<3>(coeff::kPositionX) << 0.5 * k, -0.3 * k, 600;
@@ -26,14 +26,22 @@ void BM_RenderTiles(benchmark::State& state) {
   layout.tile_width = size;
   layout.tile_height = size;
   layout.tiles_per_row = 8;
+  const bool score = state.range(2) != 0;
+  if (score) renderer.SetObservedDepth(renderer.Render(swarm[0], 1.0, layout.camera));
   for (auto _ : state) {
     renderer.RenderTiles(swarm, 1.0, layout);
-    renderer.Finish();
+    if (score) {
+      benchmark::DoNotOptimize(renderer.ScoreTiles(30).data());  // reads back 64 floats
+    } else {
+      renderer.Finish();
+    }
   }
   state.counters["poses_per_s"] = benchmark::Counter(static_cast<double>(poses), benchmark::Counter::kIsIterationInvariantRate);
   state.SetLabel(context.renderer());
 }
-BENCHMARK(BM_RenderTiles)->Args({64, 64})->Args({64, 128})->Unit(benchmark::kMillisecond)->UseRealTime();
+// Arguments: poses, tile size, whether the data term is computed and read back.
+BENCHMARK(BM_RenderTiles)->Args({64, 64, 0})->Args({64, 128, 0})->Args({64, 64, 1})->Args({64, 128, 1})
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace handpose

@@ -113,6 +113,56 @@ TEST(DepthRenderer, ATileHoldsTheSameDepthAsThePoseRenderedAlone) {
   }
 }
 
+// The data term on the CPU from read-back tiles, with the same pixel correspondence as the GPU.
+double CpuTileScore(const cv::Mat& tile, const cv::Mat& observed, const cv::Rect& region, float clamp_mm) {
+  double sum = 0;
+  const double sx = static_cast<double>(region.width) / tile.cols, sy = static_cast<double>(region.height) / tile.rows;
+  for (int j = 0; j < tile.rows; ++j) {
+    for (int i = 0; i < tile.cols; ++i) {
+      const int u = static_cast<int>(std::floor(region.x + (i + 0.5) * sx));
+      const int v = static_cast<int>(std::floor(region.y + (j + 0.5) * sy));
+      const float o = (u >= 0 && v >= 0 && u < observed.cols && v < observed.rows) ? observed.at<float>(v, u) : 0.0f;
+      sum += std::min(std::abs(o - tile.at<float>(j, i)), clamp_mm);
+    }
+  }
+  return sum;
+}
+
+TEST(DepthRenderer, GpuScoresEqualTheCpuDataTermAndPeakAtTheTruePose) {
+  const EglContext context;
+  DepthRenderer renderer(context, DefaultHand());
+  const CameraIntrinsics camera = NyuCameraIntrinsics();
+  const PoseCoefficients truth = SomePose(550, 1);
+  const cv::Mat observed = renderer.Render(truth, 1.0, camera);
+  renderer.SetObservedDepth(observed);
+  std::vector<PoseCoefficients> poses;
+  for (int k = 0; k < 16; ++k) {
+    PoseCoefficients pose = truth;
+    pose[coeff::kPositionX] += 2.0 * k;         // drifts right
+    pose[coeff::FingerPhi(2)] += 0.05 * k;      // and unbends a finger
+    poses.push_back(pose);
+  }
+  TileLayout layout;
+  layout.camera = camera;
+  layout.region = cv::Rect(170, 90, 300, 300);
+  layout.tile_width = 100;
+  layout.tile_height = 100;
+  layout.tiles_per_row = 8;
+  constexpr float kClamp = 30;
+  renderer.RenderTiles(poses, 1.0, layout);
+  const std::vector<float> gpu = renderer.ScoreTiles(kClamp);
+  const cv::Mat tiles = renderer.ReadTiles();
+  ASSERT_EQ(gpu.size(), poses.size());
+  for (int k = 0; k < 16; ++k) {
+    const double cpu = CpuTileScore(renderer.Tile(tiles, k), observed, layout.region, kClamp);
+    EXPECT_NEAR(gpu[static_cast<std::size_t>(k)], cpu, 1e-3 * cpu + 1e-3) << "tile " << k;
+    if (k > 0) {
+      EXPECT_GT(gpu[static_cast<std::size_t>(k)], gpu[static_cast<std::size_t>(k - 1)]) << "tile " << k;
+    }
+  }
+  EXPECT_LT(gpu[0], 0.05 * gpu[15]) << "the true pose scores best";
+}
+
 TEST(DepthRenderer, RejectsBadRequests) {
   const EglContext context;
   DepthRenderer renderer(context, DefaultHand(), {4, 50, 5000});
@@ -124,6 +174,8 @@ TEST(DepthRenderer, RejectsBadRequests) {
   nan_pose[coeff::kThumbPhi] = std::nan("");
   EXPECT_THROW(renderer.Render(nan_pose, 1.0, layout.camera), Error);
   EXPECT_THROW(renderer.ReadTiles(), Error) << "nothing rendered yet";
+  EXPECT_THROW(renderer.ScoreTiles(30), Error) << "nothing rendered yet";
+  EXPECT_THROW(renderer.SetObservedDepth(cv::Mat(4, 4, CV_8UC1)), Error);
   EXPECT_THROW(DepthRenderer(context, DefaultHand(), {0, 50, 5000}), Error);
 }
 

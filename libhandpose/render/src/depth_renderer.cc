@@ -69,6 +69,44 @@ void main() {
 }
 )";
 
+// One work group a tile: each invocation sums a strided share of the tile's pixels, then the group
+// reduces in shared memory (a fixed order, so a GPU gives the same sum every time).
+const char* kScoreShader = R"(#version 320 es
+precision highp float;
+precision highp int;
+layout(local_size_x = 256) in;
+uniform highp sampler2D rendered;   // the tile framebuffer (window rows = image rows)
+uniform highp sampler2D observed;   // the camera image, mm
+uniform vec4 region;
+uniform vec2 tile_size;
+uniform int tiles_per_row;
+uniform float clamp_mm;
+layout(std430, binding = 0) writeonly buffer Scores { float score[]; };
+shared float partial[256];
+void main() {
+  int tile = int(gl_WorkGroupID.x);
+  ivec2 origin = ivec2(tile % tiles_per_row, tile / tiles_per_row) * ivec2(tile_size);
+  int width = int(tile_size.x), pixels = int(tile_size.x * tile_size.y);
+  vec2 to_image = region.zw / tile_size;
+  ivec2 image_size = textureSize(observed, 0);
+  float sum = 0.0;
+  for (int i = int(gl_LocalInvocationID.x); i < pixels; i += 256) {
+    ivec2 p = ivec2(i % width, i / width);
+    float r = texelFetch(rendered, origin + p, 0).r;
+    ivec2 q = ivec2(floor(region.xy + (vec2(p) + 0.5) * to_image));
+    float o = (q.x >= 0 && q.y >= 0 && q.x < image_size.x && q.y < image_size.y) ? texelFetch(observed, q, 0).r : 0.0;
+    sum += min(abs(o - r), clamp_mm);
+  }
+  partial[gl_LocalInvocationID.x] = sum;
+  barrier();
+  for (uint stride = 128u; stride > 0u; stride >>= 1u) {
+    if (gl_LocalInvocationID.x < stride) partial[gl_LocalInvocationID.x] += partial[gl_LocalInvocationID.x + stride];
+    barrier();
+  }
+  if (gl_LocalInvocationID.x == 0u) score[tile] = partial[0];
+}
+)";
+
 }  // namespace
 
 void DepthRendererOptions::Check() const {
@@ -93,8 +131,14 @@ struct DepthRenderer::State {
   GLsizei index_count = 0;
   GLuint bone_texture = 0;
   GLuint framebuffer = 0;
-  GLuint color = 0;
+  GLuint color = 0;  // R32F texture: the compute shader reads it
   GLuint depth = 0;
+  GLuint score_program = 0;
+  GLuint observed = 0;
+  int observed_width = 0;
+  int observed_height = 0;
+  GLuint scores = 0;
+  cv::Rect region;
   int framebuffer_width = 0;
   int framebuffer_height = 0;
   int joint_count = 0;
@@ -115,14 +159,17 @@ struct DepthRenderer::State {
                   " tile framebuffer exceeds the GL's limit of " + std::to_string(max_size));
     }
     if (framebuffer == 0) glGenFramebuffers(1, &framebuffer);
-    if (color == 0) glGenRenderbuffers(1, &color);
+    if (color != 0) glDeleteTextures(1, &color);  // immutable storage: a new size needs a new texture
+    glGenTextures(1, &color);
+    glBindTexture(GL_TEXTURE_2D, color);
+    glTexStorage2D(GL_TEXTURE_2D, 1, GL_R32F, width, height);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     if (depth == 0) glGenRenderbuffers(1, &depth);
-    glBindRenderbuffer(GL_RENDERBUFFER, color);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_R32F, width, height);
     glBindRenderbuffer(GL_RENDERBUFFER, depth);
     glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, width, height);
     glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, color, 0);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
       throw Error("render: the GL cannot render to a 32-bit float framebuffer (EXT_color_buffer_float missing?)");
@@ -141,6 +188,10 @@ DepthRenderer::DepthRenderer(const EglContext& context, const HandModel& model, 
   state_->options = options;
   context.MakeCurrent();
   state_->program = gl::LinkProgram(kVertexShader, kFragmentShader, "skinned depth");
+  state_->score_program = gl::LinkComputeProgram(kScoreShader, "tile scores");
+  glGenBuffers(1, &state_->scores);
+  glBindBuffer(GL_SHADER_STORAGE_BUFFER, state_->scores);
+  glBufferData(GL_SHADER_STORAGE_BUFFER, static_cast<GLsizeiptr>(options.max_poses * sizeof(float)), nullptr, GL_DYNAMIC_READ);
 
   // Vertex data: position (3), joints (4, as floats), weights (4) of the strongest 4 influences.
   const SkinnedMesh limited = LimitInfluences(model.mesh(), kInfluences);
@@ -195,7 +246,10 @@ DepthRenderer::~DepthRenderer() {
   glDeleteBuffers(2, s.buffers);
   glDeleteTextures(1, &s.bone_texture);
   if (s.framebuffer != 0) glDeleteFramebuffers(1, &s.framebuffer);
-  if (s.color != 0) glDeleteRenderbuffers(1, &s.color);
+  if (s.color != 0) glDeleteTextures(1, &s.color);
+  glDeleteProgram(s.score_program);
+  if (s.observed != 0) glDeleteTextures(1, &s.observed);
+  if (s.scores != 0) glDeleteBuffers(1, &s.scores);
   if (s.depth != 0) glDeleteRenderbuffers(1, &s.depth);
 }
 
@@ -211,6 +265,7 @@ void DepthRenderer::RenderTiles(std::span<const PoseCoefficients> poses, double 
   s.tile_height = layout.tile_height > 0 ? layout.tile_height : region.height;
   s.tiles_per_row = std::min<int>(layout.tiles_per_row, static_cast<int>(poses.size()));
   s.tiles_used = static_cast<int>(poses.size());
+  s.region = region;
   const int rows = (s.tiles_used + s.tiles_per_row - 1) / s.tiles_per_row;
   s.context->MakeCurrent();
   s.EnsureFramebuffer(s.tiles_per_row * s.tile_width, rows * s.tile_height);
@@ -264,6 +319,64 @@ void DepthRenderer::RenderTiles(std::span<const PoseCoefficients> poses, double 
   glDrawElementsInstanced(GL_TRIANGLES, s.index_count, GL_UNSIGNED_INT, nullptr, static_cast<GLsizei>(poses.size()));
   glBindVertexArray(0);
   gl::CheckGl("rendering the tiles");
+}
+
+void DepthRenderer::SetObservedDepth(const cv::Mat& depth) {
+  State& s = *state_;
+  CheckInput(!depth.empty() && (depth.type() == CV_16UC1 || depth.type() == CV_32FC1), "DepthRenderer",
+             "observed depth must be CV_16UC1 or CV_32FC1");
+  cv::Mat millimetres;
+  depth.convertTo(millimetres, CV_32F);
+  if (!millimetres.isContinuous()) millimetres = millimetres.clone();
+  s.context->MakeCurrent();
+  if (s.observed == 0 || s.observed_width != depth.cols || s.observed_height != depth.rows) {
+    if (s.observed != 0) glDeleteTextures(1, &s.observed);
+    glGenTextures(1, &s.observed);
+    glBindTexture(GL_TEXTURE_2D, s.observed);
+    glTexStorage2D(GL_TEXTURE_2D, 1, GL_R32F, depth.cols, depth.rows);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    s.observed_width = depth.cols;
+    s.observed_height = depth.rows;
+  }
+  glBindTexture(GL_TEXTURE_2D, s.observed);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, depth.cols, depth.rows, GL_RED, GL_FLOAT, millimetres.ptr<float>());
+  gl::CheckGl("uploading the observed depth");
+}
+
+std::vector<float> DepthRenderer::ScoreTiles(float clamp_mm) {
+  State& s = *state_;
+  CheckInput(s.tiles_used > 0, "DepthRenderer", "ScoreTiles needs a RenderTiles first");
+  CheckInput(s.observed != 0, "DepthRenderer", "ScoreTiles needs SetObservedDepth first");
+  CheckInput(std::isfinite(clamp_mm) && clamp_mm > 0, "DepthRenderer", "clamp_mm must be positive");
+  s.context->MakeCurrent();
+  glUseProgram(s.score_program);
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, s.color);
+  glUniform1i(glGetUniformLocation(s.score_program, "rendered"), 0);
+  glActiveTexture(GL_TEXTURE1);
+  glBindTexture(GL_TEXTURE_2D, s.observed);
+  glUniform1i(glGetUniformLocation(s.score_program, "observed"), 1);
+  glUniform4f(glGetUniformLocation(s.score_program, "region"), static_cast<float>(s.region.x), static_cast<float>(s.region.y),
+              static_cast<float>(s.region.width), static_cast<float>(s.region.height));
+  glUniform2f(glGetUniformLocation(s.score_program, "tile_size"), static_cast<float>(s.tile_width), static_cast<float>(s.tile_height));
+  glUniform1i(glGetUniformLocation(s.score_program, "tiles_per_row"), s.tiles_per_row);
+  glUniform1f(glGetUniformLocation(s.score_program, "clamp_mm"), clamp_mm);
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, s.scores);
+  // The rendering's writes must be visible to the compute shader's texture reads.
+  glMemoryBarrier(GL_TEXTURE_FETCH_BARRIER_BIT | GL_FRAMEBUFFER_BARRIER_BIT);
+  glDispatchCompute(static_cast<GLuint>(s.tiles_used), 1, 1);
+  glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+  glBindBuffer(GL_SHADER_STORAGE_BUFFER, s.scores);
+  const auto* mapped = static_cast<const float*>(
+      glMapBufferRange(GL_SHADER_STORAGE_BUFFER, 0, static_cast<GLsizeiptr>(s.tiles_used * sizeof(float)), GL_MAP_READ_BIT));
+  if (mapped == nullptr) gl::CheckGl("reading the tile scores");
+  std::vector<float> scores(mapped, mapped + s.tiles_used);
+  glUnmapBuffer(GL_SHADER_STORAGE_BUFFER);
+  glActiveTexture(GL_TEXTURE0);
+  gl::CheckGl("scoring the tiles");
+  return scores;
 }
 
 void DepthRenderer::Finish() const {

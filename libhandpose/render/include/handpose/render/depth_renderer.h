@@ -59,6 +59,15 @@ class DepthRenderer {
 
   // Poses into tiles; the result stays on the GPU until ReadTiles.
   void RenderTiles(std::span<const PoseCoefficients> poses, double scale, const TileLayout& layout);
+  // The observed depth the tiles are scored against (paper section 4, the data term): a CV_16UC1
+  // (mm, 0 = no reading) or CV_32FC1 image of the camera's size, uploaded once a frame.
+  void SetObservedDepth(const cv::Mat& depth);
+  // Delta_k = sum over the pixels of tile k of min(|observed - rendered|, clamp_mm), computed and
+  // reduced on the GPU after RenderTiles; only one float a tile is read back. The observed value of a
+  // tile pixel is the observed image's pixel nearest to its centre (tiles coarser than the region
+  // skip pixels rather than average them: depth averages across edges are not depths).
+  std::vector<float> ScoreTiles(float clamp_mm);
+
   // Waits until the GPU has finished the last RenderTiles (for timing; reading back waits anyway).
   void Finish() const;
   // The framebuffer of the last RenderTiles: CV_32FC1, tiles_per_row * tile_width wide; image rows

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include "handpose/core/error.h"
 #include "testing/temp_dir.h"
 #include "testing/test_data.h"
@@ -63,6 +65,26 @@ TEST(LoadSkinnedMesh, WebXrGltfHand) {
   const float extent = (points.rowwise().maxCoeff() - points.rowwise().minCoeff()).maxCoeff();
   EXPECT_GT(extent, 150);
   EXPECT_LT(extent, 250);
+}
+
+double SignedVolume(const SkinnedMesh& mesh) {
+  const Eigen::Matrix3Xf p = RestPositions(mesh);
+  const Eigen::Matrix3Xi t = Triangles(mesh);
+  double volume = 0;
+  for (Eigen::Index f = 0; f < t.cols(); ++f) {
+    volume += p.col(t(0, f)).cast<double>().dot(p.col(t(1, f)).cast<double>().cross(p.col(t(2, f)).cast<double>())) / 6;
+  }
+  return volume;
+}
+
+TEST(LoadSkinnedMesh, TrianglesFaceOutwardsEvenForMirroredFiles) {
+  for (const char* name : {"libhand/hand_palm_parent_medium_wrist_dec_0.05_right.dae",
+                           "libhand/hand_palm_parent_medium_wrist_dec_0.05.dae", "webxr/generic-hand-right.glb"}) {
+    const auto path = SharedDataFile(name);
+    if (!path) GTEST_SKIP() << MissingSharedData(name);
+    const double volume = SignedVolume(LoadSkinnedMesh(*path, {std::string(name).ends_with(".dae") ? kLibHandMillimetresPerUnit : 0}).skinned);
+    EXPECT_GT(volume, 1e5) << name << ": a hand encloses a few hundred cm3";
+  }
 }
 
 TEST(LoadSkinnedMesh, BadFilesAreErrorsNamingTheFile) {

@@ -206,8 +206,6 @@ ImportedSkinnedMesh LoadSkinnedMesh(const std::filesystem::path& path, const Mes
     file_to_merged[v] = it->second;
   }
   result.source_vertex_count = static_cast<int>(out.n_vertices());
-  // A mirroring bind shape flips the winding; restore outward-facing triangles.
-  const bool mirrored = bind_shape.linear().determinant() < 0;
   std::vector<std::array<int, 3>> triangles;
   for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
     const aiFace& face = mesh->mFaces[f];
@@ -215,7 +213,6 @@ ImportedSkinnedMesh LoadSkinnedMesh(const std::filesystem::path& path, const Mes
     for (unsigned k = 1; k + 1 < face.mNumIndices; ++k) {
       std::array<int, 3> corners = {file_to_merged[face.mIndices[0]], file_to_merged[face.mIndices[k]],
                                     file_to_merged[face.mIndices[k + 1]]};
-      if (mirrored) std::swap(corners[1], corners[2]);
       if (corners[0] == corners[1] || corners[1] == corners[2] || corners[0] == corners[2]) {
         ++result.degenerate_triangles;
         continue;
@@ -223,6 +220,19 @@ ImportedSkinnedMesh LoadSkinnedMesh(const std::filesystem::path& path, const Mes
       triangles.push_back(corners);
     }
     ++result.skinned.source_face_count;
+  }
+  // Triangles face outwards (counter-clockwise seen from outside), whatever the file did: LibHand's
+  // right hands, mirrored copies of the left, come inside out. A closed surface encloses a positive
+  // signed volume when it faces outwards.
+  double signed_volume = 0;
+  for (const std::array<int, 3>& t : triangles) {
+    const auto& a = out.point(TriangleMesh::VertexHandle(t[0]));
+    const auto& b = out.point(TriangleMesh::VertexHandle(t[1]));
+    const auto& c = out.point(TriangleMesh::VertexHandle(t[2]));
+    signed_volume += static_cast<double>(a | (b % c));
+  }
+  if (signed_volume < 0) {
+    for (std::array<int, 3>& t : triangles) std::swap(t[1], t[2]);
   }
   result.detached_triangles = AddTrianglesDetachingNonManifold(result.skinned, triangles);
   out.update_normals();

@@ -2,12 +2,14 @@
 
 #include <GLES3/gl32.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include <opencv2/core.hpp>
 
 #include "gl_program.h"
 #include "handpose/core/error.h"
+#include "handpose/core/parallel_for.h"
 
 namespace handpose {
 namespace {
@@ -18,7 +20,7 @@ constexpr int kInfluences = 4;
 //   window_x = (fx x / z + cx + 0.5 - region.x) * sx + col * tile_width   (pixel centres at integers)
 // written in clip space (multiplied by w = z). GL's window y grows upwards and its first row is read
 // back first, so window y = image v keeps image rows top-down in the read-back buffer.
-const char* kVertexShader = R"(#version 320 es
+const char* kVertexShader = R"(
 precision highp float;
 precision highp int;
 layout(location = 0) in vec3 position;
@@ -40,11 +42,21 @@ mat4 Bone(int pose, int joint) {
               texelFetch(bones, ivec2(4 * joint + 2, pose), 0), texelFetch(bones, ivec2(4 * joint + 3, pose), 0));
 }
 
+#ifdef CPU_SKINNED
+layout(std430, binding = 1) readonly buffer Skinned { float skinned[]; };  // 3 floats a vertex, pose after pose
+uniform int vertex_count;
+#endif
+
 void main() {
   int pose = gl_InstanceID;
+#ifdef CPU_SKINNED
+  int base = 3 * (pose * vertex_count + gl_VertexID);
+  vec4 p = camera_from_model * vec4(skinned[base], skinned[base + 1], skinned[base + 2], 1.0);
+#else
   mat4 skin = weights.x * Bone(pose, int(joints.x)) + weights.y * Bone(pose, int(joints.y)) +
               weights.z * Bone(pose, int(joints.z)) + weights.w * Bone(pose, int(joints.w));
   vec4 p = camera_from_model * (skin * vec4(position, 1.0));
+#endif
   float z = p.z;
   vec2 scale = tile_size / region.zw;
   vec2 tile = vec2(float(pose % tiles_per_row), float(pose / tiles_per_row)) * tile_size;
@@ -149,6 +161,12 @@ struct DepthRenderer::State {
   int tiles_used = 0;
   std::vector<float> bone_data;
   std::vector<RigidTransform<double>> joints;
+  // The CPU skinning path: the 4-influence model, per-pose workspaces and the vertex buffer.
+  bool cpu_skinning = false;
+  std::unique_ptr<HandModel> limited;
+  int vertex_count = 0;
+  std::vector<float> skinned;
+  GLuint skinned_buffer = 0;
 
   void EnsureFramebuffer(int width, int height) {
     if (width == framebuffer_width && height == framebuffer_height) return;
@@ -187,7 +205,14 @@ DepthRenderer::DepthRenderer(const EglContext& context, const HandModel& model, 
   state_->model = &model;
   state_->options = options;
   context.MakeCurrent();
-  state_->program = gl::LinkProgram(kVertexShader, kFragmentShader, "skinned depth");
+  // llvmpipe and other software rasterisers run vertex shaders on the CPU: skin there instead.
+  const std::string renderer_name = context.renderer();
+  const bool software = renderer_name.find("llvmpipe") != std::string::npos ||
+                        renderer_name.find("softpipe") != std::string::npos;
+  state_->cpu_skinning = options.skinning == SkinningPath::kCpu || (options.skinning == SkinningPath::kAuto && software);
+  const std::string version = "#version 320 es\n";
+  state_->program = gl::LinkProgram(version + (state_->cpu_skinning ? "#define CPU_SKINNED\n" : "") + kVertexShader,
+                                    kFragmentShader, "skinned depth");
   state_->score_program = gl::LinkComputeProgram(kScoreShader, "tile scores");
   glGenBuffers(1, &state_->scores);
   glBindBuffer(GL_SHADER_STORAGE_BUFFER, state_->scores);
@@ -195,6 +220,7 @@ DepthRenderer::DepthRenderer(const EglContext& context, const HandModel& model, 
 
   // Vertex data: position (3), joints (4, as floats), weights (4) of the strongest 4 influences.
   const SkinnedMesh limited = LimitInfluences(model.mesh(), kInfluences);
+  state_->limited = std::make_unique<HandModel>(limited, model.keypoints(), model.source());
   const Eigen::Matrix3Xf rest = RestPositions(limited);
   std::vector<float> vertices;
   vertices.reserve(static_cast<std::size_t>(rest.cols()) * 11);
@@ -212,6 +238,13 @@ DepthRenderer::DepthRenderer(const EglContext& context, const HandModel& model, 
   std::vector<GLuint> indices(triangles.data(), triangles.data() + triangles.size());
   state_->index_count = static_cast<GLsizei>(indices.size());
   state_->joint_count = limited.skeleton.size();
+  state_->vertex_count = limited.vertex_count();
+  if (state_->cpu_skinning) {
+    glGenBuffers(1, &state_->skinned_buffer);
+    glBindBuffer(GL_SHADER_STORAGE_BUFFER, state_->skinned_buffer);
+    glBufferData(GL_SHADER_STORAGE_BUFFER,
+                 static_cast<GLsizeiptr>(sizeof(float)) * 3 * state_->vertex_count * options.max_poses, nullptr, GL_STREAM_DRAW);
+  }
 
   glGenVertexArrays(1, &state_->vertex_array);
   glBindVertexArray(state_->vertex_array);
@@ -250,6 +283,7 @@ DepthRenderer::~DepthRenderer() {
   glDeleteProgram(s.score_program);
   if (s.observed != 0) glDeleteTextures(1, &s.observed);
   if (s.scores != 0) glDeleteBuffers(1, &s.scores);
+  if (s.skinned_buffer != 0) glDeleteBuffers(1, &s.skinned_buffer);
   if (s.depth != 0) glDeleteRenderbuffers(1, &s.depth);
 }
 
@@ -270,26 +304,43 @@ void DepthRenderer::RenderTiles(std::span<const PoseCoefficients> poses, double 
   s.context->MakeCurrent();
   s.EnsureFramebuffer(s.tiles_per_row * s.tile_width, rows * s.tile_height);
 
-  // Skinning matrices of every pose, column by column, one texture row a pose.
-  const SkinnedMesh& mesh = s.model->mesh();
-  s.bone_data.assign(static_cast<std::size_t>(poses.size()) * static_cast<std::size_t>(s.joint_count) * 16, 0.0f);
-  for (std::size_t p = 0; p < poses.size(); ++p) {
-    s.model->rig().Pose(poses[p].data(), scale, s.joints);
-    for (int j = 0; j < s.joint_count; ++j) {
-      const Joint& joint = mesh.skeleton.joint(j);
-      const RigidTransform<double>& global = s.joints[static_cast<std::size_t>(j)];
-      Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
-      m.topLeftCorner<3, 3>() = (global.linear * joint.inverse_bind.linear()).cast<float>();
-      m.topRightCorner<3, 1>() = (global.linear * joint.inverse_bind.translation() + global.translation).cast<float>();
-      float* out = &s.bone_data[(p * static_cast<std::size_t>(s.joint_count) + static_cast<std::size_t>(j)) * 16];
-      for (int c = 0; c < 4; ++c) {
-        for (int r = 0; r < 4; ++r) out[4 * c + r] = m(r, c);
+  if (s.cpu_skinning) {
+    // Every pose skinned on all cores, straight into the vertex buffer's staging copy.
+    const std::size_t floats_per_pose = 3 * static_cast<std::size_t>(s.vertex_count);
+    s.skinned.resize(poses.size() * floats_per_pose);
+    ParallelFor(0, static_cast<std::int64_t>(poses.size()), [&](std::int64_t begin, std::int64_t end) {
+      HandModel::PoseWorkspace workspace;
+      Eigen::Matrix3Xf positions;
+      for (std::int64_t p = begin; p < end; ++p) {
+        s.limited->PoseMesh(poses[static_cast<std::size_t>(p)], scale, positions, workspace);
+        std::copy(positions.data(), positions.data() + floats_per_pose, s.skinned.begin() + static_cast<std::ptrdiff_t>(p) * static_cast<std::ptrdiff_t>(floats_per_pose));
+      }
+    });
+    glBindBuffer(GL_SHADER_STORAGE_BUFFER, s.skinned_buffer);
+    glBufferSubData(GL_SHADER_STORAGE_BUFFER, 0, static_cast<GLsizeiptr>(s.skinned.size() * sizeof(float)), s.skinned.data());
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, s.skinned_buffer);
+  } else {
+    // Skinning matrices of every pose, column by column, one texture row a pose.
+    const SkinnedMesh& mesh = s.model->mesh();
+    s.bone_data.assign(static_cast<std::size_t>(poses.size()) * static_cast<std::size_t>(s.joint_count) * 16, 0.0f);
+    for (std::size_t p = 0; p < poses.size(); ++p) {
+      s.model->rig().Pose(poses[p].data(), scale, s.joints);
+      for (int j = 0; j < s.joint_count; ++j) {
+        const Joint& joint = mesh.skeleton.joint(j);
+        const RigidTransform<double>& global = s.joints[static_cast<std::size_t>(j)];
+        Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
+        m.topLeftCorner<3, 3>() = (global.linear * joint.inverse_bind.linear()).cast<float>();
+        m.topRightCorner<3, 1>() = (global.linear * joint.inverse_bind.translation() + global.translation).cast<float>();
+        float* out = &s.bone_data[(p * static_cast<std::size_t>(s.joint_count) + static_cast<std::size_t>(j)) * 16];
+        for (int c = 0; c < 4; ++c) {
+          for (int r = 0; r < 4; ++r) out[4 * c + r] = m(r, c);
+        }
       }
     }
+    glBindTexture(GL_TEXTURE_2D, s.bone_texture);
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, 4 * s.joint_count, static_cast<GLsizei>(poses.size()), GL_RGBA, GL_FLOAT,
+                    s.bone_data.data());
   }
-  glBindTexture(GL_TEXTURE_2D, s.bone_texture);
-  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, 4 * s.joint_count, static_cast<GLsizei>(poses.size()), GL_RGBA, GL_FLOAT,
-                  s.bone_data.data());
 
   glBindFramebuffer(GL_FRAMEBUFFER, s.framebuffer);
   glViewport(0, 0, s.framebuffer_width, s.framebuffer_height);
@@ -299,7 +350,11 @@ void DepthRenderer::RenderTiles(std::span<const PoseCoefficients> poses, double 
   glClear(GL_DEPTH_BUFFER_BIT);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
-  glDisable(GL_CULL_FACE);
+  // Only the faces towards the camera can be seen: culling the others halves the rasterisation.
+  // Meshes face outwards (counter-clockwise from outside), and the projection keeps that winding.
+  glEnable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
+  glFrontFace(GL_CCW);
   glUseProgram(s.program);
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, s.bone_texture);
@@ -315,6 +370,7 @@ void DepthRenderer::RenderTiles(std::span<const PoseCoefficients> poses, double 
               static_cast<float>(s.framebuffer_height));
   glUniform1i(glGetUniformLocation(s.program, "tiles_per_row"), s.tiles_per_row);
   glUniform2f(glGetUniformLocation(s.program, "near_far"), s.options.near_mm, s.options.far_mm);
+  if (s.cpu_skinning) glUniform1i(glGetUniformLocation(s.program, "vertex_count"), s.vertex_count);
   glBindVertexArray(s.vertex_array);
   glDrawElementsInstanced(GL_TRIANGLES, s.index_count, GL_UNSIGNED_INT, nullptr, static_cast<GLsizei>(poses.size()));
   glBindVertexArray(0);
@@ -378,6 +434,8 @@ std::vector<float> DepthRenderer::ScoreTiles(float clamp_mm) {
   gl::CheckGl("scoring the tiles");
   return scores;
 }
+
+SkinningPath DepthRenderer::skinning() const { return state_->cpu_skinning ? SkinningPath::kCpu : SkinningPath::kGpu; }
 
 void DepthRenderer::Finish() const {
   state_->context->MakeCurrent();

@@ -21,6 +21,12 @@
 
 namespace handpose {
 
+// Where the mesh is skinned. On a real GPU the vertex shader does it (kGpu). On llvmpipe the vertex
+// shader runs on the CPU anyway, and its 16 texel fetches a vertex cost more than skinning every pose
+// on all cores with the packed CPU skinning and uploading the vertices (kCpu); kAuto picks kCpu for
+// software renderers. Both draw the same 4-influence mesh, so they give the same depth.
+enum class SkinningPath { kAuto, kGpu, kCpu };
+
 struct DepthRendererOptions {
   // Most poses one RenderTiles call takes.
   int max_poses = 64;
@@ -28,6 +34,7 @@ struct DepthRendererOptions {
   // millimetre over 200-2000 mm; the depth written out is the exact interpolated z, not the buffer.
   float near_mm = 50;
   float far_mm = 5000;
+  SkinningPath skinning = SkinningPath::kAuto;
 
   void Check() const;
 };
@@ -67,6 +74,9 @@ class DepthRenderer {
   // tile pixel is the observed image's pixel nearest to its centre (tiles coarser than the region
   // skip pixels rather than average them: depth averages across edges are not depths).
   std::vector<float> ScoreTiles(float clamp_mm);
+
+  // The skinning path in use (kGpu or kCpu).
+  SkinningPath skinning() const;
 
   // Waits until the GPU has finished the last RenderTiles (for timing; reading back waits anyway).
   void Finish() const;

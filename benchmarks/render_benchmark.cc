@@ -14,7 +14,10 @@ void BM_RenderTiles(benchmark::State& state) {
   static const HandModel model = LoadHandModel(DefaultHandModelPath());
   const int poses = static_cast<int>(state.range(0));
   const int size = static_cast<int>(state.range(1));
-  DepthRenderer renderer(context, model, {std::max(poses, 1), 50, 5000});
+  DepthRendererOptions options;
+  options.max_poses = poses;
+  options.triangles = static_cast<int>(state.range(3));
+  DepthRenderer renderer(context, model, options);
   std::vector<PoseCoefficients> swarm(static_cast<std::size_t>(poses), PoseCoefficients::Zero());
   for (int k = 0; k < poses; ++k) {
     swarm[static_cast<std::size_t>(k)].segment<3>(coeff::kPositionX) << 0.5 * k, -0.3 * k, 600;
@@ -39,8 +42,11 @@ void BM_RenderTiles(benchmark::State& state) {
   state.counters["poses_per_s"] = benchmark::Counter(static_cast<double>(poses), benchmark::Counter::kIsIterationInvariantRate);
   state.SetLabel(context.renderer());
 }
-// Arguments: poses, tile size, whether the data term is computed and read back.
-BENCHMARK(BM_RenderTiles)->Args({64, 64, 0})->Args({64, 128, 0})->Args({64, 64, 1})->Args({64, 128, 1})
+// Arguments: poses, tile size, whether the data term is computed and read back, triangles drawn
+// (0 = the model's 3,380).
+BENCHMARK(BM_RenderTiles)
+    ->Args({64, 64, 0, 0})->Args({64, 128, 0, 0})->Args({64, 64, 1, 0})->Args({64, 128, 1, 0})
+    ->Args({64, 64, 0, 1000})->Args({64, 128, 0, 1000})->Args({64, 64, 1, 1000})->Args({64, 128, 1, 1000})
     ->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

@@ -163,9 +163,25 @@ TEST(DepthRenderer, GpuScoresEqualTheCpuDataTermAndPeakAtTheTruePose) {
   EXPECT_LT(gpu[0], 0.05 * gpu[15]) << "the true pose scores best";
 }
 
+TEST(DepthRenderer, ACoarserMeshForTilesRendersNearlyTheSameDepth) {
+  const EglContext context;
+  DepthRendererOptions coarse_options;
+  coarse_options.triangles = 1000;
+  DepthRenderer full(context, DefaultHand()), coarse(context, DefaultHand(), coarse_options);
+  const PoseCoefficients pose = SomePose(600, 2);
+  const cv::Mat a = full.Render(pose, 1.0, NyuCameraIntrinsics()), b = coarse.Render(pose, 1.0, NyuCameraIntrinsics());
+  cv::Mat difference;
+  cv::absdiff(a, b, difference);
+  const cv::Mat interior = Interior(a, b);
+  EXPECT_LT(cv::mean(difference, interior)[0], 1.0) << "mm";
+  EXPECT_NEAR(cv::countNonZero(a > 0), cv::countNonZero(b > 0), 0.03 * cv::countNonZero(a > 0));
+}
+
 TEST(DepthRenderer, RejectsBadRequests) {
   const EglContext context;
-  DepthRenderer renderer(context, DefaultHand(), {4, 50, 5000});
+  DepthRendererOptions four;
+  four.max_poses = 4;
+  DepthRenderer renderer(context, DefaultHand(), four);
   TileLayout layout;
   layout.camera = NyuCameraIntrinsics();
   std::vector<PoseCoefficients> too_many(5, SomePose(500, 0));
@@ -176,7 +192,9 @@ TEST(DepthRenderer, RejectsBadRequests) {
   EXPECT_THROW(renderer.ReadTiles(), Error) << "nothing rendered yet";
   EXPECT_THROW(renderer.ScoreTiles(30), Error) << "nothing rendered yet";
   EXPECT_THROW(renderer.SetObservedDepth(cv::Mat(4, 4, CV_8UC1)), Error);
-  EXPECT_THROW(DepthRenderer(context, DefaultHand(), {0, 50, 5000}), Error);
+  DepthRendererOptions no_poses;
+  no_poses.max_poses = 0;
+  EXPECT_THROW(DepthRenderer(context, DefaultHand(), no_poses), Error);
 }
 
 }  // namespace

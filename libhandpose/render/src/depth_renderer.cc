@@ -10,6 +10,7 @@
 #include "gl_program.h"
 #include "handpose/core/error.h"
 #include "handpose/core/parallel_for.h"
+#include "handpose/model/decimate_skinned_mesh.h"
 
 namespace handpose {
 namespace {
@@ -124,6 +125,7 @@ void main() {
 void DepthRendererOptions::Check() const {
   CheckInput(max_poses >= 1 && max_poses <= 4096, "DepthRendererOptions", "max_poses must lie in [1, 4096]");
   CheckInput(near_mm > 0 && far_mm > near_mm, "DepthRendererOptions", "need 0 < near_mm < far_mm");
+  CheckInput(triangles == 0 || triangles >= 100, "DepthRendererOptions", "triangles must be 0 (all) or at least 100");
 }
 
 void TileLayout::Check() const {
@@ -219,7 +221,10 @@ DepthRenderer::DepthRenderer(const EglContext& context, const HandModel& model, 
   glBufferData(GL_SHADER_STORAGE_BUFFER, static_cast<GLsizeiptr>(options.max_poses * sizeof(float)), nullptr, GL_DYNAMIC_READ);
 
   // Vertex data: position (3), joints (4, as floats), weights (4) of the strongest 4 influences.
-  const SkinnedMesh limited = LimitInfluences(model.mesh(), kInfluences);
+  SkinnedMesh limited = LimitInfluences(model.mesh(), kInfluences);
+  if (options.triangles > 0 && options.triangles < limited.triangle_count()) {
+    limited = DecimateSkinnedMesh(limited, {options.triangles, 60});
+  }
   state_->limited = std::make_unique<HandModel>(limited, model.keypoints(), model.source());
   const Eigen::Matrix3Xf rest = RestPositions(limited);
   std::vector<float> vertices;

@@ -35,6 +35,10 @@ struct DepthRendererOptions {
   float near_mm = 50;
   float far_mm = 5000;
   SkinningPath skinning = SkinningPath::kAuto;
+  // Triangles of the mesh drawn; 0 draws the model's own. A swarm's 64x64 tiles see a hand at ~4 mm
+  // a pixel, where a 1,000-triangle decimation (0.3 mm mean surface error for the default hand)
+  // looks the same and renders ~2.7x faster on llvmpipe (docs/results.md).
+  int triangles = 0;
 
   void Check() const;
 };

@@ -1,0 +1,9 @@
+handpose_add_module(NAME synth
+  SOURCES
+    src/draw_depth_preview.cc
+    src/pose_generator.cc
+    src/scene.cc
+    src/sensor_model.cc
+    src/synthesize_dataset.cc
+  PUBLIC_DEPS handpose::render
+  PRIVATE_DEPS opencv_core opencv_imgproc)

@@ -1,0 +1,39 @@
+// Hand poses for synthetic data: independent poses (for training) or smooth motion (for fitting),
+// inside the coefficient bounds, through and between named poses (LibHand's fist, ok, pointing, ...),
+// placed at 300-1,500 mm in front of the camera and mostly inside its view.
+#pragma once
+
+#include <vector>
+
+#include "handpose/core/camera.h"
+#include "handpose/core/random.h"
+#include "handpose/model/pose_coefficients.h"
+
+namespace handpose {
+
+struct PoseGeneratorOptions {
+  // Hand distance from the camera (mm).
+  double min_depth_mm = 300;
+  double max_depth_mm = 1500;
+  // Largest rotation (radians) away from the palm-to-camera rest orientation.
+  double max_rotation = 1.4;
+  // Probability that a pose starts from one of the named poses (otherwise from a uniform draw).
+  double named_pose_probability = 0.5;
+  // Deviation of the angles around the pose they start from, as a fraction of each range.
+  double angle_spread = 0.15;
+  // Sequences: frames between keyframes (motion eases in and out between them).
+  int keyframe_interval = 24;
+  // Joint angles of named poses (positions and orientations are ignored).
+  std::vector<PoseCoefficients> named_poses;
+
+  void Check() const;
+};
+
+// One pose drawn independently.
+PoseCoefficients RandomHandPose(const PoseGeneratorOptions& options, const CameraIntrinsics& camera, Rng& rng);
+
+// `frames` poses of smooth motion: keyframes drawn by RandomHandPose, eased between.
+std::vector<PoseCoefficients> RandomHandMotion(const PoseGeneratorOptions& options, const CameraIntrinsics& camera,
+                                               int frames, Rng& rng);
+
+}  // namespace handpose

@@ -1,0 +1,60 @@
+// Writes a synthetic dataset with full ground truth in handpose's dataset layout (NYU-compatible
+// names, docs/formats.md "Synthetic dataset"): for each frame and camera a depth PNG (NYU packed) and
+// a hand mask PNG, joint_data.mat with the 36 keypoints of every camera in uvd and xyz,
+// coefficients.txt with the 42 coefficients of every frame, cameras.json and manifest.json.
+//
+// One user per dataset (a per-user scale and finger lengths drawn from the seed), in a random room
+// (scene.h), seen by 1-3 cameras 45 degrees apart around the hand's working volume, each with the
+// structured-light sensor model (sensor_model.h). Every random step derives from the seed, so a seed
+// gives byte-identical files; frames already written are kept when a run is repeated (resume).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+
+#include "handpose/core/camera.h"
+#include "handpose/core/progress.h"
+#include "handpose/model/hand_model.h"
+#include "handpose/synth/pose_generator.h"
+#include "handpose/synth/scene.h"
+#include "handpose/synth/sensor_model.h"
+
+namespace handpose {
+
+struct SynthOptions {
+  std::filesystem::path out;
+  int frames = 100;
+  // Cameras: 1-3; camera 2 and 3 look at the working volume from 45 degrees left and right.
+  int cameras = 1;
+  std::uint64_t seed = 1;
+  // Smooth motion (for fitting) instead of independent poses (for training).
+  bool sequence = false;
+  // Intrinsics of every camera (NYU/PrimeSense by default).
+  CameraIntrinsics camera;
+  // Per-user shape: scale in [min, max], finger lengths within +-variation.
+  double min_scale = 0.85;
+  double max_scale = 1.15;
+  double finger_length_variation = 0.08;
+  PoseGeneratorOptions poses;
+  SceneOptions scene;
+  SensorModelOptions sensor;
+
+  SynthOptions();
+  void Check() const;
+};
+
+struct SynthReport {
+  int frames = 0;
+  int cameras = 0;
+  int frames_written = 0;   // the others were already there (resume)
+  double scale = 1;
+  double mean_hand_pixels = 0;  // per frame and camera, after the sensor model
+};
+
+SynthReport SynthesizeDataset(const HandModel& model, const SynthOptions& options, const ProgressCallback& progress = {});
+
+// Where synthetic camera k (1-based) sits relative to camera 1: rotated about a vertical axis through
+// a point `distance_mm` in front of camera 1, by 0, -45 or +45 degrees.
+Camera SynthCamera(const CameraIntrinsics& intrinsics, int k, double distance_mm = 700);
+
+}  // namespace handpose

@@ -1,0 +1,61 @@
+#include "handpose/synth/pose_generator.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "handpose/core/error.h"
+
+namespace handpose {
+
+void PoseGeneratorOptions::Check() const {
+  CheckInput(min_depth_mm > 0 && max_depth_mm >= min_depth_mm, "PoseGeneratorOptions", "depths must be positive and ordered");
+  CheckInput(max_rotation >= 0 && max_rotation <= 3.14159, "PoseGeneratorOptions", "max_rotation must lie in [0, pi]");
+  CheckInput(named_pose_probability >= 0 && named_pose_probability <= 1, "PoseGeneratorOptions",
+             "named_pose_probability must lie in [0, 1]");
+  CheckInput(angle_spread >= 0, "PoseGeneratorOptions", "angle_spread must be >= 0");
+  CheckInput(keyframe_interval >= 1, "PoseGeneratorOptions", "keyframe_interval must be >= 1");
+}
+
+PoseCoefficients RandomHandPose(const PoseGeneratorOptions& options, const CameraIntrinsics& camera, Rng& rng) {
+  options.Check();
+  PoseCoefficients pose = PoseCoefficients::Zero();
+  const bool named = !options.named_poses.empty() && rng.Uniform() < options.named_pose_probability;
+  const PoseCoefficients* base = named ? &options.named_poses[rng.UniformIndex(options.named_poses.size())] : nullptr;
+  for (int i = coeff::kWristTheta; i < kPoseCoefficientCount; ++i) {
+    const CoefficientInfo& info = PoseCoefficientTable()[static_cast<std::size_t>(i)];
+    const double centre = base ? (*base)[i] : rng.Uniform(info.lower, info.upper);
+    pose[i] = std::clamp(centre + rng.Normal(0, options.angle_spread * (info.upper - info.lower)), info.lower, info.upper);
+  }
+  // Orientation: a random axis, an angle up to max_rotation.
+  Eigen::Vector3d axis(rng.Normal(), rng.Normal(), rng.Normal());
+  axis.normalize();
+  pose.segment<3>(coeff::kOrientationX) = axis * rng.Uniform(0, options.max_rotation);
+  // Position: a depth, then a pixel well inside the image, back-projected.
+  const double z = rng.Uniform(options.min_depth_mm, options.max_depth_mm);
+  const double margin = 0.15;
+  const double u = rng.Uniform(margin * camera.width, (1 - margin) * camera.width);
+  const double v = rng.Uniform(margin * camera.height, (1 - margin) * camera.height);
+  pose.segment<3>(coeff::kPositionX) = UvdToXyz(camera, Eigen::Vector3d(u, v, z));
+  return pose;
+}
+
+std::vector<PoseCoefficients> RandomHandMotion(const PoseGeneratorOptions& options, const CameraIntrinsics& camera, int frames,
+                                               Rng& rng) {
+  CheckInput(frames >= 1, "RandomHandMotion", "frames must be >= 1");
+  std::vector<PoseCoefficients> poses;
+  PoseCoefficients from = RandomHandPose(options, camera, rng);
+  PoseCoefficients to = RandomHandPose(options, camera, rng);
+  for (int f = 0; f < frames; ++f) {
+    const int step = f % options.keyframe_interval;
+    if (f > 0 && step == 0) {
+      from = to;
+      to = RandomHandPose(options, camera, rng);
+    }
+    const double t = static_cast<double>(step) / options.keyframe_interval;
+    const double eased = t * t * (3 - 2 * t);  // smoothstep: zero velocity at keyframes
+    poses.push_back(from + eased * (to - from));
+  }
+  return poses;
+}
+
+}  // namespace handpose

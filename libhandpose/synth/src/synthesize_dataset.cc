@@ -1,0 +1,198 @@
+#include "handpose/synth/synthesize_dataset.h"
+
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+
+#include "handpose/core/camera_file.h"
+#include "handpose/core/camera_presets.h"
+#include "handpose/core/dataset_layout.h"
+#include "handpose/core/depth_png.h"
+#include "handpose/core/error.h"
+#include "handpose/core/file_io.h"
+#include "handpose/core/nyu_joints.h"
+#include "handpose/core/nyu_mat_files.h"
+#include "handpose/core/png_io.h"
+#include "handpose/model/pose_file.h"
+#include "handpose/model/scale_finger_lengths.h"
+#include "handpose/render/depth_renderer.h"
+
+namespace handpose {
+namespace {
+
+// Streams of the seed (Rng(seed, stream)): one for the user and the poses, one for the room, and one
+// per frame and camera for the sensor.
+constexpr std::uint64_t kPoseStream = 0;
+constexpr std::uint64_t kSceneStream = 1;
+constexpr std::uint64_t kFirstSensorStream = 1000;
+
+std::filesystem::path MaskPath(const std::filesystem::path& out, int camera, int frame) {
+  char name[64];
+  std::snprintf(name, sizeof(name), "mask_%d_%07d.png", camera, frame);
+  return out / name;
+}
+
+cv::Mat RenderHand(DepthRenderer& renderer, const PoseCoefficients& pose, double scale, const Camera& camera,
+                   const Eigen::Isometry3d& camera_from_world) {
+  TileLayout layout;
+  layout.camera = camera.intrinsics;
+  layout.camera_from_model = camera_from_world;
+  layout.tiles_per_row = 1;
+  renderer.RenderTiles(std::span<const PoseCoefficients>(&pose, 1), scale, layout);
+  return renderer.ReadTiles();
+}
+
+// The nearer of two depth maps (0 = nothing), and where the first one wins.
+cv::Mat Composite(const cv::Mat& hand, const cv::Mat& scene, cv::Mat& hand_mask) {
+  cv::Mat depth = scene.clone();
+  hand_mask = cv::Mat(hand.size(), CV_8UC1, cv::Scalar(0));
+  for (int v = 0; v < hand.rows; ++v) {
+    for (int u = 0; u < hand.cols; ++u) {
+      const float h = hand.at<float>(v, u), s = scene.at<float>(v, u);
+      if (h > 0 && (s <= 0 || h <= s)) {
+        depth.at<float>(v, u) = h;
+        hand_mask.at<std::uint8_t>(v, u) = 255;
+      }
+    }
+  }
+  return depth;
+}
+
+}  // namespace
+
+SynthOptions::SynthOptions() : camera(NyuCameraIntrinsics()) {}
+
+void SynthOptions::Check() const {
+  CheckInput(!out.empty(), "synth", "an output folder is needed");
+  CheckInput(frames >= 1, "synth", "frames must be >= 1");
+  CheckInput(cameras >= 1 && cameras <= 3, "synth", "cameras must be 1, 2 or 3");
+  CheckInput(min_scale > 0 && max_scale >= min_scale, "synth", "scales must be positive and ordered");
+  CheckInput(finger_length_variation >= 0 && finger_length_variation < 0.5, "synth",
+             "finger_length_variation must lie in [0, 0.5)");
+  camera.Check();
+  poses.Check();
+  scene.Check();
+  sensor.Check();
+}
+
+Camera SynthCamera(const CameraIntrinsics& intrinsics, int k, double distance_mm) {
+  CheckInput(k >= 1 && k <= 3, "SynthCamera", "cameras are numbered 1 to 3");
+  Camera camera;
+  camera.name = "camera" + std::to_string(k);
+  camera.intrinsics = intrinsics;
+  const double angle = k == 1 ? 0.0 : (k == 2 ? -0.785398 : 0.785398);
+  const Eigen::Vector3d pivot(0, 0, distance_mm);
+  // reference_from_camera: rotate about the vertical (y) axis through the pivot.
+  camera.camera_to_reference = Eigen::Translation3d(pivot) * Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitY()) *
+                               Eigen::Translation3d(-pivot);
+  return camera;
+}
+
+SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& options, const ProgressCallback& progress) {
+  options.Check();
+  std::error_code ec;
+  std::filesystem::create_directories(options.out, ec);
+  if (ec) ThrowFileError(options.out, "cannot create the output folder: " + ec.message());
+
+  // The user and the poses.
+  Rng pose_rng(options.seed, kPoseStream);
+  SynthReport report;
+  report.frames = options.frames;
+  report.cameras = options.cameras;
+  report.scale = pose_rng.Uniform(options.min_scale, options.max_scale);
+  FingerLengths lengths;
+  for (double& factor : lengths.factor) {
+    factor = 1.0 + pose_rng.Uniform(-options.finger_length_variation, options.finger_length_variation);
+  }
+  const HandModel model = ScaleFingerLengths(base_model, lengths);
+  std::vector<PoseCoefficients> poses;
+  if (options.sequence) {
+    poses = RandomHandMotion(options.poses, options.camera, options.frames, pose_rng);
+  } else {
+    for (int f = 0; f < options.frames; ++f) poses.push_back(RandomHandPose(options.poses, options.camera, pose_rng));
+  }
+
+  std::vector<Camera> cameras;
+  for (int k = 1; k <= options.cameras; ++k) cameras.push_back(SynthCamera(options.camera, k));
+  const int carpals = model.mesh().skeleton.Require("carpals", "synth");
+
+  const EglContext context;
+  DepthRenderer renderer(context, model, {1, 50, 10000});
+  const Eigen::Isometry3d projector_offset(Eigen::Translation3d(-options.sensor.baseline_mm, 0, 0));
+  Rng scene_rng(options.seed, kSceneStream);
+  // The room stays; the person moves with the hand (shoulder behind the wrist).
+  const Scene room = RandomRoom(options.scene, options.poses.max_depth_mm + 300, scene_rng);
+
+  NyuJointData joints;
+  joints.joint_names = NyuJointNames();
+  joints.joint_uvd.assign(static_cast<std::size_t>(options.cameras), JointFrames());
+  joints.joint_xyz.assign(static_cast<std::size_t>(options.cameras), JointFrames());
+  std::vector<RigidTransform<double>> pose_joints;
+  double hand_pixels = 0;
+  for (int f = 0; f < options.frames; ++f) {
+    const PoseCoefficients& pose = poses[static_cast<std::size_t>(f)];
+    const std::vector<Eigen::Vector3d> keypoints = model.KeypointPositions(pose, report.scale);
+    model.rig().Pose(pose.data(), report.scale, pose_joints);
+    const Eigen::Vector3d wrist = pose_joints[static_cast<std::size_t>(carpals)].translation;
+    const Eigen::Vector3d forearm = pose_joints[static_cast<std::size_t>(carpals)].linear.col(1).normalized();
+    const Eigen::Vector3d elbow = wrist + 260 * forearm;
+    Eigen::Vector3d shoulder = elbow + Eigen::Vector3d(elbow.x() > 0 ? 120 : -120, -220, 220);
+    shoulder.z() = std::max(shoulder.z(), wrist.z() + 250);
+    Scene scene = room;
+    AddArm(scene, wrist, forearm, shoulder, 260, 32 * report.scale);
+    if (options.scene.body) AddBody(scene, shoulder);
+
+    for (int k = 1; k <= options.cameras; ++k) {
+      const Camera& camera = cameras[static_cast<std::size_t>(k - 1)];
+      const Eigen::Isometry3d camera_from_world(camera.camera_to_reference.inverse().matrix());
+      // Ground-truth keypoints in this camera.
+      JointFrame uvd(kNyuJointCount, 3), xyz(kNyuJointCount, 3);
+      for (int j = 0; j < kNyuJointCount; ++j) {
+        const Eigen::Vector3d p = camera_from_world * keypoints[static_cast<std::size_t>(j)];
+        xyz.row(j) = NyuXyzFromCameraXyz(p).transpose();
+        uvd.row(j) = XyzToUvd(camera.intrinsics, p).transpose();
+      }
+      joints.joint_uvd[static_cast<std::size_t>(k - 1)].push_back(uvd);
+      joints.joint_xyz[static_cast<std::size_t>(k - 1)].push_back(xyz);
+
+      const std::filesystem::path depth_path = options.out / DatasetFrameFileName(FrameKind::kDepth, k, f + 1);
+      const std::filesystem::path mask_path = MaskPath(options.out, k, f + 1);
+      if (std::filesystem::exists(depth_path, ec) && std::filesystem::exists(mask_path, ec)) continue;  // resume
+
+      cv::Mat hand_mask;
+      const cv::Mat truth = Composite(RenderHand(renderer, pose, report.scale, camera, camera_from_world),
+                                      RaycastScene(scene, camera.intrinsics, camera_from_world), hand_mask);
+      const Eigen::Isometry3d projector_from_world = projector_offset * camera_from_world;
+      cv::Mat unused_mask;
+      const cv::Mat projector = Composite(RenderHand(renderer, pose, report.scale, camera, projector_from_world),
+                                          RaycastScene(scene, camera.intrinsics, projector_from_world), unused_mask);
+      const cv::Mat shadow = ProjectorShadow(truth, projector, camera.intrinsics, options.sensor.baseline_mm);
+      Rng sensor_rng(options.seed, kFirstSensorStream + static_cast<std::uint64_t>(f) * 3 + static_cast<std::uint64_t>(k - 1));
+      const cv::Mat depth = ApplySensorModel(truth, shadow, hand_mask, camera.intrinsics, options.sensor, sensor_rng);
+      hand_mask.setTo(0, depth == 0);
+      hand_pixels += cv::countNonZero(hand_mask);
+      WriteDepthPng(depth_path, depth, DepthPngEncoding::kNyuPacked);
+      WritePng(mask_path, hand_mask);
+      ++report.frames_written;
+    }
+    if (progress) progress(f + 1, options.frames);
+  }
+  WriteNyuJointData(options.out / kJointDataFileName, joints);
+  WritePoseFile(options.out / "coefficients.txt", poses);
+  WriteCameraRigFile(options.out / "cameras.json", cameras);
+  nlohmann::json lengths_json = nlohmann::json::array();
+  for (double factor : lengths.factor) lengths_json.push_back(factor);
+  const nlohmann::json manifest = {
+      {"format", "handpose-synth"}, {"version", 1},          {"frames", options.frames},
+      {"cameras", options.cameras}, {"seed", options.seed},  {"sequence", options.sequence},
+      {"scale", report.scale},      {"finger_lengths", lengths_json}, {"camera_file", "cameras.json"},
+      {"depth", "depth_<camera>_<frame:07d>.png (NYU packed RGB, mm)"},
+      {"mask", "mask_<camera>_<frame:07d>.png (8-bit, 255 = hand)"},
+      {"keypoints", "joint_data.mat"}, {"coefficients", "coefficients.txt"}};
+  WriteFileAtomically(options.out / "manifest.json", manifest.dump(2) + "\n");
+  report.mean_hand_pixels = report.frames_written > 0 ? hand_pixels / report.frames_written : 0;
+  return report;
+}
+
+}  // namespace handpose

@@ -1,0 +1,7 @@
+handpose_add_test(NAME synth_tests
+  SOURCES
+    scene_test.cc
+    sensor_model_test.cc
+    synthesize_dataset_test.cc
+  DEPS handpose::synth handpose::testing_render
+  LABELS synth)

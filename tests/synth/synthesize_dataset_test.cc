@@ -1,0 +1,128 @@
+#include "handpose/synth/synthesize_dataset.h"
+
+#include <gtest/gtest.h>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "handpose/core/camera_presets.h"
+#include "handpose/core/dataset_layout.h"
+#include "handpose/core/depth_png.h"
+#include "handpose/core/error.h"
+#include "handpose/core/file_io.h"
+#include "handpose/core/nyu_joints.h"
+#include "handpose/core/nyu_mat_files.h"
+#include "handpose/core/png_io.h"
+#include "handpose/model/pose_file.h"
+#include "testing/temp_dir.h"
+
+namespace handpose {
+namespace {
+
+const HandModel& DefaultHand() {
+  static const HandModel model = LoadHandModel(DefaultHandModelPath());
+  return model;
+}
+
+// A quarter-resolution NYU camera keeps the datasets tiny.
+SynthOptions TinyOptions(const std::filesystem::path& out) {
+  SynthOptions options;
+  options.out = out;
+  options.frames = 3;
+  options.cameras = 2;
+  options.seed = 11;
+  options.camera.width = 160;
+  options.camera.height = 120;
+  options.camera.fx /= 4;
+  options.camera.fy /= 4;
+  options.camera.cx /= 4;
+  options.camera.cy /= 4;
+  options.poses.min_depth_mm = 350;
+  options.poses.max_depth_mm = 600;
+  return options;
+}
+
+std::filesystem::path Mask(const std::filesystem::path& out, int camera, int frame) {
+  char name[64];
+  std::snprintf(name, sizeof(name), "mask_%d_%07d.png", camera, frame);
+  return out / name;
+}
+
+TEST(SynthesizeDataset, WritesTheLayoutWithConsistentGroundTruth) {
+  testing::TempDir dir;
+  const SynthOptions options = TinyOptions(dir / "data");
+  const SynthReport report = SynthesizeDataset(DefaultHand(), options);
+  EXPECT_EQ(report.frames_written, 6);
+  for (const char* file : {"joint_data.mat", "coefficients.txt", "cameras.json", "manifest.json"}) {
+    EXPECT_TRUE(std::filesystem::exists(options.out / file)) << file;
+  }
+  EXPECT_EQ(ReadPoseFile(options.out / "coefficients.txt").size(), 3u);
+  const NyuJointData joints = ReadNyuJointData(options.out / kJointDataFileName);
+  ASSERT_EQ(joints.joint_uvd.size(), 2u);
+  ASSERT_EQ(joints.joint_uvd[0].size(), 3u);
+  int keypoints_on_hand = 0, keypoints_in_view = 0;
+  for (int k = 1; k <= 2; ++k) {
+    for (int f = 1; f <= 3; ++f) {
+      const cv::Mat depth = ReadDepthPng(options.out / DatasetFrameFileName(FrameKind::kDepth, k, f));
+      const cv::Mat mask = ReadPng(Mask(options.out, k, f));
+      ASSERT_EQ(depth.size(), cv::Size(160, 120));
+      ASSERT_EQ(mask.type(), CV_8UC1);
+      // Masks agree with depth: every hand pixel has a reading, near the hand's keypoint depths.
+      EXPECT_EQ(cv::countNonZero(mask & (depth == 0)), 0);
+      const JointFrame& uvd = joints.joint_uvd[static_cast<std::size_t>(k - 1)][static_cast<std::size_t>(f - 1)];
+      double low = 0, high = 0;
+      cv::minMaxLoc(depth, &low, &high, nullptr, nullptr, mask);
+      if (cv::countNonZero(mask) > 0) {
+        EXPECT_GT(low, uvd.col(2).minCoeff() - 60);
+        EXPECT_LT(high, uvd.col(2).maxCoeff() + 60);
+      }
+      // Keypoints project onto the hand (where it is in view).
+      cv::Mat near_hand;
+      cv::dilate(mask, near_hand, cv::Mat::ones(5, 5, CV_8U));
+      for (int j : NyuEvaluationJointIndices()) {
+        const int u = static_cast<int>(std::lround(uvd(j, 0))), v = static_cast<int>(std::lround(uvd(j, 1)));
+        if (u < 0 || v < 0 || u >= 160 || v >= 120) continue;
+        ++keypoints_in_view;
+        keypoints_on_hand += near_hand.at<std::uint8_t>(v, u) > 0;
+      }
+    }
+  }
+  ASSERT_GT(keypoints_in_view, 40);
+  EXPECT_GT(keypoints_on_hand, 0.8 * keypoints_in_view) << "some keypoints are occluded or dropped out";
+}
+
+TEST(SynthesizeDataset, TheSameSeedGivesIdenticalFilesAndAResumeFillsTheGap) {
+  testing::TempDir dir;
+  const SynthOptions a = TinyOptions(dir / "a");
+  SynthOptions b = TinyOptions(dir / "b");
+  SynthesizeDataset(DefaultHand(), a);
+  SynthesizeDataset(DefaultHand(), b);
+  for (const auto& entry : std::filesystem::directory_iterator(a.out)) {
+    EXPECT_EQ(ReadFileText(entry.path()), ReadFileText(b.out / entry.path().filename())) << entry.path().filename();
+  }
+  const std::filesystem::path lost = b.out / DatasetFrameFileName(FrameKind::kDepth, 2, 2);
+  std::filesystem::remove(lost);
+  const SynthReport resumed = SynthesizeDataset(DefaultHand(), b);
+  EXPECT_EQ(resumed.frames_written, 1);
+  EXPECT_EQ(ReadFileText(lost), ReadFileText(a.out / lost.filename()));
+  SynthOptions other = TinyOptions(dir / "c");
+  other.seed = 12;
+  SynthesizeDataset(DefaultHand(), other);
+  EXPECT_NE(ReadFileText(other.out / "coefficients.txt"), ReadFileText(a.out / "coefficients.txt"));
+}
+
+TEST(SynthesizeDataset, BadOptionsAndUnwritableOutputAreErrors) {
+  testing::TempDir dir;
+  SynthOptions options = TinyOptions(dir / "x");
+  options.frames = 0;
+  EXPECT_THROW(SynthesizeDataset(DefaultHand(), options), Error);
+  options = TinyOptions(dir / "x");
+  options.cameras = 4;
+  EXPECT_THROW(SynthesizeDataset(DefaultHand(), options), Error);
+  testing::WriteBytes(dir / "file", "not a folder");
+  options = TinyOptions(dir / "file" / "data");
+  EXPECT_THROW(SynthesizeDataset(DefaultHand(), options), Error);
+}
+
+}  // namespace
+}  // namespace handpose

@@ -1,0 +1,81 @@
+// synth: synthetic depth datasets with full ground truth (depth, hand masks, keypoints, coefficients)
+// in handpose's NYU-compatible layout.
+//   synth --out DIR --frames N [--cameras 1|2|3] [--seed S] [--model FILE] [--sequence] [--report out.json]
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "common/run_tool.h"
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "handpose/core/dataset_layout.h"
+#include "handpose/core/depth_png.h"
+#include "handpose/core/file_io.h"
+#include "handpose/core/nyu_mat_files.h"
+#include "handpose/core/png_io.h"
+#include "handpose/synth/draw_depth_preview.h"
+#include "handpose/model/hand_model.h"
+#include "handpose/model/libhand_pose.h"
+#include "handpose/synth/synthesize_dataset.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Renders a synthetic depth dataset with ground truth (NYU-compatible layout).", "synth"};
+  handpose::SynthOptions options;
+  std::string out, model_path, report_path, poses_dir;
+  app.add_option("--out", out, "Output dataset folder")->required();
+  app.add_option("--frames", options.frames, "Frames to render")->capture_default_str();
+  app.add_option("--cameras", options.cameras, "Cameras (1-3, 45 degrees apart)")->check(CLI::Range(1, 3))->capture_default_str();
+  app.add_option("--seed", options.seed, "Seed of every random step (same seed, same files)")->capture_default_str();
+  app.add_option("--model", model_path, "Hand model (default: the embedded default hand; LibHand .dae works)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--named-poses", poses_dir, "Folder of LibHand pose files (*.yml) to pass through");
+  app.add_flag("--sequence", options.sequence, "Smooth motion (for fitting) instead of independent poses (for training)");
+  app.add_flag("--zero-background", options.sensor.zero_background, "Zero every non-hand pixel");
+  app.add_option("--report", report_path, "Write a JSON summary");
+  std::string preview_path;
+  app.add_option("--preview", preview_path, "Also write a PNG of frame 1 (every camera side by side) with its keypoints");
+  return handpose::RunTool(app, argc, argv, [&] {
+    options.out = out;
+    if (!poses_dir.empty()) {
+      for (const auto& entry : std::filesystem::directory_iterator(poses_dir)) {
+        if (entry.path().extension() != ".yml") continue;
+        options.poses.named_poses.push_back(
+            handpose::LibHandPoseToCoefficients(handpose::ReadLibHandPose(entry.path()), handpose::PoseCoefficients::Zero())
+                .coefficients);
+      }
+      std::sort(options.poses.named_poses.begin(), options.poses.named_poses.end(),
+                [](const auto& a, const auto& b) { return std::lexicographical_compare(a.data(), a.data() + a.size(), b.data(), b.data() + b.size()); });
+    }
+    const handpose::HandModel model =
+        handpose::LoadHandModel(model_path.empty() ? handpose::DefaultHandModelPath() : std::filesystem::path(model_path));
+    handpose::ProgressPrinter progress("synth", std::cerr, handpose::StandardErrorIsTerminal());
+    const handpose::SynthReport report = handpose::SynthesizeDataset(model, options, progress.Callback());
+    progress.Finish();
+    std::printf("%s: %d frames x %d cameras (%d written), user scale %.3f, %.0f hand pixels a frame\n", out.c_str(),
+                report.frames, report.cameras, report.frames_written, report.scale, report.mean_hand_pixels);
+    if (!preview_path.empty()) {
+      const handpose::NyuJointData joints = handpose::ReadNyuJointData(options.out / handpose::kJointDataFileName);
+      std::vector<cv::Mat> views;
+      for (int k = 1; k <= options.cameras; ++k) {
+        const cv::Mat depth = handpose::ReadDepthPng(options.out / handpose::DatasetFrameFileName(handpose::FrameKind::kDepth, k, 1));
+        char mask_name[64];
+        std::snprintf(mask_name, sizeof(mask_name), "mask_%d_%07d.png", k, 1);
+        views.push_back(handpose::DrawDepthPreview(depth, handpose::ReadPng(options.out / mask_name),
+                                                   joints.joint_uvd[static_cast<std::size_t>(k - 1)][0]));
+      }
+      cv::Mat picture, rgb;
+      cv::hconcat(views, picture);
+      cv::cvtColor(picture, rgb, cv::COLOR_BGR2RGB);
+      handpose::WritePng(preview_path, rgb);
+    }
+    if (!report_path.empty()) {
+      const nlohmann::json json = {{"frames", report.frames}, {"cameras", report.cameras},
+                                   {"frames_written", report.frames_written}, {"scale", report.scale},
+                                   {"mean_hand_pixels", report.mean_hand_pixels}};
+      handpose::WriteFileAtomically(report_path, json.dump(2) + "\n");
+    }
+  });
+}

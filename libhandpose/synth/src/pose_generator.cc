@@ -13,6 +13,8 @@ void PoseGeneratorOptions::Check() const {
   CheckInput(named_pose_probability >= 0 && named_pose_probability <= 1, "PoseGeneratorOptions",
              "named_pose_probability must lie in [0, 1]");
   CheckInput(angle_spread >= 0, "PoseGeneratorOptions", "angle_spread must be >= 0");
+  CheckInput(partly_out_of_view_probability >= 0 && partly_out_of_view_probability <= 1, "PoseGeneratorOptions",
+             "partly_out_of_view_probability must lie in [0, 1]");
   CheckInput(keyframe_interval >= 1, "PoseGeneratorOptions", "keyframe_interval must be >= 1");
 }
 
@@ -33,8 +35,20 @@ PoseCoefficients RandomHandPose(const PoseGeneratorOptions& options, const Camer
   // Position: a depth, then a pixel well inside the image, back-projected.
   const double z = rng.Uniform(options.min_depth_mm, options.max_depth_mm);
   const double margin = 0.15;
-  const double u = rng.Uniform(margin * camera.width, (1 - margin) * camera.width);
-  const double v = rng.Uniform(margin * camera.height, (1 - margin) * camera.height);
+  double u = rng.Uniform(margin * camera.width, (1 - margin) * camera.width);
+  double v = rng.Uniform(margin * camera.height, (1 - margin) * camera.height);
+  if (rng.Uniform() < options.partly_out_of_view_probability) {
+    // On one of the four borders, the hand's centre at most 5 % of the image beyond it.
+    const bool horizontal = rng.Uniform() < 0.5;
+    const bool low_side = rng.Uniform() < 0.5;
+    const double across = rng.Uniform(-0.05, 0.05);
+    const double at = low_side ? across : 1 + across;
+    if (horizontal) {
+      u = at * camera.width;
+    } else {
+      v = at * camera.height;
+    }
+  }
   pose.segment<3>(coeff::kPositionX) = UvdToXyz(camera, Eigen::Vector3d(u, v, z));
   return pose;
 }

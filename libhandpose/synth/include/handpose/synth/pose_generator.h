@@ -21,6 +21,8 @@ struct PoseGeneratorOptions {
   double named_pose_probability = 0.5;
   // Deviation of the angles around the pose they start from, as a fraction of each range.
   double angle_spread = 0.15;
+  // Probability that a pose is placed at the image border, partly out of view.
+  double partly_out_of_view_probability = 0.1;
   // Sequences: frames between keyframes (motion eases in and out between them).
   int keyframe_interval = 24;
   // Joint angles of named poses (positions and orientations are ignored).

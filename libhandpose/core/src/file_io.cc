@@ -56,39 +56,22 @@ std::vector<std::uint8_t> ReadFileBytes(const std::filesystem::path& path) {
 std::string ReadFileText(const std::filesystem::path& path) { return ReadWhole<std::string>(path); }
 
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view bytes) {
-  if (path.empty()) throw Error("cannot write a file with an empty path");
-  std::error_code ec;
-  const std::filesystem::path parent = path.has_parent_path() ? path.parent_path() : ".";
-  std::filesystem::create_directories(parent, ec);
-  if (ec) ThrowFileError(path, "cannot create folder " + parent.string() + ": " + ec.message());
-
-  const std::filesystem::path temp = TemporaryPathBeside(path.has_parent_path() ? path : "./" / path);
-  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) ThrowFileError(path, "cannot create temporary file: " + ErrnoText());
-  std::size_t written = 0;
-  while (written < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const std::string reason = ErrnoText();
-      ::close(fd);
-      ::unlink(temp.c_str());
-      ThrowFileError(path, "write failed: " + reason);
+  WriteFileThroughTemporary(path, [&](const std::filesystem::path& temporary) {
+    const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) ThrowFileError(path, "cannot create temporary file: " + ErrnoText());
+    std::size_t written = 0;
+    while (written < bytes.size()) {
+      const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) {
+        const std::string reason = ErrnoText();
+        ::close(fd);
+        ThrowFileError(path, "write failed: " + reason);
+      }
+      written += static_cast<std::size_t>(n);
     }
-    written += static_cast<std::size_t>(n);
-  }
-  const bool synced = ::fsync(fd) == 0;
-  const std::string sync_error = synced ? "" : ErrnoText();
-  if (::close(fd) != 0 || !synced) {
-    const std::string reason = synced ? ErrnoText() : sync_error;
-    ::unlink(temp.c_str());
-    ThrowFileError(path, "flush failed: " + reason);
-  }
-  if (::rename(temp.c_str(), path.c_str()) != 0) {
-    const std::string reason = ErrnoText();
-    ::unlink(temp.c_str());
-    ThrowFileError(path, "cannot replace file: " + reason);
-  }
+    if (::close(fd) != 0) ThrowFileError(path, "write failed: " + ErrnoText());
+  });
 }
 
 void WriteFileAtomically(const std::filesystem::path& path, const std::vector<std::uint8_t>& bytes) {

@@ -43,15 +43,7 @@ std::vector<Eigen::Vector3d> HandModel::KeypointPositions(const PoseCoefficients
 void HandModel::PoseMesh(const PoseCoefficients& coefficients, double scale, Eigen::Matrix3Xf& positions,
                          PoseWorkspace& workspace) const {
   rig_.Pose(coefficients.data(), scale, workspace.joints);
-  workspace.skinning.resize(workspace.joints.size());
-  for (std::size_t j = 0; j < workspace.joints.size(); ++j) {
-    const Joint& joint = mesh_.skeleton.joint(static_cast<int>(j));
-    const RigidTransform<double>& global = workspace.joints[j];
-    Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
-    m.topLeftCorner<3, 3>() = global.linear * joint.inverse_bind.linear();
-    m.topRightCorner<3, 1>() = global.linear * joint.inverse_bind.translation() + global.translation;
-    workspace.skinning[j] = m.cast<float>();
-  }
+  ComputeSkinningMatrices(mesh_.skeleton, workspace.joints, workspace.skinning);
   skinning_.Skin(workspace.skinning, positions);
 }
 

@@ -11,6 +11,19 @@ void ComputeSkinningMatrices(const Skeleton& skeleton, const std::vector<Eigen::
   }
 }
 
+void ComputeSkinningMatrices(const Skeleton& skeleton, const std::vector<RigidTransform<double>>& global,
+                             std::vector<SkinningMatrix>& skinning) {
+  skinning.resize(static_cast<std::size_t>(skeleton.size()));
+  for (int j = 0; j < skeleton.size(); ++j) {
+    const Joint& joint = skeleton.joint(j);
+    const RigidTransform<double>& g = global[static_cast<std::size_t>(j)];
+    Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+    m.topLeftCorner<3, 3>() = g.linear * joint.inverse_bind.linear();
+    m.topRightCorner<3, 1>() = g.linear * joint.inverse_bind.translation() + g.translation;
+    skinning[static_cast<std::size_t>(j)] = m.cast<float>();
+  }
+}
+
 LinearBlendSkinning::LinearBlendSkinning(const SkinnedMesh& mesh) : rest_(4, mesh.vertex_count()) {
   rest_.topRows<3>() = RestPositions(mesh);
   rest_.row(3).setOnes();

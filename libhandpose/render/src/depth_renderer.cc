@@ -163,6 +163,7 @@ struct DepthRenderer::State {
   int tiles_used = 0;
   std::vector<float> bone_data;
   std::vector<RigidTransform<double>> joints;
+  std::vector<SkinningMatrix> skinning;
   // The CPU skinning path: the 4-influence model, per-pose workspaces and the vertex buffer.
   bool cpu_skinning = false;
   std::unique_ptr<HandModel> limited;
@@ -325,21 +326,15 @@ void DepthRenderer::RenderTiles(std::span<const PoseCoefficients> poses, double 
     glBufferSubData(GL_SHADER_STORAGE_BUFFER, 0, static_cast<GLsizeiptr>(s.skinned.size() * sizeof(float)), s.skinned.data());
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, s.skinned_buffer);
   } else {
-    // Skinning matrices of every pose, column by column, one texture row a pose.
-    const SkinnedMesh& mesh = s.model->mesh();
-    s.bone_data.assign(static_cast<std::size_t>(poses.size()) * static_cast<std::size_t>(s.joint_count) * 16, 0.0f);
+    // Skinning matrices of every pose (column-major 4x4, as GLSL reads them), one texture row a pose.
+    const std::size_t floats_per_pose = static_cast<std::size_t>(s.joint_count) * 16;
+    s.bone_data.resize(poses.size() * floats_per_pose);
     for (std::size_t p = 0; p < poses.size(); ++p) {
       s.model->rig().Pose(poses[p].data(), scale, s.joints);
+      ComputeSkinningMatrices(s.model->mesh().skeleton, s.joints, s.skinning);
       for (int j = 0; j < s.joint_count; ++j) {
-        const Joint& joint = mesh.skeleton.joint(j);
-        const RigidTransform<double>& global = s.joints[static_cast<std::size_t>(j)];
-        Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
-        m.topLeftCorner<3, 3>() = (global.linear * joint.inverse_bind.linear()).cast<float>();
-        m.topRightCorner<3, 1>() = (global.linear * joint.inverse_bind.translation() + global.translation).cast<float>();
-        float* out = &s.bone_data[(p * static_cast<std::size_t>(s.joint_count) + static_cast<std::size_t>(j)) * 16];
-        for (int c = 0; c < 4; ++c) {
-          for (int r = 0; r < 4; ++r) out[4 * c + r] = m(r, c);
-        }
+        const SkinningMatrix& m = s.skinning[static_cast<std::size_t>(j)];
+        std::copy(m.data(), m.data() + 16, s.bone_data.begin() + static_cast<std::ptrdiff_t>(p * floats_per_pose + 16 * static_cast<std::size_t>(j)));
       }
     }
     glBindTexture(GL_TEXTURE_2D, s.bone_texture);

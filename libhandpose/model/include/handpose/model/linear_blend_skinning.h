@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "handpose/model/hand_rig.h"
 #include "handpose/model/skinned_mesh.h"
 
 namespace handpose {
@@ -18,6 +19,10 @@ using SkinningMatrix = Eigen::Matrix4f;
 
 // M_j = global[j] * inverse_bind_j for every joint.
 void ComputeSkinningMatrices(const Skeleton& skeleton, const std::vector<Eigen::Affine3d>& global,
+                             std::vector<SkinningMatrix>& skinning);
+
+// The same from the rig's transforms (hand_rig.h): skinning[j] = global[j] * inverse_bind_j.
+void ComputeSkinningMatrices(const Skeleton& skeleton, const std::vector<RigidTransform<double>>& global,
                              std::vector<SkinningMatrix>& skinning);
 
 class LinearBlendSkinning {

@@ -1,0 +1,66 @@
+// A randomized decision forest that labels depth pixels hand or background (paper section 3).
+// Each tree is a flat array of nodes (children by index, depth-first), compact and cache friendly;
+// a leaf holds P(hand). The forest's answer is the mean over trees.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core/mat.hpp>
+
+#include "handpose/core/parallel_for.h"
+#include "handpose/forest/depth_feature.h"
+
+namespace handpose {
+
+struct ForestNode {
+  DepthFeature feature;
+  // Children of a split node; -1 for a leaf.
+  std::int32_t left = -1;
+  std::int32_t right = -1;
+  // P(hand) of the training pixels that reached the node (the answer at a leaf).
+  float hand_probability = 0;
+
+  bool is_leaf() const { return left < 0; }
+};
+
+struct DecisionTree {
+  std::vector<ForestNode> nodes;  // nodes[0] is the root
+
+  // P(hand) at pixel (u, v), whose depth d > 0.
+  float Classify(const cv::Mat& depth, int u, int v, float d) const;
+  int Height() const;
+};
+
+struct ForestInferenceOptions {
+  // Evaluate every stride-th pixel in both directions and upsample (the published code used 4).
+  int stride = 1;
+  ParallelOptions parallel;
+
+  void Check() const;
+};
+
+class DecisionForest {
+ public:
+  DecisionForest() = default;
+  explicit DecisionForest(std::vector<DecisionTree> trees) : trees_(std::move(trees)) {}
+
+  const std::vector<DecisionTree>& trees() const { return trees_; }
+  void AddTree(DecisionTree tree) { trees_.push_back(std::move(tree)); }
+
+  // CV_32FC1 P(hand) of every pixel of a CV_16UC1 depth image (0 where there is no depth).
+  cv::Mat HandProbability(const cv::Mat& depth, const ForestInferenceOptions& options = {}) const;
+
+ private:
+  std::vector<DecisionTree> trees_;
+};
+
+// Forest files: versioned binary (kind "forest"), metadata = training settings; docs/formats.md.
+inline constexpr int kForestFileVersion = 1;
+void WriteForestFile(const std::filesystem::path& path, const DecisionForest& forest, const nlohmann::json& settings);
+// The forest and the settings it was trained with.
+DecisionForest ReadForestFile(const std::filesystem::path& path, nlohmann::json* settings = nullptr);
+
+}  // namespace handpose

@@ -1,0 +1,67 @@
+// The weak learners of the per-pixel hand/background forest (paper section 3, after Shotton et al.
+// 2011). At pixel x = (u, v) with depth d = I(x):
+//   depth difference:  f = I(x + o1 / d) - I(x)
+//   two offsets:       f = I(x + o1 / d) - I(x + o2 / d)
+// with offsets o in pixel-millimetres, so that they shrink with distance and the feature is depth
+// invariant; the learner sends x left when f < threshold. Reads outside the image or at missing depth
+// (0) return kBackgroundDepthMm, a large constant, so that the hand's silhouette is a strong feature.
+// Offsets and thresholds are drawn from discrete sets linear in log space (both signs): the paper
+// stresses that a large dynamic range of offsets matters.
+#pragma once
+
+#include <cstdint>
+
+#include <opencv2/core/mat.hpp>
+
+#include "handpose/core/random.h"
+
+namespace handpose {
+
+inline constexpr float kBackgroundDepthMm = 10000.0f;
+
+enum class FeatureKind : std::uint8_t { kDepthDifference = 0, kTwoOffsets = 1 };
+
+struct DepthFeature {
+  FeatureKind kind = FeatureKind::kDepthDifference;
+  float du1 = 0, dv1 = 0;  // pixel * mm
+  float du2 = 0, dv2 = 0;  // pixel * mm (two-offset features only)
+  float threshold = 0;     // mm
+};
+
+// I at (u, v) with the background rule above.
+inline float DepthOrBackground(const cv::Mat& depth, int u, int v) {
+  if (u < 0 || v < 0 || u >= depth.cols || v >= depth.rows) return kBackgroundDepthMm;
+  const std::uint16_t d = depth.ptr<std::uint16_t>(v)[u];
+  return d == 0 ? kBackgroundDepthMm : static_cast<float>(d);
+}
+
+// The response f at pixel (u, v), whose depth d > 0 (the caller only classifies pixels with depth).
+inline float FeatureResponse(const DepthFeature& feature, const cv::Mat& depth, int u, int v, float d) {
+  const float inverse = 1.0f / d;
+  const float first = DepthOrBackground(depth, u + static_cast<int>(feature.du1 * inverse + (feature.du1 >= 0 ? 0.5f : -0.5f)),
+                                        v + static_cast<int>(feature.dv1 * inverse + (feature.dv1 >= 0 ? 0.5f : -0.5f)));
+  if (feature.kind == FeatureKind::kDepthDifference) return first - d;
+  const float second = DepthOrBackground(depth, u + static_cast<int>(feature.du2 * inverse + (feature.du2 >= 0 ? 0.5f : -0.5f)),
+                                         v + static_cast<int>(feature.dv2 * inverse + (feature.dv2 >= 0 ? 0.5f : -0.5f)));
+  return first - second;
+}
+
+struct FeatureSamplingOptions {
+  // Offset magnitudes (pixel * mm): at 1 m, 1 to 150 pixels.
+  float min_offset = 1000;
+  float max_offset = 150000;
+  int offset_levels = 32;
+  // Threshold magnitudes (mm), plus zero.
+  float min_threshold = 2;
+  float max_threshold = 600;
+  int threshold_levels = 24;
+  // Share of two-offset features (the rest are depth differences).
+  double two_offset_share = 0.5;
+
+  void Check() const;
+};
+
+// A random feature from the discrete log-spaced sets.
+DepthFeature SampleDepthFeature(const FeatureSamplingOptions& options, Rng& rng);
+
+}  // namespace handpose

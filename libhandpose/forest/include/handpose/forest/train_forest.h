@@ -1,0 +1,59 @@
+// Training the hand/background forest (paper section 3): every tree sees its own bootstrap of the
+// training images, from which a balanced sample of hand and background pixels is drawn; nodes are
+// split by the best of `candidates` random features by information gain (Shannon entropy over the
+// two labels), until max_height or too few pixels. The candidates of a node are scored in parallel;
+// every random draw comes from a stream of (seed, tree, node), so a tree is the same for any thread
+// count, and tree k does not depend on trees before it — which makes resuming after an interruption
+// exact.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core/mat.hpp>
+
+#include "handpose/core/parallel_for.h"
+#include "handpose/core/progress.h"
+#include "handpose/forest/decision_forest.h"
+
+namespace handpose {
+
+struct ForestTrainingImage {
+  cv::Mat depth;  // CV_16UC1 mm, 0 = no reading
+  cv::Mat mask;   // CV_8UC1, non-zero = hand
+};
+
+struct ForestTrainingOptions {
+  int trees = 4;
+  int max_height = 25;
+  // Random features scored at every node (the paper: 10,000).
+  int candidates = 10000;
+  // Pixels drawn per image and class (hand, background), fewer where an image has fewer.
+  int pixels_per_class = 500;
+  // A node with fewer training pixels becomes a leaf.
+  int min_samples = 10;
+  std::uint64_t seed = 1;
+  FeatureSamplingOptions features;
+  ParallelOptions parallel;
+
+  void Check() const;
+  // The settings as JSON (stored in the forest file; a checkpoint resumes only with equal settings).
+  nlohmann::json ToJson() const;
+};
+
+// Information gain of a split: H(parent) - sum_side n_side / n H(side), over [background, hand] counts.
+double InformationGain(const std::array<double, 2>& left, const std::array<double, 2>& right);
+
+// Tree number tree_index (0-based) of a forest trained with options.
+DecisionTree TrainDecisionTree(const std::vector<ForestTrainingImage>& images, const ForestTrainingOptions& options,
+                               int tree_index);
+
+// The whole forest. With a checkpoint path, the forest is written there (atomically) after every tree,
+// and a run that finds a checkpoint trained with the same settings continues from it.
+DecisionForest TrainDecisionForest(const std::vector<ForestTrainingImage>& images, const ForestTrainingOptions& options,
+                                   const std::filesystem::path& checkpoint = {}, const ProgressCallback& progress = {});
+
+}  // namespace handpose

@@ -1,0 +1,127 @@
+#include "handpose/forest/train_forest.h"
+
+#include <gtest/gtest.h>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "handpose/core/error.h"
+#include "handpose/core/file_io.h"
+#include "testing/temp_dir.h"
+
+namespace handpose {
+namespace {
+
+// A toy scene: a wall at 1500 mm, a "hand" disc at 600-700 mm and a "body" block at 1100 mm.
+std::vector<ForestTrainingImage> ToyImages(int count, std::uint64_t seed) {
+  Rng rng(seed);
+  std::vector<ForestTrainingImage> images;
+  for (int i = 0; i < count; ++i) {
+    ForestTrainingImage image{cv::Mat(60, 80, CV_16UC1, cv::Scalar(1500)), cv::Mat(60, 80, CV_8UC1, cv::Scalar(0))};
+    const cv::Point body(static_cast<int>(rng.Uniform(10, 70)), static_cast<int>(rng.Uniform(10, 50)));
+    cv::rectangle(image.depth, cv::Rect(body.x - 10, body.y - 20, 20, 40), cv::Scalar(1100), cv::FILLED);
+    const cv::Point centre(static_cast<int>(rng.Uniform(15, 65)), static_cast<int>(rng.Uniform(15, 45)));
+    const int radius = static_cast<int>(rng.Uniform(5, 9));
+    cv::circle(image.depth, centre, radius, cv::Scalar(rng.Uniform(600, 700)), cv::FILLED);
+    cv::circle(image.mask, centre, radius, cv::Scalar(255), cv::FILLED);
+    image.depth.rowRange(0, 3).setTo(0);  // a band of missing depth
+    images.push_back(image);
+  }
+  return images;
+}
+
+ForestTrainingOptions SmallOptions() {
+  ForestTrainingOptions options;
+  options.trees = 2;
+  options.max_height = 10;
+  options.candidates = 200;
+  options.pixels_per_class = 60;
+  options.features.min_offset = 500;
+  options.features.max_offset = 20000;
+  return options;
+}
+
+double ErrorRatio(const DecisionForest& forest, const std::vector<ForestTrainingImage>& images) {
+  double wrong = 0, hand = 0;
+  for (const ForestTrainingImage& image : images) {
+    const cv::Mat probability = forest.HandProbability(image.depth);
+    const cv::Mat predicted = (probability > 0.5) & (image.depth > 0);
+    const cv::Mat truth = (image.mask > 0) & (image.depth > 0);
+    wrong += cv::countNonZero(predicted != truth);
+    hand += cv::countNonZero(truth);
+  }
+  return wrong / hand;
+}
+
+TEST(TrainForest, ATinyForestLearnsASeparableToyScene) {
+  const DecisionForest forest = TrainDecisionForest(ToyImages(20, 1), SmallOptions());
+  EXPECT_EQ(forest.trees().size(), 2u);
+  EXPECT_LT(ErrorRatio(forest, ToyImages(10, 99)), 0.01) << "held-out toy images";
+  const cv::Mat strided = forest.HandProbability(ToyImages(1, 5)[0].depth, {2, {}});
+  EXPECT_EQ(strided.size(), cv::Size(80, 60));
+}
+
+TEST(TrainForest, TheSameForestForOneAndTwoThreads) {
+  ForestTrainingOptions options = SmallOptions();
+  options.parallel.num_threads = 1;
+  const DecisionTree one = TrainDecisionTree(ToyImages(8, 2), options, 1);
+  options.parallel.num_threads = 2;
+  const DecisionTree two = TrainDecisionTree(ToyImages(8, 2), options, 1);
+  ASSERT_EQ(one.nodes.size(), two.nodes.size());
+  for (std::size_t n = 0; n < one.nodes.size(); ++n) {
+    EXPECT_EQ(one.nodes[n].feature.du1, two.nodes[n].feature.du1);
+    EXPECT_EQ(one.nodes[n].feature.threshold, two.nodes[n].feature.threshold);
+    EXPECT_EQ(one.nodes[n].hand_probability, two.nodes[n].hand_probability);
+  }
+}
+
+TEST(ForestFile, RoundTripAndDamagedFiles) {
+  testing::TempDir dir;
+  const DecisionForest forest = TrainDecisionForest(ToyImages(6, 3), SmallOptions());
+  WriteForestFile(dir / "forest.bin", forest, SmallOptions().ToJson());
+  nlohmann::json settings;
+  const DecisionForest read = ReadForestFile(dir / "forest.bin", &settings);
+  EXPECT_EQ(settings["candidates"], 200);
+  EXPECT_EQ(settings["trees"], 2);
+  const cv::Mat depth = ToyImages(1, 8)[0].depth;
+  EXPECT_EQ(cv::norm(forest.HandProbability(depth), read.HandProbability(depth), cv::NORM_INF), 0.0);
+  const std::size_t size = std::filesystem::file_size(dir / "forest.bin");
+  for (std::size_t cut : {std::size_t{5}, size / 2, size - 1}) {
+    testing::WriteTruncatedCopy(dir / "forest.bin", dir / "cut.bin", cut);
+    EXPECT_THROW(ReadForestFile(dir / "cut.bin"), Error) << cut;
+  }
+  EXPECT_THROW(ReadForestFile(dir / "missing.bin"), Error);
+}
+
+TEST(TrainForest, AResumedTrainingGivesTheSameForest) {
+  testing::TempDir dir;
+  const auto images = ToyImages(8, 4);
+  ForestTrainingOptions options = SmallOptions();
+  options.trees = 3;
+  const DecisionForest straight = TrainDecisionForest(images, options);
+  // An interrupted run: a checkpoint holding only the first tree.
+  WriteForestFile(dir / "checkpoint.bin", DecisionForest({straight.trees()[0]}), options.ToJson());
+  const DecisionForest resumed = TrainDecisionForest(images, options, dir / "checkpoint.bin");
+  ASSERT_EQ(resumed.trees().size(), 3u);
+  const cv::Mat depth = ToyImages(1, 6)[0].depth;
+  EXPECT_EQ(cv::norm(straight.HandProbability(depth), resumed.HandProbability(depth), cv::NORM_INF), 0.0);
+  EXPECT_EQ(ReadForestFile(dir / "checkpoint.bin").trees().size(), 3u) << "the checkpoint holds every tree at the end";
+  // A checkpoint of other settings is refused rather than mixed in.
+  ForestTrainingOptions other = options;
+  other.candidates = 50;
+  EXPECT_THROW(TrainDecisionForest(images, other, dir / "checkpoint.bin"), Error);
+}
+
+TEST(TrainForest, RejectsBadInput) {
+  EXPECT_THROW(TrainDecisionTree({}, SmallOptions(), 0), Error);
+  std::vector<ForestTrainingImage> wrong = {{cv::Mat(4, 4, CV_32FC1), cv::Mat(4, 4, CV_8UC1)}};
+  EXPECT_THROW(TrainDecisionTree(wrong, SmallOptions(), 0), Error);
+  std::vector<ForestTrainingImage> empty = {{cv::Mat(4, 4, CV_16UC1, cv::Scalar(0)), cv::Mat(4, 4, CV_8UC1, cv::Scalar(0))}};
+  EXPECT_THROW(TrainDecisionTree(empty, SmallOptions(), 0), Error);
+  ForestTrainingOptions options = SmallOptions();
+  options.trees = 0;
+  EXPECT_THROW(options.Check(), Error);
+}
+
+}  // namespace
+}  // namespace handpose

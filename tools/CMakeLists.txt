@@ -9,3 +9,4 @@ handpose_add_tool(NAME evaluate SOURCES evaluate/main.cc DEPS handpose::eval han
 handpose_add_tool(NAME hand-model SOURCES hand_model/main.cc DEPS handpose::model handpose_tool_common)
 handpose_add_tool(NAME make-hand-model SOURCES make_hand_model/main.cc DEPS handpose::model handpose_tool_common)
 handpose_add_tool(NAME synth SOURCES synth/main.cc DEPS handpose::synth handpose_tool_common opencv_imgproc)
+handpose_add_tool(NAME train-forest SOURCES train_forest/main.cc DEPS handpose::forest handpose_tool_common)

@@ -14,6 +14,9 @@ struct Sample {
   std::int32_t image;
   std::int16_t u, v;
   float depth;
+  // How many pixels of its image and class this sample stands for: classes are sampled evenly for
+  // variety, and weighted back to their real frequencies so that leaves hold the true P(hand).
+  float weight;
   std::uint8_t hand;
 };
 
@@ -55,7 +58,8 @@ std::vector<Sample> DrawSamples(const std::vector<ForestTrainingImage>& images, 
         std::swap(candidates[i], candidates[i + rng.UniformIndex(candidates.size() - i)]);
         const auto [u, v] = candidates[i];
         samples.push_back({index, static_cast<std::int16_t>(u), static_cast<std::int16_t>(v),
-                           static_cast<float>(image.depth.ptr<std::uint16_t>(v)[u]), static_cast<std::uint8_t>(label)});
+                           static_cast<float>(image.depth.ptr<std::uint16_t>(v)[u]),
+                           static_cast<float>(candidates.size()) / static_cast<float>(take), static_cast<std::uint8_t>(label)});
       }
     }
   }
@@ -120,8 +124,8 @@ DecisionTree TrainDecisionTree(const std::vector<ForestTrainingImage>& images, c
     stack.pop_back();
     const std::size_t n = pending.end - pending.begin;
     std::array<double, 2> counts = {0, 0};
-    for (std::size_t i = pending.begin; i < pending.end; ++i) counts[samples[i].hand] += 1;
-    tree.nodes[pending.node].hand_probability = static_cast<float>(counts[1] / static_cast<double>(n));
+    for (std::size_t i = pending.begin; i < pending.end; ++i) counts[samples[i].hand] += samples[i].weight;
+    tree.nodes[pending.node].hand_probability = static_cast<float>(counts[1] / (counts[0] + counts[1]));
     if (pending.height >= options.max_height || n < static_cast<std::size_t>(options.min_samples) || counts[0] == 0 ||
         counts[1] == 0) {
       continue;  // a leaf
@@ -137,7 +141,7 @@ DecisionTree TrainDecisionTree(const std::vector<ForestTrainingImage>& images, c
             for (std::size_t i = pending.begin; i < pending.end; ++i) {
               const Sample& s = samples[i];
               const float response = FeatureResponse(feature, images[static_cast<std::size_t>(s.image)].depth, s.u, s.v, s.depth);
-              (response < feature.threshold ? left : right)[s.hand] += 1;
+              (response < feature.threshold ? left : right)[s.hand] += s.weight;
             }
             gains[static_cast<std::size_t>(c)] = (left[0] + left[1] > 0 && right[0] + right[1] > 0) ? InformationGain(left, right) : -1;
           }

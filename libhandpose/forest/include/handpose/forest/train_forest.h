@@ -1,5 +1,6 @@
 // Training the hand/background forest (paper section 3): every tree sees its own bootstrap of the
-// training images, from which a balanced sample of hand and background pixels is drawn; nodes are
+// training images, from which a balanced sample of hand and background pixels is drawn (and weighted
+// back to the classes' real frequencies, so that leaves hold calibrated P(hand)); nodes are
 // split by the best of `candidates` random features by information gain (Shannon entropy over the
 // two labels), until max_height or too few pixels. The candidates of a node are scored in parallel;
 // every random draw comes from a stream of (seed, tree, node), so a tree is the same for any thread

@@ -43,6 +43,20 @@ cv::Mat RenderHand(DepthRenderer& renderer, const PoseCoefficients& pose, double
   return renderer.ReadTiles();
 }
 
+// Removes from the hand mask the pixels past the wrist: the model's forearm stub is the arm's, not
+// the hand's (the NYU labels and the paper's masks end at the wrist). wrist and forearm (pointing
+// away from the hand) are in this camera's frame.
+void CutMaskAtWrist(cv::Mat& hand_mask, const cv::Mat& depth, const CameraIntrinsics& camera, const Eigen::Vector3d& wrist,
+                    const Eigen::Vector3d& forearm) {
+  for (int v = 0; v < depth.rows; ++v) {
+    for (int u = 0; u < depth.cols; ++u) {
+      if (!hand_mask.at<std::uint8_t>(v, u)) continue;
+      const Eigen::Vector3d p = UvdToXyz(camera, Eigen::Vector3d(u, v, depth.at<float>(v, u)));
+      if ((p - wrist).dot(forearm) > 0) hand_mask.at<std::uint8_t>(v, u) = 0;
+    }
+  }
+}
+
 // The nearer of two depth maps (0 = nothing), and where the first one wins.
 cv::Mat Composite(const cv::Mat& hand, const cv::Mat& scene, cv::Mat& hand_mask) {
   cv::Mat depth = scene.clone();
@@ -163,6 +177,7 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
       cv::Mat hand_mask;
       const cv::Mat truth = Composite(RenderHand(renderer, pose, report.scale, camera, camera_from_world),
                                       RaycastScene(scene, camera.intrinsics, camera_from_world), hand_mask);
+      CutMaskAtWrist(hand_mask, truth, camera.intrinsics, camera_from_world * wrist, camera_from_world.linear() * forearm);
       const Eigen::Isometry3d projector_from_world = projector_offset * camera_from_world;
       cv::Mat unused_mask;
       const cv::Mat projector = Composite(RenderHand(renderer, pose, report.scale, camera, projector_from_world),

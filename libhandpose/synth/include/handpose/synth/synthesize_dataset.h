@@ -1,6 +1,6 @@
 // Writes a synthetic dataset with full ground truth in handpose's dataset layout (NYU-compatible
 // names, docs/formats.md "Synthetic dataset"): for each frame and camera a depth PNG (NYU packed) and
-// a hand mask PNG, joint_data.mat with the 36 keypoints of every camera in uvd and xyz,
+// a hand mask PNG (the hand up to the wrist: the model's forearm stub counts as arm), joint_data.mat with the 36 keypoints of every camera in uvd and xyz,
 // coefficients.txt with the 42 coefficients of every frame, cameras.json and manifest.json.
 //
 // One user per dataset (a per-user scale and finger lengths drawn from the seed), in a random room

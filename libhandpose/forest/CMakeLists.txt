@@ -1,5 +1,6 @@
 handpose_add_module(NAME forest
   SOURCES
+    src/clean_hand_mask.cc
     src/decision_forest.cc
     src/depth_feature.cc
     src/segmentation_dataset.cc

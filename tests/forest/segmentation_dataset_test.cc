@@ -1,8 +1,10 @@
 #include "handpose/forest/segmentation_dataset.h"
+#include "handpose/forest/clean_hand_mask.h"
 
 #include <gtest/gtest.h>
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "handpose/core/depth_png.h"
 #include "handpose/core/error.h"
@@ -41,6 +43,30 @@ TEST(SegmentationDataset, LoadsPairsInOrderAndCountsErrorsThePapersWay) {
   EXPECT_THROW(LoadSegmentationDataset(dir / "none"), Error);
   testing::TempDir empty;
   EXPECT_THROW(LoadSegmentationDataset(empty.path()), Error);
+}
+
+}  // namespace
+}  // namespace handpose
+
+namespace handpose {
+namespace {
+
+TEST(CleanHandMask, DropsSpecksKeepsTheHandAndRecoversItsBorder) {
+  cv::Mat depth(60, 80, CV_16UC1, cv::Scalar(1500));
+  cv::Mat probability(60, 80, CV_32FC1, cv::Scalar(0.05));
+  cv::rectangle(depth, cv::Rect(20, 15, 20, 25), cv::Scalar(700), cv::FILLED);       // the hand
+  cv::rectangle(probability, cv::Rect(22, 17, 16, 21), cv::Scalar(0.9), cv::FILLED);  // found, less its border
+  cv::rectangle(probability, cv::Rect(20, 15, 20, 25), cv::Scalar(0.3), 2);           // the border: weak
+  probability(cv::Rect(60, 40, 2, 2)).setTo(0.95);                                    // a speck of false positive
+  cv::rectangle(probability, cv::Rect(50, 5, 12, 12), cv::Scalar(0.9), cv::FILLED);  // a smaller false blob
+  const cv::Mat mask = CleanHandMask(probability, depth, {0.5f, 3, 1, 20, 15, 0.2f});
+  EXPECT_EQ(mask.at<std::uint8_t>(41, 61), 0) << "speck removed";
+  EXPECT_EQ(mask.at<std::uint8_t>(10, 55), 0) << "only the largest blob kept";
+  EXPECT_EQ(mask.at<std::uint8_t>(25, 30), 255);
+  EXPECT_EQ(mask.at<std::uint8_t>(15, 20), 255) << "the border grown back by depth";
+  EXPECT_EQ(mask.at<std::uint8_t>(14, 20), 0) << "not past the depth edge";
+  EXPECT_EQ(cv::countNonZero(mask), 20 * 25);
+  EXPECT_THROW(CleanHandMask(probability, depth, {0.5f, 4, 1, 20, 15, 0.2f}), Error);
 }
 
 }  // namespace

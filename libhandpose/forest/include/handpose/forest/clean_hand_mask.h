@@ -1,0 +1,29 @@
+// Turns the forest's per-pixel P(hand) into a clean hand mask, as the paper does: threshold, a median
+// filter against isolated false positives, connected components keeping the largest blob(s), and a
+// depth-sensitive flood fill that grows the kept blobs into neighbouring pixels of continuous depth
+// whose P(hand) is at least moderate (recovering the hand's borders that the threshold cut).
+#pragma once
+
+#include <opencv2/core/mat.hpp>
+
+namespace handpose {
+
+struct HandMaskOptions {
+  float threshold = 0.5f;
+  // Median filter aperture (odd; 1 = none).
+  int median_size = 5;
+  // Blobs kept, largest first, and the smallest size a kept blob may have (pixels at 640x480).
+  int max_blobs = 1;
+  int min_blob_pixels = 150;
+  // Flood fill: neighbours join when their depth differs by less than this (mm) and their P(hand) is
+  // at least flood_threshold.
+  float flood_depth_step_mm = 15;
+  float flood_threshold = 0.2f;
+
+  void Check() const;
+};
+
+// probability: CV_32FC1; depth: CV_16UC1 of the same size. Returns CV_8UC1, 255 = hand.
+cv::Mat CleanHandMask(const cv::Mat& probability, const cv::Mat& depth, const HandMaskOptions& options = {});
+
+}  // namespace handpose

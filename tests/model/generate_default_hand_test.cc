@@ -15,11 +15,6 @@
 namespace handpose {
 namespace {
 
-const HandModel& DefaultHand() {
-  static const HandModel model = LoadHandModel(DefaultHandModelPath());
-  return model;
-}
-
 PoseCoefficients RandomPose(Rng& rng) {
   PoseCoefficients pose = PoseCoefficients::Zero();
   pose.segment<3>(coeff::kPositionX) << rng.Uniform(-100, 100), rng.Uniform(-100, 100), rng.Uniform(400, 900);
@@ -32,7 +27,7 @@ PoseCoefficients RandomPose(Rng& rng) {
 }
 
 TEST(DefaultHand, HasLibHandsSkeletonKeypointsAndThePapersFaceCount) {
-  const HandModel& model = DefaultHand();
+  const HandModel& model = testing::DefaultHandModel();
   const SkinnedMesh& mesh = model.mesh();
   // A closed triangle mesh has an even number of faces (F = 2V - 4 for a sphere), so the paper's 3,381
   // (LibHand's count, one face a quad) is met to within one.
@@ -53,7 +48,7 @@ TEST(DefaultHand, HasLibHandsSkeletonKeypointsAndThePapersFaceCount) {
 
 TEST(DefaultHand, TheShippedFileIsWhatTheGeneratorMakes) {
   const HandModel generated = GenerateDefaultHand();
-  const HandModel& shipped = DefaultHand();
+  const HandModel& shipped = testing::DefaultHandModel();
   ASSERT_EQ(generated.mesh().vertex_count(), shipped.mesh().vertex_count()) << "rerun make-hand-model --out data/default_hand.hand";
   EXPECT_EQ(RestPositions(generated.mesh()), RestPositions(shipped.mesh()));
   EXPECT_EQ(Triangles(generated.mesh()), Triangles(shipped.mesh()));
@@ -62,7 +57,7 @@ TEST(DefaultHand, TheShippedFileIsWhatTheGeneratorMakes) {
 TEST(DefaultHand, AcceptsTheSameCoefficientsAsLibHand) {
   const HandModel* libhand = testing::LibHandRightModel();
   if (!libhand) GTEST_SKIP() << testing::MissingSharedData(testing::kLibHandRightModel);
-  const HandModel& model = DefaultHand();
+  const HandModel& model = testing::DefaultHandModel();
   Rng rng(2014);
   for (int trial = 0; trial < 20; ++trial) {
     const PoseCoefficients pose = RandomPose(rng);
@@ -86,7 +81,7 @@ TEST(DefaultHand, FitsNyuLabelsLikeLibHand) {
   const char* labels_name = "nyu/nyu_test_groundtruth_label_0001-2000.txt";
   const auto labels_path = testing::SharedDataFile(labels_name);
   if (!labels_path) GTEST_SKIP() << testing::MissingSharedData(labels_name);
-  const HandModel& model = DefaultHand();
+  const HandModel& model = testing::DefaultHandModel();
   const JointFrames labels = ReadJointsText(*labels_path);
   std::vector<std::vector<KeypointTarget>> sequence;
   for (int f = 0; f < 20; ++f) sequence.push_back(NyuEvaluationTargets(model, labels[static_cast<std::size_t>(f * 97)], NyuCameraIntrinsics()));

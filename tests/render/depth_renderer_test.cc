@@ -15,11 +15,6 @@
 namespace handpose {
 namespace {
 
-const HandModel& DefaultHand() {
-  static const HandModel model = LoadHandModel(DefaultHandModelPath());
-  return model;
-}
-
 PoseCoefficients SomePose(double z, int variant) {
   PoseCoefficients pose = PoseCoefficients::Zero();
   pose.segment<3>(coeff::kPositionX) << 15.0 * variant, -10, z;
@@ -40,7 +35,7 @@ cv::Mat Interior(const cv::Mat& a, const cv::Mat& b) {
 
 TEST(DepthRenderer, AgreesWithTheCpuReferenceWithinAMillimetre) {
   const EglContext context;
-  const HandModel& model = DefaultHand();
+  const HandModel& model = testing::DefaultHandModel();
   DepthRenderer renderer(context, model);
   const CameraIntrinsics camera = NyuCameraIntrinsics();
   // The GPU skins with 4 influences; the default hand has no more, so the reference uses the same mesh.
@@ -86,7 +81,7 @@ TEST(DepthRenderer, LibHandRendersLikeTheReferenceToo) {
 
 TEST(DepthRenderer, ATileHoldsTheSameDepthAsThePoseRenderedAlone) {
   const EglContext context;
-  const HandModel& model = DefaultHand();
+  const HandModel& model = testing::DefaultHandModel();
   DepthRenderer renderer(context, model);
   TileLayout layout;
   layout.camera = NyuCameraIntrinsics();
@@ -130,7 +125,7 @@ double CpuTileScore(const cv::Mat& tile, const cv::Mat& observed, const cv::Rect
 
 TEST(DepthRenderer, GpuScoresEqualTheCpuDataTermAndPeakAtTheTruePose) {
   const EglContext context;
-  DepthRenderer renderer(context, DefaultHand());
+  DepthRenderer renderer(context, testing::DefaultHandModel());
   const CameraIntrinsics camera = NyuCameraIntrinsics();
   const PoseCoefficients truth = SomePose(550, 1);
   const cv::Mat observed = renderer.Render(truth, 1.0, camera);
@@ -167,7 +162,7 @@ TEST(DepthRenderer, ACoarserMeshForTilesRendersNearlyTheSameDepth) {
   const EglContext context;
   DepthRendererOptions coarse_options;
   coarse_options.triangles = 1000;
-  DepthRenderer full(context, DefaultHand()), coarse(context, DefaultHand(), coarse_options);
+  DepthRenderer full(context, testing::DefaultHandModel()), coarse(context, testing::DefaultHandModel(), coarse_options);
   const PoseCoefficients pose = SomePose(600, 2);
   const cv::Mat a = full.Render(pose, 1.0, NyuCameraIntrinsics()), b = coarse.Render(pose, 1.0, NyuCameraIntrinsics());
   cv::Mat difference;
@@ -181,7 +176,7 @@ TEST(DepthRenderer, RejectsBadRequests) {
   const EglContext context;
   DepthRendererOptions four;
   four.max_poses = 4;
-  DepthRenderer renderer(context, DefaultHand(), four);
+  DepthRenderer renderer(context, testing::DefaultHandModel(), four);
   TileLayout layout;
   layout.camera = NyuCameraIntrinsics();
   std::vector<PoseCoefficients> too_many(5, SomePose(500, 0));
@@ -194,7 +189,7 @@ TEST(DepthRenderer, RejectsBadRequests) {
   EXPECT_THROW(renderer.SetObservedDepth(cv::Mat(4, 4, CV_8UC1)), Error);
   DepthRendererOptions no_poses;
   no_poses.max_poses = 0;
-  EXPECT_THROW(DepthRenderer(context, DefaultHand(), no_poses), Error);
+  EXPECT_THROW(DepthRenderer(context, testing::DefaultHandModel(), no_poses), Error);
 }
 
 }  // namespace

@@ -14,15 +14,11 @@
 #include "handpose/core/nyu_mat_files.h"
 #include "handpose/core/png_io.h"
 #include "handpose/model/pose_file.h"
+#include "testing/libhand_model.h"
 #include "testing/temp_dir.h"
 
 namespace handpose {
 namespace {
-
-const HandModel& DefaultHand() {
-  static const HandModel model = LoadHandModel(DefaultHandModelPath());
-  return model;
-}
 
 // A quarter-resolution NYU camera keeps the datasets tiny.
 SynthOptions TinyOptions(const std::filesystem::path& out) {
@@ -51,7 +47,7 @@ std::filesystem::path Mask(const std::filesystem::path& out, int camera, int fra
 TEST(SynthesizeDataset, WritesTheLayoutWithConsistentGroundTruth) {
   testing::TempDir dir;
   const SynthOptions options = TinyOptions(dir / "data");
-  const SynthReport report = SynthesizeDataset(DefaultHand(), options);
+  const SynthReport report = SynthesizeDataset(testing::DefaultHandModel(), options);
   EXPECT_EQ(report.frames_written, 6);
   for (const char* file : {"joint_data.mat", "coefficients.txt", "cameras.json", "manifest.json"}) {
     EXPECT_TRUE(std::filesystem::exists(options.out / file)) << file;
@@ -95,19 +91,19 @@ TEST(SynthesizeDataset, TheSameSeedGivesIdenticalFilesAndAResumeFillsTheGap) {
   testing::TempDir dir;
   const SynthOptions a = TinyOptions(dir / "a");
   SynthOptions b = TinyOptions(dir / "b");
-  SynthesizeDataset(DefaultHand(), a);
-  SynthesizeDataset(DefaultHand(), b);
+  SynthesizeDataset(testing::DefaultHandModel(), a);
+  SynthesizeDataset(testing::DefaultHandModel(), b);
   for (const auto& entry : std::filesystem::directory_iterator(a.out)) {
     EXPECT_EQ(ReadFileText(entry.path()), ReadFileText(b.out / entry.path().filename())) << entry.path().filename();
   }
   const std::filesystem::path lost = b.out / DatasetFrameFileName(FrameKind::kDepth, 2, 2);
   std::filesystem::remove(lost);
-  const SynthReport resumed = SynthesizeDataset(DefaultHand(), b);
+  const SynthReport resumed = SynthesizeDataset(testing::DefaultHandModel(), b);
   EXPECT_EQ(resumed.frames_written, 1);
   EXPECT_EQ(ReadFileText(lost), ReadFileText(a.out / lost.filename()));
   SynthOptions other = TinyOptions(dir / "c");
   other.seed = 12;
-  SynthesizeDataset(DefaultHand(), other);
+  SynthesizeDataset(testing::DefaultHandModel(), other);
   EXPECT_NE(ReadFileText(other.out / "coefficients.txt"), ReadFileText(a.out / "coefficients.txt"));
 }
 
@@ -115,13 +111,13 @@ TEST(SynthesizeDataset, BadOptionsAndUnwritableOutputAreErrors) {
   testing::TempDir dir;
   SynthOptions options = TinyOptions(dir / "x");
   options.frames = 0;
-  EXPECT_THROW(SynthesizeDataset(DefaultHand(), options), Error);
+  EXPECT_THROW(SynthesizeDataset(testing::DefaultHandModel(), options), Error);
   options = TinyOptions(dir / "x");
   options.cameras = 4;
-  EXPECT_THROW(SynthesizeDataset(DefaultHand(), options), Error);
+  EXPECT_THROW(SynthesizeDataset(testing::DefaultHandModel(), options), Error);
   testing::WriteBytes(dir / "file", "not a folder");
   options = TinyOptions(dir / "file" / "data");
-  EXPECT_THROW(SynthesizeDataset(DefaultHand(), options), Error);
+  EXPECT_THROW(SynthesizeDataset(testing::DefaultHandModel(), options), Error);
 }
 
 }  // namespace

@@ -15,4 +15,9 @@ const HandModel* LibHandRightModel() {
   return model.get();
 }
 
+const HandModel& DefaultHandModel() {
+  static const HandModel model = LoadHandModel(DefaultHandModelPath());
+  return model;
+}
+
 }  // namespace handpose::testing

@@ -1,5 +1,5 @@
-// The LibHand hand model from ../shared/data, loaded once per test program (loading takes ~20 ms, and
-// many model tests share it). Returns nullptr when the file is absent; tests then skip.
+// Hand models shared by the tests of a program, loaded once: LibHand's from ../shared/data (nullptr
+// when the file is absent; tests then skip) and the project's own default hand (always there).
 #pragma once
 
 #include <string>
@@ -12,5 +12,6 @@ inline constexpr const char* kLibHandRightModel = "libhand/hand_palm_parent_medi
 inline constexpr const char* kLibHandLeftModel = "libhand/hand_palm_parent_medium_wrist_dec_0.05.dae";
 
 const HandModel* LibHandRightModel();
+const HandModel& DefaultHandModel();
 
 }  // namespace handpose::testing

@@ -5,7 +5,7 @@ target_link_libraries(handpose_tool_common PUBLIC handpose::core CLI11::CLI11)
 handpose_set_warnings(handpose_tool_common)
 handpose_add_sanitizers(handpose_tool_common)
 
-handpose_add_tool(NAME evaluate SOURCES evaluate/main.cc DEPS handpose::eval handpose_tool_common)
+handpose_add_tool(NAME evaluate SOURCES evaluate/main.cc DEPS handpose::eval handpose::forest handpose_tool_common)
 handpose_add_tool(NAME hand-model SOURCES hand_model/main.cc DEPS handpose::model handpose_tool_common)
 handpose_add_tool(NAME make-hand-model SOURCES make_hand_model/main.cc DEPS handpose::model handpose_tool_common)
 handpose_add_tool(NAME synth SOURCES synth/main.cc DEPS handpose::synth handpose_tool_common opencv_imgproc)

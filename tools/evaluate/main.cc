@@ -2,14 +2,19 @@
 // stdout, an optional JSON report and an optional success-rate plot.
 //   evaluate joints --truth LABELS --pred PRED [--pred PRED2 ...] [--camera nyu|FILE]
 //                   [--plot out.png] [--report out.json]
+//   evaluate segmentation --forest forest.bin --data DIR [--report out.json] [--raw]
 #include <cstdio>
 #include <iostream>
+
+#include <opencv2/core.hpp>
 
 #include "common/run_tool.h"
 #include "handpose/core/camera_presets.h"
 #include "handpose/core/error.h"
 #include "handpose/core/file_io.h"
 #include "handpose/eval/evaluation_report.h"
+#include "handpose/forest/clean_hand_mask.h"
+#include "handpose/forest/segmentation_dataset.h"
 #include "handpose/eval/load_joint_file.h"
 #include "handpose/eval/success_plot.h"
 
@@ -37,7 +42,39 @@ int main(int argc, char** argv) {
   joints->add_option("--plot", plot_path, "Write the success-rate plot to this PNG");
   joints->add_option("--report", report_path, "Write the JSON report to this file");
 
+  CLI::App* segmentation = app.add_subcommand("segmentation", "Forest segmentation errors against ground-truth masks");
+  std::string forest_path, data_path, segmentation_report;
+  bool raw = false;
+  segmentation->add_option("--forest", forest_path, "Forest file")->required()->check(CLI::ExistingFile);
+  segmentation->add_option("--data", data_path, "Dataset with depth and mask PNGs (synth's layout)")->required()
+      ->check(CLI::ExistingDirectory);
+  segmentation->add_option("--report", segmentation_report, "Write the JSON report to this file");
+  segmentation->add_flag("--raw", raw, "Score the thresholded forest output without the mask clean-up");
+
   return handpose::RunTool(app, argc, argv, [&] {
+    if (*segmentation) {
+      const handpose::DecisionForest forest = handpose::ReadForestFile(forest_path);
+      const std::vector<handpose::ForestTrainingImage> images = handpose::LoadSegmentationDataset(data_path);
+      handpose::SegmentationErrors total;
+      nlohmann::json per_frame = nlohmann::json::array();
+      for (const handpose::ForestTrainingImage& image : images) {
+        const cv::Mat probability = forest.HandProbability(image.depth);
+        const cv::Mat predicted = raw ? cv::Mat(probability > 0.5) : handpose::CleanHandMask(probability, image.depth);
+        const handpose::SegmentationErrors errors = handpose::CompareMasks(predicted, image.mask, image.depth);
+        total.Add(errors);
+        per_frame.push_back({{"error_ratio", errors.ErrorRatio()}, {"false_positive_share", errors.FalsePositiveShare()},
+                             {"false_negative_share", errors.FalseNegativeShare()}, {"hand_pixels", errors.hand_pixels}});
+      }
+      std::printf("%zu frames: error ratio %.4f (false positives %.1f %%, false negatives %.1f %%)\n", images.size(),
+                  total.ErrorRatio(), 100 * total.FalsePositiveShare(), 100 * total.FalseNegativeShare());
+      if (!segmentation_report.empty()) {
+        const nlohmann::json report = {{"frames", images.size()}, {"error_ratio", total.ErrorRatio()},
+                                       {"false_positive_share", total.FalsePositiveShare()},
+                                       {"false_negative_share", total.FalseNegativeShare()}, {"per_frame", per_frame}};
+        handpose::WriteFileAtomically(segmentation_report, report.dump(2) + "\n");
+      }
+      return;
+    }
     const handpose::Camera camera = handpose::LoadCamera(camera_name);
     const handpose::JointFile truth = handpose::LoadJointFile(truth_path, view);
     if (!truth.has_depth) throw handpose::Error(truth_path + ": ground truth must have depth (u, v, d)");

@@ -1,0 +1,64 @@
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "handpose/core/depth_png.h"
+#include "handpose/core/file_io.h"
+#include "handpose/core/png_io.h"
+#include "handpose/forest/train_forest.h"
+#include "testing/temp_dir.h"
+#include "tools/run_command.h"
+
+namespace handpose {
+namespace {
+
+// A dataset of discs ("hands") in front of a wall, written in synth's layout.
+std::vector<ForestTrainingImage> WriteToyDataset(const std::filesystem::path& dir, int frames, std::uint64_t seed) {
+  Rng rng(seed);
+  std::vector<ForestTrainingImage> images;
+  for (int f = 1; f <= frames; ++f) {
+    ForestTrainingImage image{cv::Mat(60, 80, CV_16UC1, cv::Scalar(1400)), cv::Mat(60, 80, CV_8UC1, cv::Scalar(0))};
+    const cv::Point centre(static_cast<int>(rng.Uniform(15, 65)), static_cast<int>(rng.Uniform(15, 45)));
+    cv::circle(image.depth, centre, 8, cv::Scalar(650), cv::FILLED);
+    cv::circle(image.mask, centre, 8, cv::Scalar(255), cv::FILLED);
+    char name[64];
+    std::snprintf(name, sizeof(name), "depth_1_%07d.png", f);
+    WriteDepthPng(dir / name, image.depth, DepthPngEncoding::kNyuPacked);
+    std::snprintf(name, sizeof(name), "mask_1_%07d.png", f);
+    WritePng(dir / name, image.mask);
+    images.push_back(image);
+  }
+  return images;
+}
+
+TEST(EvaluateSegmentationTool, ReportsThePapersMeasure) {
+  testing::TempDir dir;
+  std::filesystem::create_directories(dir / "train");
+  std::filesystem::create_directories(dir / "test");
+  ForestTrainingOptions options;
+  options.trees = 1;
+  options.max_height = 10;
+  options.candidates = 200;
+  options.pixels_per_class = 50;
+  options.features.max_offset = 20000;
+  WriteForestFile(dir / "forest.bin", TrainDecisionForest(WriteToyDataset(dir / "train", 20, 1), options), options.ToJson());
+  WriteToyDataset(dir / "test", 4, 2);
+  const auto result = testing::RunTool("evaluate", "segmentation --raw --forest " + (dir / "forest.bin").string() + " --data " +
+                                                       (dir / "test").string() + " --report " + (dir / "report.json").string());
+  ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
+  const nlohmann::json report = nlohmann::json::parse(ReadFileText(dir / "report.json"));
+  EXPECT_EQ(report["frames"], 4);
+  EXPECT_LT(report["error_ratio"].get<double>(), 0.15) << "a one-tree forest on a toy scene";
+  EXPECT_EQ(report["per_frame"].size(), 4u);
+  for (const char* key : {"false_positive_share", "false_negative_share"}) EXPECT_TRUE(report.contains(key)) << key;
+
+  const auto missing = testing::RunTool("evaluate", "segmentation --forest " + (dir / "test" / "mask_1_0000001.png").string() +
+                                                        " --data " + (dir / "test").string());
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.stderr_text.find("not a handpose file"), std::string::npos) << missing.stderr_text;
+}
+
+}  // namespace
+}  // namespace handpose

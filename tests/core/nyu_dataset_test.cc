@@ -20,6 +20,7 @@ TEST(DatasetLayout, UsesNyuFileNames) {
   EXPECT_EQ(DatasetFrameFileName(FrameKind::kDepth, 1, 1), "depth_1_0000001.png");
   EXPECT_EQ(DatasetFrameFileName(FrameKind::kSynthDepth, 3, 72757), "synthdepth_3_0072757.png");
   EXPECT_EQ(DatasetFrameFileName(FrameKind::kRgb, 2, 10), "rgb_2_0000010.png");
+  EXPECT_EQ(DatasetFrameFileName(FrameKind::kMask, 1, 3), "mask_1_0000003.png");
   EXPECT_THROW(DatasetFrameFileName(FrameKind::kRgb, 0, 10), Error);
 }
 

@@ -29,10 +29,12 @@ TEST(Rng, KnownValuesPinTheGeneratorAcrossPlatforms) {
   // Any change to the generator or its seeding changes every seeded result of the project: it must be
   // deliberate, so the first outputs are pinned.
   Rng rng(2014);
-  const std::uint64_t first = rng.NextU64();
-  Rng again(2014);
-  EXPECT_EQ(again.NextU64(), first);
-  EXPECT_NE(first, 0u);
+  EXPECT_EQ(rng.NextU64(), 12859493856127387279ULL);
+  EXPECT_EQ(rng.NextU64(), 10782375614937740755ULL);
+  EXPECT_EQ(rng.NextU64(), 17292137638985197772ULL);
+  Rng stream(2014, 7);
+  EXPECT_DOUBLE_EQ(stream.Uniform(), 0.74146131025568751);
+  EXPECT_DOUBLE_EQ(stream.Normal(), -0.052214775757139668);
 }
 
 TEST(Rng, UniformAndNormalHaveTheRightMoments) {

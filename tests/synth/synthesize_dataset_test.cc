@@ -38,12 +38,6 @@ SynthOptions TinyOptions(const std::filesystem::path& out) {
   return options;
 }
 
-std::filesystem::path Mask(const std::filesystem::path& out, int camera, int frame) {
-  char name[64];
-  std::snprintf(name, sizeof(name), "mask_%d_%07d.png", camera, frame);
-  return out / name;
-}
-
 TEST(SynthesizeDataset, WritesTheLayoutWithConsistentGroundTruth) {
   testing::TempDir dir;
   const SynthOptions options = TinyOptions(dir / "data");
@@ -60,7 +54,7 @@ TEST(SynthesizeDataset, WritesTheLayoutWithConsistentGroundTruth) {
   for (int k = 1; k <= 2; ++k) {
     for (int f = 1; f <= 3; ++f) {
       const cv::Mat depth = ReadDepthPng(options.out / DatasetFrameFileName(FrameKind::kDepth, k, f));
-      const cv::Mat mask = ReadPng(Mask(options.out, k, f));
+      const cv::Mat mask = ReadPng(options.out / DatasetFrameFileName(FrameKind::kMask, k, f));
       ASSERT_EQ(depth.size(), cv::Size(160, 120));
       ASSERT_EQ(mask.type(), CV_8UC1);
       // Masks agree with depth: every hand pixel has a reading, near the hand's keypoint depths.

@@ -61,9 +61,8 @@ int main(int argc, char** argv) {
       std::vector<cv::Mat> views;
       for (int k = 1; k <= options.cameras; ++k) {
         const cv::Mat depth = handpose::ReadDepthPng(options.out / handpose::DatasetFrameFileName(handpose::FrameKind::kDepth, k, 1));
-        char mask_name[64];
-        std::snprintf(mask_name, sizeof(mask_name), "mask_%d_%07d.png", k, 1);
-        views.push_back(handpose::DrawDepthPreview(depth, handpose::ReadPng(options.out / mask_name),
+        const auto mask_path = options.out / handpose::DatasetFrameFileName(handpose::FrameKind::kMask, k, 1);
+        views.push_back(handpose::DrawDepthPreview(depth, handpose::ReadPng(mask_path),
                                                    joints.joint_uvd[static_cast<std::size_t>(k - 1)][0]));
       }
       cv::Mat picture, rgb;

@@ -5,6 +5,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "handpose/core/dataset_layout.h"
 #include "handpose/core/depth_image.h"
 #include "handpose/core/depth_png.h"
 #include "handpose/core/error.h"
@@ -20,7 +21,8 @@ std::vector<ForestTrainingImage> LoadSegmentationDataset(const std::filesystem::
     int camera = 0, frame = 0;
     char tail = 0;
     const std::string name = entry.path().filename().string();
-    if (std::sscanf(name.c_str(), "mask_%d_%d.pn%c", &camera, &frame, &tail) == 3 && tail == 'g') {
+    if (std::sscanf(name.c_str(), "mask_%d_%d.pn%c", &camera, &frame, &tail) == 3 && tail == 'g' && camera >= 1 &&
+        frame >= 1 && name == DatasetFrameFileName(FrameKind::kMask, camera, frame)) {
       masks.push_back({{camera, frame}, entry.path()});
     }
   }
@@ -28,10 +30,9 @@ std::vector<ForestTrainingImage> LoadSegmentationDataset(const std::filesystem::
   if (masks.empty()) ThrowFileError(directory, "holds no mask_<camera>_<frame>.png files (a synth dataset is needed)");
   std::vector<ForestTrainingImage> images;
   for (const auto& [key, mask_path] : masks) {
-    char depth_name[64];
-    std::snprintf(depth_name, sizeof(depth_name), "depth_%d_%07d.png", key.first, key.second);
     ForestTrainingImage image;
-    image.depth = ConvertDepthUnitsToMillimetres(ReadDepthPng(directory / depth_name), depth_unit_mm);
+    image.depth = ConvertDepthUnitsToMillimetres(
+        ReadDepthPng(directory / DatasetFrameFileName(FrameKind::kDepth, key.first, key.second)), depth_unit_mm);
     image.mask = ReadPng(mask_path);
     if (image.mask.type() != CV_8UC1 || image.mask.size() != image.depth.size()) {
       ThrowFileError(mask_path, "must be an 8-bit grey PNG of the depth frame's size");

@@ -27,12 +27,6 @@ constexpr std::uint64_t kPoseStream = 0;
 constexpr std::uint64_t kSceneStream = 1;
 constexpr std::uint64_t kFirstSensorStream = 1000;
 
-std::filesystem::path MaskPath(const std::filesystem::path& out, int camera, int frame) {
-  char name[64];
-  std::snprintf(name, sizeof(name), "mask_%d_%07d.png", camera, frame);
-  return out / name;
-}
-
 cv::Mat RenderHand(DepthRenderer& renderer, const PoseCoefficients& pose, double scale, const Camera& camera,
                    const Eigen::Isometry3d& camera_from_world) {
   TileLayout layout;
@@ -171,7 +165,7 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
       joints.joint_xyz[static_cast<std::size_t>(k - 1)].push_back(xyz);
 
       const std::filesystem::path depth_path = options.out / DatasetFrameFileName(FrameKind::kDepth, k, f + 1);
-      const std::filesystem::path mask_path = MaskPath(options.out, k, f + 1);
+      const std::filesystem::path mask_path = options.out / DatasetFrameFileName(FrameKind::kMask, k, f + 1);
       if (std::filesystem::exists(depth_path, ec) && std::filesystem::exists(mask_path, ec)) continue;  // resume
 
       cv::Mat hand_mask;

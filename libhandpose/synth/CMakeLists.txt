@@ -4,6 +4,7 @@ handpose_add_module(NAME synth
     src/pose_generator.cc
     src/scene.cc
     src/sensor_model.cc
+    src/synth_user.cc
     src/synthesize_dataset.cc
   PUBLIC_DEPS handpose::render
   PRIVATE_DEPS opencv_core opencv_imgproc)

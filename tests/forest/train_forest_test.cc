@@ -32,9 +32,9 @@ std::vector<ForestTrainingImage> ToyImages(int count, std::uint64_t seed) {
 
 ForestTrainingOptions SmallOptions() {
   ForestTrainingOptions options;
-  options.trees = 2;
+  options.trees = 3;  // odd, so that no pixel is a tie
   options.max_height = 10;
-  options.candidates = 200;
+  options.candidates = 2000;  // 40 offset pairs x 49 thresholds
   options.pixels_per_class = 60;
   options.features.min_offset = 500;
   options.features.max_offset = 20000;
@@ -54,8 +54,8 @@ double ErrorRatio(const DecisionForest& forest, const std::vector<ForestTraining
 }
 
 TEST(TrainForest, ATinyForestLearnsASeparableToyScene) {
-  const DecisionForest forest = TrainDecisionForest(ToyImages(20, 1), SmallOptions());
-  EXPECT_EQ(forest.trees().size(), 2u);
+  const DecisionForest forest = TrainDecisionForest(ToyImages(60, 1), SmallOptions());
+  EXPECT_EQ(forest.trees().size(), 3u);
   EXPECT_LT(ErrorRatio(forest, ToyImages(10, 99)), 0.01) << "held-out toy images";
   const cv::Mat strided = forest.HandProbability(ToyImages(1, 5)[0].depth, {2, {}});
   EXPECT_EQ(strided.size(), cv::Size(80, 60));
@@ -81,8 +81,8 @@ TEST(ForestFile, RoundTripAndDamagedFiles) {
   WriteForestFile(dir / "forest.bin", forest, SmallOptions().ToJson());
   nlohmann::json settings;
   const DecisionForest read = ReadForestFile(dir / "forest.bin", &settings);
-  EXPECT_EQ(settings["candidates"], 200);
-  EXPECT_EQ(settings["trees"], 2);
+  EXPECT_EQ(settings["candidates"], 2000);
+  EXPECT_EQ(settings["trees"], 3);
   const cv::Mat depth = ToyImages(1, 8)[0].depth;
   EXPECT_EQ(cv::norm(forest.HandProbability(depth), read.HandProbability(depth), cv::NORM_INF), 0.0);
   const std::size_t size = std::filesystem::file_size(dir / "forest.bin");

@@ -47,6 +47,24 @@ TEST(SensorModel, NoiseGrowsWithDistanceAndShadowsAndEdgesDropOut) {
   EXPECT_THROW(ApplySensorModel(cv::Mat(4, 4, CV_16UC1), cv::Mat(), cv::Mat(), camera, options, rng), Error);
 }
 
+TEST(SensorModel, ThinSurfacesLikeFingertipsDropOutAndWideOnesStay) {
+  const CameraIntrinsics camera = NyuCameraIntrinsics();
+  SensorModelOptions options;
+  options.edge_dropout = 0;
+  options.thin_dropout = 1.0;
+  options.thin_width_px = 5;
+  Rng rng(3);
+  cv::Mat depth(80, 120, CV_32FC1, cv::Scalar(1500));
+  depth(cv::Rect(20, 10, 3, 60)).setTo(700);   // a 3-pixel "finger"
+  depth(cv::Rect(60, 10, 30, 60)).setTo(700);  // a 30-pixel "palm"
+  const cv::Mat reported = ApplySensorModel(depth, cv::Mat(), cv::Mat(), camera, options, rng);
+  EXPECT_EQ(cv::countNonZero(reported(cv::Rect(20, 12, 3, 56))), 0) << "the thin bar should vanish";
+  EXPECT_EQ(cv::countNonZero(reported(cv::Rect(62, 12, 26, 56))), 26 * 56) << "the wide bar should stay";
+  options.thin_dropout = 0;
+  const cv::Mat kept = ApplySensorModel(depth, cv::Mat(), cv::Mat(), camera, options, rng);
+  EXPECT_EQ(cv::countNonZero(kept(cv::Rect(20, 12, 3, 56))), 3 * 56);
+}
+
 TEST(SensorModel, ProjectorShadowFallsBesideTheOccluder) {
   const CameraIntrinsics camera = NyuCameraIntrinsics();
   cv::Mat depth(60, 640, CV_32FC1, cv::Scalar(1500));

@@ -24,7 +24,7 @@ namespace {
 SynthOptions TinyOptions(const std::filesystem::path& out) {
   SynthOptions options;
   options.out = out;
-  options.frames = 3;
+  options.frames = 5;
   options.cameras = 2;
   options.seed = 11;
   options.camera.width = 160;
@@ -35,6 +35,8 @@ SynthOptions TinyOptions(const std::filesystem::path& out) {
   options.camera.cy /= 4;
   options.poses.min_depth_mm = 350;
   options.poses.max_depth_mm = 600;
+  // The sensor's small-surface limit is in VGA pixels; at a quarter of the resolution it is a quarter.
+  options.sensor.thin_width_px /= 4;
   return options;
 }
 
@@ -42,17 +44,17 @@ TEST(SynthesizeDataset, WritesTheLayoutWithConsistentGroundTruth) {
   testing::TempDir dir;
   const SynthOptions options = TinyOptions(dir / "data");
   const SynthReport report = SynthesizeDataset(testing::DefaultHandModel(), options);
-  EXPECT_EQ(report.frames_written, 6);
+  EXPECT_EQ(report.frames_written, 10);
   for (const char* file : {"joint_data.mat", "coefficients.txt", "cameras.json", "manifest.json"}) {
     EXPECT_TRUE(std::filesystem::exists(options.out / file)) << file;
   }
-  EXPECT_EQ(ReadPoseFile(options.out / "coefficients.txt").size(), 3u);
+  EXPECT_EQ(ReadPoseFile(options.out / "coefficients.txt").size(), 5u);
   const NyuJointData joints = ReadNyuJointData(options.out / kJointDataFileName);
   ASSERT_EQ(joints.joint_uvd.size(), 2u);
-  ASSERT_EQ(joints.joint_uvd[0].size(), 3u);
-  int keypoints_on_hand = 0, keypoints_in_view = 0;
+  ASSERT_EQ(joints.joint_uvd[0].size(), 5u);
+  int keypoints_on_hand = 0, keypoints_in_view = 0, keypoints_explained = 0;
   for (int k = 1; k <= 2; ++k) {
-    for (int f = 1; f <= 3; ++f) {
+    for (int f = 1; f <= 5; ++f) {
       const cv::Mat depth = ReadDepthPng(options.out / DatasetFrameFileName(FrameKind::kDepth, k, f));
       const cv::Mat mask = ReadPng(options.out / DatasetFrameFileName(FrameKind::kMask, k, f));
       ASSERT_EQ(depth.size(), cv::Size(160, 120));
@@ -66,19 +68,24 @@ TEST(SynthesizeDataset, WritesTheLayoutWithConsistentGroundTruth) {
         EXPECT_GT(low, uvd.col(2).minCoeff() - 60);
         EXPECT_LT(high, uvd.col(2).maxCoeff() + 60);
       }
-      // Keypoints project onto the hand (where it is in view).
+      // Keypoints project onto the hand where it is in view; where not, something nearer hides them
+      // (the arm, the other fingers) or the sensor dropped the pixel.
       cv::Mat near_hand;
       cv::dilate(mask, near_hand, cv::Mat::ones(5, 5, CV_8U));
       for (int j : NyuEvaluationJointIndices()) {
         const int u = static_cast<int>(std::lround(uvd(j, 0))), v = static_cast<int>(std::lround(uvd(j, 1)));
         if (u < 0 || v < 0 || u >= 160 || v >= 120) continue;
         ++keypoints_in_view;
-        keypoints_on_hand += near_hand.at<std::uint8_t>(v, u) > 0;
+        const double seen = depth.at<std::uint16_t>(v, u);
+        const bool on_hand = near_hand.at<std::uint8_t>(v, u) > 0;
+        keypoints_on_hand += on_hand;
+        keypoints_explained += on_hand || seen == 0 || seen < uvd(j, 2) - 10;
       }
     }
   }
-  ASSERT_GT(keypoints_in_view, 40);
-  EXPECT_GT(keypoints_on_hand, 0.8 * keypoints_in_view) << "some keypoints are occluded or dropped out";
+  ASSERT_GT(keypoints_in_view, 60);
+  EXPECT_GT(keypoints_on_hand, 0.6 * keypoints_in_view);
+  EXPECT_GT(keypoints_explained, 0.97 * keypoints_in_view) << "keypoints neither on the hand nor hidden";
 }
 
 TEST(SynthesizeDataset, TheSameSeedGivesIdenticalFilesAndAResumeFillsTheGap) {

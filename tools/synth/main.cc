@@ -32,6 +32,8 @@ int main(int argc, char** argv) {
   app.add_option("--model", model_path, "Hand model (default: the embedded default hand; LibHand .dae works)")
       ->check(CLI::ExistingFile);
   app.add_option("--named-poses", poses_dir, "Folder of LibHand pose files (*.yml) to pass through");
+  app.add_option("--users", options.users, "Users (hand and arm shapes), each a contiguous block of frames")
+      ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_flag("--sequence", options.sequence, "Smooth motion (for fitting) instead of independent poses (for training)");
   app.add_flag("--zero-background", options.sensor.zero_background, "Zero every non-hand pixel");
   app.add_option("--report", report_path, "Write a JSON summary");
@@ -54,8 +56,9 @@ int main(int argc, char** argv) {
     handpose::ProgressPrinter progress("synth", std::cerr, handpose::StandardErrorIsTerminal());
     const handpose::SynthReport report = handpose::SynthesizeDataset(model, options, progress.Callback());
     progress.Finish();
-    std::printf("%s: %d frames x %d cameras (%d written), user scale %.3f, %.0f hand pixels a frame\n", out.c_str(),
-                report.frames, report.cameras, report.frames_written, report.scale, report.mean_hand_pixels);
+    std::printf("%s: %d frames x %d cameras (%d written), %zu user(s), first user's scale %.3f, %.0f hand pixels a frame\n",
+                out.c_str(), report.frames, report.cameras, report.frames_written, report.users.size(), report.users[0].scale,
+                report.mean_hand_pixels);
     if (!preview_path.empty()) {
       const handpose::NyuJointData joints = handpose::ReadNyuJointData(options.out / handpose::kJointDataFileName);
       std::vector<cv::Mat> views;
@@ -71,8 +74,10 @@ int main(int argc, char** argv) {
       handpose::WritePng(preview_path, rgb);
     }
     if (!report_path.empty()) {
+      nlohmann::json users = nlohmann::json::array();
+      for (const handpose::SynthUser& user : report.users) users.push_back(handpose::SynthUserToJson(user));
       const nlohmann::json json = {{"frames", report.frames}, {"cameras", report.cameras},
-                                   {"frames_written", report.frames_written}, {"scale", report.scale},
+                                   {"frames_written", report.frames_written}, {"users", users},
                                    {"mean_hand_pixels", report.mean_hand_pixels}};
       handpose::WriteFileAtomically(report_path, json.dump(2) + "\n");
     }

@@ -7,11 +7,15 @@
 namespace handpose {
 namespace {
 
-// One of `levels` values linear in log space between low and high, with a random sign.
+// Value number `level` of `levels` values linear in log space between low and high.
+double LogSpaced(float low, float high, int levels, int level) {
+  const double t = levels > 1 ? static_cast<double>(level) / (levels - 1) : 0.0;
+  return std::exp(std::log(low) + t * (std::log(high) - std::log(low)));
+}
+
+// One of those values, drawn at random, with a random sign.
 float LogSpacedSigned(float low, float high, int levels, Rng& rng) {
-  const auto level = static_cast<double>(rng.UniformIndex(static_cast<std::uint64_t>(levels)));
-  const double t = levels > 1 ? level / (levels - 1) : 0.0;
-  const double magnitude = std::exp(std::log(low) + t * (std::log(high) - std::log(low)));
+  const double magnitude = LogSpaced(low, high, levels, static_cast<int>(rng.UniformIndex(static_cast<std::uint64_t>(levels))));
   return static_cast<float>(rng.Uniform() < 0.5 ? -magnitude : magnitude);
 }
 
@@ -39,6 +43,19 @@ DepthFeature SampleDepthFeature(const FeatureSamplingOptions& options, Rng& rng)
                           ? 0.0f
                           : LogSpacedSigned(options.min_threshold, options.max_threshold, options.threshold_levels, rng);
   return feature;
+}
+
+std::vector<float> FeatureThresholds(const FeatureSamplingOptions& options) {
+  options.Check();
+  std::vector<float> thresholds;
+  for (int level = options.threshold_levels - 1; level >= 0; --level) {
+    thresholds.push_back(-static_cast<float>(LogSpaced(options.min_threshold, options.max_threshold, options.threshold_levels, level)));
+  }
+  thresholds.push_back(0.0f);
+  for (int level = 0; level < options.threshold_levels; ++level) {
+    thresholds.push_back(static_cast<float>(LogSpaced(options.min_threshold, options.max_threshold, options.threshold_levels, level)));
+  }
+  return thresholds;
 }
 
 }  // namespace handpose

@@ -30,36 +30,88 @@ double Entropy(const std::array<double, 2>& counts) {
   return h;
 }
 
+// Focal length (pixels) that turns the near-background radius into pixels; PrimeSense's, which is
+// close enough for any VGA depth camera for choosing where to sample.
+constexpr double kNominalFocalPx = 588.0;
+
 // Streams: tree t's bootstrap and pixel sampling, and node n of tree t's candidates.
 std::uint64_t BootstrapStream(int tree) { return (static_cast<std::uint64_t>(tree) << 40) | 1u; }
 std::uint64_t NodeStream(int tree, std::size_t node) { return (static_cast<std::uint64_t>(tree) << 40) | (2u + node); }
 
+// Where the hand is in an image: the mean pixel and the median depth of its mask (count 0: no hand).
+struct HandExtent {
+  double u = 0, v = 0, depth = 0;
+  std::size_t count = 0;
+};
+
+HandExtent FindHand(const ForestTrainingImage& image, std::vector<std::uint16_t>& depths) {
+  HandExtent hand;
+  depths.clear();
+  for (int v = 0; v < image.depth.rows; ++v) {
+    const auto* d = image.depth.ptr<std::uint16_t>(v);
+    const auto* m = image.mask.ptr<std::uint8_t>(v);
+    for (int u = 0; u < image.depth.cols; ++u) {
+      if (d[u] == 0 || m[u] == 0) continue;
+      hand.u += u;
+      hand.v += v;
+      depths.push_back(d[u]);
+    }
+  }
+  hand.count = depths.size();
+  if (hand.count == 0) return hand;
+  hand.u /= static_cast<double>(hand.count);
+  hand.v /= static_cast<double>(hand.count);
+  std::nth_element(depths.begin(), depths.begin() + static_cast<std::ptrdiff_t>(depths.size() / 2), depths.end());
+  hand.depth = depths[depths.size() / 2];
+  return hand;
+}
+
+// Per image: pixels_per_class hand pixels and as many background pixels, a near_background_share of
+// those from the background near the hand (the forearm, the body behind it: the hard cases) and the
+// rest from anywhere; each stratum weighted back to its real size.
 std::vector<Sample> DrawSamples(const std::vector<ForestTrainingImage>& images, const ForestTrainingOptions& options, int tree) {
   Rng rng(options.seed, BootstrapStream(tree));
   std::vector<Sample> samples;
-  std::vector<std::pair<int, int>> pixels[2];
+  enum Stratum { kBackground = 0, kHand = 1, kNearBackground = 2 };
+  std::vector<std::pair<int, int>> pixels[3];
+  std::vector<std::uint16_t> depths;
+  const auto near_count = static_cast<std::size_t>(std::lround(options.near_background_share * options.pixels_per_class));
   for (std::size_t draw = 0; draw < images.size(); ++draw) {
     const auto index = static_cast<std::int32_t>(rng.UniformIndex(images.size()));
     const ForestTrainingImage& image = images[static_cast<std::size_t>(index)];
-    pixels[0].clear();
-    pixels[1].clear();
+    const HandExtent hand = FindHand(image, depths);
+    // The near region: within the radius of the hand's centre in the image and in depth.
+    const double radius_px = hand.count > 0 ? options.near_background_radius_mm * kNominalFocalPx / hand.depth : 0;
+    for (auto& list : pixels) list.clear();
     for (int v = 0; v < image.depth.rows; ++v) {
       const auto* d = image.depth.ptr<std::uint16_t>(v);
       const auto* m = image.mask.ptr<std::uint8_t>(v);
       for (int u = 0; u < image.depth.cols; ++u) {
-        if (d[u] > 0) pixels[m[u] != 0 ? 1 : 0].emplace_back(u, v);
+        if (d[u] == 0) continue;
+        if (m[u] != 0) {
+          pixels[kHand].emplace_back(u, v);
+        } else if (hand.count > 0 && std::abs(d[u] - hand.depth) < options.near_background_radius_mm &&
+                   std::hypot(u - hand.u, v - hand.v) < radius_px) {
+          pixels[kNearBackground].emplace_back(u, v);
+        } else {
+          pixels[kBackground].emplace_back(u, v);
+        }
       }
     }
-    for (int label = 0; label < 2; ++label) {
-      auto& candidates = pixels[label];
-      const std::size_t take = std::min(candidates.size(), static_cast<std::size_t>(options.pixels_per_class));
+    const std::size_t wanted[3] = {
+        static_cast<std::size_t>(options.pixels_per_class) - std::min(near_count, pixels[kNearBackground].size()),
+        static_cast<std::size_t>(options.pixels_per_class), near_count};
+    for (int stratum = 0; stratum < 3; ++stratum) {
+      auto& candidates = pixels[stratum];
+      const std::size_t take = std::min(candidates.size(), wanted[stratum]);
       // Partial Fisher-Yates: the first `take` entries become a uniform sample without replacement.
       for (std::size_t i = 0; i < take; ++i) {
         std::swap(candidates[i], candidates[i + rng.UniformIndex(candidates.size() - i)]);
         const auto [u, v] = candidates[i];
         samples.push_back({index, static_cast<std::int16_t>(u), static_cast<std::int16_t>(v),
                            static_cast<float>(image.depth.ptr<std::uint16_t>(v)[u]),
-                           static_cast<float>(candidates.size()) / static_cast<float>(take), static_cast<std::uint8_t>(label)});
+                           static_cast<float>(candidates.size()) / static_cast<float>(take),
+                           static_cast<std::uint8_t>(stratum == kHand ? 1 : 0)});
       }
     }
   }
@@ -74,6 +126,9 @@ void ForestTrainingOptions::Check() const {
   CheckInput(candidates >= 1, "ForestTrainingOptions", "candidates must be >= 1");
   CheckInput(pixels_per_class >= 1, "ForestTrainingOptions", "pixels_per_class must be >= 1");
   CheckInput(min_samples >= 2, "ForestTrainingOptions", "min_samples must be >= 2");
+  CheckInput(near_background_share >= 0 && near_background_share <= 1, "ForestTrainingOptions",
+             "near_background_share must lie in [0, 1]");
+  CheckInput(near_background_radius_mm > 0, "ForestTrainingOptions", "near_background_radius_mm must be positive");
   features.Check();
   parallel.Check();
 }
@@ -84,6 +139,8 @@ nlohmann::json ForestTrainingOptions::ToJson() const {
           {"candidates", candidates},
           {"pixels_per_class", pixels_per_class},
           {"min_samples", min_samples},
+          {"near_background_share", near_background_share},
+          {"near_background_radius_mm", near_background_radius_mm},
           {"seed", seed},
           {"features",
            {{"min_offset", features.min_offset}, {"max_offset", features.max_offset}, {"offset_levels", features.offset_levels},
@@ -117,7 +174,12 @@ DecisionTree TrainDecisionTree(const std::vector<ForestTrainingImage>& images, c
   };
   tree.nodes.emplace_back();
   std::vector<Pending> stack = {{0, 0, samples.size(), 0}};
-  std::vector<DepthFeature> candidates(static_cast<std::size_t>(options.candidates));
+  // A node samples offset pairs and scores every threshold of the discrete set for each (one response
+  // per pixel, binned): `candidates` weak learners = offset pairs x thresholds.
+  const std::vector<float> thresholds = FeatureThresholds(options.features);
+  const std::size_t bins = thresholds.size() + 1;
+  const std::size_t offset_pairs = std::max<std::size_t>(1, static_cast<std::size_t>(options.candidates) / thresholds.size());
+  std::vector<DepthFeature> candidates(offset_pairs);
   std::vector<double> gains(candidates.size());
   while (!stack.empty()) {
     const Pending pending = stack.back();
@@ -135,15 +197,38 @@ DecisionTree TrainDecisionTree(const std::vector<ForestTrainingImage>& images, c
     ParallelFor(
         0, static_cast<std::int64_t>(candidates.size()),
         [&](std::int64_t first, std::int64_t last) {
+          // histogram[b] = class weights of the pixels whose response lies in [thresholds[b-1], thresholds[b]).
+          std::vector<std::array<double, 2>> histogram(bins);
           for (std::int64_t c = first; c < last; ++c) {
-            const DepthFeature& feature = candidates[static_cast<std::size_t>(c)];
-            std::array<double, 2> left = {0, 0}, right = {0, 0};
+            DepthFeature& feature = candidates[static_cast<std::size_t>(c)];
+            std::fill(histogram.begin(), histogram.end(), std::array<double, 2>{0, 0});
             for (std::size_t i = pending.begin; i < pending.end; ++i) {
               const Sample& s = samples[i];
               const float response = FeatureResponse(feature, images[static_cast<std::size_t>(s.image)].depth, s.u, s.v, s.depth);
-              (response < feature.threshold ? left : right)[s.hand] += s.weight;
+              const auto bin = static_cast<std::size_t>(std::upper_bound(thresholds.begin(), thresholds.end(), response) - thresholds.begin());
+              histogram[bin][s.hand] += s.weight;
             }
-            gains[static_cast<std::size_t>(c)] = (left[0] + left[1] > 0 && right[0] + right[1] > 0) ? InformationGain(left, right) : -1;
+            // A pixel goes left when response < thresholds[j], i.e. when its bin is <= j.
+            // Thresholds in one gap between responses split alike; of a run of equal best gains the
+            // middle one is kept, for the widest margin on unseen pixels.
+            std::array<double, 2> left = {0, 0};
+            double best_gain = -1;
+            std::size_t first_best = 0, last_best = 0;
+            for (std::size_t j = 0; j < thresholds.size(); ++j) {
+              left[0] += histogram[j][0];
+              left[1] += histogram[j][1];
+              const std::array<double, 2> right = {counts[0] - left[0], counts[1] - left[1]};
+              if (left[0] + left[1] <= 0 || right[0] + right[1] <= 1e-9 * (counts[0] + counts[1])) continue;
+              const double gain = InformationGain(left, right);
+              if (gain > best_gain + 1e-12) {
+                best_gain = gain;
+                first_best = last_best = j;
+              } else if (gain >= best_gain - 1e-12 && last_best + 1 == j) {
+                last_best = j;
+              }
+            }
+            feature.threshold = thresholds[(first_best + last_best + 1) / 2];
+            gains[static_cast<std::size_t>(c)] = best_gain;
           }
         },
         options.parallel);

@@ -104,10 +104,25 @@ void AddBody(Scene& scene, const Eigen::Vector3d& shoulder) {
 }
 
 void AddArm(Scene& scene, const Eigen::Vector3d& wrist, const Eigen::Vector3d& forearm_direction, const Eigen::Vector3d& shoulder,
-            double forearm_length_mm, double radius_mm) {
-  const Eigen::Vector3d elbow = wrist + forearm_length_mm * forearm_direction.normalized();
-  scene.capsules.push_back({wrist + 30 * forearm_direction.normalized(), elbow, radius_mm});
-  scene.capsules.push_back({elbow, shoulder, radius_mm * 1.35});
+            const ArmShape& arm) {
+  const Eigen::Vector3d direction = forearm_direction.normalized();
+  const Eigen::Vector3d elbow = wrist + arm.forearm_length_mm * direction;
+  // The forearm starts where the model's forearm stub ends and reaches its full radius at 60 % of
+  // its length; capsules of growing radius approximate the cone.
+  constexpr double kStartMm = 25;
+  constexpr int kSegments = 4;
+  const double widening_end = 0.6 * arm.forearm_length_mm;
+  for (int k = 0; k < kSegments; ++k) {
+    const double from = kStartMm + (widening_end - kStartMm) * k / kSegments;
+    const double to = k + 1 == kSegments ? arm.forearm_length_mm : kStartMm + (widening_end - kStartMm) * (k + 1) / kSegments;
+    const double radius = arm.wrist_radius_mm + (arm.forearm_radius_mm - arm.wrist_radius_mm) * k / (kSegments - 1);
+    scene.capsules.push_back({wrist + from * direction, wrist + to * direction, radius});
+  }
+  scene.capsules.push_back({elbow, shoulder, arm.forearm_radius_mm * 1.3});
+  if (arm.sleeve_start_mm >= 0) {
+    scene.capsules.push_back({wrist + std::max(kStartMm, arm.sleeve_start_mm) * direction, elbow, arm.sleeve_radius_mm});
+    scene.capsules.push_back({elbow, shoulder, std::max(arm.sleeve_radius_mm, arm.forearm_radius_mm * 1.3) + 3});
+  }
 }
 
 cv::Mat RaycastScene(const Scene& scene, const CameraIntrinsics& camera, const Eigen::Isometry3d& camera_from_world) {

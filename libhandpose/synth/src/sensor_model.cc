@@ -1,12 +1,65 @@
 #include "handpose/synth/sensor_model.h"
 
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Geometry>
+#include <opencv2/imgproc.hpp>
 
 #include "handpose/core/error.h"
 
 namespace handpose {
+namespace {
+
+// Pixels of surfaces narrower than thin_width_px. The width of the surface at a pixel is its shortest
+// run through the pixel along rows, columns and both diagonals (diagonal steps count sqrt(2)), a run
+// being pixels with depth and no jump over edge_jump_mm between neighbours.
+cv::Mat ThinSurfaces(const cv::Mat& depth, const SensorModelOptions& options) {
+  cv::Mat thin(depth.size(), CV_8UC1, cv::Scalar(0));
+  if (options.thin_width_px <= 0 || options.thin_dropout <= 0) return thin;
+  const int rows = depth.rows, cols = depth.cols;
+  const auto jump = static_cast<float>(options.edge_jump_mm);
+  auto connected = [&](int u0, int v0, int u1, int v1) {
+    if (u1 < 0 || v1 < 0 || u1 >= cols || v1 >= rows) return false;
+    const float a = depth.at<float>(v0, u0), b = depth.at<float>(v1, u1);
+    return a > 0 && b > 0 && std::abs(a - b) <= jump;
+  };
+  cv::Mat width(depth.size(), CV_32FC1, cv::Scalar(std::numeric_limits<float>::max()));
+  cv::Mat forward(depth.size(), CV_32FC1), backward(depth.size(), CV_32FC1);
+  // Directions with dv >= 0: rows are visited top-down (forward) so a pixel's predecessor is done.
+  const int directions[4][2] = {{1, 0}, {0, 1}, {1, 1}, {-1, 1}};
+  for (const auto& [du, dv] : directions) {
+    const float step = (du != 0 && dv != 0) ? 1.41421356f : 1.0f;
+    for (int pass = 0; pass < 2; ++pass) {
+      const int sign = pass == 0 ? 1 : -1;  // forward: predecessor at x - d; backward: at x + d
+      cv::Mat& run = pass == 0 ? forward : backward;
+      for (int i = 0; i < rows; ++i) {
+        const int v = pass == 0 ? i : rows - 1 - i;
+        for (int j = 0; j < cols; ++j) {
+          // Visit u so that the predecessor (u - sign du) comes first.
+          const int u = (sign * du >= 0) ? j : cols - 1 - j;
+          const int pu = u - sign * du, pv = v - sign * dv;
+          run.at<float>(v, u) = connected(u, v, pu, pv) ? run.at<float>(pv, pu) + 1.0f : 1.0f;
+        }
+      }
+    }
+    for (int v = 0; v < rows; ++v) {
+      for (int u = 0; u < cols; ++u) {
+        float& w = width.at<float>(v, u);
+        w = std::min(w, step * (forward.at<float>(v, u) + backward.at<float>(v, u) - 1.0f));
+      }
+    }
+  }
+  const auto limit = static_cast<float>(options.thin_width_px);
+  for (int v = 0; v < rows; ++v) {
+    for (int u = 0; u < cols; ++u) {
+      if (depth.at<float>(v, u) > 0 && width.at<float>(v, u) < limit) thin.at<std::uint8_t>(v, u) = 255;
+    }
+  }
+  return thin;
+}
+
+}  // namespace
 
 void SensorModelOptions::Check() const {
   CheckInput(baseline_mm > 0 && disparity_step_px > 0 && noise_at_1m_mm >= 0, "SensorModelOptions",
@@ -14,6 +67,8 @@ void SensorModelOptions::Check() const {
   CheckInput(edge_dropout >= 0 && edge_dropout <= 1, "SensorModelOptions", "edge_dropout must lie in [0, 1]");
   CheckInput(grazing_angle_degrees > 0 && grazing_angle_degrees <= 90, "SensorModelOptions",
              "grazing_angle_degrees must lie in (0, 90]");
+  CheckInput(thin_width_px >= 0 && thin_dropout >= 0 && thin_dropout <= 1, "SensorModelOptions",
+             "thin_width_px must be >= 0 and thin_dropout in [0, 1]");
   CheckInput(max_range_mm > 0 && edge_jump_mm > 0, "SensorModelOptions", "ranges must be positive");
 }
 
@@ -47,6 +102,7 @@ cv::Mat ApplySensorModel(const cv::Mat& depth, const cv::Mat& projector_shadow, 
              "hand_mask must be CV_8UC1 of the depth's size");
   const double focal_baseline = camera.fx * options.baseline_mm;
   const double cos_grazing = std::cos(options.grazing_angle_degrees * 3.14159265358979 / 180.0);
+  const cv::Mat thin = ThinSurfaces(depth, options);
   cv::Mat out(depth.size(), CV_16UC1, cv::Scalar(0));
   for (int v = 0; v < depth.rows; ++v) {
     for (int u = 0; u < depth.cols; ++u) {
@@ -69,7 +125,9 @@ cv::Mat ApplySensorModel(const cv::Mat& depth, const cv::Mat& projector_shadow, 
       // Draw both random numbers for every pixel, so the stream does not depend on the scene.
       const double dropout_draw = rng.Uniform();
       const double noise_draw = rng.Normal();
+      const double thin_draw = rng.Uniform();
       if (edge && dropout_draw < options.edge_dropout) continue;
+      if (thin.at<std::uint8_t>(v, u) && thin_draw < options.thin_dropout) continue;
       if (!edge) {
         // Surface normal from the depth gradient; cosine of the angle to the viewing ray.
         const Eigen::Vector3d ray((u - camera.cx) / camera.fx, (v - camera.cy) / camera.fy, 1.0);

@@ -1,6 +1,7 @@
 #include "handpose/synth/synthesize_dataset.h"
 
 #include <cmath>
+#include <memory>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
@@ -21,10 +22,11 @@
 namespace handpose {
 namespace {
 
-// Streams of the seed (Rng(seed, stream)): one for the user and the poses, one for the room, and one
-// per frame and camera for the sensor.
+// Streams of the seed (Rng(seed, stream)): one for the poses, one for the room, one for the users, and
+// one per frame and camera for the sensor.
 constexpr std::uint64_t kPoseStream = 0;
 constexpr std::uint64_t kSceneStream = 1;
+constexpr std::uint64_t kUserStream = 2;
 constexpr std::uint64_t kFirstSensorStream = 1000;
 
 cv::Mat RenderHand(DepthRenderer& renderer, const PoseCoefficients& pose, double scale, const Camera& camera,
@@ -38,8 +40,8 @@ cv::Mat RenderHand(DepthRenderer& renderer, const PoseCoefficients& pose, double
 }
 
 // Removes from the hand mask the pixels past the wrist: the model's forearm stub is the arm's, not
-// the hand's (the NYU labels and the paper's masks end at the wrist). wrist and forearm (pointing
-// away from the hand) are in this camera's frame.
+// the hand's (the NYU labels and the paper's masks end at the wrist). wrist and forearm (the normal of
+// the wrist crease, pointing away from the hand) are in this camera's frame.
 void CutMaskAtWrist(cv::Mat& hand_mask, const cv::Mat& depth, const CameraIntrinsics& camera, const Eigen::Vector3d& wrist,
                     const Eigen::Vector3d& forearm) {
   for (int v = 0; v < depth.rows; ++v) {
@@ -75,13 +77,16 @@ void SynthOptions::Check() const {
   CheckInput(!out.empty(), "synth", "an output folder is needed");
   CheckInput(frames >= 1, "synth", "frames must be >= 1");
   CheckInput(cameras >= 1 && cameras <= 3, "synth", "cameras must be 1, 2 or 3");
-  CheckInput(min_scale > 0 && max_scale >= min_scale, "synth", "scales must be positive and ordered");
-  CheckInput(finger_length_variation >= 0 && finger_length_variation < 0.5, "synth",
-             "finger_length_variation must lie in [0, 0.5)");
+  CheckInput(users >= 1 && users <= frames, "synth", "users must lie in [1, frames]");
+  user_shape.Check();
   camera.Check();
   poses.Check();
   scene.Check();
   sensor.Check();
+}
+
+int SynthUserOfFrame(int frame, int frames, int users) {
+  return static_cast<int>(static_cast<std::int64_t>(frame) * users / frames);
 }
 
 Camera SynthCamera(const CameraIntrinsics& intrinsics, int k, double distance_mm) {
@@ -103,30 +108,34 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
   std::filesystem::create_directories(options.out, ec);
   if (ec) ThrowFileError(options.out, "cannot create the output folder: " + ec.message());
 
-  // The user and the poses.
-  Rng pose_rng(options.seed, kPoseStream);
+  // The users and the poses.
   SynthReport report;
   report.frames = options.frames;
   report.cameras = options.cameras;
-  report.scale = pose_rng.Uniform(options.min_scale, options.max_scale);
-  FingerLengths lengths;
-  for (double& factor : lengths.factor) {
-    factor = 1.0 + pose_rng.Uniform(-options.finger_length_variation, options.finger_length_variation);
-  }
-  const HandModel model = ScaleFingerLengths(base_model, lengths);
+  Rng user_rng(options.seed, kUserStream);
+  for (int u = 0; u < options.users; ++u) report.users.push_back(DrawSynthUser(options.user_shape, user_rng));
+  Rng pose_rng(options.seed, kPoseStream);
   std::vector<PoseCoefficients> poses;
-  if (options.sequence) {
-    poses = RandomHandMotion(options.poses, options.camera, options.frames, pose_rng);
-  } else {
-    for (int f = 0; f < options.frames; ++f) poses.push_back(RandomHandPose(options.poses, options.camera, pose_rng));
+  for (int u = 0; u < options.users; ++u) {
+    int count = 0;
+    for (int f = 0; f < options.frames; ++f) count += SynthUserOfFrame(f, options.frames, options.users) == u ? 1 : 0;
+    if (options.sequence) {
+      const std::vector<PoseCoefficients> motion = RandomHandMotion(options.poses, options.camera, count, pose_rng);
+      poses.insert(poses.end(), motion.begin(), motion.end());
+    } else {
+      for (int f = 0; f < count; ++f) poses.push_back(RandomHandPose(options.poses, options.camera, pose_rng));
+    }
   }
 
   std::vector<Camera> cameras;
   for (int k = 1; k <= options.cameras; ++k) cameras.push_back(SynthCamera(options.camera, k));
-  const int carpals = model.mesh().skeleton.Require("carpals", "synth");
+  const int carpals = base_model.mesh().skeleton.Require("carpals", "synth");
 
+  // The model and its renderer follow the user (frames of a user are contiguous).
   const EglContext context;
-  DepthRenderer renderer(context, model, {1, 50, 10000});
+  int current_user = -1;
+  HandModel model = base_model;
+  std::unique_ptr<DepthRenderer> renderer;
   const Eigen::Isometry3d projector_offset(Eigen::Translation3d(-options.sensor.baseline_mm, 0, 0));
   Rng scene_rng(options.seed, kSceneStream);
   // The room stays; the person moves with the hand (shoulder behind the wrist).
@@ -139,16 +148,30 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
   std::vector<RigidTransform<double>> pose_joints;
   double hand_pixels = 0;
   for (int f = 0; f < options.frames; ++f) {
+    const int user_index = SynthUserOfFrame(f, options.frames, options.users);
+    const SynthUser& user = report.users[static_cast<std::size_t>(user_index)];
+    if (user_index != current_user) {
+      current_user = user_index;
+      renderer.reset();
+      model = ScaleFingerLengths(base_model, user.finger_lengths);
+      renderer = std::make_unique<DepthRenderer>(context, model, DepthRendererOptions{1, 50, 10000});
+    }
+    const double scale = user.scale;
     const PoseCoefficients& pose = poses[static_cast<std::size_t>(f)];
-    const std::vector<Eigen::Vector3d> keypoints = model.KeypointPositions(pose, report.scale);
-    model.rig().Pose(pose.data(), report.scale, pose_joints);
+    const std::vector<Eigen::Vector3d> keypoints = model.KeypointPositions(pose, scale);
+    model.rig().Pose(pose.data(), scale, pose_joints);
     const Eigen::Vector3d wrist = pose_joints[static_cast<std::size_t>(carpals)].translation;
     const Eigen::Vector3d forearm = pose_joints[static_cast<std::size_t>(carpals)].linear.col(1).normalized();
-    const Eigen::Vector3d elbow = wrist + 260 * forearm;
+    const Eigen::Vector3d elbow = wrist + user.arm.forearm_length_mm * forearm;
+    // The wrist crease: the plane through the wrist joint halfway between the forearm's axis and the
+    // hand's (wrist to the keypoints' mean), so a flexed wrist does not cut into the palm.
+    Eigen::Vector3d keypoint_mean = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& p : keypoints) keypoint_mean += p / static_cast<double>(keypoints.size());
+    const Eigen::Vector3d wrist_crease = (forearm - (keypoint_mean - wrist).normalized()).normalized();
     Eigen::Vector3d shoulder = elbow + Eigen::Vector3d(elbow.x() > 0 ? 120 : -120, -220, 220);
     shoulder.z() = std::max(shoulder.z(), wrist.z() + 250);
     Scene scene = room;
-    AddArm(scene, wrist, forearm, shoulder, 260, 32 * report.scale);
+    AddArm(scene, wrist, forearm, shoulder, user.arm);
     if (options.scene.body) AddBody(scene, shoulder);
 
     for (int k = 1; k <= options.cameras; ++k) {
@@ -169,12 +192,12 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
       if (std::filesystem::exists(depth_path, ec) && std::filesystem::exists(mask_path, ec)) continue;  // resume
 
       cv::Mat hand_mask;
-      const cv::Mat truth = Composite(RenderHand(renderer, pose, report.scale, camera, camera_from_world),
+      const cv::Mat truth = Composite(RenderHand(*renderer, pose, scale, camera, camera_from_world),
                                       RaycastScene(scene, camera.intrinsics, camera_from_world), hand_mask);
-      CutMaskAtWrist(hand_mask, truth, camera.intrinsics, camera_from_world * wrist, camera_from_world.linear() * forearm);
+      CutMaskAtWrist(hand_mask, truth, camera.intrinsics, camera_from_world * wrist, camera_from_world.linear() * wrist_crease);
       const Eigen::Isometry3d projector_from_world = projector_offset * camera_from_world;
       cv::Mat unused_mask;
-      const cv::Mat projector = Composite(RenderHand(renderer, pose, report.scale, camera, projector_from_world),
+      const cv::Mat projector = Composite(RenderHand(*renderer, pose, scale, camera, projector_from_world),
                                           RaycastScene(scene, camera.intrinsics, projector_from_world), unused_mask);
       const cv::Mat shadow = ProjectorShadow(truth, projector, camera.intrinsics, options.sensor.baseline_mm);
       Rng sensor_rng(options.seed, kFirstSensorStream + static_cast<std::uint64_t>(f) * 3 + static_cast<std::uint64_t>(k - 1));
@@ -190,12 +213,23 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
   WriteNyuJointData(options.out / kJointDataFileName, joints);
   WritePoseFile(options.out / "coefficients.txt", poses);
   WriteCameraRigFile(options.out / "cameras.json", cameras);
-  nlohmann::json lengths_json = nlohmann::json::array();
-  for (double factor : lengths.factor) lengths_json.push_back(factor);
+  nlohmann::json users_json = nlohmann::json::array();
+  for (int u = 0; u < options.users; ++u) {
+    nlohmann::json user = SynthUserToJson(report.users[static_cast<std::size_t>(u)]);
+    int first = -1, last = -1;
+    for (int f = 0; f < options.frames; ++f) {
+      if (SynthUserOfFrame(f, options.frames, options.users) != u) continue;
+      if (first < 0) first = f + 1;
+      last = f + 1;
+    }
+    user["first_frame"] = first;
+    user["last_frame"] = last;
+    users_json.push_back(user);
+  }
   const nlohmann::json manifest = {
-      {"format", "handpose-synth"}, {"version", 1},          {"frames", options.frames},
+      {"format", "handpose-synth"}, {"version", 2},          {"frames", options.frames},
       {"cameras", options.cameras}, {"seed", options.seed},  {"sequence", options.sequence},
-      {"scale", report.scale},      {"finger_lengths", lengths_json}, {"camera_file", "cameras.json"},
+      {"users", users_json},        {"camera_file", "cameras.json"},
       {"depth", "depth_<camera>_<frame:07d>.png (NYU packed RGB, mm)"},
       {"mask", "mask_<camera>_<frame:07d>.png (8-bit, 255 = hand)"},
       {"keypoints", "joint_data.mat"}, {"coefficients", "coefficients.txt"}};

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include <opencv2/core/mat.hpp>
 
@@ -63,5 +64,9 @@ struct FeatureSamplingOptions {
 
 // A random feature from the discrete log-spaced sets.
 DepthFeature SampleDepthFeature(const FeatureSamplingOptions& options, Rng& rng);
+
+// The whole discrete threshold set, ascending: -max..-min, 0, min..max (2 threshold_levels + 1 values).
+// Training scores every threshold of a sampled offset pair at the cost of one response per pixel.
+std::vector<float> FeatureThresholds(const FeatureSamplingOptions& options);
 
 }  // namespace handpose

@@ -1,8 +1,11 @@
 // Training the hand/background forest (paper section 3): every tree sees its own bootstrap of the
 // training images, from which a balanced sample of hand and background pixels is drawn (and weighted
 // back to the classes' real frequencies, so that leaves hold calibrated P(hand)); nodes are
-// split by the best of `candidates` random features by information gain (Shannon entropy over the
-// two labels), until max_height or too few pixels. The candidates of a node are scored in parallel;
+// split by the best of `candidates` random weak learners by information gain (Shannon entropy over
+// the two labels), until max_height or too few pixels. A weak learner is an offset pair and a
+// threshold; a node draws candidates / |thresholds| offset pairs and scores each against the whole
+// discrete threshold set from one histogram of its responses (as Shotton et al. do), so 10,000
+// learners cost about 200 response evaluations per pixel. The candidates of a node are scored in parallel;
 // every random draw comes from a stream of (seed, tree, node), so a tree is the same for any thread
 // count, and tree k does not depend on trees before it — which makes resuming after an interruption
 // exact.
@@ -30,10 +33,15 @@ struct ForestTrainingImage {
 struct ForestTrainingOptions {
   int trees = 4;
   int max_height = 25;
-  // Random features scored at every node (the paper: 10,000).
+  // Random weak learners (offset pair x threshold) scored at every node (the paper: 10,000).
   int candidates = 10000;
   // Pixels drawn per image and class (hand, background), fewer where an image has fewer.
   int pixels_per_class = 500;
+  // Share of the background pixels drawn near the hand (within near_background_radius_mm of the
+  // hand's centre, in the image and in depth): the forearm and what lies just behind the hand are
+  // what the forest must learn to reject, and uniform sampling rarely picks them.
+  double near_background_share = 0.5;
+  double near_background_radius_mm = 300;
   // A node with fewer training pixels becomes a leaf.
   int min_samples = 10;
   std::uint64_t seed = 1;

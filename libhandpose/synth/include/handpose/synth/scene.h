@@ -10,6 +10,7 @@
 
 #include "handpose/core/camera.h"
 #include "handpose/core/random.h"
+#include "handpose/synth/synth_user.h"
 
 namespace handpose {
 
@@ -52,10 +53,10 @@ Scene RandomRoom(const SceneOptions& options, double nearest_z, Rng& rng);
 // Adds the person whose right shoulder is at `shoulder`, facing the camera: torso and head.
 void AddBody(Scene& scene, const Eigen::Vector3d& shoulder);
 
-// Adds the arm of the hand: a forearm from the wrist back along the forearm direction, and the upper
-// arm from the elbow to the shoulder.
+// Adds the arm of the hand: a forearm from the wrist back along the forearm direction, widening from
+// the wrist (a chain of capsules), the upper arm from the elbow to the shoulder, and the sleeve if any.
 void AddArm(Scene& scene, const Eigen::Vector3d& wrist, const Eigen::Vector3d& forearm_direction,
-            const Eigen::Vector3d& shoulder, double forearm_length_mm, double radius_mm);
+            const Eigen::Vector3d& shoulder, const ArmShape& arm);
 
 // Depth (CV_32FC1, mm, 0 = nothing) of the scene seen by a camera; camera_from_world maps the
 // reference frame into that camera's frame. All cores.

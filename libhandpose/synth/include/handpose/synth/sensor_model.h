@@ -22,6 +22,11 @@ struct SensorModelOptions {
   // Probability that a pixel next to a depth jump of more than edge_jump_mm reads nothing.
   double edge_dropout = 0.5;
   double edge_jump_mm = 25;
+  // Small surfaces: a structured-light camera matches a window of the projected pattern, so a surface
+  // narrower than about that window in the image (a fingertip, a far finger) often reads nothing.
+  // Pixels of surfaces narrower than thin_width_px (between depth jumps) drop with thin_dropout.
+  double thin_width_px = 5;
+  double thin_dropout = 0.6;
   // Surfaces seen at more than this angle from the view direction read nothing (degrees).
   double grazing_angle_degrees = 78;
   // Readings beyond this range are dropped (mm).

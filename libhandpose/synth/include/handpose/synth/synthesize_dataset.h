@@ -3,7 +3,8 @@
 // a hand mask PNG (the hand up to the wrist: the model's forearm stub counts as arm), joint_data.mat with the 36 keypoints of every camera in uvd and xyz,
 // coefficients.txt with the 42 coefficients of every frame, cameras.json and manifest.json.
 //
-// One user per dataset (a per-user scale and finger lengths drawn from the seed), in a random room
+// One or more users (synth_user.h: hand scale, finger lengths, arm; frames split into equal contiguous
+// blocks, one a user, so a sequence stays smooth within a user), in a random room
 // (scene.h), seen by 1-3 cameras 45 degrees apart around the hand's working volume, each with the
 // structured-light sensor model (sensor_model.h). Every random step derives from the seed, so a seed
 // gives byte-identical files; frames already written are kept when a run is repeated (resume).
@@ -11,6 +12,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <vector>
 
 #include "handpose/core/camera.h"
 #include "handpose/core/progress.h"
@@ -18,6 +20,7 @@
 #include "handpose/synth/pose_generator.h"
 #include "handpose/synth/scene.h"
 #include "handpose/synth/sensor_model.h"
+#include "handpose/synth/synth_user.h"
 
 namespace handpose {
 
@@ -31,10 +34,10 @@ struct SynthOptions {
   bool sequence = false;
   // Intrinsics of every camera (NYU/PrimeSense by default).
   CameraIntrinsics camera;
-  // Per-user shape: scale in [min, max], finger lengths within +-variation.
-  double min_scale = 0.85;
-  double max_scale = 1.15;
-  double finger_length_variation = 0.08;
+  // Users shown: frame f (0-based) belongs to user f * users / frames. Training sets want many (the
+  // forest and the ConvNet must generalise across hands), a fitting sequence usually one.
+  int users = 1;
+  UserShapeOptions user_shape;
   PoseGeneratorOptions poses;
   SceneOptions scene;
   SensorModelOptions sensor;
@@ -47,9 +50,12 @@ struct SynthReport {
   int frames = 0;
   int cameras = 0;
   int frames_written = 0;   // the others were already there (resume)
-  double scale = 1;
+  std::vector<SynthUser> users;
   double mean_hand_pixels = 0;  // per frame and camera, after the sensor model
 };
+
+// The user of frame f (0-based) in a dataset of `frames` frames and `users` users.
+int SynthUserOfFrame(int frame, int frames, int users);
 
 SynthReport SynthesizeDataset(const HandModel& model, const SynthOptions& options, const ProgressCallback& progress = {});
 

@@ -11,3 +11,10 @@ endfunction()
 
 handpose_add_benchmark(model_benchmark model_benchmark.cc)
 handpose_add_benchmark(render_benchmark render_benchmark.cc)
+
+# A plain program (not Google Benchmark): PSO, PrPSO and Nelder-Mead on the standard test functions of
+# tests/testing/optim_test_functions.h; prints the table of docs/results.md "Optimisers".
+add_executable(optim_comparison optim_comparison.cc)
+target_link_libraries(optim_comparison PRIVATE handpose::optim)
+target_include_directories(optim_comparison PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+handpose_set_warnings(optim_comparison)

@@ -79,5 +79,25 @@ int main(int argc, char** argv) {
       std::fflush(stdout);
     }
   }
+
+  // The solvers' own cost, with an objective that costs nothing (42 dimensions, the paper's swarm).
+  const handpose::BatchObjective free = [](const Eigen::MatrixXd& points, Eigen::VectorXd& values) {
+    values.setZero(points.cols());
+  };
+  const handpose::BoxBounds box = handpose::BoxBounds::Uniform(42, -1, 1);
+  const auto begin = std::chrono::steady_clock::now();
+  const handpose::ParticleSwarmResult run = handpose::MinimizeParticleSwarm(free, box, Eigen::VectorXd::Zero(42), swarm);
+  const double swarm_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  const handpose::BatchObjective sphere = handpose::SerialBatchObjective(handpose::testing::Sphere);
+  handpose::NelderMeadOptions nm;
+  nm.max_evaluations = budget;
+  nm.x_tolerance = nm.f_tolerance = 0;
+  const auto nm_begin = std::chrono::steady_clock::now();
+  const handpose::NelderMeadResult simplex = handpose::MinimizeNelderMeadBatch(sphere, box, Eigen::VectorXd::Constant(42, 0.5), nm);
+  const double nm_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - nm_begin).count();
+  std::printf("\nsolver overhead, 42 dimensions: PrPSO %.1f us a generation of 64 (%d generations); "
+              "Nelder-Mead %.1f us an iteration (%d iterations, sphere objective included)\n",
+              1e6 * swarm_seconds / run.generations, run.generations, 1e6 * nm_seconds / simplex.iterations,
+              simplex.iterations);
   return 0;
 }

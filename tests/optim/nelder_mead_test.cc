@@ -42,6 +42,27 @@ TEST(NelderMead, FindsTheRosenbrockMinimumIn10Dimensions) {
   EXPECT_LT(result.value, 1e-8);
 }
 
+TEST(NelderMead, FortificationRescuesASimplexThatStallsOnRosenbrock) {
+  // From this start and simplex, the classical method (no sufficient descent, no shape safeguard)
+  // "converges" at a point that is not a minimum (the stall of McKinnon 1998); the safeguard rebuilds
+  // the flattened simplex and reaches the minimum.
+  const OptimTestFunction f = testing::RosenbrockFunction();
+  NelderMeadOptions options;
+  options.initial_step = 1.5;
+  options.max_evaluations = 20000;
+  NelderMeadOptions classical = options;
+  classical.sufficient_decrease = 0;
+  classical.min_volume = 0;
+  const NelderMeadResult stalled = MinimizeNelderMead(f.value, f.Bounds(10), f.Start(10), classical);
+  EXPECT_EQ(stalled.stop, NelderMeadStop::kConverged);
+  EXPECT_GT(stalled.value, 1.0);
+  const NelderMeadResult fortified = MinimizeNelderMead(f.value, f.Bounds(10), f.Start(10), options);
+  EXPECT_EQ(fortified.stop, NelderMeadStop::kConverged);
+  EXPECT_GE(fortified.restarts, 1);
+  EXPECT_LT(fortified.value, 1e-8);
+  EXPECT_LT((fortified.x - f.Minimizer(10)).lpNorm<Eigen::Infinity>(), 1e-4);
+}
+
 TEST(NelderMead, ClassicalCoefficientsFindTheRosenbrockMinimumIn4Dimensions) {
   const OptimTestFunction f = testing::RosenbrockFunction();
   NelderMeadOptions options;
@@ -82,6 +103,30 @@ TEST(NelderMead, BatchFormMatchesThePointFormAndBatchesTheSimplex) {
   }
   EXPECT_EQ(total, batch.evaluations);
   EXPECT_EQ(full, batch.shrinks + batch.restarts);
+}
+
+TEST(NelderMead, SpeculativeTrialsTakeTheSameStepsInOneBatchAnIteration) {
+  const OptimTestFunction f = testing::RosenbrockFunction();
+  const int n = 6;
+  int batches_of_four = 0;
+  const BatchObjective serial = SerialBatchObjective(f.value);
+  const BatchObjective recording = [&](const Eigen::MatrixXd& points, Eigen::VectorXd& values) {
+    EXPECT_TRUE(points.cols() == 4 || points.cols() == n || points.cols() == n + 1) << points.cols();
+    batches_of_four += points.cols() == 4 ? 1 : 0;
+    serial(points, values);
+  };
+  NelderMeadOptions options;
+  options.adaptive = true;
+  options.initial_step = 1.0;
+  const NelderMeadResult sequential = MinimizeNelderMeadBatch(serial, f.Bounds(n), f.Start(n), options);
+  options.speculative_trials = true;
+  const NelderMeadResult speculative = MinimizeNelderMeadBatch(recording, f.Bounds(n), f.Start(n), options);
+  EXPECT_EQ(sequential.x, speculative.x);
+  EXPECT_EQ(sequential.iterations, speculative.iterations);
+  EXPECT_EQ(sequential.shrinks, speculative.shrinks);
+  EXPECT_EQ(batches_of_four, speculative.iterations);
+  EXPECT_GT(speculative.evaluations, sequential.evaluations);
+  EXPECT_EQ(speculative.stop, NelderMeadStop::kConverged);
 }
 
 TEST(NelderMead, StaysInTheBoundsAndFindsAMinimumOnABound) {
@@ -174,6 +219,9 @@ TEST(NelderMead, BadOptionsAndInputsAreErrors) {
   fails(options);
   options = {};
   options.x_tolerance = -1;
+  fails(options);
+  options = {};
+  options.shape_check_interval = -1;
   fails(options);
   EXPECT_THROW(MinimizeNelderMead(f.value, bounds, f.Start(2)), Error);
   EXPECT_THROW(MinimizeNelderMead(Objective{}, bounds, start), Error);

@@ -66,6 +66,7 @@ void NelderMeadOptions::Check() const {
   CheckInput(sufficient_decrease >= 0 && std::isfinite(sufficient_decrease), context,
              "sufficient_decrease must be finite and >= 0");
   CheckInput(min_volume >= 0 && min_volume < 1, context, "min_volume must lie in [0, 1)");
+  CheckInput(shape_check_interval >= 0, context, "shape_check_interval must be >= 0 (0 = the dimension)");
 }
 
 const char* ToString(NelderMeadStop stop) {
@@ -103,6 +104,7 @@ NelderMeadResult MinimizeNelderMeadBatch(const BatchObjective& objective, const 
       options.initial_steps.size() == n ? options.initial_steps : Eigen::VectorXd::Constant(n, options.initial_step);
   const Eigen::VectorXd inverse_steps = steps.cwiseInverse();
   const Coefficients k = ChooseCoefficients(options, n);
+  const int check_interval = options.shape_check_interval > 0 ? options.shape_check_interval : n;
 
   // Every buffer of the iteration loop, sized once.
   Eigen::MatrixXd vertices(n, n + 1);
@@ -111,6 +113,8 @@ NelderMeadResult MinimizeNelderMeadBatch(const BatchObjective& objective, const 
   Eigen::VectorXd batch_values(n);
   Eigen::MatrixXd trial(n, 1);
   Eigen::VectorXd trial_value(1);
+  Eigen::MatrixXd trials(n, 4);
+  Eigen::VectorXd trial_values(4);
   Eigen::VectorXd centroid(n);
   Eigen::VectorXd direction(n);
   Eigen::VectorXd candidate(n);
@@ -151,10 +155,13 @@ NelderMeadResult MinimizeNelderMeadBatch(const BatchObjective& objective, const 
     ++result.evaluations;
     return trial_value[0];
   };
-  // trial = centroid + t (centroid - worst), projected.
-  const auto make_trial = [&](double t) {
-    for (int d = 0; d < n; ++d) trial(d, 0) = bounds.Project(d, centroid[d] + t * direction[d]);
+  // point = centroid + t (centroid - worst), projected.
+  const auto make_trial = [&](double t, Eigen::Ref<Eigen::VectorXd> point) {
+    for (int d = 0; d < n; ++d) point[d] = bounds.Project(d, centroid[d] + t * direction[d]);
   };
+  // The four trial steps of an iteration: reflection, expansion, outside and inside contraction.
+  const double step_factors[4] = {k.reflection, k.reflection * k.expansion, k.reflection * k.contraction,
+                                  -k.contraction};
   // The vertices other than b, in index order.
   const auto collect_others = [&](int b) {
     int j = 0;
@@ -217,41 +224,47 @@ NelderMeadResult MinimizeNelderMeadBatch(const BatchObjective& objective, const 
     }
 
     // Step 1: reflection, expansion or contraction; `kept` says whether one of them is a candidate.
+    // Speculatively, all four trial points are scored in one batch up front; the decisions are the same.
+    if (options.speculative_trials) {
+      for (int j = 0; j < 4; ++j) make_trial(step_factors[j], trials.col(j));
+      Score(objective, trials, trial_values);
+      result.evaluations += 4;
+    }
+    const auto try_step = [&](int j) {
+      if (options.speculative_trials) return trial_values[j];
+      make_trial(step_factors[j], trial.col(0));
+      return score_trial();
+    };
+    double candidate_value = 0;
+    const auto keep = [&](int j, double value) {
+      candidate = options.speculative_trials ? trials.col(j) : trial.col(0);
+      candidate_value = value;
+    };
     bool kept = false;
     bool expanded = false;
     bool contracted = false;
-    double candidate_value = 0;
-    make_trial(k.reflection);
-    const double reflected_value = score_trial();
+    const double reflected_value = try_step(0);
     if (reflected_value < values[best]) {
-      candidate = trial.col(0);
-      candidate_value = reflected_value;
-      make_trial(k.reflection * k.expansion);
-      const double expanded_value = score_trial();
+      keep(0, reflected_value);
+      const double expanded_value = try_step(1);
       if (expanded_value < reflected_value) {
-        candidate = trial.col(0);
-        candidate_value = expanded_value;
+        keep(1, expanded_value);
         expanded = true;
       }
       kept = true;
     } else if (reflected_value < values[second_worst]) {
-      candidate = trial.col(0);
-      candidate_value = reflected_value;
+      keep(0, reflected_value);
       kept = true;
     } else if (reflected_value < values[worst]) {
-      make_trial(k.reflection * k.contraction);
-      const double contracted_value = score_trial();
+      const double contracted_value = try_step(2);
       if (contracted_value <= reflected_value) {
-        candidate = trial.col(0);
-        candidate_value = contracted_value;
+        keep(2, contracted_value);
         kept = contracted = true;
       }
     } else {
-      make_trial(-k.contraction);
-      const double contracted_value = score_trial();
+      const double contracted_value = try_step(3);
       if (contracted_value < values[worst]) {
-        candidate = trial.col(0);
-        candidate_value = contracted_value;
+        keep(3, contracted_value);
         kept = contracted = true;
       }
     }
@@ -277,7 +290,7 @@ NelderMeadResult MinimizeNelderMeadBatch(const BatchObjective& objective, const 
 
     // Step 3: the shape safeguard (not straight after a rebuild, whose shape the bounds may dictate).
     // A simplex shrunk to a point (diameter 0) is left to the convergence test.
-    if (options.min_volume > 0 && !just_restarted) {
+    if (options.min_volume > 0 && !just_restarted && result.iterations % check_interval == 0) {
       int b = 0;
       for (int i = 1; i <= n; ++i) {
         if (values[i] < values[b]) b = i;

@@ -18,7 +18,8 @@
 //      f_y <= f_n - sufficient_decrease * D^2; otherwise, and when step 1 keeps nothing, the simplex
 //      shrinks towards the best vertex, x_i <- x_0 + s (x_i - x_0), and the n new vertices are scored
 //      in one batch.
-//   3. shape safeguard: when the normalised volume |det(z_1 - z_0, ..., z_n - z_0)|^(1/n) / D falls
+//   3. shape safeguard, every shape_check_interval iterations (default n; the check is an O(n^3)
+//      determinant): when the normalised volume |det(z_1 - z_0, ..., z_n - z_0)|^(1/n) / D falls
 //      under min_volume (1 for a fresh right-angled simplex, towards 0 as the simplex flattens), the
 //      simplex is rebuilt right-angled around the best vertex, x_0 + D h_i e_i (pointing inwards where
 //      that would leave the box), and its n new vertices scored in one batch (a restart).
@@ -29,11 +30,12 @@
 // The run stops when the simplex has converged (f_n - f_0 <= f_tolerance and every vertex is within
 // x_tolerance of the best in every coordinate), when the best value reaches target_value, or when
 // max_evaluations is reached (checked before each iteration, whose trial points, shrink and restart
-// batch may overshoot it by at most 2n + 2 evaluations).
+// batch may overshoot it by at most 2n + 2 evaluations, 2n + 4 with speculative_trials).
 //
 // Two entry points: MinimizeNelderMead scores one point a call; MinimizeNelderMeadBatch scores the n+1
 // initial vertices, every shrink and every restart in one batch call (the renderer scores many poses a
-// pass) and the single trial points as batches of one column. Both are deterministic (no random draws)
+// pass) and the trial points as batches of one column, or with speculative_trials all four trial
+// points of an iteration as one batch. Both are deterministic (no random draws)
 // and allocate nothing in their iteration loop, apart from what the objective does.
 #pragma once
 
@@ -71,6 +73,13 @@ struct NelderMeadOptions {
   double sufficient_decrease = 1e-4;
   // Normalised volume under which the simplex is rebuilt (in [0, 1); 0 never rebuilds).
   double min_volume = 1e-4;
+  // Iterations between two checks of the volume (>= 0; 0 = the dimension, which keeps the O(n^3)
+  // check at about the cost of the O(n^2) iterations between two checks).
+  int shape_check_interval = 0;
+  // Score the four trial points of an iteration (reflection, expansion, both contractions) in one
+  // batch of four instead of one or two single points: the same steps, so the same result, at up to 4
+  // evaluations but one batch call an iteration (for a renderer, one pass instead of two).
+  bool speculative_trials = false;
 
   // Throws handpose::Error on a bad value.
   void Check() const;

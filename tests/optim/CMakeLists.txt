@@ -1,8 +1,13 @@
-handpose_add_test(NAME optim_tests
-  SOURCES
+set(optim_test_sources
     box_bounds_test.cc
     nelder_mead_test.cc
     parallel_batch_objective_test.cc
-    particle_swarm_test.cc
+    particle_swarm_test.cc)
+# The allocation counter interposes malloc, which AddressSanitizer owns.
+if(NOT HANDPOSE_SANITIZE)
+  list(APPEND optim_test_sources allocation_test.cc)
+endif()
+handpose_add_test(NAME optim_tests
+  SOURCES ${optim_test_sources}
   DEPS handpose::optim
   LABELS optim)

@@ -29,9 +29,11 @@ Coefficients ChooseCoefficients(const NelderMeadOptions& options, int n) {
 
 void Score(const BatchObjective& objective, const Eigen::MatrixXd& points, Eigen::VectorXd& values) {
   objective(points, values);
-  CheckInput(values.size() == points.cols(), kContext,
-             "the objective returned " + std::to_string(values.size()) + " values for " +
-                 std::to_string(points.cols()) + " points");
+  // (The message is built only on failure: the loops that call this allocate nothing.)
+  if (values.size() != points.cols()) {
+    throw Error(std::string(kContext) + ": the objective returned " + std::to_string(values.size()) +
+                " values for " + std::to_string(points.cols()) + " points");
+  }
   for (Eigen::Index i = 0; i < values.size(); ++i) {
     if (std::isnan(values[i])) values[i] = std::numeric_limits<double>::infinity();
   }

@@ -33,8 +33,18 @@ double MeanBest(const OptimTestFunction& f, int n, ParticleSwarmOptions options,
   return sum / seeds;
 }
 
-TEST(ParticleSwarm, ConstrictionFactorIsThePapers) {
+TEST(ParticleSwarm, ConstrictionFactorIsThePapersOrTheGivenOne) {
   EXPECT_NEAR(ParticleSwarmOptions().Constriction(), 0.7298, 1e-4);
+  // The inertia-weight form of the published code's disabled branch: w = 0.7, C = 3.
+  ParticleSwarmOptions inertia;
+  inertia.constriction = 0.7;
+  inertia.cognitive = inertia.social = 1.5 / 0.7;
+  EXPECT_NO_THROW(inertia.Check());
+  EXPECT_EQ(inertia.Constriction(), 0.7);
+  inertia.cognitive = inertia.social = 1.0;  // phi < 4 is fine with an explicit factor
+  EXPECT_NO_THROW(inertia.Check());
+  inertia.constriction = 1.2;
+  EXPECT_THROW(inertia.Check(), Error);
 }
 
 TEST(ParticleSwarm, PlainSwarmFindsTheSphereMinimumIn10Dimensions) {

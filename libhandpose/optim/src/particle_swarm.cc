@@ -72,8 +72,10 @@ void ParticleSwarmOptions::Check() const {
   CheckInput(radius_fraction > 0 && std::isfinite(radius_fraction), context, "radius_fraction must be finite and > 0");
   CheckInput(cognitive >= 0 && std::isfinite(cognitive), context, "cognitive must be finite and >= 0");
   CheckInput(social >= 0 && std::isfinite(social), context, "social must be finite and >= 0");
-  CheckInput(cognitive + social > 4, context,
-             "cognitive + social must exceed 4 for the constriction factor (the paper: 2.8 + 1.3 = 4.1)");
+  CheckInput(constriction >= 0 && constriction < 1, context, "constriction must lie in [0, 1) (0 = from phi)");
+  CheckInput(constriction > 0 || cognitive + social > 4, context,
+             "cognitive + social must exceed 4 for Clerc's constriction factor (the paper: 2.8 + 1.3 = 4.1), "
+             "or give constriction explicitly");
   CheckInput(partial_randomization == kOneOverDimension ||
                  (partial_randomization >= 0 && partial_randomization <= 1),
              context, "partial_randomization must lie in [0, 1] (or be kOneOverDimension)");
@@ -82,6 +84,7 @@ void ParticleSwarmOptions::Check() const {
 }
 
 double ParticleSwarmOptions::Constriction() const {
+  if (constriction > 0) return constriction;
   const double phi = cognitive + social;
   return 2.0 / std::abs(2.0 - phi - std::sqrt(phi * phi - 4.0 * phi));
 }

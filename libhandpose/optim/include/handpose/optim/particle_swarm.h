@@ -13,7 +13,9 @@
 //       v_d <- kappa (v_d + c_p r_p (p_best_d - x_d) + c_g r_g (g_best_d - x_d)),  |v_d| <= r_d,
 //       x_d <- x_d + v_d, projected into the bounds,
 //     with c_p = cognitive = 2.8, c_g = social = 1.3, phi = c_p + c_g = 4.1 and
-//     kappa = 2 / |2 - phi - sqrt(phi^2 - 4 phi)| = 0.7298. Differences of angular coordinates are
+//     kappa = 2 / |2 - phi - sqrt(phi^2 - 4 phi)| = 0.7298 (or a given `constriction`: the published
+//     code's disabled PrPSO branch used the inertia-weight form, w = 0.7 and accelerations summing to
+//     C = 3, i.e. constriction 0.7, cognitive = social = 1.5 / 0.7). Differences of angular coordinates are
 //     taken the short way round (BoxBounds::Difference). The update is synchronous: g_best is the best
 //     point of the previous generations, the whole new generation is scored in one batch call.
 //   - partial randomisation (partial_randomization = Pr > 0): after the move, every coordinate of every
@@ -72,8 +74,12 @@ struct ParticleSwarmOptions {
   double radius_fraction = 0.4;
   // Acceleration towards the particle's own best (c_p). >= 0.
   double cognitive = 2.8;
-  // Acceleration towards the swarm's best (c_g). >= 0. cognitive + social must exceed 4.
+  // Acceleration towards the swarm's best (c_g). >= 0.
   double social = 1.3;
+  // The factor kappa of the update; 0 (default) = Clerc's 2 / |2 - phi - sqrt(phi^2 - 4 phi)| with
+  // phi = cognitive + social, which needs phi > 4. A value in (0, 1) gives the inertia-weight form
+  // v <- w v + a_p r_p (..) + a_g r_g (..) with w = constriction, a_p = w cognitive, a_g = w social.
+  double constriction = 0;
   // Probability with which each coordinate of each particle (but the best) is re-drawn every
   // generation, in [0, 1]; 0 = plain PSO; kOneOverDimension (default) = 1 / dimension.
   double partial_randomization = kOneOverDimension;
@@ -85,7 +91,7 @@ struct ParticleSwarmOptions {
 
   // Throws handpose::Error on a bad value.
   void Check() const;
-  // The constriction factor kappa = 2 / |2 - phi - sqrt(phi^2 - 4 phi)|, phi = cognitive + social.
+  // The factor kappa in use: constriction, or when 0, 2 / |2 - phi - sqrt(phi^2 - 4 phi)|.
   double Constriction() const;
 };
 

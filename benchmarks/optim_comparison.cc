@@ -54,7 +54,9 @@ int main(int argc, char** argv) {
   swarm.spread_tolerance = 0;  // every run spends the whole budget
   const std::int64_t budget = static_cast<std::int64_t>(swarm.swarm_size) * (swarm.max_generations + 1);
 
-  std::printf("| function | dim | budget (evaluations) | PSO mean best | PrPSO mean best | PrPSO (within bounds) mean best | Nelder-Mead |\n");
+  std::printf(
+      "| function | dim | budget (evaluations) | PSO mean best | PrPSO mean best | PrPSO (within bounds) mean best "
+      "| Nelder-Mead |\n");
   std::printf("|---|---|---|---|---|---|---|\n");
   for (const OptimTestFunction& f : functions) {
     for (const int n : dimensions) {
@@ -93,7 +95,8 @@ int main(int argc, char** argv) {
   nm.max_evaluations = budget;
   nm.x_tolerance = nm.f_tolerance = 0;
   const auto nm_begin = std::chrono::steady_clock::now();
-  const handpose::NelderMeadResult simplex = handpose::MinimizeNelderMeadBatch(sphere, box, Eigen::VectorXd::Constant(42, 0.5), nm);
+  const handpose::NelderMeadResult simplex =
+      handpose::MinimizeNelderMeadBatch(sphere, box, Eigen::VectorXd::Constant(42, 0.5), nm);
   const double nm_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - nm_begin).count();
   std::printf("\nsolver overhead, 42 dimensions: PrPSO %.1f us a generation of 64 (%d generations); "
               "Nelder-Mead %.1f us an iteration (%d iterations, sphere objective included)\n",

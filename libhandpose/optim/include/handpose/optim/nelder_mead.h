@@ -1,13 +1,14 @@
 // Nelder-Mead simplex minimisation over a box, fortified so that it does not stall.
 //
-// The paper polishes the PrPSO result of its model fitting with a robust Nelder-Mead (Tseng, "Fortified-
-// descent simplicial search method", SIAM J. Optim. 10(1), 1999). The plain method can stall on a
+// The paper polishes the PrPSO result of its model fitting with a robust Nelder-Mead (Tseng 1995,
+// "Fortified-descent simplicial search method", published in SIAM J. Optim. in 1999). The plain method can stall on a
 // non-stationary point when its simplex flattens (McKinnon 1998); Tseng's remedy is to accept a step
 // only if it decreases the worst value sufficiently, and otherwise to shrink, while keeping the simplex
 // well shaped. What is implemented here follows that idea; it is not a transcription of Tseng's method:
 //
-// Coordinates are scaled by the initial steps h (per coordinate), so that millimetres and radians
-// weigh alike in the simplex geometry: z = (x - x_best) / h. Each iteration, with the vertices sorted
+// The initial simplex is right-angled: x_0 = start (projected) and x_0 + h_i e_i, or x_0 - h_i e_i
+// where the former leaves the box. Coordinates are scaled by these initial steps h, so that
+// millimetres and radians weigh alike in the simplex geometry: z = (x - x_best) / h. Each iteration, with the vertices sorted
 // f_0 <= ... <= f_n, diameter D = max_i |z_i - z_0| (Euclidean) and centroid c of x_0..x_{n-1}:
 //   1. reflect x_r = c + a (c - x_n); if f_r < f_0 try the expansion x_e = c + a g (c - x_n) and keep
 //      the better of the two; else if f_r < f_{n-1} keep x_r; else if f_r < f_n try the outside
@@ -22,7 +23,8 @@
 //      determinant): when the normalised volume |det(z_1 - z_0, ..., z_n - z_0)|^(1/n) / D falls
 //      under min_volume (1 for a fresh right-angled simplex, towards 0 as the simplex flattens), the
 //      simplex is rebuilt right-angled around the best vertex, x_0 + D h_i e_i (pointing inwards where
-//      that would leave the box), and its n new vertices scored in one batch (a restart).
+//      that would leave the box), and its n new vertices scored in one batch (a restart). The check is
+//      skipped in the iteration after a restart, whose shape narrow bounds may dictate.
 // Every trial point is projected into the bounds (clipped, or wrapped for whole-turn angular
 // coordinates, BoxBounds::Project); differences of angular coordinates go the short way round. A
 // simplex pressed flat against a bound is caught by the shape safeguard.
@@ -35,8 +37,8 @@
 // Two entry points: MinimizeNelderMead scores one point a call; MinimizeNelderMeadBatch scores the n+1
 // initial vertices, every shrink and every restart in one batch call (the renderer scores many poses a
 // pass) and the trial points as batches of one column, or with speculative_trials all four trial
-// points of an iteration as one batch. Both are deterministic (no random draws)
-// and allocate nothing in their iteration loop, apart from what the objective does.
+// points of an iteration as one batch. Both are deterministic (no random draws) and allocate nothing
+// in their iteration loop, apart from what the objective does.
 #pragma once
 
 #include <cstdint>

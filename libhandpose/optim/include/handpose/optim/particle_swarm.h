@@ -15,15 +15,16 @@
 //     with c_p = cognitive = 2.8, c_g = social = 1.3, phi = c_p + c_g = 4.1 and
 //     kappa = 2 / |2 - phi - sqrt(phi^2 - 4 phi)| = 0.7298 (or a given `constriction`: the published
 //     code's disabled PrPSO branch used the inertia-weight form, w = 0.7 and accelerations summing to
-//     C = 3, i.e. constriction 0.7, cognitive = social = 1.5 / 0.7). Differences of angular coordinates are
-//     taken the short way round (BoxBounds::Difference). The update is synchronous: g_best is the best
+//     C = 3, i.e. constriction 0.7, cognitive = social = 1.5 / 0.7). Differences of angular
+//     coordinates are taken the short way round (BoxBounds::Difference). The update is synchronous: g_best is the best
 //     point of the previous generations, the whole new generation is scored in one batch call.
 //   - partial randomisation (partial_randomization = Pr > 0): after the move, every coordinate of every
 //     particle except the one that holds the global best is, with probability Pr, re-drawn:
 //       kDecayingRadius (default): x_d <- x_d + Uniform(-s_g r_d, s_g r_d), projected, where the scale
 //         s_g falls geometrically from 1 at generation 1 to randomization_final_scale (1e-4) at
 //         generation max_generations: s_g = final_scale^((g - 1) / (max_generations - 1));
-//       kWithinBounds: x_d <- Uniform(lower_d, upper_d) (Yasuda et al.'s re-initialisation).
+//       kWithinBounds: x_d <- Uniform(lower_d, upper_d), a fresh start of the coordinate (measured
+//         worse than kDecayingRadius on every test function, docs/results.md "Optimisers").
 //     The velocity is left as it is. Pr = 0 gives the plain swarm. The default, 1/dimension, re-draws
 //     one coordinate a particle a generation on average.
 //   - the run stops after max_generations, or when the spread of the swarm, the Euclidean norm of the

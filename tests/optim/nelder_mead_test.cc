@@ -184,6 +184,19 @@ TEST(NelderMead, StopsAtTheBudgetAndAtTheTarget) {
   EXPECT_LE(target.value, 1.0);
 }
 
+TEST(NelderMead, NanValuesAreNeverKept) {
+  // NaN to the right of x_0 = 0.5, the sphere's minimum shifted to (-1, 0, 0).
+  const Objective f = [](const Eigen::Ref<const Eigen::VectorXd>& x) {
+    return x[0] > 0.5 ? std::nan("") : testing::Sphere(x + Eigen::Vector3d(1, 0, 0));
+  };
+  NelderMeadOptions options;
+  options.initial_step = 0.5;
+  const NelderMeadResult result = MinimizeNelderMead(f, BoxBounds::Uniform(3, -3, 3), Eigen::Vector3d(0.3, 1, 1), options);
+  EXPECT_EQ(result.stop, NelderMeadStop::kConverged);
+  EXPECT_FALSE(std::isnan(result.value));
+  EXPECT_LT((result.x - Eigen::Vector3d(-1, 0, 0)).norm(), 1e-6);
+}
+
 TEST(NelderMead, BadOptionsAndInputsAreErrors) {
   const OptimTestFunction f = testing::SphereFunction();
   const BoxBounds bounds = f.Bounds(3);

@@ -1,0 +1,55 @@
+// Fits the 42 coefficients of one frame (paper section 4): PrPSO from a start pose (the previous
+// frame's result in a sequence), the whole swarm scored in one tiled render pass a generation, then
+// Nelder-Mead from the swarm's best to polish. The search box is the coefficients' own bounds for
+// the angles and a box around the start for position and orientation. The search radii (which also
+// scale the simplex) are smaller than the paper's published code's (25 mm, 0.4 rad, 0.4 x each
+// angle's range): starting from the previous frame, a swarm scattered that widely over 42 dimensions
+// spends most of its 64 particles on poses far from the hand; on a rendered test frame, 50 generations
+// reach a 4.2 mean objective with these radii and 11.6 with the code's (docs/results.md).
+#pragma once
+
+#include <cstdint>
+
+#include "handpose/fit/fit_objective.h"
+#include "handpose/optim/box_bounds.h"
+#include "handpose/optim/nelder_mead.h"
+#include "handpose/optim/particle_swarm.h"
+
+namespace handpose {
+
+struct FitFrameOptions {
+  // PrPSO; swarm_size, max_generations and seed are taken from here (search_radius is set below).
+  ParticleSwarmOptions swarm;
+  // Nelder-Mead after the swarm; max_evaluations 0 skips it.
+  NelderMeadOptions simplex;
+  // Search radii: position (mm), orientation (rad), and the other angles as a fraction of their range.
+  double position_radius_mm = 15;
+  double orientation_radius = 0.2;
+  double angle_radius_fraction = 0.1;
+  // The box around the start: position +- (mm), orientation +- (rad, per rotation-vector component).
+  double position_box_mm = 150;
+  double orientation_box = 1.2;
+  // The simplex's initial edges as a fraction of the search radii.
+  double simplex_step_fraction = 0.1;
+
+  FitFrameOptions();
+  void Check() const;
+};
+
+struct FitFrameResult {
+  PoseCoefficients pose = PoseCoefficients::Zero();
+  FitObjectiveTerms terms;           // F at pose
+  double swarm_value = 0;            // F after the swarm, before Nelder-Mead
+  int generations = 0;
+  std::int64_t evaluations = 0;      // poses scored (swarm + simplex)
+  double seconds = 0;
+};
+
+// The search box and radii around a start pose.
+BoxBounds FitSearchBounds(const PoseCoefficients& start, const FitFrameOptions& options);
+Eigen::VectorXd FitSearchRadii(const FitFrameOptions& options);
+
+// objective must hold the frame (FitObjective::SetFrame).
+FitFrameResult FitFrame(FitObjective& objective, const PoseCoefficients& start, const FitFrameOptions& options);
+
+}  // namespace handpose

@@ -1,0 +1,95 @@
+// The objective of model fitting (paper section 4): how badly a pose of the hand model explains the
+// depth that 1-3 cameras observed,
+//   F(C) = data_weight * sum_cameras Delta_k(C) / n_k  +  prior_weight * Phi(C)  +  interpenetration_weight * P(C),
+// with Delta_k = sum over the camera's region of interest of min(|observed - rendered|, clamp_mm) (the
+// paper's clamped L1, computed on the GPU by DepthRenderer::ScoreTiles, every tile pixel standing for
+// the image pixels it covers) and n_k the camera's observed hand pixels, so that the data term reads
+// as a mean error in mm per hand pixel whatever the distance and the number of cameras. Phi is the
+// soft bound term and P the sphere-overlap term of the hand model.
+//
+// The observed depth is kept only near the hand: within mask_margin_mm of the frame's hand mask (the
+// forest's or a given one), so that the model's forearm stub meets the real forearm and the body and
+// room do not enter the sum. The region of interest of each camera is the mask's bounding box grown
+// by region_margin; tiles of tile_size x tile_size pixels show it, 64 poses a render pass.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core/mat.hpp>
+
+#include "handpose/core/camera.h"
+#include "handpose/model/hand_model.h"
+#include "handpose/render/depth_renderer.h"
+#include "handpose/render/egl_context.h"
+
+namespace handpose {
+
+struct FitObjectiveOptions {
+  // d_max of the data term (mm): the paper's 40 (its published code used 30).
+  float clamp_mm = 40;
+  // Tile edge (pixels) each pose is rendered at for scoring.
+  int tile_size = 64;
+  // Triangles of the mesh drawn into tiles (0: the model's own); at tile resolution a 1,000-triangle
+  // decimation looks the same and renders ~2.7x faster on llvmpipe.
+  int triangles = 1000;
+  // The region of interest: the mask's bounding box grown by this fraction of its size on every side.
+  double region_margin = 0.3;
+  // Observed depth farther than this (mm, at the hand's depth) from the hand mask is dropped.
+  double mask_margin_mm = 30;
+  double data_weight = 1;
+  // Phi(C): per radian outside the bounds, times the coefficient's penalty weight (docs/model.md).
+  double prior_weight = 1;
+  // P(C): per mm of sphere overlap.
+  double interpenetration_weight = 0.1;
+
+  void Check() const;
+};
+
+// The terms of F at one pose.
+struct FitObjectiveTerms {
+  double data = 0;  // weighted
+  double prior = 0;
+  double interpenetration = 0;
+  double total = 0;
+};
+
+class FitObjective {
+ public:
+  // cameras[0] is the reference camera (the frame the coefficients' position is in); every camera's
+  // camera_to_reference places it. The context must stay current on this thread.
+  FitObjective(const EglContext& context, const HandModel& model, std::vector<Camera> cameras,
+               const FitObjectiveOptions& options = {});
+  ~FitObjective();
+  FitObjective(const FitObjective&) = delete;
+  FitObjective& operator=(const FitObjective&) = delete;
+
+  // A frame to fit: per camera a CV_16UC1 depth image (mm, 0 = no reading) and a CV_8UC1 hand mask
+  // of its size; scale is the user's hand scale. A camera whose mask is empty is left out.
+  void SetFrame(const std::vector<cv::Mat>& depth, const std::vector<cv::Mat>& hand_masks, double scale);
+
+  // F of every column (42 coefficients) of particles, in one tiled render per camera and 64 poses.
+  void Evaluate(const Eigen::MatrixXd& particles, Eigen::VectorXd& values);
+  FitObjectiveTerms EvaluateTerms(const PoseCoefficients& pose);
+
+  // Cameras that see the hand in the current frame.
+  int active_cameras() const;
+  // Poses scored since construction.
+  std::int64_t evaluations() const { return evaluations_; }
+  const HandModel& model() const { return model_; }
+  const std::vector<Camera>& cameras() const { return cameras_; }
+
+ private:
+  struct CameraState;
+  void ScoreData(const Eigen::MatrixXd& particles, Eigen::VectorXd& values);
+
+  const HandModel& model_;
+  std::vector<Camera> cameras_;
+  FitObjectiveOptions options_;
+  std::vector<CameraState> states_;
+  double scale_ = 1;
+  std::vector<PoseCoefficients> batch_;
+  std::int64_t evaluations_ = 0;
+};
+
+}  // namespace handpose

@@ -1,0 +1,23 @@
+// What the fitting objective compares the rendered hand with: the observed depth near the hand only,
+// and the region of interest the tiles show.
+#pragma once
+
+#include <opencv2/core/mat.hpp>
+
+#include "handpose/core/camera.h"
+
+namespace handpose {
+
+struct ObservedHand {
+  cv::Mat depth;      // CV_16UC1: the depth within margin_mm of the hand mask, 0 elsewhere
+  cv::Rect region;    // the hand mask's bounding box grown by region_margin, clipped; empty: no hand
+  int hand_pixels = 0;  // mask pixels with depth
+  double median_depth_mm = 0;
+};
+
+// depth: CV_16UC1 mm; hand_mask: CV_8UC1 of its size. The margin is an image-space dilation of the
+// mask by margin_mm at the hand's median depth.
+ObservedHand MaskObservedDepth(const cv::Mat& depth, const cv::Mat& hand_mask, const CameraIntrinsics& camera,
+                               double margin_mm, double region_margin);
+
+}  // namespace handpose

@@ -1,0 +1,97 @@
+#include "handpose/fit/fit_frame.h"
+
+#include <algorithm>
+#include <chrono>
+
+#include "handpose/core/error.h"
+#include "handpose/model/pose_coefficients.h"
+
+namespace handpose {
+
+FitFrameOptions::FitFrameOptions() {
+  swarm.swarm_size = 64;
+  swarm.max_generations = 120;
+  simplex.max_evaluations = 800;
+  simplex.adaptive = true;
+  simplex.speculative_trials = true;
+  simplex.x_tolerance = 1e-4;
+  simplex.f_tolerance = 1e-4;
+}
+
+void FitFrameOptions::Check() const {
+  swarm.Check();
+  if (simplex.max_evaluations > 0) simplex.Check();
+  CheckInput(position_radius_mm > 0 && orientation_radius > 0 && angle_radius_fraction > 0, "FitFrameOptions",
+             "search radii must be positive");
+  CheckInput(position_box_mm > 0 && orientation_box > 0, "FitFrameOptions", "the search box must be positive");
+  CheckInput(simplex_step_fraction > 0, "FitFrameOptions", "simplex_step_fraction must be positive");
+}
+
+Eigen::VectorXd FitSearchRadii(const FitFrameOptions& options) {
+  Eigen::VectorXd radii(kPoseCoefficientCount);
+  for (int i = 0; i < kPoseCoefficientCount; ++i) {
+    const CoefficientInfo& info = PoseCoefficientTable()[static_cast<std::size_t>(i)];
+    if (i <= coeff::kPositionZ) {
+      radii[i] = options.position_radius_mm;
+    } else if (i <= coeff::kOrientationZ) {
+      radii[i] = options.orientation_radius;
+    } else {
+      radii[i] = options.angle_radius_fraction * (info.upper - info.lower);
+    }
+  }
+  return radii;
+}
+
+BoxBounds FitSearchBounds(const PoseCoefficients& start, const FitFrameOptions& options) {
+  BoxBounds bounds;
+  bounds.lower.resize(kPoseCoefficientCount);
+  bounds.upper.resize(kPoseCoefficientCount);
+  for (int i = 0; i < kPoseCoefficientCount; ++i) {
+    const CoefficientInfo& info = PoseCoefficientTable()[static_cast<std::size_t>(i)];
+    if (i <= coeff::kPositionZ) {
+      bounds.lower[i] = start[i] - options.position_box_mm;
+      bounds.upper[i] = start[i] + options.position_box_mm;
+    } else if (i <= coeff::kOrientationZ) {
+      bounds.lower[i] = start[i] - options.orientation_box;
+      bounds.upper[i] = start[i] + options.orientation_box;
+    } else {
+      // The angle's bounds, widened to hold a start that lies outside them.
+      bounds.lower[i] = std::min(info.lower, start[i]);
+      bounds.upper[i] = std::max(info.upper, start[i]);
+    }
+  }
+  return bounds;
+}
+
+FitFrameResult FitFrame(FitObjective& objective, const PoseCoefficients& start, const FitFrameOptions& options) {
+  options.Check();
+  CheckPoseCoefficients(start, "fit: start pose");
+  const auto began = std::chrono::steady_clock::now();
+  const std::int64_t evaluations_before = objective.evaluations();
+  const BoxBounds bounds = FitSearchBounds(start, options);
+  const Eigen::VectorXd radii = FitSearchRadii(options);
+  const BatchObjective batch = [&objective](const Eigen::MatrixXd& particles, Eigen::VectorXd& values) {
+    objective.Evaluate(particles, values);
+  };
+
+  ParticleSwarmOptions swarm = options.swarm;
+  swarm.search_radius = radii;
+  const ParticleSwarmResult swarm_result = MinimizeParticleSwarm(batch, bounds, start, swarm);
+  FitFrameResult result;
+  result.generations = swarm_result.generations;
+  result.swarm_value = swarm_result.value;
+  Eigen::VectorXd best = swarm_result.x;
+  if (options.simplex.max_evaluations > 0) {
+    NelderMeadOptions simplex = options.simplex;
+    simplex.initial_steps = options.simplex_step_fraction * radii;
+    const NelderMeadResult polished = MinimizeNelderMeadBatch(batch, bounds, best, simplex);
+    if (polished.value < swarm_result.value) best = polished.x;
+  }
+  result.pose = best;
+  result.terms = objective.EvaluateTerms(result.pose);
+  result.evaluations = objective.evaluations() - evaluations_before;
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+  return result;
+}
+
+}  // namespace handpose

@@ -1,0 +1,71 @@
+#include "handpose/fit/fit_frame.h"
+
+#include <gtest/gtest.h>
+
+#include "fit_test_scene.h"
+#include "handpose/core/error.h"
+#include "testing/libhand_model.h"
+
+namespace handpose {
+namespace {
+
+double MeanKeypointError(const HandModel& model, const PoseCoefficients& a, const PoseCoefficients& b) {
+  const std::vector<Eigen::Vector3d> ka = model.KeypointPositions(a), kb = model.KeypointPositions(b);
+  double sum = 0;
+  for (std::size_t k = 0; k < ka.size(); ++k) sum += (ka[k] - kb[k]).norm();
+  return sum / static_cast<double>(ka.size());
+}
+
+TEST(FitFrame, RecoversARenderedPoseFromAPerturbedStart) {
+  const HandModel& model = testing::DefaultHandModel();
+  const EglContext context;
+  DepthRenderer renderer(context, model);
+  const CameraIntrinsics intrinsics = testing::HalfNyuCamera();
+  const PoseCoefficients truth = testing::TestHandPose();
+  const testing::RenderedFrame frame = testing::RenderFrame(renderer, truth, intrinsics);
+
+  PoseCoefficients start = truth;
+  start[coeff::kPositionX] += 12;
+  start[coeff::kPositionZ] -= 15;
+  start[coeff::kOrientationY] += 0.15;
+  start[coeff::FingerKnuckleMid(0)] += 0.5;
+  start[coeff::FingerRootTheta(3)] -= 0.2;
+  start[coeff::kThumbPhi] -= 0.3;
+  const double start_error = MeanKeypointError(model, start, truth);
+  ASSERT_GT(start_error, 10);
+
+  Camera camera;
+  camera.intrinsics = intrinsics;
+  FitObjective objective(context, model, {camera});
+  objective.SetFrame({frame.depth}, {frame.mask}, 1.0);
+  FitFrameOptions options;
+  options.swarm.max_generations = 50;
+  options.simplex.max_evaluations = 600;
+  const FitFrameResult result = FitFrame(objective, start, options);
+  const double error = MeanKeypointError(model, result.pose, truth);
+  EXPECT_LT(error, 4.0) << "start error " << start_error << " mm";
+  EXPECT_LE(result.terms.total, result.swarm_value + 1e-9);
+  EXPECT_LT(result.terms.total, objective.EvaluateTerms(start).total);
+  EXPECT_GT(result.evaluations, 50 * 64);
+
+  // The same seed gives the same fit.
+  options.swarm.max_generations = 3;
+  options.simplex.max_evaluations = 100;
+  EXPECT_EQ(FitFrame(objective, start, options).pose, FitFrame(objective, start, options).pose);
+}
+
+TEST(FitFrame, SearchBoxHoldsTheStartAndBadOptionsAreErrors) {
+  PoseCoefficients start = testing::TestHandPose();
+  start[coeff::FingerKnuckleMid(1)] = -5;  // outside its bound
+  const FitFrameOptions options;
+  const BoxBounds bounds = FitSearchBounds(start, options);
+  EXPECT_TRUE(bounds.Contains(start));
+  EXPECT_EQ(bounds.upper[coeff::kPositionZ] - bounds.lower[coeff::kPositionZ], 2 * options.position_box_mm);
+  EXPECT_EQ(FitSearchRadii(options)[coeff::kPositionX], options.position_radius_mm);
+  FitFrameOptions bad;
+  bad.position_radius_mm = 0;
+  EXPECT_THROW(bad.Check(), Error);
+}
+
+}  // namespace
+}  // namespace handpose

@@ -1,0 +1,107 @@
+#include "handpose/fit/fit_objective.h"
+
+#include <gtest/gtest.h>
+
+#include "fit_test_scene.h"
+#include "handpose/core/error.h"
+#include "handpose/fit/mask_observed_depth.h"
+#include "handpose/model/pose_coefficients.h"
+#include "testing/libhand_model.h"
+
+namespace handpose {
+namespace {
+
+class FitObjectiveTest : public ::testing::Test {
+ protected:
+  FitObjectiveTest() : renderer_(context_, testing::DefaultHandModel()) {}
+  EglContext context_;
+  DepthRenderer renderer_;
+  CameraIntrinsics camera_ = testing::HalfNyuCamera();
+};
+
+TEST_F(FitObjectiveTest, DataTermIsTheMeanClampedErrorPerHandPixel) {
+  const PoseCoefficients truth = testing::TestHandPose();
+  testing::RenderedFrame frame = testing::RenderFrame(renderer_, truth, camera_);
+  // Observed 8 mm behind the model everywhere on the hand: the data term at the truth is ~8 mm (tile
+  // sampling misses a little at the silhouette), and with a 5 mm clamp ~5 mm.
+  cv::Mat shifted = frame.depth.clone();
+  shifted.setTo(0, frame.mask == 0);
+  cv::add(shifted, cv::Scalar(8), shifted, frame.mask);
+  Camera camera;
+  camera.intrinsics = camera_;
+  FitObjectiveOptions options;
+  options.mask_margin_mm = 0;
+  options.prior_weight = 0;
+  options.interpenetration_weight = 0;
+  {
+    FitObjective objective(context_, testing::DefaultHandModel(), {camera}, options);
+    objective.SetFrame({shifted}, {frame.mask}, 1.0);
+    EXPECT_NEAR(objective.EvaluateTerms(truth).data, 8.0, 0.8);
+  }
+  options.clamp_mm = 5;
+  FitObjective clamped(context_, testing::DefaultHandModel(), {camera}, options);
+  clamped.SetFrame({shifted}, {frame.mask}, 1.0);
+  EXPECT_NEAR(clamped.EvaluateTerms(truth).data, 5.0, 0.5);
+  // A pose 30 mm to the side is worse, and Evaluate agrees with EvaluateTerms.
+  PoseCoefficients moved = truth;
+  moved[coeff::kPositionX] += 30;
+  Eigen::MatrixXd particles(kPoseCoefficientCount, 2);
+  particles.col(0) = truth;
+  particles.col(1) = moved;
+  Eigen::VectorXd values;
+  clamped.Evaluate(particles, values);
+  EXPECT_GT(values[1], values[0] + 0.5);
+  EXPECT_NEAR(values[0], clamped.EvaluateTerms(truth).total, 1e-4);
+}
+
+TEST_F(FitObjectiveTest, PriorAndInterpenetrationTermsAreTheModelsWeighted) {
+  const PoseCoefficients truth = testing::TestHandPose();
+  const testing::RenderedFrame frame = testing::RenderFrame(renderer_, truth, camera_);
+  Camera camera;
+  camera.intrinsics = camera_;
+  FitObjectiveOptions options;
+  options.prior_weight = 2;
+  options.interpenetration_weight = 0.5;
+  FitObjective objective(context_, testing::DefaultHandModel(), {camera}, options);
+  objective.SetFrame({frame.depth}, {frame.mask}, 1.0);
+  PoseCoefficients bent = truth;
+  bent[coeff::FingerKnuckleMid(2)] = -3.0;  // past its bound
+  bent[coeff::FingerRootTheta(2)] = 0.6;    // into the neighbour
+  const FitObjectiveTerms terms = objective.EvaluateTerms(bent);
+  EXPECT_NEAR(terms.prior, 2 * BoundPenalty(bent), 1e-9);
+  EXPECT_GT(terms.prior, 0);
+  EXPECT_NEAR(terms.interpenetration, 0.5 * testing::DefaultHandModel().InterpenetrationPenalty(bent), 1e-9);
+  EXPECT_NEAR(terms.total, terms.data + terms.prior + terms.interpenetration, 1e-9);
+}
+
+TEST_F(FitObjectiveTest, BadFramesAreErrors) {
+  Camera camera;
+  camera.intrinsics = camera_;
+  FitObjective objective(context_, testing::DefaultHandModel(), {camera});
+  const cv::Mat depth(camera_.height, camera_.width, CV_16UC1, cv::Scalar(700));
+  const cv::Mat empty_mask(camera_.height, camera_.width, CV_8UC1, cv::Scalar(0));
+  EXPECT_THROW(objective.SetFrame({depth}, {empty_mask}, 1.0), Error);  // no hand
+  EXPECT_THROW(objective.SetFrame({depth, depth}, {empty_mask, empty_mask}, 1.0), Error);  // 2 frames, 1 camera
+  const cv::Mat wrong_size(10, 10, CV_16UC1, cv::Scalar(700));
+  EXPECT_THROW(objective.SetFrame({wrong_size}, {cv::Mat(10, 10, CV_8UC1, cv::Scalar(255))}, 1.0), Error);
+  Eigen::VectorXd values;
+  EXPECT_THROW(objective.Evaluate(Eigen::MatrixXd::Zero(kPoseCoefficientCount, 1), values), Error);  // no frame
+}
+
+TEST(MaskObservedDepth, KeepsDepthNearTheHandAndGrowsTheRegion) {
+  const CameraIntrinsics camera = testing::HalfNyuCamera();
+  cv::Mat depth(camera.height, camera.width, CV_16UC1, cv::Scalar(900));
+  cv::Mat mask(depth.size(), CV_8UC1, cv::Scalar(0));
+  mask(cv::Rect(100, 80, 40, 40)).setTo(255);
+  depth(cv::Rect(100, 80, 40, 40)).setTo(600);
+  // 30 mm at 600 mm with fx = 294 is ~15 pixels.
+  const ObservedHand observed = MaskObservedDepth(depth, mask, camera, 30, 0.25);
+  EXPECT_EQ(observed.hand_pixels, 1600);
+  EXPECT_EQ(observed.median_depth_mm, 600);
+  EXPECT_EQ(observed.depth.at<std::uint16_t>(100, 150), 900);  // 10 px right of the mask: kept
+  EXPECT_EQ(observed.depth.at<std::uint16_t>(100, 170), 0);    // 30 px right: dropped
+  EXPECT_EQ(observed.region, cv::Rect(90, 70, 60, 60));
+}
+
+}  // namespace
+}  // namespace handpose

@@ -1,7 +1,9 @@
 handpose_add_module(NAME fit
   SOURCES
+    src/evaluate_fit.cc
+    src/fit_dataset.cc
     src/fit_frame.cc
     src/fit_objective.cc
     src/mask_observed_depth.cc
-  PUBLIC_DEPS handpose::render handpose::optim
+  PUBLIC_DEPS handpose::render handpose::optim handpose::forest
   PRIVATE_DEPS opencv_imgproc)

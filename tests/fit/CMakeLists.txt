@@ -1,6 +1,7 @@
 handpose_add_test(NAME fit_tests
   SOURCES
+    fit_dataset_test.cc
     fit_frame_test.cc
     fit_objective_test.cc
-  DEPS handpose::fit handpose::testing_model
+  DEPS handpose::fit handpose::synth handpose::testing_model
   LABELS fit)

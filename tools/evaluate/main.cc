@@ -3,6 +3,7 @@
 //   evaluate joints --truth LABELS --pred PRED [--pred PRED2 ...] [--camera nyu|FILE]
 //                   [--plot out.png] [--report out.json]
 //   evaluate segmentation --forest forest.bin --data DIR [--report out.json] [--raw]
+//   evaluate fit --truth DIR --pred DIR [--camera-view K] [--report out.json]
 #include <cstdio>
 #include <iostream>
 
@@ -17,6 +18,7 @@
 #include "handpose/forest/segmentation_dataset.h"
 #include "handpose/eval/load_joint_file.h"
 #include "handpose/eval/success_plot.h"
+#include "handpose/fit/evaluate_fit.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Evaluates keypoint predictions against ground truth with the NYU hand pose metrics.", "evaluate"};
@@ -51,7 +53,26 @@ int main(int argc, char** argv) {
   segmentation->add_option("--report", segmentation_report, "Write the JSON report to this file");
   segmentation->add_flag("--raw", raw, "Score the thresholded forest output without the mask clean-up");
 
+  CLI::App* fit = app.add_subcommand("fit", "Fitted labels (fit-dataset) against a synthetic dataset's truth");
+  std::string fit_truth, fit_prediction, fit_report;
+  int fit_view = 1;
+  fit->add_option("--truth", fit_truth, "Dataset with the true joint_data.mat and coefficients.txt")->required()
+      ->check(CLI::ExistingDirectory);
+  fit->add_option("--pred", fit_prediction, "fit-dataset's output folder")->required()->check(CLI::ExistingDirectory);
+  fit->add_option("--view", fit_view, "Camera of joint_data.mat compared (1-based)")->capture_default_str();
+  fit->add_option("--report", fit_report, "Write the JSON report to this file");
+
   return handpose::RunTool(app, argc, argv, [&] {
+    if (*fit) {
+      const handpose::FitEvaluation evaluation = handpose::EvaluateFit(fit_truth, fit_prediction, fit_view);
+      std::printf("%d frames: mean keypoint error %.3f mm (36 keypoints), %.3f mm (14 evaluation keypoints), "
+                  "%.1f %% of frames over 10 mm, worst frame %.2f mm; coefficients: position %.2f mm, angles %.4f rad\n",
+                  evaluation.frames, evaluation.mean_error_mm, evaluation.mean_evaluation_error_mm,
+                  100 * evaluation.share_over_10mm, evaluation.max_frame_error_mm, evaluation.mean_position_error_mm,
+                  evaluation.mean_angle_error);
+      if (!fit_report.empty()) handpose::WriteFileAtomically(fit_report, evaluation.ToJson().dump(2) + "\n");
+      return;
+    }
     if (*segmentation) {
       const handpose::DecisionForest forest = handpose::ReadForestFile(forest_path);
       const std::vector<handpose::ForestTrainingImage> images = handpose::LoadSegmentationDataset(data_path);

@@ -37,7 +37,15 @@ ObservedHand MaskObservedDepth(const cv::Mat& depth, const cv::Mat& hand_mask, c
   } else {
     near_hand = hand;
   }
-  depth.copyTo(observed.depth, near_hand);
+  // Near in depth as well: the arm at the wrist stays, the body and the wall behind the hand do not.
+  const double nearest = *std::min_element(depths.begin(), depths.end()) - margin_mm;
+  const double farthest = *std::max_element(depths.begin(), depths.end()) + margin_mm;
+  for (int v = 0; v < depth.rows; ++v) {
+    for (int u = 0; u < depth.cols; ++u) {
+      const std::uint16_t d = depth.at<std::uint16_t>(v, u);
+      if (near_hand.at<std::uint8_t>(v, u) && d >= nearest && d <= farthest) observed.depth.at<std::uint16_t>(v, u) = d;
+    }
+  }
   const cv::Rect box = cv::boundingRect(hand);
   const int grow_x = static_cast<int>(std::lround(region_margin * box.width));
   const int grow_y = static_cast<int>(std::lround(region_margin * box.height));

@@ -8,8 +8,8 @@
 // soft bound term and P the sphere-overlap term of the hand model.
 //
 // The observed depth is kept only near the hand: within mask_margin_mm of the frame's hand mask (the
-// forest's or a given one), so that the model's forearm stub meets the real forearm and the body and
-// room do not enter the sum. The region of interest of each camera is the mask's bounding box grown
+// forest's or a given one) in the image and in depth, so that the model's forearm stub meets the real
+// forearm and the body and room do not enter the sum. The region of interest of each camera is the mask's bounding box grown
 // by region_margin; tiles of tile_size x tile_size pixels show it, 64 poses a render pass.
 #pragma once
 

@@ -15,8 +15,9 @@ struct ObservedHand {
   double median_depth_mm = 0;
 };
 
-// depth: CV_16UC1 mm; hand_mask: CV_8UC1 of its size. The margin is an image-space dilation of the
-// mask by margin_mm at the hand's median depth.
+// depth: CV_16UC1 mm; hand_mask: CV_8UC1 of its size. Kept: pixels within an image-space dilation of
+// the mask by margin_mm at the hand's median depth whose depth lies within margin_mm of the hand's
+// depth range (the forearm at the wrist, not the body or the wall behind the hand).
 ObservedHand MaskObservedDepth(const cv::Mat& depth, const cv::Mat& hand_mask, const CameraIntrinsics& camera,
                                double margin_mm, double region_margin);
 

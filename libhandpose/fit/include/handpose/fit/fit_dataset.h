@@ -1,0 +1,77 @@
+// Labels a depth dataset by model fitting (paper section 4), the way the NYU labels were made: every
+// sequence is fitted frame by frame, frame t starting from frame t-1's result (the first from an
+// initial pose, which the paper posed by hand), by FitFrame (PrPSO, then Nelder-Mead) against 1-3
+// cameras. A frame whose objective jumps (fast motion, a dropped frame) is fitted again from a wider
+// swarm, and the better result is kept.
+//
+// Layout (docs/formats.md "Fitted dataset"): every finished frame is written at once and atomically,
+// as fit/frame_<frame:07d>.json (coefficients, objective terms, time) and synthdepth_<camera>_<frame>.png
+// per camera (the fitted model's depth, as NYU's synthdepth); a run that finds those files continues
+// after the last finished frame of each sequence. When every frame is done, coefficients.txt,
+// joint_data.mat (the 36 keypoints in every camera, NYU's layout) and fit_report.json are written.
+// Sharding: sequences are dealt round-robin to N shards; every frame's random stream derives from
+// (seed, frame), so shards give exactly the frames one run gives.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include "handpose/core/progress.h"
+#include "handpose/fit/fit_frame.h"
+#include "handpose/fit/fit_objective.h"
+#include "handpose/forest/clean_hand_mask.h"
+#include "handpose/forest/decision_forest.h"
+#include "handpose/model/hand_model.h"
+
+namespace handpose {
+
+struct FitDatasetOptions {
+  std::filesystem::path data;
+  std::filesystem::path out;
+  // Start poses (a coefficient file): one line = frame 1's; one line per frame = each sequence's
+  // first frame takes its own line. Empty: the dataset's own coefficients.txt is not used, so this is
+  // required.
+  std::filesystem::path init;
+  // Cameras to fit against (1-based); cameras.json in the data folder places cameras 2 and 3.
+  std::vector<int> cameras = {1};
+  // The camera (intrinsics) when the dataset has no cameras.json: a preset name or a camera file.
+  std::string camera = "nyu";
+  // Hand scale of the user; 0: the users of the dataset's manifest.json (synth's; their finger
+  // lengths too: the per-user model the paper calibrated by hand), else 1.
+  double scale = 0;
+  // Shard k of n (1-based): sequences k, k + n, ...
+  int shard = 1;
+  int shards = 1;
+  // Last frame to fit (0: all), for trying settings on the start of a dataset.
+  int max_frames = 0;
+  std::uint64_t seed = 1;
+  // Refit a frame whose objective exceeds restart_ratio x the previous frame's (0: never), with the
+  // search radii and generations scaled by restart_widening.
+  double restart_ratio = 1.6;
+  double restart_widening = 2.0;
+  FitFrameOptions frame;
+  FitObjectiveOptions objective;
+  // Hand masks: the dataset's mask files when there, else the forest's (then required).
+  HandMaskOptions mask;
+  ForestInferenceOptions forest_inference;
+
+  void Check() const;
+};
+
+struct FitDatasetReport {
+  int frames = 0;           // in the dataset (or max_frames)
+  int frames_fitted = 0;    // by this run
+  int frames_done = 0;      // finished, by this or earlier runs or other shards
+  int restarts = 0;
+  double seconds = 0;       // fitting time of this run
+  std::int64_t evaluations = 0;
+  double mean_objective = 0;  // over the frames of this run
+  bool complete = false;      // the summary files were written
+};
+
+// forest may be null when the dataset has masks.
+FitDatasetReport FitDataset(const HandModel& model, const FitDatasetOptions& options, const DecisionForest* forest = nullptr,
+                            const ProgressCallback& progress = {});
+
+}  // namespace handpose

@@ -1,0 +1,320 @@
+#include "handpose/fit/fit_dataset.h"
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "handpose/core/camera_file.h"
+#include "handpose/core/camera_presets.h"
+#include "handpose/core/dataset_layout.h"
+#include "handpose/core/depth_png.h"
+#include "handpose/core/error.h"
+#include "handpose/core/file_io.h"
+#include "handpose/core/nyu_joints.h"
+#include "handpose/core/nyu_mat_files.h"
+#include "handpose/core/png_io.h"
+#include "handpose/core/point_cloud.h"
+#include "handpose/core/random.h"
+#include "handpose/model/pose_file.h"
+#include "handpose/model/scale_finger_lengths.h"
+
+namespace handpose {
+namespace {
+
+// A run of frames fitted one from the next, and the user (hand shape) it shows.
+struct Sequence {
+  int first = 1, last = 1;  // 1-based, inclusive
+  double scale = 1;
+  FingerLengths finger_lengths;
+};
+
+std::filesystem::path FrameResultPath(const std::filesystem::path& out, int frame) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "frame_%07d.json", frame);
+  return out / "fit" / name;
+}
+
+nlohmann::json ReadJsonFile(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) ThrowFileError(path, "cannot be read");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    ThrowFileError(path, std::string("is not valid JSON: ") + e.what());
+  }
+}
+
+// The poses of a finished frame's file.
+PoseCoefficients ReadFramePose(const std::filesystem::path& path, double* total) {
+  const nlohmann::json json = ReadJsonFile(path);
+  PoseCoefficients pose;
+  try {
+    const auto& values = json.at("coefficients");
+    if (values.size() != kPoseCoefficientCount) ThrowFileError(path, "holds " + std::to_string(values.size()) + " coefficients, not 42");
+    for (int i = 0; i < kPoseCoefficientCount; ++i) pose[i] = values.at(static_cast<std::size_t>(i)).get<double>();
+    if (total != nullptr) *total = json.at("objective").at("total").get<double>();
+  } catch (const nlohmann::json::exception& e) {
+    ThrowFileError(path, std::string("is not a frame result: ") + e.what());
+  }
+  return pose;
+}
+
+int CountFrames(const std::filesystem::path& data) {
+  int frames = 0;
+  std::error_code ec;
+  while (std::filesystem::exists(data / DatasetFrameFileName(FrameKind::kDepth, 1, frames + 1), ec)) ++frames;
+  if (frames == 0) ThrowFileError(data / DatasetFrameFileName(FrameKind::kDepth, 1, 1), "is missing: no frames to fit");
+  return frames;
+}
+
+std::vector<Camera> LoadFitCameras(const FitDatasetOptions& options) {
+  const std::filesystem::path rig_path = options.data / "cameras.json";
+  std::error_code ec;
+  std::vector<Camera> rig;
+  if (std::filesystem::exists(rig_path, ec)) {
+    rig = ReadCameraRigFile(rig_path);
+  } else {
+    rig.push_back(LoadCamera(options.camera));
+  }
+  std::vector<Camera> cameras;
+  for (int k : options.cameras) {
+    if (k > static_cast<int>(rig.size())) {
+      ThrowFileError(rig_path, "places " + std::to_string(rig.size()) + " camera(s); camera " + std::to_string(k) +
+                                   " needs its extrinsics there");
+    }
+    cameras.push_back(rig[static_cast<std::size_t>(k - 1)]);
+  }
+  return cameras;
+}
+
+// Sequences: the users of synth's manifest (one sequence a user), else the whole dataset as one.
+std::vector<Sequence> LoadSequences(const FitDatasetOptions& options, int frames) {
+  const std::filesystem::path manifest_path = options.data / "manifest.json";
+  std::error_code ec;
+  std::vector<Sequence> sequences;
+  if (std::filesystem::exists(manifest_path, ec)) {
+    const nlohmann::json manifest = ReadJsonFile(manifest_path);
+    try {
+      for (const nlohmann::json& user : manifest.value("users", nlohmann::json::array())) {
+        Sequence sequence;
+        sequence.first = user.at("first_frame").get<int>();
+        sequence.last = std::min(frames, user.at("last_frame").get<int>());
+        sequence.scale = options.scale > 0 ? options.scale : user.at("scale").get<double>();
+        if (options.scale <= 0) {
+          const auto& lengths = user.at("finger_lengths");
+          for (std::size_t i = 0; i < sequence.finger_lengths.factor.size(); ++i) sequence.finger_lengths.factor[i] = lengths.at(i).get<double>();
+        }
+        if (sequence.first <= sequence.last) sequences.push_back(sequence);
+      }
+    } catch (const nlohmann::json::exception& e) {
+      ThrowFileError(manifest_path, std::string("has a malformed user: ") + e.what());
+    }
+  }
+  if (sequences.empty()) {
+    Sequence whole;
+    whole.first = 1;
+    whole.last = frames;
+    whole.scale = options.scale > 0 ? options.scale : 1.0;
+    sequences.push_back(whole);
+  }
+  return sequences;
+}
+
+nlohmann::json TermsToJson(const FitObjectiveTerms& terms) {
+  return {{"data", terms.data}, {"prior", terms.prior}, {"interpenetration", terms.interpenetration}, {"total", terms.total}};
+}
+
+// The fitted model's depth in camera k, at the camera's full resolution.
+cv::Mat RenderFittedDepth(DepthRenderer& renderer, const PoseCoefficients& pose, double scale, const Camera& camera) {
+  TileLayout layout;
+  layout.camera = camera.intrinsics;
+  layout.camera_from_model = camera.camera_to_reference.inverse();
+  layout.tiles_per_row = 1;
+  renderer.RenderTiles(std::span<const PoseCoefficients>(&pose, 1), scale, layout);
+  cv::Mat depth;
+  renderer.ReadTiles().convertTo(depth, CV_16UC1);
+  return depth;
+}
+
+}  // namespace
+
+void FitDatasetOptions::Check() const {
+  CheckInput(!data.empty() && !out.empty(), "fit-dataset", "a data folder and an output folder are needed");
+  CheckInput(!init.empty(), "fit-dataset", "a start pose file (--init) is needed");
+  CheckInput(!cameras.empty() && cameras.size() <= 3, "fit-dataset", "1 to 3 cameras are needed");
+  for (int k : cameras) CheckInput(k >= 1 && k <= 3, "fit-dataset", "cameras are numbered 1 to 3");
+  CheckInput(scale >= 0, "fit-dataset", "scale must be >= 0 (0: from the manifest)");
+  CheckInput(shards >= 1 && shard >= 1 && shard <= shards, "fit-dataset", "the shard must be k/n with 1 <= k <= n");
+  CheckInput(max_frames >= 0, "fit-dataset", "max_frames must be >= 0");
+  CheckInput(restart_ratio == 0 || restart_ratio > 1, "fit-dataset", "restart_ratio must be 0 or > 1");
+  CheckInput(restart_widening >= 1, "fit-dataset", "restart_widening must be >= 1");
+  frame.Check();
+  objective.Check();
+  mask.Check();
+  forest_inference.Check();
+}
+
+FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions& options, const DecisionForest* forest,
+                            const ProgressCallback& progress) {
+  options.Check();
+  const std::vector<Camera> cameras = LoadFitCameras(options);
+  FitDatasetReport report;
+  report.frames = CountFrames(options.data);
+  if (options.max_frames > 0) report.frames = std::min(report.frames, options.max_frames);
+  const std::vector<Sequence> sequences = LoadSequences(options, report.frames);
+  const std::vector<PoseCoefficients> init = ReadPoseFile(options.init);
+  if (init.size() != 1 && static_cast<int>(init.size()) < report.frames) {
+    ThrowFileError(options.init, "holds " + std::to_string(init.size()) + " poses: one (frame 1) or one per frame (" +
+                                     std::to_string(report.frames) + ") is needed");
+  }
+  for (const Sequence& sequence : sequences) {
+    if (sequence.first > 1 && init.size() == 1) {
+      ThrowFileError(options.init, "holds frame 1's pose only, but a sequence starts at frame " +
+                                       std::to_string(sequence.first) + ": give one pose per frame");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(options.out / "fit", ec);
+  if (ec) ThrowFileError(options.out / "fit", "cannot be created: " + ec.message());
+
+  int total_to_fit = 0;
+  for (std::size_t s = 0; s < sequences.size(); ++s) {
+    if (static_cast<int>(s) % options.shards == options.shard - 1) total_to_fit += sequences[s].last - sequences[s].first + 1;
+  }
+  const EglContext context;
+  double objective_sum = 0;
+  int visited = 0;
+  std::vector<cv::Mat> depth(cameras.size()), masks(cameras.size());
+  for (std::size_t s = 0; s < sequences.size(); ++s) {
+    if (static_cast<int>(s) % options.shards != options.shard - 1) continue;
+    const Sequence& sequence = sequences[s];
+    const HandModel model = ScaleFingerLengths(base_model, sequence.finger_lengths);
+    FitObjective objective(context, model, cameras, options.objective);
+    DepthRenderer full_renderer(context, model, DepthRendererOptions{1, 50, 10000});
+    PoseCoefficients previous = init[init.size() == 1 ? 0 : static_cast<std::size_t>(sequence.first - 1)];
+    double previous_value = 0;
+    for (int f = sequence.first; f <= sequence.last; ++f, ++visited) {
+      const std::filesystem::path result_path = FrameResultPath(options.out, f);
+      if (std::filesystem::exists(result_path, ec)) {  // resume
+        previous = ReadFramePose(result_path, &previous_value);
+        continue;
+      }
+      for (std::size_t k = 0; k < cameras.size(); ++k) {
+        const int camera_number = options.cameras[k];
+        depth[k] = ReadDepthPng(options.data / DatasetFrameFileName(FrameKind::kDepth, camera_number, f), cameras[k].intrinsics);
+        const std::filesystem::path mask_path = options.data / DatasetFrameFileName(FrameKind::kMask, camera_number, f);
+        if (std::filesystem::exists(mask_path, ec)) {
+          masks[k] = ReadPng(mask_path);
+          CheckInput(masks[k].type() == CV_8UC1 && masks[k].size() == depth[k].size(), mask_path.string(),
+                     "must be an 8-bit grey mask of the depth's size");
+        } else if (forest != nullptr) {
+          masks[k] = CleanHandMask(forest->HandProbability(depth[k], options.forest_inference), depth[k], options.mask);
+        } else {
+          ThrowFileError(mask_path, "is missing and no forest was given to find the hand");
+        }
+      }
+      const auto began = std::chrono::steady_clock::now();
+      objective.SetFrame(depth, masks, sequence.scale);
+      FitFrameOptions frame_options = options.frame;
+      frame_options.swarm.seed = options.seed ^ (static_cast<std::uint64_t>(f) * 0x9E3779B97F4A7C15ull);
+      FitFrameResult result = FitFrame(objective, previous, frame_options);
+      bool restarted = false;
+      if (options.restart_ratio > 0 && f > sequence.first && result.terms.total > options.restart_ratio * previous_value) {
+        FitFrameOptions wide = frame_options;
+        wide.position_radius_mm *= options.restart_widening;
+        wide.orientation_radius *= options.restart_widening;
+        wide.angle_radius_fraction *= options.restart_widening;
+        wide.swarm.max_generations = static_cast<int>(wide.swarm.max_generations * options.restart_widening);
+        wide.swarm.seed ^= 0x5bd1e995ull;
+        const FitFrameResult retry = FitFrame(objective, previous, wide);
+        restarted = true;
+        ++report.restarts;
+        if (retry.terms.total < result.terms.total) result = retry;
+      }
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+      report.seconds += seconds;
+      report.evaluations += result.evaluations;
+      for (std::size_t k = 0; k < cameras.size(); ++k) {
+        WriteDepthPng(options.out / DatasetFrameFileName(FrameKind::kSynthDepth, options.cameras[k], f),
+                      RenderFittedDepth(full_renderer, result.pose, sequence.scale, cameras[k]), DepthPngEncoding::kNyuPacked);
+      }
+      nlohmann::json coefficients = nlohmann::json::array();
+      for (int i = 0; i < kPoseCoefficientCount; ++i) coefficients.push_back(result.pose[i]);
+      const nlohmann::json frame_json = {{"frame", f},
+                                         {"coefficients", coefficients},
+                                         {"scale", sequence.scale},
+                                         {"objective", TermsToJson(result.terms)},
+                                         {"swarm_objective", result.swarm_value},
+                                         {"generations", result.generations},
+                                         {"evaluations", result.evaluations},
+                                         {"seconds", seconds},
+                                         {"restarted", restarted}};
+      // Written last: its presence means the frame and its pictures are complete.
+      WriteFileAtomically(result_path, frame_json.dump(1) + "\n");
+      previous = result.pose;
+      previous_value = result.terms.total;
+      objective_sum += result.terms.total;
+      ++report.frames_fitted;
+      if (progress) progress(visited + 1, total_to_fit);
+    }
+  }
+  report.mean_objective = report.frames_fitted > 0 ? objective_sum / report.frames_fitted : 0;
+
+  // The summary files, once every frame (of every shard) is there.
+  std::vector<PoseCoefficients> poses;
+  std::vector<double> scales;
+  nlohmann::json per_frame = nlohmann::json::array();
+  for (const Sequence& sequence : sequences) {
+    for (int f = sequence.first; f <= sequence.last; ++f) {
+      const std::filesystem::path result_path = FrameResultPath(options.out, f);
+      if (!std::filesystem::exists(result_path, ec)) continue;
+      const nlohmann::json frame_json = ReadJsonFile(result_path);
+      poses.push_back(ReadFramePose(result_path, nullptr));
+      scales.push_back(sequence.scale);
+      per_frame.push_back({{"frame", f},
+                           {"objective", frame_json.at("objective").at("total")},
+                           {"seconds", frame_json.at("seconds")},
+                           {"restarted", frame_json.at("restarted")}});
+    }
+  }
+  report.frames_done = static_cast<int>(poses.size());
+  if (report.frames_done < report.frames) return report;
+  NyuJointData joints;
+  joints.joint_names = NyuJointNames();
+  joints.joint_uvd.assign(cameras.size(), JointFrames());
+  joints.joint_xyz.assign(cameras.size(), JointFrames());
+  std::size_t index = 0;
+  for (const Sequence& sequence : sequences) {
+    const HandModel model = ScaleFingerLengths(base_model, sequence.finger_lengths);
+    for (int f = sequence.first; f <= sequence.last; ++f, ++index) {
+      const std::vector<Eigen::Vector3d> keypoints = model.KeypointPositions(poses[index], scales[index]);
+      for (std::size_t k = 0; k < cameras.size(); ++k) {
+        const Eigen::Isometry3d camera_from_reference = cameras[k].camera_to_reference.inverse();
+        JointFrame uvd(kNyuJointCount, 3), xyz(kNyuJointCount, 3);
+        for (int j = 0; j < kNyuJointCount; ++j) {
+          const Eigen::Vector3d p = camera_from_reference * keypoints[static_cast<std::size_t>(j)];
+          xyz.row(j) = NyuXyzFromCameraXyz(p).transpose();
+          uvd.row(j) = XyzToUvd(cameras[k].intrinsics, p).transpose();
+        }
+        joints.joint_uvd[k].push_back(uvd);
+        joints.joint_xyz[k].push_back(xyz);
+      }
+    }
+  }
+  WritePoseFile(options.out / "coefficients.txt", poses);
+  WriteNyuJointData(options.out / kJointDataFileName, joints);
+  WriteCameraRigFile(options.out / "cameras.json", cameras);
+  double sum = 0;
+  for (const auto& entry : per_frame) sum += entry.at("objective").get<double>();
+  const nlohmann::json summary = {{"frames", report.frames},
+                                  {"cameras", options.cameras},
+                                  {"mean_objective", sum / static_cast<double>(per_frame.size())},
+                                  {"per_frame", per_frame}};
+  WriteFileAtomically(options.out / "fit_report.json", summary.dump(1) + "\n");
+  report.complete = true;
+  return report;
+}
+
+}  // namespace handpose

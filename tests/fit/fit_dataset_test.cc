@@ -1,0 +1,151 @@
+#include "handpose/fit/fit_dataset.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "handpose/core/error.h"
+#include "handpose/core/nyu_mat_files.h"
+#include "handpose/fit/evaluate_fit.h"
+#include "handpose/model/pose_file.h"
+#include "handpose/synth/synthesize_dataset.h"
+#include "testing/libhand_model.h"
+#include "testing/temp_dir.h"
+
+namespace handpose {
+namespace {
+
+// A tiny synthetic dataset: 4 frames of 2 users (two sequences), 2 cameras at quarter resolution.
+std::filesystem::path MakeSequences(const std::filesystem::path& dir) {
+  SynthOptions synth;
+  synth.out = dir / "data";
+  synth.frames = 4;
+  synth.users = 2;
+  synth.cameras = 2;
+  synth.sequence = true;
+  synth.seed = 5;
+  synth.camera.width = 160;
+  synth.camera.height = 120;
+  synth.camera.fx /= 4;
+  synth.camera.fy /= 4;
+  synth.camera.cx /= 4;
+  synth.camera.cy /= 4;
+  synth.sensor.thin_width_px /= 4;
+  synth.poses.min_depth_mm = 350;
+  synth.poses.max_depth_mm = 550;
+  SynthesizeDataset(testing::DefaultHandModel(), synth);
+  return synth.out;
+}
+
+FitDatasetOptions QuickOptions(const std::filesystem::path& data, const std::filesystem::path& out) {
+  FitDatasetOptions options;
+  options.data = data;
+  options.out = out;
+  options.init = data / "coefficients.txt";  // one pose per frame: each sequence starts from its truth
+  options.cameras = {1, 2};
+  options.frame.swarm.max_generations = 4;
+  options.frame.simplex.max_evaluations = 60;
+  options.restart_ratio = 0;
+  return options;
+}
+
+class FitDatasetTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new testing::TempDir;
+    data_ = new std::filesystem::path(MakeSequences(dir_->path()));
+  }
+  static void TearDownTestSuite() {
+    delete data_;
+    delete dir_;
+  }
+  static testing::TempDir* dir_;
+  static std::filesystem::path* data_;
+};
+testing::TempDir* FitDatasetTest::dir_ = nullptr;
+std::filesystem::path* FitDatasetTest::data_ = nullptr;
+
+TEST_F(FitDatasetTest, WritesTheLayoutAndAResumeRefitsOnlyWhatIsMissing) {
+  const FitDatasetOptions options = QuickOptions(*data_, *dir_ / "one");
+  const FitDatasetReport first = FitDataset(testing::DefaultHandModel(), options);
+  EXPECT_EQ(first.frames, 4);
+  EXPECT_EQ(first.frames_fitted, 4);
+  ASSERT_TRUE(first.complete);
+  for (const char* file : {"coefficients.txt", "joint_data.mat", "cameras.json", "fit_report.json", "synthdepth_2_0000004.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(options.out / file)) << file;
+  }
+  const NyuJointData joints = ReadNyuJointData(options.out / "joint_data.mat");
+  ASSERT_EQ(joints.joint_xyz.size(), 2u);
+  EXPECT_EQ(joints.joint_xyz[1].size(), 4u);
+  // Started from the truth, the fit stays close to it.
+  EXPECT_LT(EvaluateFit(*data_, options.out).mean_error_mm, 8.0);
+
+  // A run killed during frame 3: its result file is missing (it is written last). The rerun fits
+  // frame 3 alone, from frame 2's result, and gets the same numbers.
+  const std::vector<PoseCoefficients> poses = ReadPoseFile(options.out / "coefficients.txt");
+  std::filesystem::remove(options.out / "fit" / "frame_0000003.json");
+  std::filesystem::remove(options.out / "coefficients.txt");
+  const FitDatasetReport resumed = FitDataset(testing::DefaultHandModel(), options);
+  EXPECT_EQ(resumed.frames_fitted, 1);
+  EXPECT_TRUE(resumed.complete);
+  EXPECT_EQ(ReadPoseFile(options.out / "coefficients.txt"), poses);
+}
+
+TEST_F(FitDatasetTest, ShardsTogetherGiveWhatOneRunGives) {
+  const FitDatasetOptions whole = QuickOptions(*data_, *dir_ / "whole");
+  FitDataset(testing::DefaultHandModel(), whole);
+  FitDatasetOptions shard = QuickOptions(*data_, *dir_ / "sharded");
+  shard.shards = 2;
+  shard.shard = 2;
+  const FitDatasetReport second = FitDataset(testing::DefaultHandModel(), shard);
+  EXPECT_EQ(second.frames_fitted, 2);  // the second user's sequence
+  EXPECT_FALSE(second.complete);
+  shard.shard = 1;
+  EXPECT_TRUE(FitDataset(testing::DefaultHandModel(), shard).complete);
+  EXPECT_EQ(ReadPoseFile(shard.out / "coefficients.txt"), ReadPoseFile(whole.out / "coefficients.txt"));
+}
+
+TEST_F(FitDatasetTest, BadInputsAreClearErrors) {
+  FitDatasetOptions options = QuickOptions(*data_, *dir_ / "bad");
+  // A start file of 41 numbers.
+  {
+    std::ofstream out(*dir_ / "init41.txt");
+    for (int i = 0; i < 41; ++i) out << "0 ";
+    out << "\n";
+  }
+  options.init = *dir_ / "init41.txt";
+  try {
+    FitDataset(testing::DefaultHandModel(), options);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("init41.txt"), std::string::npos) << e.what();
+  }
+  // One start pose, but the second sequence starts at frame 3.
+  WritePoseFile(*dir_ / "init1.txt", {PoseCoefficients::Zero()});
+  options.init = *dir_ / "init1.txt";
+  EXPECT_THROW(FitDataset(testing::DefaultHandModel(), options), Error);
+  // Camera 3 is not in the rig.
+  options = QuickOptions(*data_, *dir_ / "bad");
+  options.cameras = {1, 3};
+  try {
+    FitDataset(testing::DefaultHandModel(), options);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("cameras.json"), std::string::npos) << e.what();
+  }
+  // A dataset folder without frames.
+  options = QuickOptions(*dir_ / "nowhere", *dir_ / "bad");
+  options.init = *data_ / "coefficients.txt";
+  EXPECT_THROW(FitDataset(testing::DefaultHandModel(), options), Error);
+  // No masks and no forest.
+  std::filesystem::create_directories(*dir_ / "nomask");
+  for (const char* file : {"depth_1_0000001.png", "coefficients.txt"}) std::filesystem::copy(*data_ / file, *dir_ / "nomask" / file);
+  options = QuickOptions(*dir_ / "nomask", *dir_ / "bad2");
+  options.cameras = {1};
+  options.camera = "nyu";
+  options.init = *data_ / "coefficients.txt";
+  EXPECT_THROW(FitDataset(testing::DefaultHandModel(), options), Error);
+}
+
+}  // namespace
+}  // namespace handpose

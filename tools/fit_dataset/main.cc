@@ -1,0 +1,70 @@
+// fit-dataset: labels a depth dataset by fitting the hand model to every frame (PrPSO + Nelder-Mead
+// against depth rendered with EGL), resumable and shardable.
+//   fit-dataset --data DIR --out DIR --init FILE [--cameras 1,2,3] [--model FILE] [--forest forest.bin]
+//               [--shard k/N] [--seed S] [--report out.json]
+#include <cstdio>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "common/run_tool.h"
+#include "handpose/core/error.h"
+#include "handpose/core/file_io.h"
+#include "handpose/core/progress.h"
+#include "handpose/fit/fit_dataset.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Fits the hand model to every frame of a depth dataset (labels like NYU's).", "fit-dataset"};
+  handpose::FitDatasetOptions options;
+  std::string data, out, init, model_path, forest_path, shard = "1/1", report_path;
+  app.add_option("--data", data, "Dataset folder (depth_<camera>_<frame>.png, masks or --forest)")->required()
+      ->check(CLI::ExistingDirectory);
+  app.add_option("--out", out, "Output folder (resumable: rerun with the same arguments)")->required();
+  app.add_option("--init", init, "Start poses: one line (frame 1) or one per frame")->required()->check(CLI::ExistingFile);
+  app.add_option("--cameras", options.cameras, "Cameras to fit against, e.g. 1,2,3")->delimiter(',')->capture_default_str();
+  app.add_option("--camera", options.camera, "Camera preset or file when the dataset has no cameras.json")->capture_default_str();
+  app.add_option("--model", model_path, "Hand model (default: the project's default hand)")->check(CLI::ExistingFile);
+  app.add_option("--forest", forest_path, "Forest for the hand masks when the dataset has none")->check(CLI::ExistingFile);
+  app.add_option("--scale", options.scale, "User's hand scale (0: from the dataset's manifest, else 1)")->capture_default_str();
+  app.add_option("--shard", shard, "Part k of N of the sequences, as k/N")->capture_default_str();
+  app.add_option("--frames", options.max_frames, "Fit only the first N frames (0: all)")->capture_default_str();
+  app.add_option("--generations", options.frame.swarm.max_generations, "PrPSO generations a frame")->capture_default_str();
+  app.add_option("--simplex-evaluations", options.frame.simplex.max_evaluations, "Nelder-Mead budget a frame (0: none)")
+      ->capture_default_str();
+  app.add_option("--seed", options.seed, "Seed")->capture_default_str();
+  app.add_option("--report", report_path, "Write a JSON summary of this run");
+  return handpose::RunTool(app, argc, argv, [&] {
+    options.data = data;
+    options.out = out;
+    options.init = init;
+    if (std::sscanf(shard.c_str(), "%d/%d", &options.shard, &options.shards) != 2) {
+      throw handpose::Error("--shard must be k/N, e.g. 2/4, not \"" + shard + "\"");
+    }
+    const handpose::HandModel model =
+        handpose::LoadHandModel(model_path.empty() ? handpose::DefaultHandModelPath() : std::filesystem::path(model_path));
+    handpose::DecisionForest forest;
+    if (!forest_path.empty()) forest = handpose::ReadForestFile(forest_path);
+    handpose::ProgressPrinter progress("fit-dataset", std::cerr, handpose::StandardErrorIsTerminal());
+    const handpose::FitDatasetReport report =
+        handpose::FitDataset(model, options, forest_path.empty() ? nullptr : &forest, progress.Callback());
+    progress.Finish();
+    const double per_frame = report.frames_fitted > 0 ? report.seconds / report.frames_fitted : 0;
+    std::printf("%s: %d of %d frames fitted by this run (%d done), %.2f s a frame, %.0f poses/s, mean objective %.3f, "
+                "%d restarts%s\n",
+                out.c_str(), report.frames_fitted, report.frames, report.frames_done, per_frame,
+                report.seconds > 0 ? report.evaluations / report.seconds : 0.0, report.mean_objective, report.restarts,
+                report.complete ? "; summary written" : "");
+    if (!report_path.empty()) {
+      const nlohmann::json json = {{"frames", report.frames},
+                                   {"frames_fitted", report.frames_fitted},
+                                   {"frames_done", report.frames_done},
+                                   {"seconds_per_frame", per_frame},
+                                   {"evaluations", report.evaluations},
+                                   {"evaluations_per_second", report.seconds > 0 ? report.evaluations / report.seconds : 0.0},
+                                   {"mean_objective", report.mean_objective},
+                                   {"restarts", report.restarts},
+                                   {"complete", report.complete}};
+      handpose::WriteFileAtomically(report_path, json.dump(2) + "\n");
+    }
+  });
+}

@@ -31,6 +31,10 @@ int main(int argc, char** argv) {
   app.add_option("--generations", options.frame.swarm.max_generations, "PrPSO generations a frame")->capture_default_str();
   app.add_option("--simplex-evaluations", options.frame.simplex.max_evaluations, "Nelder-Mead budget a frame (0: none)")
       ->capture_default_str();
+  app.add_option("--tile-size", options.objective.tile_size, "Tile edge (pixels) poses are scored at")->capture_default_str();
+  app.add_option("--clamp-mm", options.objective.clamp_mm, "d_max of the data term (mm)")->capture_default_str();
+  app.add_option("--interpenetration-weight", options.objective.interpenetration_weight, "Weight of P(C) per mm of overlap")
+      ->capture_default_str();
   app.add_option("--seed", options.seed, "Seed")->capture_default_str();
   app.add_option("--report", report_path, "Write a JSON summary of this run");
   return handpose::RunTool(app, argc, argv, [&] {

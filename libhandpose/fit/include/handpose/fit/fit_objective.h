@@ -41,7 +41,7 @@ struct FitObjectiveOptions {
   // Phi(C): per radian outside the bounds, times the coefficient's penalty weight (docs/model.md).
   double prior_weight = 1;
   // P(C): per mm of sphere overlap.
-  double interpenetration_weight = 0.1;
+  double interpenetration_weight = 0.02;
 
   void Check() const;
 };

@@ -1,6 +1,7 @@
 # The library, one folder a module, bottom up: a module uses only those listed before it.
 add_subdirectory(core)
 add_subdirectory(optim)
+add_subdirectory(calib)
 add_subdirectory(eval)
 add_subdirectory(model)
 add_subdirectory(render)

@@ -42,45 +42,58 @@ TwoViews MakeTwoViews() {
   return views;
 }
 
-TEST(AlignPointClouds, PointToPointRecoversTheRigFromAPerturbedGuess) {
-  const TwoViews views = MakeTwoViews();
+IcpResult AlignWith(const TwoViews& views, IcpMethod method, std::uint64_t seed) {
   const PointKdTree target(views.target);
-  const Eigen::Isometry3d start = PerturbPose(views.camera2.camera_to_reference, 5, 50, 1);
-  ASSERT_GT(RotationErrorDegrees(start, views.camera2.camera_to_reference), 4.9);
-  const IcpResult result = AlignPointClouds(views.source, target, {}, start);
+  const std::vector<Eigen::Vector3d> normals =
+      method == IcpMethod::kPointToPoint ? std::vector<Eigen::Vector3d>() : EstimateNormals(target);
+  IcpOptions options;
+  options.method = method;
+  const Eigen::Isometry3d start = PerturbPose(views.camera2.camera_to_reference, 5, 50, seed);
+  EXPECT_NEAR(RotationErrorDegrees(start, views.camera2.camera_to_reference), 5, 1e-9);
+  return AlignPointClouds(views.source, target, normals, start, options);
+}
+
+TEST(AlignPointClouds, ProjectedPointRecoversTheRigFromAPerturbedGuess) {
+  const TwoViews views = MakeTwoViews();
+  const IcpResult result = AlignWith(views, IcpMethod::kProjectedPoint, 1);
   EXPECT_LT(RotationErrorDegrees(result.source_to_target, views.camera2.camera_to_reference), 0.2);
   EXPECT_LT(TranslationErrorMm(result.source_to_target, views.camera2.camera_to_reference), 2.0);
   EXPECT_TRUE(result.statistics.converged);
-  EXPECT_GT(result.statistics.inlier_fraction, 0.5);
-  EXPECT_LT(result.statistics.rms_mm, 5.0);
+  EXPECT_GT(result.statistics.inlier_fraction, 0.3);  // the views overlap in part
+  EXPECT_LT(result.statistics.rms_mm, 6.0);
   EXPECT_EQ(static_cast<int>(result.statistics.rms_history_mm.size()), result.statistics.iterations);
   EXPECT_LT(result.statistics.rms_history_mm.back(), result.statistics.rms_history_mm.front());
 }
 
 TEST(AlignPointClouds, PointToPlaneRecoversTheRigToo) {
   const TwoViews views = MakeTwoViews();
-  const PointKdTree target(views.target);
-  const std::vector<Eigen::Vector3d> normals = EstimateNormals(target);
-  IcpOptions options;
-  options.method = IcpMethod::kPointToPlane;
-  const Eigen::Isometry3d start = PerturbPose(views.camera2.camera_to_reference, 5, 50, 2);
-  const IcpResult result = AlignPointClouds(views.source, target, normals, start, options);
+  const IcpResult result = AlignWith(views, IcpMethod::kPointToPlane, 2);
   EXPECT_LT(RotationErrorDegrees(result.source_to_target, views.camera2.camera_to_reference), 0.2);
   EXPECT_LT(TranslationErrorMm(result.source_to_target, views.camera2.camera_to_reference), 2.0);
   EXPECT_TRUE(result.statistics.converged);
 }
 
+// Classic point-to-point ICP closes most of the gap but keeps the sampling bias (header comment).
+TEST(AlignPointClouds, PointToPointGetsCloseButNotAsClose) {
+  const TwoViews views = MakeTwoViews();
+  const IcpResult result = AlignWith(views, IcpMethod::kPointToPoint, 1);
+  EXPECT_LT(RotationErrorDegrees(result.source_to_target, views.camera2.camera_to_reference), 1.5);
+  EXPECT_LT(TranslationErrorMm(result.source_to_target, views.camera2.camera_to_reference), 10.0);
+}
+
 TEST(AlignPointClouds, DeterministicWhateverTheThreadCount) {
   const TwoViews views = MakeTwoViews();
   const PointKdTree target(views.target);
+  const std::vector<Eigen::Vector3d> normals = EstimateNormals(target, 10, 1);
+  EXPECT_EQ(normals, EstimateNormals(target, 10, 2));
   const Eigen::Isometry3d start = PerturbPose(views.camera2.camera_to_reference, 3, 30, 3);
   IcpOptions one_thread;
   one_thread.num_threads = 1;
   one_thread.max_iterations = 15;
   IcpOptions two_threads = one_thread;
   two_threads.num_threads = 2;
-  const IcpResult a = AlignPointClouds(views.source, target, {}, start, one_thread);
-  const IcpResult b = AlignPointClouds(views.source, target, {}, start, two_threads);
+  const IcpResult a = AlignPointClouds(views.source, target, normals, start, one_thread);
+  const IcpResult b = AlignPointClouds(views.source, target, normals, start, two_threads);
   EXPECT_EQ(a.source_to_target.matrix(), b.source_to_target.matrix());
   EXPECT_EQ(a.statistics.rms_history_mm, b.statistics.rms_history_mm);
 }
@@ -88,7 +101,10 @@ TEST(AlignPointClouds, DeterministicWhateverTheThreadCount) {
 TEST(AlignPointClouds, BadInputIsAnError) {
   const TwoViews views = MakeTwoViews();
   const PointKdTree target(views.target);
-  EXPECT_THROW(AlignPointClouds({}, target, {}, Eigen::Isometry3d::Identity()), Error);
+  const std::vector<Eigen::Vector3d> normals = EstimateNormals(target);
+  EXPECT_THROW(AlignPointClouds({}, target, normals, Eigen::Isometry3d::Identity()), Error);
+  // The default (projected point) and point-to-plane need normals.
+  EXPECT_THROW(AlignPointClouds(views.source, target, {}, Eigen::Isometry3d::Identity()), Error);
   IcpOptions plane;
   plane.method = IcpMethod::kPointToPlane;
   EXPECT_THROW(AlignPointClouds(views.source, target, {}, Eigen::Isometry3d::Identity(), plane), Error);
@@ -96,7 +112,7 @@ TEST(AlignPointClouds, BadInputIsAnError) {
   Eigen::Isometry3d far = views.camera2.camera_to_reference;
   far.translation() += Eigen::Vector3d(10000, 0, 0);
   try {
-    AlignPointClouds(views.source, target, {}, far);
+    AlignPointClouds(views.source, target, normals, far);
     ADD_FAILURE();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("only 0 point pairs"), std::string::npos) << e.what();

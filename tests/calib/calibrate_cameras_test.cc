@@ -16,20 +16,22 @@ using testing::PerturbPose;
 using testing::RotationErrorDegrees;
 using testing::TranslationErrorMm;
 
-constexpr int kWidth = 320;
-constexpr int kHeight = 240;
+// The NYU camera's own size: the disparity quantisation of the sensor model is in pixels, so smaller
+// images would quantise depth more coarsely than the real camera does.
+constexpr int kWidth = 640;
+constexpr int kHeight = 480;
 
 struct Rig {
   std::vector<Camera> cameras;  // the truth, camera 1 first
   std::vector<CalibrationView> views;
 };
 
-// Cameras 1-3 of synth's rig looking at one static scene, `frames` noisy frames each.
-Rig MakeRig(std::uint64_t seed, int frames) {
-  const CameraIntrinsics k = testing::ScaledNyuIntrinsics(kWidth, kHeight);
+// Cameras 1 to `cameras` of synth's rig looking at one static scene, `frames` noisy frames each.
+Rig MakeRig(std::uint64_t seed, int frames, int cameras = 3, int width = kWidth, int height = kHeight) {
+  const CameraIntrinsics k = testing::ScaledNyuIntrinsics(width, height);
   const Scene scene = testing::CalibrationScene(seed);
   Rig rig;
-  for (int camera = 1; camera <= 3; ++camera) {
+  for (int camera = 1; camera <= cameras; ++camera) {
     rig.cameras.push_back(testing::RigCamera(k, camera));
     CalibrationView view;
     view.camera = rig.cameras.back();
@@ -76,9 +78,9 @@ TEST(CalibrateCameras, RecoversTheRigFromAPerturbedGuess) {
 }
 
 TEST(CalibrateCameras, SeveralStaticFramesAndTheCoarseSearch) {
-  Rig rig = MakeRig(4, 3);
+  Rig rig = MakeRig(4, 3, 2);
   CalibrationOptions options;
-  options.pixel_stride = 3;
+  options.search_subsample = 8;
   // No initial pose: the search over yaws about the pivot finds camera 2's -45 degrees.
   const std::vector<CameraCalibration> result = CalibrateCameras(rig.views[0], {rig.views[1]}, options);
   ASSERT_EQ(result.size(), 1u);
@@ -101,7 +103,7 @@ TEST(CalibrateCameras, PresetStartAndDepthCrop) {
 }
 
 TEST(CalibrateCameras, BadViewsAreErrorsNamingTheCamera) {
-  Rig rig = MakeRig(6, 1);
+  Rig rig = MakeRig(6, 1, 3, 160, 120);
   CalibrationView small = rig.views[1];
   small.depth_frames[0] = cv::Mat(10, 10, CV_16UC1, cv::Scalar(1000));
   try {

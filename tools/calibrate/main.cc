@@ -2,12 +2,13 @@
 // static scene (or a known object standing in it), by ICP (handpose/calib/calibrate_cameras.h).
 //   calibrate --data DIR --out cameras.json [--cameras 2|3] [--frames 1,2,...] [--camera nyu|FILE]
 //             [--init cameras.json | --pivot MM] [--report report.json] [--stride 2]
-//             [--min-depth MM] [--max-depth MM] [--point-to-plane]
+//             [--min-depth MM] [--max-depth MM] [--method projected|point-to-point|point-to-plane]
 // Reads depth_<k>_<frame>.png (NYU layout) of every camera k and frame; all cameras share the
 // intrinsics of --camera. ICP starts from camera k of the --init rig file, or from the preset rig
 // (cameras 2 and 3 turned -45 / +45 degrees about the vertical axis through a point --pivot mm in
 // front of camera 1), or else from the best of a coarse search over yaws about a point 700 mm ahead.
 // Writes the rig file (camera 1 the reference) and, with --report, a JSON report (docs/formats.md).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -47,7 +48,7 @@ int main(int argc, char** argv) {
   int cameras = 3;
   std::vector<int> frames = {1};
   std::optional<double> pivot_mm;
-  bool point_to_plane = false;
+  std::string method = "projected";
   handpose::CalibrationOptions options;
   app.add_option("--data", data, "Dataset folder (depth_<k>_<frame>.png)")->required()->check(CLI::ExistingDirectory);
   app.add_option("--out", out, "Rig file to write (cameras.json)")->required();
@@ -64,15 +65,20 @@ int main(int argc, char** argv) {
   app.add_option("--pivot", pivot_mm, "Preset start: cameras 2/3 turned -45/+45 degrees about a point this far (mm) in front of camera 1")
       ->excludes(init);
   app.add_option("--report", report_path, "JSON report to write");
-  app.add_option("--stride", options.pixel_stride, "Use every n-th pixel of cameras 2-3 (camera 1: all)")
+  app.add_option("--stride", options.pixel_stride, "Use every n-th pixel of cameras 2-3 (camera 1: every n/2-th)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option("--min-depth", options.min_depth_mm, "Ignore depth nearer than this (mm, 0: no limit)")->capture_default_str();
   app.add_option("--max-depth", options.max_depth_mm, "Ignore depth farther than this (mm, 0: no limit)")->capture_default_str();
-  app.add_flag("--point-to-plane", point_to_plane, "Point-to-plane ICP instead of point-to-point (Horn)");
+  app.add_option("--method", method,
+                 "ICP update: projected (Horn steps on tangent-plane feet), point-to-point (Horn), point-to-plane")
+      ->check(CLI::IsMember({"projected", "point-to-point", "point-to-plane"}))
+      ->capture_default_str();
   return handpose::RunTool(app, argc, argv, [&] {
     const auto start_time = std::chrono::steady_clock::now();
-    if (point_to_plane) options.icp.method = handpose::IcpMethod::kPointToPlane;
+    if (method == "point-to-point") options.icp.method = handpose::IcpMethod::kPointToPoint;
+    if (method == "point-to-plane") options.icp.method = handpose::IcpMethod::kPointToPlane;
+    options.reference_pixel_stride = std::max(1, options.pixel_stride / 2);
     options.Check();
     const handpose::Camera base = handpose::LoadCamera(camera_name);
     std::vector<handpose::Camera> init_rig;
@@ -105,7 +111,7 @@ int main(int argc, char** argv) {
 
     std::vector<handpose::Camera> rig = {reference.camera};
     nlohmann::json report = {{"format", "handpose-calibration"}, {"version", 1}, {"data", data}, {"frames", frames},
-                             {"method", point_to_plane ? "point-to-plane" : "point-to-point"}, {"seconds", seconds},
+                             {"method", method}, {"seconds", seconds},
                              {"cameras", nlohmann::json::array()}};
     for (std::size_t i = 0; i < calibrations.size(); ++i) {
       const handpose::CameraCalibration& c = calibrations[i];

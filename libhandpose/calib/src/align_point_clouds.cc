@@ -60,20 +60,54 @@ double RmsOf(const std::vector<Pair>& pairs) {
   return pairs.empty() ? 0 : std::sqrt(sum / static_cast<double>(pairs.size()));
 }
 
-Eigen::Isometry3d PointToPointUpdate(const std::vector<Eigen::Vector3d>& moved, const PointKdTree& target,
-                                     const std::vector<Pair>& pairs) {
-  Eigen::Matrix3Xd p(3, static_cast<Eigen::Index>(pairs.size()));
-  Eigen::Matrix3Xd q(3, static_cast<Eigen::Index>(pairs.size()));
-  for (std::size_t i = 0; i < pairs.size(); ++i) {
-    p.col(static_cast<Eigen::Index>(i)) = moved[static_cast<std::size_t>(pairs[i].source)];
-    q.col(static_cast<Eigen::Index>(i)) = target.points()[static_cast<std::size_t>(pairs[i].target)];
+// The weight of a pair: 1, or with depth weighting the inverse of the summed depth variances of its two
+// points, sigma^2 ~ z^4 (structured-light noise grows with z^2), scaled so that z = 1 m weighs 1 / 2.
+double PairWeight(const std::vector<Eigen::Vector3d>& source, const PointKdTree& target, const Pair& pair,
+                  bool depth_weighting) {
+  if (!depth_weighting) return 1;
+  const double zs = source[static_cast<std::size_t>(pair.source)].z() / 1000;
+  const double zt = target.points()[static_cast<std::size_t>(pair.target)].z() / 1000;
+  return 1 / (zs * zs * zs * zs + zt * zt * zt * zt);
+}
+
+// Horn's closed form on the pairs; with normals, each target replaced by the foot of its source point
+// p on the tangent plane of the target point q, p + ((q - p) . n) n.
+Eigen::Isometry3d HornUpdate(const std::vector<Eigen::Vector3d>& source, const std::vector<Eigen::Vector3d>& moved,
+                             const PointKdTree& target, const std::vector<Eigen::Vector3d>* normals,
+                             const std::vector<Pair>& pairs, const IcpOptions& options) {
+  const auto count = static_cast<Eigen::Index>(pairs.size());
+  Eigen::Matrix3Xd p(3, count), q(3, count), n(3, count);
+  Eigen::VectorXd w(count);
+  for (Eigen::Index i = 0; i < count; ++i) {
+    const Pair& pair = pairs[static_cast<std::size_t>(i)];
+    w(i) = PairWeight(source, target, pair, options.depth_weighting);
+    p.col(i) = moved[static_cast<std::size_t>(pair.source)];
+    q.col(i) = target.points()[static_cast<std::size_t>(pair.target)];
+    if (normals != nullptr) n.col(i) = (*normals)[static_cast<std::size_t>(pair.target)];
   }
-  return AbsoluteOrientation(p, q).transform;
+  if (normals == nullptr) return AbsoluteOrientation(p, q, w).transform;
+  // Horn steps on the fixed pairs, the feet recomputed after each: their fixed point is the
+  // point-to-plane optimum of these pairs.
+  Eigen::Isometry3d total = Eigen::Isometry3d::Identity();
+  const double rotation_tolerance = options.rotation_tolerance_degrees * std::numbers::pi / 180;
+  Eigen::Matrix3Xd feet(3, count);
+  for (int step = 0; step < options.projection_steps; ++step) {
+    for (Eigen::Index i = 0; i < count; ++i) feet.col(i) = p.col(i) + (q.col(i) - p.col(i)).dot(n.col(i)) * n.col(i);
+    const Eigen::Isometry3d update = AbsoluteOrientation(p, feet, w).transform;
+    p = (update.linear() * p).colwise() + update.translation();
+    total = update * total;
+    if (Eigen::AngleAxisd(update.linear()).angle() <= rotation_tolerance &&
+        update.translation().norm() <= options.translation_tolerance_mm) {
+      break;
+    }
+  }
+  return total;
 }
 
 // Linearised point-to-plane step: R ~ I + [w]x, minimise sum ((p + w x p + t - q) . n)^2 over (w, t).
-Eigen::Isometry3d PointToPlaneUpdate(const std::vector<Eigen::Vector3d>& moved, const PointKdTree& target,
-                                     const std::vector<Eigen::Vector3d>& normals, const std::vector<Pair>& pairs) {
+Eigen::Isometry3d PointToPlaneUpdate(const std::vector<Eigen::Vector3d>& source, const std::vector<Eigen::Vector3d>& moved,
+                                     const PointKdTree& target, const std::vector<Eigen::Vector3d>& normals,
+                                     const std::vector<Pair>& pairs, bool depth_weighting) {
   // Centre the points for conditioning: rotate about their centroid.
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   for (const Pair& pair : pairs) centre += moved[static_cast<std::size_t>(pair.source)];
@@ -86,8 +120,9 @@ Eigen::Isometry3d PointToPlaneUpdate(const std::vector<Eigen::Vector3d>& moved, 
     const Eigen::Vector3d& n = normals[static_cast<std::size_t>(pair.target)];
     Eigen::Matrix<double, 6, 1> row;
     row << p.cross(n), n;
-    normal_matrix += row * row.transpose();
-    rhs -= row * (p - q).dot(n);
+    const double w = PairWeight(source, target, pair, depth_weighting);
+    normal_matrix += w * row * row.transpose();
+    rhs -= w * row * (p - q).dot(n);
   }
   const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> solver(normal_matrix);
   CheckInput(solver.info() == Eigen::Success && solver.isPositive(), "AlignPointClouds",
@@ -118,6 +153,7 @@ void IcpOptions::Check() const {
   CheckInput(std::isfinite(translation_tolerance_mm) && translation_tolerance_mm >= 0, kContext,
              "translation_tolerance_mm must be non-negative");
   CheckInput(num_threads >= 0, kContext, "num_threads must be non-negative");
+  CheckInput(projection_steps >= 1, kContext, "projection_steps must be at least 1");
 }
 
 IcpResult AlignPointClouds(const std::vector<Eigen::Vector3d>& source, const PointKdTree& target,
@@ -128,7 +164,7 @@ IcpResult AlignPointClouds(const std::vector<Eigen::Vector3d>& source, const Poi
   CheckInput(!source.empty(), kContext, "the source cloud is empty");
   CheckInput(target.size() > 0, kContext, "the target cloud is empty");
   CheckInput(options.method == IcpMethod::kPointToPoint || static_cast<std::int64_t>(target_normals.size()) == target.size(),
-             kContext, "point-to-plane ICP needs one normal a target point");
+             kContext, "this ICP method needs one normal a target point");
   CheckInput(initial.matrix().allFinite(), kContext, "the initial transform is not finite");
 
   IcpResult result;
@@ -160,9 +196,18 @@ IcpResult AlignPointClouds(const std::vector<Eigen::Vector3d>& source, const Poi
         MatchAndTrim(moved, target, distance, options.trim_fraction, options.num_threads, &within);
     check_pairs(pairs, distance);
     result.statistics.rms_history_mm.push_back(RmsOf(pairs));
-    const Eigen::Isometry3d update = options.method == IcpMethod::kPointToPoint
-                                         ? PointToPointUpdate(moved, target, pairs)
-                                         : PointToPlaneUpdate(moved, target, target_normals, pairs);
+    Eigen::Isometry3d update;
+    switch (options.method) {
+      case IcpMethod::kPointToPoint:
+        update = HornUpdate(source, moved, target, nullptr, pairs, options);
+        break;
+      case IcpMethod::kProjectedPoint:
+        update = HornUpdate(source, moved, target, &target_normals, pairs, options);
+        break;
+      case IcpMethod::kPointToPlane:
+        update = PointToPlaneUpdate(source, moved, target, target_normals, pairs, options.depth_weighting);
+        break;
+    }
     result.source_to_target = update * result.source_to_target;
     result.source_to_target.linear() = Eigen::Quaterniond(result.source_to_target.rotation()).normalized().toRotationMatrix();
     ++result.statistics.iterations;

@@ -78,7 +78,7 @@ std::vector<CameraCalibration> CalibrateCameras(const CalibrationView& reference
   options.Check();
   const PointKdTree target(ViewCloud(reference, options.reference_pixel_stride, options));
   const std::vector<Eigen::Vector3d> normals =
-      options.icp.method == IcpMethod::kPointToPlane ? EstimateNormals(target, 10, options.icp.num_threads)
+      options.icp.method != IcpMethod::kPointToPoint ? EstimateNormals(target, 10, options.icp.num_threads)
                                                      : std::vector<Eigen::Vector3d>();
   std::vector<CameraCalibration> results;
   for (const CalibrationView& view : cameras) {

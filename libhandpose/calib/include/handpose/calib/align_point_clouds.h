@@ -7,12 +7,21 @@
 // guess; tight at the end, so that points outside the overlap of the two views and outliers do not
 // bias the result), keeps the trim_fraction of the remaining pairs with the smallest distances
 // (trimmed ICP, Chetverikov et al. 2002), and solves for the rigid update in closed form:
-//  - kPointToPoint (default): minimise sum |R p + t - q|^2 with Horn's quaternion method
-//    (absolute_orientation.h), every step, as the paper's calibration does;
-//  - kPointToPlane: minimise sum ((R p + t - q) . n_q)^2 (Chen & Medioni 1992) linearised in the
-//    rotation and solved as a 6x6 least-squares system; needs target normals (estimate_normals.h). It
-//    converges in fewer iterations on scenes of large planes (walls, floors), where point-to-point
-//    slides slowly.
+//  - kPointToPoint: minimise sum |R p + t - q|^2 with Horn's quaternion method
+//    (absolute_orientation.h), the classic ICP. Between two depth views of one surface it is biased:
+//    the views sample the surface at different points, so the nearest sample is not the surface point
+//    the source point saw (worse with the terraces of disparity quantisation), and on large planes
+//    (walls, floors) it slides slowly; on the tests' synthetic rooms it ends 0.1-0.7 degree and
+//    2-85 mm off after 80 iterations (docs/results.md).
+//  - kProjectedPoint (default): Horn steps on the pairs of the iteration with each target q replaced
+//    by the foot of p on the target's tangent plane at q, p + ((q - p) . n) n, the feet recomputed
+//    after each step (up to projection_steps): every rigid update is still a closed-form absolute
+//    orientation, as in the paper's calibration, but the fixed point of these steps is the
+//    point-to-plane optimum of the pairs (at it, sum w r_i n_i = 0 and sum w r_i p_i x n_i = 0, the
+//    point-to-plane normal equations), so there is neither the sampling bias nor the slow sliding.
+//    Needs target normals (estimate_normals.h).
+//  - kPointToPlane: minimise sum ((R p + t - q) . n)^2 (Chen & Medioni 1992) linearised in the
+//    rotation and solved as a 6x6 least-squares system; needs target normals.
 // It stops when an update moves the transform by less than the tolerances once the distance has
 // shrunk to its final value, or after max_iterations. Deterministic: the pairing runs in parallel but
 // every sum is taken in index order.
@@ -28,10 +37,11 @@
 
 namespace handpose {
 
-enum class IcpMethod { kPointToPoint, kPointToPlane };
+enum class IcpMethod { kPointToPoint, kProjectedPoint, kPointToPlane };
 
 struct IcpOptions {
-  IcpMethod method = IcpMethod::kPointToPoint;
+  // The pairing and update rule (above).
+  IcpMethod method = IcpMethod::kProjectedPoint;
   // Iterations at most (>= 1).
   int max_iterations = 80;
   // Pairs farther apart than the current distance are rejected; the distance starts here (mm) ...
@@ -49,6 +59,13 @@ struct IcpOptions {
   // translation_tolerance_mm, with the distance at its final value.
   double rotation_tolerance_degrees = 1e-4;
   double translation_tolerance_mm = 1e-3;
+  // Weigh each pair by 1 / (z_p^4 + z_q^4), the inverse of its summed depth variance (structured-light
+  // noise and disparity quantisation grow with z^2; z in each point's own camera frame), instead of 1:
+  // near, precise surfaces count more than a far, coarsely quantised wall.
+  bool depth_weighting = true;
+  // kProjectedPoint: Horn steps an iteration on its fixed pairs, the feet on the tangent planes
+  // recomputed after each step (>= 1; stops early at the tolerances below).
+  int projection_steps = 50;
   // Threads for the pairing (0 = all cores); the result does not depend on it.
   int num_threads = 0;
 

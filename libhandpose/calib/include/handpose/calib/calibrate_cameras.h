@@ -42,9 +42,9 @@ struct CalibrationView {
 
 struct CalibrationOptions {
   // Every pixel_stride-th pixel (in u and v) of the calibrated camera becomes a source point (>= 1).
-  int pixel_stride = 2;
+  int pixel_stride = 4;
   // Every reference_pixel_stride-th pixel of the reference camera becomes a target point (>= 1).
-  int reference_pixel_stride = 1;
+  int reference_pixel_stride = 2;
   // Depth range kept in both views (mm); 0 means no limit on that side.
   double min_depth_mm = 0;
   double max_depth_mm = 0;

@@ -4,7 +4,7 @@
 //             [--init cameras.json | --pivot MM] [--report report.json] [--stride 2]
 //             [--min-depth MM] [--max-depth MM] [--method projected|point-to-point|point-to-plane]
 // Reads depth_<k>_<frame>.png (NYU layout) of every camera k and frame; all cameras share the
-// intrinsics of --camera. ICP starts from camera k of the --init rig file, or from the preset rig
+// intrinsics of --camera (an --init rig gives only the extrinsics, relative to its camera 1). ICP starts from camera k of the --init rig file, or from the preset rig
 // (cameras 2 and 3 turned -45 / +45 degrees about the vertical axis through a point --pivot mm in
 // front of camera 1), or else from the best of a coarse search over yaws about a point 700 mm ahead.
 // Writes the rig file (camera 1 the reference) and, with --report, a JSON report (docs/formats.md).

@@ -54,10 +54,6 @@ cv::Mat RenderSensorDepth(const Scene& scene, const Camera& camera, std::uint64_
   return ApplySensorModel(truth, shadow, cv::Mat(), camera.intrinsics, sensor, rng);
 }
 
-}  // namespace handpose::testing
-
-namespace handpose::testing {
-
 Eigen::Isometry3d PerturbPose(const Eigen::Isometry3d& pose, double degrees, double mm, std::uint64_t seed) {
   Rng rng(seed, 99);
   const Eigen::Vector3d axis = Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()).normalized();

@@ -28,10 +28,6 @@ Camera RigCamera(const CameraIntrinsics& intrinsics, int k);
 // (seed, stream).
 cv::Mat RenderSensorDepth(const Scene& scene, const Camera& camera, std::uint64_t seed, std::uint64_t stream);
 
-}  // namespace handpose::testing
-
-namespace handpose::testing {
-
 // pose (camera_to_reference) turned by `degrees` about a random axis through the camera's centre and
 // moved by `mm` in a random direction.
 Eigen::Isometry3d PerturbPose(const Eigen::Isometry3d& pose, double degrees, double mm, std::uint64_t seed);

@@ -11,3 +11,4 @@ handpose_add_tool(NAME make-hand-model SOURCES make_hand_model/main.cc DEPS hand
 handpose_add_tool(NAME synth SOURCES synth/main.cc DEPS handpose::synth handpose_tool_common opencv_imgproc)
 handpose_add_tool(NAME train-forest SOURCES train_forest/main.cc DEPS handpose::forest handpose_tool_common)
 handpose_add_tool(NAME segment SOURCES segment/main.cc DEPS handpose::forest handpose_tool_common)
+handpose_add_tool(NAME label-hands SOURCES label_hands/main.cc DEPS handpose::forest handpose_tool_common nlohmann_json::nlohmann_json)

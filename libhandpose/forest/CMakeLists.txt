@@ -3,6 +3,11 @@ handpose_add_module(NAME forest
     src/clean_hand_mask.cc
     src/decision_forest.cc
     src/depth_feature.cc
+    src/flood_fill_depth.cc
+    src/hand_color_distance.cc
+    src/keep_largest_blobs.cc
+    src/label_dataset_from_color.cc
+    src/label_hand_from_color.cc
     src/segmentation_dataset.cc
     src/train_forest.cc
   PUBLIC_DEPS handpose::core

@@ -2,6 +2,7 @@ handpose_add_module(NAME synth
   SOURCES
     src/draw_depth_preview.cc
     src/pose_generator.cc
+    src/render_color_frame.cc
     src/scene.cc
     src/sensor_model.cc
     src/synth_user.cc

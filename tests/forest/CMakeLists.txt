@@ -5,3 +5,9 @@ handpose_add_test(NAME forest_tests
     train_forest_test.cc
   DEPS handpose::forest
   LABELS forest)
+
+# Label making from colour, tested on synthetic frames of a hand painted red (synth renders them).
+handpose_add_test(NAME forest_label_tests
+  SOURCES label_hand_from_color_test.cc
+  DEPS handpose::forest handpose::synth handpose::testing_model opencv_imgproc
+  LABELS forest)

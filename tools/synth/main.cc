@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_flag("--sequence", options.sequence, "Smooth motion (for fitting) instead of independent poses (for training)");
   app.add_flag("--zero-background", options.sensor.zero_background, "Zero every non-hand pixel");
+  app.add_flag("--color", options.color, "Also write rgb_<k>_<f>.png with the hand painted red (for label-hands)");
   app.add_option("--report", report_path, "Write a JSON summary");
   std::string preview_path;
   app.add_option("--preview", preview_path, "Also write a PNG of frame 1 (every camera side by side) with its keypoints");

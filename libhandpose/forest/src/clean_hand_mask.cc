@@ -1,14 +1,11 @@
 #include "handpose/forest/clean_hand_mask.h"
 
-#include <algorithm>
-#include <cmath>
-#include <numeric>
-#include <vector>
-
 #include <opencv2/imgproc.hpp>
 
 #include "handpose/core/depth_image.h"
 #include "handpose/core/error.h"
+#include "handpose/forest/flood_fill_depth.h"
+#include "handpose/forest/keep_largest_blobs.h"
 
 namespace handpose {
 
@@ -28,42 +25,9 @@ cv::Mat CleanHandMask(const cv::Mat& probability, const cv::Mat& depth, const Ha
   cv::Mat mask = (probability > options.threshold) & (depth > 0);
   if (options.median_size > 1) cv::medianBlur(mask, mask, options.median_size);
 
-  // The largest blobs.
-  cv::Mat labels, stats, centroids;
-  const int count = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
-  std::vector<int> blobs(static_cast<std::size_t>(std::max(0, count - 1)));
-  std::iota(blobs.begin(), blobs.end(), 1);
-  std::stable_sort(blobs.begin(), blobs.end(), [&](int a, int b) {
-    return stats.at<int>(a, cv::CC_STAT_AREA) > stats.at<int>(b, cv::CC_STAT_AREA);
-  });
-  std::vector<std::uint8_t> keep(static_cast<std::size_t>(count), 0);
-  for (std::size_t i = 0; i < blobs.size() && i < static_cast<std::size_t>(options.max_blobs); ++i) {
-    if (stats.at<int>(blobs[i], cv::CC_STAT_AREA) >= options.min_blob_pixels) keep[static_cast<std::size_t>(blobs[i])] = 1;
-  }
-  cv::Mat cleaned(mask.size(), CV_8UC1, cv::Scalar(0));
-  std::vector<cv::Point> queue;
-  for (int v = 0; v < mask.rows; ++v) {
-    for (int u = 0; u < mask.cols; ++u) {
-      if (keep[static_cast<std::size_t>(labels.at<int>(v, u))]) {
-        cleaned.at<std::uint8_t>(v, u) = 255;
-        queue.emplace_back(u, v);
-      }
-    }
-  }
-  // Depth-sensitive flood fill from the kept pixels (breadth first).
-  for (std::size_t head = 0; head < queue.size(); ++head) {
-    const cv::Point p = queue[head];
-    const float d = depth.at<std::uint16_t>(p);
-    for (const cv::Point step : {cv::Point(1, 0), cv::Point(-1, 0), cv::Point(0, 1), cv::Point(0, -1)}) {
-      const cv::Point q = p + step;
-      if (q.x < 0 || q.y < 0 || q.x >= mask.cols || q.y >= mask.rows || cleaned.at<std::uint8_t>(q)) continue;
-      const float dq = depth.at<std::uint16_t>(q);
-      if (dq == 0 || std::abs(dq - d) >= options.flood_depth_step_mm || probability.at<float>(q) < options.flood_threshold) continue;
-      cleaned.at<std::uint8_t>(q) = 255;
-      queue.push_back(q);
-    }
-  }
-  return cleaned;
+  // The largest blobs, then the depth-sensitive flood fill from them into pixels of moderate P(hand).
+  const cv::Mat kept = KeepLargestBlobs(mask, options.max_blobs, options.min_blob_pixels);
+  return FloodFillDepth(kept, depth, probability >= options.flood_threshold, options.flood_depth_step_mm);
 }
 
 }  // namespace handpose

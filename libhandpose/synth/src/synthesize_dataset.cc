@@ -28,6 +28,7 @@ constexpr std::uint64_t kPoseStream = 0;
 constexpr std::uint64_t kSceneStream = 1;
 constexpr std::uint64_t kUserStream = 2;
 constexpr std::uint64_t kFirstSensorStream = 1000;
+constexpr std::uint64_t kColorSubstream = 1;
 
 cv::Mat RenderHand(DepthRenderer& renderer, const PoseCoefficients& pose, double scale, const Camera& camera,
                    const Eigen::Isometry3d& camera_from_world) {
@@ -83,6 +84,7 @@ void SynthOptions::Check() const {
   poses.Check();
   scene.Check();
   sensor.Check();
+  color_frame.Check();
 }
 
 int SynthUserOfFrame(int frame, int frames, int users) {
@@ -189,7 +191,11 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
 
       const std::filesystem::path depth_path = options.out / DatasetFrameFileName(FrameKind::kDepth, k, f + 1);
       const std::filesystem::path mask_path = options.out / DatasetFrameFileName(FrameKind::kMask, k, f + 1);
-      if (std::filesystem::exists(depth_path, ec) && std::filesystem::exists(mask_path, ec)) continue;  // resume
+      const std::filesystem::path rgb_path = options.out / DatasetFrameFileName(FrameKind::kRgb, k, f + 1);
+      if (std::filesystem::exists(depth_path, ec) && std::filesystem::exists(mask_path, ec) &&
+          (!options.color || std::filesystem::exists(rgb_path, ec))) {
+        continue;  // resume
+      }
 
       cv::Mat hand_mask;
       const cv::Mat truth = Composite(RenderHand(*renderer, pose, scale, camera, camera_from_world),
@@ -202,6 +208,12 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
       const cv::Mat shadow = ProjectorShadow(truth, projector, camera.intrinsics, options.sensor.baseline_mm);
       Rng sensor_rng(options.seed, kFirstSensorStream + static_cast<std::uint64_t>(f) * 3 + static_cast<std::uint64_t>(k - 1));
       const cv::Mat depth = ApplySensorModel(truth, shadow, hand_mask, camera.intrinsics, options.sensor, sensor_rng);
+      if (options.color) {
+        // Its own stream (split from a fresh copy of the sensor's), so colour leaves depth unchanged.
+        Rng color_rng = Rng(options.seed, kFirstSensorStream + static_cast<std::uint64_t>(f) * 3 + static_cast<std::uint64_t>(k - 1))
+                            .Split(kColorSubstream);
+        WritePng(rgb_path, RenderColorFrame(truth, hand_mask, camera.intrinsics, options.color_frame, color_rng));
+      }
       hand_mask.setTo(0, depth == 0);
       hand_pixels += cv::countNonZero(hand_mask);
       WriteDepthPng(depth_path, depth, DepthPngEncoding::kNyuPacked);
@@ -226,13 +238,14 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
     user["last_frame"] = last;
     users_json.push_back(user);
   }
-  const nlohmann::json manifest = {
+  nlohmann::json manifest = {
       {"format", "handpose-synth"}, {"version", 2},          {"frames", options.frames},
       {"cameras", options.cameras}, {"seed", options.seed},  {"sequence", options.sequence},
       {"users", users_json},        {"camera_file", "cameras.json"},
       {"depth", "depth_<camera>_<frame:07d>.png (NYU packed RGB, mm)"},
       {"mask", "mask_<camera>_<frame:07d>.png (8-bit, 255 = hand)"},
       {"keypoints", "joint_data.mat"}, {"coefficients", "coefficients.txt"}};
+  if (options.color) manifest["color"] = "rgb_<camera>_<frame:07d>.png (8-bit RGB, the hand painted red)";
   WriteFileAtomically(options.out / "manifest.json", manifest.dump(2) + "\n");
   report.mean_hand_pixels = report.frames_written > 0 ? hand_pixels / report.frames_written : 0;
   return report;

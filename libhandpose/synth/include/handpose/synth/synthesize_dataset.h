@@ -1,6 +1,7 @@
 // Writes a synthetic dataset with full ground truth in handpose's dataset layout (NYU-compatible
 // names, docs/formats.md "Synthetic dataset"): for each frame and camera a depth PNG (NYU packed) and
-// a hand mask PNG (the hand up to the wrist: the model's forearm stub counts as arm), joint_data.mat with the 36 keypoints of every camera in uvd and xyz,
+// a hand mask PNG (the hand up to the wrist: the model's forearm stub counts as arm), optionally a
+// colour PNG of the hand painted red, joint_data.mat with the 36 keypoints of every camera in uvd and xyz,
 // coefficients.txt with the 42 coefficients of every frame, cameras.json and manifest.json.
 //
 // One or more users (synth_user.h: hand scale, finger lengths, arm; frames split into equal contiguous
@@ -18,6 +19,7 @@
 #include "handpose/core/progress.h"
 #include "handpose/model/hand_model.h"
 #include "handpose/synth/pose_generator.h"
+#include "handpose/synth/render_color_frame.h"
 #include "handpose/synth/scene.h"
 #include "handpose/synth/sensor_model.h"
 #include "handpose/synth/synth_user.h"
@@ -41,6 +43,10 @@ struct SynthOptions {
   PoseGeneratorOptions poses;
   SceneOptions scene;
   SensorModelOptions sensor;
+  // Also write rgb_<k>_<f>.png: the scene with the hand painted red (render_color_frame.h), for
+  // label making from colour.
+  bool color = false;
+  ColorFrameOptions color_frame;
 
   SynthOptions();
   void Check() const;

@@ -1,0 +1,14 @@
+// Connected components of a mask, keeping the largest: the paper's blob detection that removes the
+// small false-positive clusters a per-pixel classifier (the forest, or a colour threshold) leaves.
+#pragma once
+
+#include <opencv2/core/mat.hpp>
+
+namespace handpose {
+
+// mask: CV_8UC1, non-zero = set. Returns CV_8UC1 with 255 on the max_blobs largest 8-connected
+// components of at least min_blob_pixels pixels (ties keep the lower label, i.e. the first in raster
+// order), 0 elsewhere.
+cv::Mat KeepLargestBlobs(const cv::Mat& mask, int max_blobs, int min_blob_pixels);
+
+}  // namespace handpose

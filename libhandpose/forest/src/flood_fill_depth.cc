@@ -1,0 +1,44 @@
+#include "handpose/forest/flood_fill_depth.h"
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "handpose/core/depth_image.h"
+#include "handpose/core/error.h"
+
+namespace handpose {
+
+cv::Mat FloodFillDepth(const cv::Mat& seeds, const cv::Mat& depth, const cv::Mat& allowed, float depth_step_mm) {
+  CheckDepthImage(depth, "FloodFillDepth");
+  CheckInput(seeds.type() == CV_8UC1 && seeds.size() == depth.size(), "FloodFillDepth", "seeds must be CV_8UC1 of the depth's size");
+  CheckInput(allowed.empty() || (allowed.type() == CV_8UC1 && allowed.size() == depth.size()), "FloodFillDepth",
+             "allowed must be empty or CV_8UC1 of the depth's size");
+  CheckInput(std::isfinite(depth_step_mm) && depth_step_mm >= 0, "FloodFillDepth", "the depth step must be finite and >= 0");
+  cv::Mat filled(depth.size(), CV_8UC1, cv::Scalar(0));
+  std::vector<cv::Point> queue;
+  for (int v = 0; v < depth.rows; ++v) {
+    for (int u = 0; u < depth.cols; ++u) {
+      if (seeds.at<std::uint8_t>(v, u)) {
+        filled.at<std::uint8_t>(v, u) = 255;
+        queue.emplace_back(u, v);
+      }
+    }
+  }
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const cv::Point p = queue[head];
+    const float d = depth.at<std::uint16_t>(p);
+    for (const cv::Point step : {cv::Point(1, 0), cv::Point(-1, 0), cv::Point(0, 1), cv::Point(0, -1)}) {
+      const cv::Point q = p + step;
+      if (q.x < 0 || q.y < 0 || q.x >= depth.cols || q.y >= depth.rows || filled.at<std::uint8_t>(q)) continue;
+      if (!allowed.empty() && !allowed.at<std::uint8_t>(q)) continue;
+      const float dq = depth.at<std::uint16_t>(q);
+      if (dq == 0 || d == 0 || std::abs(dq - d) >= depth_step_mm) continue;
+      filled.at<std::uint8_t>(q) = 255;
+      queue.push_back(q);
+    }
+  }
+  return filled;
+}
+
+}  // namespace handpose

@@ -1,0 +1,149 @@
+#include "handpose/forest/label_hand_from_color.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+#include "handpose/core/depth_image.h"
+#include "handpose/core/error.h"
+#include "handpose/forest/flood_fill_depth.h"
+#include "handpose/forest/keep_largest_blobs.h"
+
+namespace handpose {
+namespace {
+
+// cv::grabCut seeds its colour models' k-means from OpenCV's per-thread generator; this fixed state,
+// set for the call and restored after it, makes a label a function of its inputs alone.
+constexpr std::uint64_t kGrabCutRngState = 0x5eed0f1abe15ULL;
+
+// Median of the depths (non-zero) under the mask; 0 when there are none.
+float MedianDepth(const cv::Mat& depth, const cv::Mat& mask) {
+  std::vector<std::uint16_t> values;
+  for (int v = 0; v < depth.rows; ++v) {
+    for (int u = 0; u < depth.cols; ++u) {
+      const std::uint16_t d = depth.at<std::uint16_t>(v, u);
+      if (d > 0 && mask.at<std::uint8_t>(v, u)) values.push_back(d);
+    }
+  }
+  if (values.empty()) return 0;
+  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  return *middle;
+}
+
+// 255 where a 4-neighbour with a reading differs in depth by step_mm or more.
+cv::Mat DepthEdges(const cv::Mat& depth, float step_mm) {
+  cv::Mat edges(depth.size(), CV_8UC1, cv::Scalar(0));
+  for (int v = 0; v < depth.rows; ++v) {
+    for (int u = 0; u < depth.cols; ++u) {
+      const float d = depth.at<std::uint16_t>(v, u);
+      if (d == 0) continue;
+      for (const cv::Point step : {cv::Point(1, 0), cv::Point(-1, 0), cv::Point(0, 1), cv::Point(0, -1)}) {
+        const cv::Point q(u + step.x, v + step.y);
+        if (q.x < 0 || q.y < 0 || q.x >= depth.cols || q.y >= depth.rows) continue;
+        const float dq = depth.at<std::uint16_t>(q);
+        if (dq > 0 && std::abs(dq - d) >= step_mm) {
+          edges.at<std::uint8_t>(v, u) = 255;
+          break;
+        }
+      }
+    }
+  }
+  return edges;
+}
+
+cv::Mat Disc(int radius) { return cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1)); }
+
+// The graph cut's image: R, G and depth relative to the hand's (128 +- 127 over the band; no
+// reading = 255), or R, G, B.
+cv::Mat GrabCutImage(const cv::Mat& rgb, const cv::Mat& depth, float hand_depth, const HandLabelOptions& options) {
+  cv::Mat image = rgb.clone();
+  if (!options.grabcut_depth_channel) return image;
+  for (int v = 0; v < rgb.rows; ++v) {
+    for (int u = 0; u < rgb.cols; ++u) {
+      const float d = depth.at<std::uint16_t>(v, u);
+      const float relative = d > 0 ? 128 + (d - hand_depth) * 127 / options.depth_band_mm : 255;
+      image.at<cv::Vec3b>(v, u)[2] = cv::saturate_cast<std::uint8_t>(relative);
+    }
+  }
+  return image;
+}
+
+}  // namespace
+
+void HandLabelOptions::Check() const {
+  color.Check();
+  CheckInput(median_size >= 1 && median_size % 2 == 1, "HandLabelOptions", "median_size must be odd and positive");
+  CheckInput(std::isfinite(definite_distance) && definite_distance > 0 && definite_distance <= 1, "HandLabelOptions",
+             "definite_distance must lie in (0, 1]");
+  CheckInput(std::isfinite(depth_band_mm) && depth_band_mm > 0, "HandLabelOptions", "depth_band_mm must be positive");
+  CheckInput(grabcut_iterations >= 0 && grabcut_margin_px >= 1, "HandLabelOptions",
+             "grabcut_iterations must be >= 0 and grabcut_margin_px >= 1");
+  CheckInput(std::isfinite(flood_depth_step_mm) && flood_depth_step_mm > 0 && flood_radius_px >= 0, "HandLabelOptions",
+             "the flood fill needs a positive depth step and a radius >= 0");
+  CheckInput(max_blobs >= 1 && min_blob_pixels >= 0, "HandLabelOptions", "max_blobs must be >= 1, min_blob_pixels >= 0");
+}
+
+cv::Mat LabelHandFromColor(const cv::Mat& rgb, const cv::Mat& depth, const HandLabelOptions& options) {
+  options.Check();
+  CheckDepthImage(depth, "LabelHandFromColor");
+  CheckInput(!rgb.empty(), "LabelHandFromColor", "the colour image is empty");
+  CheckInput(rgb.type() == CV_8UC3, "LabelHandFromColor", "the colour image must be 8-bit RGB (CV_8UC3)");
+  CheckInput(rgb.size() == depth.size(), "LabelHandFromColor",
+             "the colour image (" + std::to_string(rgb.cols) + "x" + std::to_string(rgb.rows) + ") and the depth image (" +
+                 std::to_string(depth.cols) + "x" + std::to_string(depth.rows) + ") differ in size");
+  const cv::Mat none(depth.size(), CV_8UC1, cv::Scalar(0));
+
+  // 1. Colour.
+  const cv::Mat distance = HandColorDistance(rgb, options.color);
+  cv::Mat color = distance <= 1.0f;
+  if (options.median_size > 1) cv::medianBlur(color, color, options.median_size);
+  if (cv::countNonZero(color) == 0) return none;
+
+  // 2. The hand's depth, and the band around it.
+  float hand_depth = MedianDepth(depth, color & (distance <= options.definite_distance));
+  if (hand_depth == 0) hand_depth = MedianDepth(depth, color);
+  if (hand_depth == 0) return none;
+  cv::Mat depth_float;
+  depth.convertTo(depth_float, CV_32F);
+  const cv::Mat band = (depth > 0) & (cv::abs(depth_float - hand_depth) <= options.depth_band_mm);
+
+  // 3. Graph cut over the colour mask's neighbourhood.
+  cv::Mat cut = color & band;
+  if (options.grabcut_iterations > 0) {
+    cv::Mat near;
+    cv::dilate(color, near, Disc(options.grabcut_margin_px));
+    cv::Mat labels(depth.size(), CV_8UC1, cv::Scalar(cv::GC_BGD));
+    labels.setTo(cv::GC_PR_BGD, near & band);
+    labels.setTo(cv::GC_PR_FGD, color & band);
+    labels.setTo(cv::GC_FGD, color & band & (distance <= options.definite_distance));
+    const cv::Rect roi = cv::boundingRect(near);
+    cv::Mat roi_labels = labels(roi).clone();
+    const int foreground = cv::countNonZero((roi_labels == cv::GC_FGD) | (roi_labels == cv::GC_PR_FGD));
+    const int background = roi_labels.rows * roi_labels.cols - foreground;
+    if (foreground > 0 && background > 0) {
+      cv::RNG& rng = cv::theRNG();
+      const std::uint64_t saved_state = rng.state;
+      rng.state = kGrabCutRngState;
+      cv::Mat background_model, foreground_model;
+      cv::grabCut(GrabCutImage(rgb, depth, hand_depth, options)(roi), roi_labels, cv::Rect(), background_model, foreground_model,
+                  options.grabcut_iterations, cv::GC_INIT_WITH_MASK);
+      rng.state = saved_state;
+      cut = none.clone();
+      cut(roi).setTo(255, (roi_labels & 1) != 0);  // GC_FGD = 1, GC_PR_FGD = 3
+      cut &= band;
+    }
+  }
+
+  // 4. Depth-sensitive flood fill from the largest piece of the cut, split at depth edges.
+  const cv::Mat seeds = KeepLargestBlobs(cut & ~DepthEdges(depth, options.flood_depth_step_mm), options.max_blobs,
+                                         options.min_blob_pixels);
+  cv::Mat allowed = cut;
+  if (options.flood_radius_px > 0) cv::dilate(cut, allowed, Disc(options.flood_radius_px));
+  return FloodFillDepth(seeds, depth, allowed & band, options.flood_depth_step_mm);
+}
+
+}  // namespace handpose

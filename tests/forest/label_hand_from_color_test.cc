@@ -85,15 +85,17 @@ TEST(LabelHandFromColor, MisalignedColourIsFixedByGraphCutAndDepthFloodFill) {
   testing::TempDir dir;
   const Errors errors = LabelDataset(HalfResolutionColorDataset(dir / "misaligned", ColorFrameOptions()));
   ASSERT_GT(errors.full.hand_pixels, 1000 * kFrames / (kScale * kScale));
-  EXPECT_LT(errors.full.ErrorRatio(), 0.10);
-  EXPECT_GT(errors.color_only.ErrorRatio(), 2 * errors.full.ErrorRatio()) << "the colour threshold alone is much worse";
+  // Measured: 0.037 full pipeline, 0.335 colour threshold alone (seed 21, 6 frames at 320x240).
+  EXPECT_LT(errors.full.ErrorRatio(), 0.07);
+  EXPECT_GT(errors.color_only.ErrorRatio(), 4 * errors.full.ErrorRatio()) << "the colour threshold alone is much worse";
 }
 
 TEST(LabelHandFromColor, AlignedColourIsNearlyExact) {
   testing::TempDir dir;
   const Errors errors = LabelDataset(HalfResolutionColorDataset(dir / "aligned", ColorFrameOptions::Aligned()));
-  EXPECT_LT(errors.full.ErrorRatio(), 0.10);
-  EXPECT_GT(errors.color_only.ErrorRatio(), errors.full.ErrorRatio()) << "the distractor and the noise stay in the threshold";
+  // Measured: 0.023 full pipeline, 0.192 colour threshold alone.
+  EXPECT_LT(errors.full.ErrorRatio(), 0.05);
+  EXPECT_GT(errors.color_only.ErrorRatio(), 3 * errors.full.ErrorRatio()) << "the distractor and the noise stay in the threshold";
 }
 
 TEST(LabelHandFromColor, IsDeterministicAndEmptyWithoutPaint) {

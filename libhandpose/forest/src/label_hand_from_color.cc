@@ -103,9 +103,10 @@ cv::Mat LabelHandFromColor(const cv::Mat& rgb, const cv::Mat& depth, const HandL
   if (options.median_size > 1) cv::medianBlur(color, color, options.median_size);
   if (cv::countNonZero(color) == 0) return none;
 
-  // 2. The hand's depth, and the band around it.
-  float hand_depth = MedianDepth(depth, color & (distance <= options.definite_distance));
-  if (hand_depth == 0) hand_depth = MedianDepth(depth, color);
+  // 2. The hand's depth (of the largest red blob, not of every red thing in view), and the band around it.
+  const cv::Mat largest = KeepLargestBlobs(color, 1, 0);
+  float hand_depth = MedianDepth(depth, largest & (distance <= options.definite_distance));
+  if (hand_depth == 0) hand_depth = MedianDepth(depth, largest);
   if (hand_depth == 0) return none;
   cv::Mat depth_float;
   depth.convertTo(depth_float, CV_32F);
@@ -138,12 +139,11 @@ cv::Mat LabelHandFromColor(const cv::Mat& rgb, const cv::Mat& depth, const HandL
     }
   }
 
-  // 4. Depth-sensitive flood fill from the largest piece of the cut, split at depth edges.
+  // 4. Depth-sensitive flood fill, at most flood_radius_px steps over the surface, from the largest
+  // pieces of the cut split at depth edges.
   const cv::Mat seeds = KeepLargestBlobs(cut & ~DepthEdges(depth, options.flood_depth_step_mm), options.max_blobs,
                                          options.min_blob_pixels);
-  cv::Mat allowed = cut;
-  if (options.flood_radius_px > 0) cv::dilate(cut, allowed, Disc(options.flood_radius_px));
-  return FloodFillDepth(seeds, depth, allowed & band, options.flood_depth_step_mm);
+  return FloodFillDepth(seeds, depth, band, options.flood_depth_step_mm, options.flood_radius_px);
 }
 
 }  // namespace handpose

@@ -11,7 +11,10 @@
 namespace handpose {
 
 // seeds, allowed: CV_8UC1 of the depth's size, non-zero = set (an empty `allowed` admits every
-// pixel); depth: CV_16UC1. Returns CV_8UC1, 255 = the seeds and every pixel the fill reached.
-cv::Mat FloodFillDepth(const cv::Mat& seeds, const cv::Mat& depth, const cv::Mat& allowed, float depth_step_mm);
+// pixel); depth: CV_16UC1. max_steps >= 0 bounds how many 4-neighbour steps a pixel may lie from the
+// nearest seed along the fill (a geodesic radius over the surface; -1 = unbounded). Returns CV_8UC1,
+// 255 = the seeds and every pixel the fill reached.
+cv::Mat FloodFillDepth(const cv::Mat& seeds, const cv::Mat& depth, const cv::Mat& allowed, float depth_step_mm,
+                       int max_steps = -1);
 
 }  // namespace handpose

@@ -7,7 +7,7 @@
 // so the paint lands a few pixels beside the hand seen in depth, by an amount that depends on depth
 // (parallax between the two cameras). The steps:
 //  1. colour: HandColorDistance (hand_color_distance.h) <= 1, then a median filter;
-//  2. hand depth: the median depth of the strongly red pixels; pixels without depth or farther than
+//  2. hand depth: the median depth of the strongly red pixels of the largest red blob; pixels without depth or farther than
 //     depth_band_mm from it are definite background from here on (a red-ish object elsewhere in the
 //     room, and paint spilled onto the background by the misalignment, are cut);
 //  3. graph cut (cv::grabCut) over the colour mask's neighbourhood, seeded from the colour result:
@@ -16,9 +16,10 @@
 //     definite background. The cut sees colour and depth: its image is R, G and, in place of B (of
 //     little use against red paint), the depth relative to the hand's, 128 +- 127 over depth_band_mm;
 //  4. depth-sensitive flood fill (flood_fill_depth.h): the cut's pixels are split at depth edges, the
-//     largest piece (keep_largest_blobs.h) seeds a fill over continuous depth within flood_radius_px
-//     of the cut. Hand pixels whose paint the misalignment moved off them are reached (they are on the
-//     hand's surface); pixels at another depth are not, and drop out.
+//     largest pieces (keep_largest_blobs.h) seed a fill over continuous depth, at most
+//     flood_radius_px steps over the surface, within the depth band. Hand pixels whose paint the
+//     misalignment moved off them are reached (they are on the hand's surface, near it); pixels at
+//     another depth, and paint spilled on the arm behind the hand, are not, and drop out.
 // Pixel sizes are for the image given (the defaults suit 640x480).
 #pragma once
 
@@ -43,12 +44,14 @@ struct HandLabelOptions {
   int grabcut_iterations = 3;
   int grabcut_margin_px = 12;
   bool grabcut_depth_channel = true;
-  // Depth-sensitive flood fill: neighbours join when their depths differ by less than this (mm), up to
-  // flood_radius_px from the graph cut's mask (the largest misalignment expected).
+  // Depth-sensitive flood fill: neighbours join when their depths differ by less than this (mm), at
+  // most flood_radius_px steps from the seeds (about the misalignment expected; every step past it
+  // also grows the label into the arm at the wrist, where colour is the only cue).
   float flood_depth_step_mm = 15;
-  int flood_radius_px = 12;
-  // Blobs kept (largest first, at least min_blob_pixels each) as the flood fill's seeds.
-  int max_blobs = 1;
+  int flood_radius_px = 4;
+  // Pieces of the cut (split at depth edges) kept as the flood fill's seeds: the largest max_blobs of
+  // at least min_blob_pixels each (fingers curled in front of the palm are pieces of their own).
+  int max_blobs = 3;
   int min_blob_pixels = 50;
 
   void Check() const;

@@ -38,7 +38,7 @@ struct ColorFrameOptions {
   // farthest point, of radius distractor_radius (a fraction of the image width).
   bool distractor = true;
   double distractor_depth_offset_mm = 500;
-  double distractor_radius = 1.0 / 14;
+  double distractor_radius = 1.0 / 24;
   // The arm: grown from the hand across depth steps under arm_depth_step_mm, no farther back than
   // arm_depth_extent_mm behind the hand's farthest point.
   double arm_depth_step_mm = 30;

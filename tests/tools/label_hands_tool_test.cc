@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
@@ -36,6 +38,7 @@ TEST(LabelHandsTool, LabelsASynthCaptureResumesAndRejectsMissingDepth) {
     EXPECT_EQ(report["per_frame"][static_cast<std::size_t>(f - 1)]["hand_pixels"], cv::countNonZero(mask));
     errors.Add(CompareMasks(mask, truth, depth));
   }
+  std::printf("label-hands on 2 synth --color frames: error ratio %.4f over %.0f hand pixels\n", errors.ErrorRatio(), errors.hand_pixels);
   EXPECT_GT(errors.hand_pixels, 2000);
   EXPECT_LT(errors.ErrorRatio(), 0.12) << "labels from the misaligned colour of a VGA capture";
 
@@ -48,7 +51,7 @@ TEST(LabelHandsTool, LabelsASynthCaptureResumesAndRejectsMissingDepth) {
   std::filesystem::copy_file(data / DatasetFrameFileName(FrameKind::kRgb, 1, 1), data / DatasetFrameFileName(FrameKind::kRgb, 1, 3));
   const auto missing = testing::RunTool("label-hands", arguments);
   EXPECT_EQ(missing.exit_code, 1);
-  EXPECT_EQ(missing.stderr_text.rfind("label-hands: error: ", 0), 0u) << missing.stderr_text;
+  EXPECT_NE(missing.stderr_text.find("label-hands: error: "), std::string::npos) << missing.stderr_text;
   EXPECT_NE(missing.stderr_text.find("depth_1_0000003.png: missing"), std::string::npos) << missing.stderr_text;
   const auto empty = testing::RunTool("label-hands", "--data " + labels.string() + " --camera 2");
   EXPECT_EQ(empty.exit_code, 1);

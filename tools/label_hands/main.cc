@@ -1,7 +1,8 @@
 // label-hands: ground-truth hand masks from RGB-D captures of hands painted red, as the paper made its
 // forest's training labels (HSV distance, median filter, graph cut, depth-sensitive flood fill).
 //   label-hands --data DIR [--out DIR] [--camera 1] [--reference-color R,G,B] [--hue-tolerance DEG]
-//               [--saturation-tolerance S] [--min-value V] [--report out.json]
+//               [--saturation-tolerance S] [--min-value V] [--depth-band MM] [--flood-radius PX]
+//               [--report out.json]
 // Reads rgb_<k>_<f>.png with depth_<k>_<f>.png of camera k from DIR; writes mask_<k>_<f>.png (8-bit,
 // 255 = hand) into --out (default DIR). Frames whose mask exists are kept (resume).
 #include <cstdio>
@@ -32,6 +33,10 @@ int main(int argc, char** argv) {
   app.add_option("--saturation-tolerance", options.color.saturation_tolerance, "Saturation shortfall at colour distance 1")
       ->capture_default_str();
   app.add_option("--min-value", options.color.min_value, "Darker pixels (HSV value, 0-1) are never hand")->capture_default_str();
+  app.add_option("--depth-band", options.depth_band_mm, "Pixels farther than this (mm) from the hand's depth are background")
+      ->capture_default_str();
+  app.add_option("--flood-radius", options.flood_radius_px, "Steps the depth flood fill may grow past the graph cut (pixels)")
+      ->capture_default_str();
   app.add_option("--report", report_path, "Write a JSON report (hand pixels per frame)");
   return handpose::RunTool(app, argc, argv, [&] {
     for (int c = 0; c < 3; ++c) options.color.reference_rgb[c] = static_cast<unsigned char>(reference[static_cast<std::size_t>(c)]);

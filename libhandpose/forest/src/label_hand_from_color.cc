@@ -34,6 +34,28 @@ float MedianDepth(const cv::Mat& depth, const cv::Mat& mask) {
   return *middle;
 }
 
+// The median depth of the nearest 8-connected blob of `color` with at least min_pixels pixels (the
+// largest blob when none is that big), measured over its `definite` pixels where it has some with
+// depth; 0 when no blob has depth. The painted hands are the nearest red thing of a capture; a red
+// object across the room may well look bigger.
+float NearestBlobDepth(const cv::Mat& color, const cv::Mat& definite, const cv::Mat& depth, int min_pixels) {
+  cv::Mat labels, stats, centroids;
+  const int count = cv::connectedComponentsWithStats(color, labels, stats, centroids, 8, CV_32S);
+  int largest = 0;
+  for (int label = 1; label < count; ++label) {
+    if (largest == 0 || stats.at<int>(label, cv::CC_STAT_AREA) > stats.at<int>(largest, cv::CC_STAT_AREA)) largest = label;
+  }
+  float nearest = 0;
+  for (int label = 1; label < count; ++label) {
+    if (label != largest && stats.at<int>(label, cv::CC_STAT_AREA) < min_pixels) continue;
+    const cv::Mat blob = labels == label;
+    float d = MedianDepth(depth, blob & definite);
+    if (d == 0) d = MedianDepth(depth, blob);
+    if (d > 0 && (nearest == 0 || d < nearest)) nearest = d;
+  }
+  return nearest;
+}
+
 // 255 where a 4-neighbour with a reading differs in depth by step_mm or more.
 cv::Mat DepthEdges(const cv::Mat& depth, float step_mm) {
   cv::Mat edges(depth.size(), CV_8UC1, cv::Scalar(0));
@@ -103,10 +125,8 @@ cv::Mat LabelHandFromColor(const cv::Mat& rgb, const cv::Mat& depth, const HandL
   if (options.median_size > 1) cv::medianBlur(color, color, options.median_size);
   if (cv::countNonZero(color) == 0) return none;
 
-  // 2. The hand's depth (of the largest red blob, not of every red thing in view), and the band around it.
-  const cv::Mat largest = KeepLargestBlobs(color, 1, 0);
-  float hand_depth = MedianDepth(depth, largest & (distance <= options.definite_distance));
-  if (hand_depth == 0) hand_depth = MedianDepth(depth, largest);
+  // 2. The hand's depth (of the nearest red blob, not of every red thing in view), and the band around it.
+  const float hand_depth = NearestBlobDepth(color, distance <= options.definite_distance, depth, options.min_blob_pixels);
   if (hand_depth == 0) return none;
   cv::Mat depth_float;
   depth.convertTo(depth_float, CV_32F);

@@ -7,7 +7,8 @@
 // so the paint lands a few pixels beside the hand seen in depth, by an amount that depends on depth
 // (parallax between the two cameras). The steps:
 //  1. colour: HandColorDistance (hand_color_distance.h) <= 1, then a median filter;
-//  2. hand depth: the median depth of the strongly red pixels of the largest red blob; pixels without depth or farther than
+//  2. hand depth: the median depth of the strongly red pixels of the nearest red blob of at least
+//     min_blob_pixels (the hands are the nearest red thing of a capture); pixels without depth or farther than
 //     depth_band_mm from it are definite background from here on (a red-ish object elsewhere in the
 //     room, and paint spilled onto the background by the misalignment, are cut);
 //  3. graph cut (cv::grabCut) over the colour mask's neighbourhood, seeded from the colour result:
@@ -37,7 +38,7 @@ struct HandLabelOptions {
   // Colour distance under which a pixel is definitely hand for the graph cut (0 < it <= 1).
   float definite_distance = 0.5f;
   // Pixels whose depth differs from the hand's median depth by more than this (mm) are background.
-  float depth_band_mm = 250;
+  float depth_band_mm = 150;
   // Graph cut: iterations of cv::grabCut (0 = skip the cut, keep the median-filtered colour mask),
   // the width (pixels) of the probable-background band around the colour mask, and whether depth
   // replaces the blue channel of the cut's image (otherwise the cut sees R, G, B).

@@ -1,6 +1,7 @@
 handpose_add_test(NAME synth_tests
   SOURCES
     scene_test.cc
+    render_color_frame_test.cc
     sensor_model_test.cc
     synthesize_dataset_test.cc
   DEPS handpose::synth handpose::testing_render

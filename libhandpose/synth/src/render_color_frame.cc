@@ -85,6 +85,32 @@ float Shading(const cv::Mat& depth, const CameraIntrinsics& camera, int u, int v
   return static_cast<float>(std::abs(normal.normalized().dot(ray)));
 }
 
+// Fills runs of non-finite z along rows (or columns) from the farther end of each run.
+void FillHoleRuns(cv::Mat& color, cv::Mat& z, bool columns) {
+  const int lines = columns ? z.cols : z.rows, length = columns ? z.rows : z.cols;
+  const auto at = [&](int line, int i) { return columns ? cv::Point(line, i) : cv::Point(i, line); };
+  for (int line = 0; line < lines; ++line) {
+    for (int i = 0; i < length;) {
+      if (std::isfinite(z.at<float>(at(line, i)))) {
+        ++i;
+        continue;
+      }
+      int end = i;
+      while (end < length && !std::isfinite(z.at<float>(at(line, end)))) ++end;
+      const float before = i > 0 ? z.at<float>(at(line, i - 1)) : -1.0f;
+      const float after = end < length ? z.at<float>(at(line, end)) : -1.0f;
+      if (before >= 0 || after >= 0) {
+        const cv::Point source = before >= after ? at(line, i - 1) : at(line, end);
+        for (int k = i; k < end; ++k) {
+          color.at<cv::Vec3f>(at(line, k)) = color.at<cv::Vec3f>(source);
+          z.at<float>(at(line, k)) = z.at<float>(source);
+        }
+      }
+      i = end;
+    }
+  }
+}
+
 }  // namespace
 
 ColorFrameOptions ColorFrameOptions::Aligned() {
@@ -187,28 +213,10 @@ cv::Mat RenderColorFrame(const cv::Mat& depth_in, const cv::Mat& hand_mask, cons
       warped.at<cv::Vec3f>(y, x) = albedo.at<cv::Vec3f>(v, u) * shade;
     }
   }
-  // Holes: the farthest splatted 8-neighbour (what a disocclusion reveals), twice; then the unwarped colour.
-  for (int pass = 0; pass < 2; ++pass) {
-    const cv::Mat z_before = z.clone(), warped_before = warped.clone();
-    for (int v = 0; v < depth.rows; ++v) {
-      for (int u = 0; u < depth.cols; ++u) {
-        if (std::isfinite(z_before.at<float>(v, u))) continue;
-        float best = -1;
-        for (int dv = -1; dv <= 1; ++dv) {
-          for (int du = -1; du <= 1; ++du) {
-            const int x = u + du, y = v + dv;
-            if (x < 0 || y < 0 || x >= depth.cols || y >= depth.rows) continue;
-            const float zn = z_before.at<float>(y, x);
-            if (std::isfinite(zn) && zn > best) {
-              best = zn;
-              warped.at<cv::Vec3f>(v, u) = warped_before.at<cv::Vec3f>(y, x);
-              z.at<float>(v, u) = zn;
-            }
-          }
-        }
-      }
-    }
-  }
+  // Holes (disocclusions, and gaps where the scale stretches): each run of holes along a row takes
+  // the farther of its two ends, which is what a disocclusion reveals; then runs along columns.
+  FillHoleRuns(warped, z, false);
+  FillHoleRuns(warped, z, true);
   cv::Mat rgb(depth.size(), CV_8UC3);
   const double sigma = options.noise_sigma;
   for (int v = 0; v < depth.rows; ++v) {

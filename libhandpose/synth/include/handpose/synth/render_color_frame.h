@@ -12,7 +12,8 @@
 // and the nominal focal length, plus an offset. A point at depth d then lands at
 //   u' = cx + s (u - cx) + fx b (1 / D0 - s / d) + offset_u,   v' = cy + s (v - cy) + offset_v,
 // a depth-dependent parallax (hand and background shift by different amounts) and a slight scale.
-// The image is forward-warped with a z-buffer; holes (disocclusions) take the farthest neighbour.
+// The image is forward-warped with a z-buffer; a run of holes (a disocclusion) takes the farther of
+// its two ends.
 #pragma once
 
 #include <opencv2/core/mat.hpp>

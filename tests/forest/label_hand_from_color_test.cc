@@ -85,7 +85,7 @@ TEST(LabelHandFromColor, MisalignedColourIsFixedByGraphCutAndDepthFloodFill) {
   testing::TempDir dir;
   const Errors errors = LabelDataset(HalfResolutionColorDataset(dir / "misaligned", ColorFrameOptions()));
   ASSERT_GT(errors.full.hand_pixels, 1000 * kFrames / (kScale * kScale));
-  // Measured: 0.037 full pipeline, 0.335 colour threshold alone (seed 21, 6 frames at 320x240).
+  // Measured: 0.042 full pipeline, 0.346 colour threshold alone (seed 21, 6 frames at 320x240).
   EXPECT_LT(errors.full.ErrorRatio(), 0.07);
   EXPECT_GT(errors.color_only.ErrorRatio(), 4 * errors.full.ErrorRatio()) << "the colour threshold alone is much worse";
 }

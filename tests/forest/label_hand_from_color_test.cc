@@ -138,6 +138,13 @@ TEST(LabelHandFromColor, BadInputsAreClearErrors) {
   options.color.reference_rgb = cv::Vec3b(128, 128, 128);
   EXPECT_NE(message([&] { LabelHandFromColor(rgb, depth, options); }).find("saturated"), std::string::npos);
   EXPECT_EQ(cv::countNonZero(LabelHandFromColor(rgb, depth)), 60 * 80) << "all red and flat: all hand";
+  cv::Mat speck(60, 80, CV_8UC3, cv::Scalar(40, 120, 200));
+  speck(cv::Rect(10, 10, 2, 2)).setTo(cv::Scalar(200, 30, 30));  // fewer pixels than grabCut's k-means needs
+  HandLabelOptions no_median;
+  no_median.median_size = 1;
+  no_median.min_blob_pixels = 1;
+  no_median.flood_radius_px = 0;
+  EXPECT_EQ(cv::countNonZero(LabelHandFromColor(speck, depth, no_median)), 4) << "too few pixels for the graph cut: colour stands";
 }
 
 }  // namespace

@@ -19,6 +19,10 @@ namespace {
 // set for the call and restored after it, makes a label a function of its inputs alone.
 constexpr std::uint64_t kGrabCutRngState = 0x5eed0f1abe15ULL;
 
+// cv::grabCut fits 5-component colour models with k-means; fewer samples of a class than this and the
+// cut is skipped (the colour mask stands).
+constexpr int kGrabCutMinSamples = 10;
+
 // Median of the depths (non-zero) under the mask; 0 when there are none.
 float MedianDepth(const cv::Mat& depth, const cv::Mat& mask) {
   std::vector<std::uint16_t> values;
@@ -145,7 +149,7 @@ cv::Mat LabelHandFromColor(const cv::Mat& rgb, const cv::Mat& depth, const HandL
     cv::Mat roi_labels = labels(roi).clone();
     const int foreground = cv::countNonZero((roi_labels == cv::GC_FGD) | (roi_labels == cv::GC_PR_FGD));
     const int background = roi_labels.rows * roi_labels.cols - foreground;
-    if (foreground > 0 && background > 0) {
+    if (foreground >= kGrabCutMinSamples && background >= kGrabCutMinSamples) {
       cv::RNG& rng = cv::theRNG();
       const std::uint64_t saved_state = rng.state;
       rng.state = kGrabCutRngState;

@@ -13,3 +13,4 @@ handpose_add_tool(NAME synth SOURCES synth/main.cc DEPS handpose::synth handpose
 handpose_add_tool(NAME train-forest SOURCES train_forest/main.cc DEPS handpose::forest handpose_tool_common)
 handpose_add_tool(NAME segment SOURCES segment/main.cc DEPS handpose::forest handpose_tool_common)
 handpose_add_tool(NAME calibrate SOURCES calibrate/main.cc DEPS handpose::calib handpose_tool_common)
+handpose_add_tool(NAME label-hands SOURCES label_hands/main.cc DEPS handpose::forest handpose_tool_common nlohmann_json::nlohmann_json)

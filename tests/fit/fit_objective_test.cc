@@ -98,11 +98,13 @@ TEST(MaskObservedDepth, KeepsDepthNearTheHandAndGrowsTheRegion) {
   const ObservedHand observed = MaskObservedDepth(depth, mask, camera, 30, 0.25);
   EXPECT_EQ(observed.hand_pixels, 1600);
   EXPECT_EQ(observed.median_depth_mm, 600);
-  EXPECT_EQ(observed.depth.at<std::uint16_t>(100, 150), 0);  // 10 px right of the mask, but 300 mm behind
+  EXPECT_EQ(observed.depth.at<float>(100, 150), 0);  // 10 px right of the mask, but 300 mm behind
   depth(cv::Rect(140, 80, 40, 40)).setTo(620);                 // an "arm" beside the hand
   const ObservedHand with_arm = MaskObservedDepth(depth, mask, camera, 30, 0.25);
-  EXPECT_EQ(with_arm.depth.at<std::uint16_t>(100, 150), 620);  // 10 px right, 20 mm behind: kept
-  EXPECT_EQ(with_arm.depth.at<std::uint16_t>(100, 170), 0);    // 30 px right: dropped
+  EXPECT_EQ(with_arm.depth.at<float>(100, 150), 620);  // 10 px right, 20 mm behind: kept
+  EXPECT_EQ(with_arm.depth.at<float>(100, 170), 0);    // 30 px right: dropped
+  depth(cv::Rect(0, 0, 20, 20)).setTo(400);                   // something in front of the hand
+  EXPECT_EQ(MaskObservedDepth(depth, mask, camera, 30, 0.25).depth.at<float>(5, 5), -400);
   EXPECT_EQ(observed.region, cv::Rect(90, 70, 60, 60));
 }
 

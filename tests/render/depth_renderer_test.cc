@@ -117,7 +117,8 @@ double CpuTileScore(const cv::Mat& tile, const cv::Mat& observed, const cv::Rect
       const int u = static_cast<int>(std::floor(region.x + (i + 0.5) * sx));
       const int v = static_cast<int>(std::floor(region.y + (j + 0.5) * sy));
       const float o = (u >= 0 && v >= 0 && u < observed.cols && v < observed.rows) ? observed.at<float>(v, u) : 0.0f;
-      sum += std::min(std::abs(o - tile.at<float>(j, i)), clamp_mm);
+      const float r = tile.at<float>(j, i);
+      sum += o < 0 ? ((r > 0 && r < -o) ? clamp_mm : 0.0f) : std::min(std::abs(o - r), clamp_mm);
     }
   }
   return sum;
@@ -128,7 +129,11 @@ TEST(DepthRenderer, GpuScoresEqualTheCpuDataTermAndPeakAtTheTruePose) {
   DepthRenderer renderer(context, testing::DefaultHandModel());
   const CameraIntrinsics camera = NyuCameraIntrinsics();
   const PoseCoefficients truth = SomePose(550, 1);
-  const cv::Mat observed = renderer.Render(truth, 1.0, camera);
+  cv::Mat observed = renderer.Render(truth, 1.0, camera);
+  // Occluders (negative depth): in front of the hand at the left edge of the region (a hidden model
+  // costs nothing there), behind it along the top (a model seen there costs clamp_mm).
+  observed(cv::Rect(170, 90, 40, 300)).setTo(-400);
+  observed(cv::Rect(210, 90, 260, 30)).setTo(-900);
   renderer.SetObservedDepth(observed);
   std::vector<PoseCoefficients> poses;
   for (int k = 0; k < 16; ++k) {
@@ -155,7 +160,8 @@ TEST(DepthRenderer, GpuScoresEqualTheCpuDataTermAndPeakAtTheTruePose) {
       EXPECT_GT(gpu[static_cast<std::size_t>(k)], gpu[static_cast<std::size_t>(k - 1)]) << "tile " << k;
     }
   }
-  EXPECT_LT(gpu[0], 0.05 * gpu[15]) << "the true pose scores best";
+  // The truth still pays for the hand pixels under the far occluder, a constant.
+  EXPECT_LT(gpu[0], 0.6 * gpu[15]) << "the true pose scores best";
 }
 
 TEST(DepthRenderer, ACoarserMeshForTilesRendersNearlyTheSameDepth) {

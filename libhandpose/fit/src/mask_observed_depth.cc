@@ -17,7 +17,7 @@ ObservedHand MaskObservedDepth(const cv::Mat& depth, const cv::Mat& hand_mask, c
              "the hand mask must be CV_8UC1 of the depth's size");
   CheckInput(margin_mm >= 0 && region_margin >= 0, "fit", "margins must be >= 0");
   ObservedHand observed;
-  observed.depth = cv::Mat(depth.size(), CV_16UC1, cv::Scalar(0));
+  observed.depth = cv::Mat(depth.size(), CV_32FC1, cv::Scalar(0));
   const cv::Mat hand = (hand_mask > 0) & (depth > 0);
   observed.hand_pixels = cv::countNonZero(hand);
   if (observed.hand_pixels == 0) return observed;
@@ -38,12 +38,20 @@ ObservedHand MaskObservedDepth(const cv::Mat& depth, const cv::Mat& hand_mask, c
     near_hand = hand;
   }
   // Near in depth as well: the arm at the wrist stays, the body and the wall behind the hand do not.
+  // Whatever lies in front of the hand's depth range is an occluder, kept as -depth (see
+  // DepthRenderer::ScoreTiles), so that a model hidden behind it is not blamed.
   const double nearest = *std::min_element(depths.begin(), depths.end()) - margin_mm;
   const double farthest = *std::max_element(depths.begin(), depths.end()) + margin_mm;
   for (int v = 0; v < depth.rows; ++v) {
     for (int u = 0; u < depth.cols; ++u) {
       const std::uint16_t d = depth.at<std::uint16_t>(v, u);
-      if (near_hand.at<std::uint8_t>(v, u) && d >= nearest && d <= farthest) observed.depth.at<std::uint16_t>(v, u) = d;
+      if (d == 0) continue;
+      float& kept = observed.depth.at<float>(v, u);
+      if (d < nearest) {
+        kept = -static_cast<float>(d);
+      } else if (near_hand.at<std::uint8_t>(v, u) && d <= farthest) {
+        kept = static_cast<float>(d);
+      }
     }
   }
   const cv::Rect box = cv::boundingRect(hand);

@@ -108,7 +108,9 @@ void main() {
     float r = texelFetch(rendered, origin + p, 0).r;
     ivec2 q = ivec2(floor(region.xy + (vec2(p) + 0.5) * to_image));
     float o = (q.x >= 0 && q.y >= 0 && q.x < image_size.x && q.y < image_size.y) ? texelFetch(observed, q, 0).r : 0.0;
-    sum += min(abs(o - r), clamp_mm);
+    // o < 0 marks an occluder at depth -o (not hand): a model behind it is hidden, one in front of
+    // it would be seen where the camera saw the occluder.
+    sum += o < 0.0 ? ((r > 0.0 && r < -o) ? clamp_mm : 0.0) : min(abs(o - r), clamp_mm);
   }
   partial[gl_LocalInvocationID.x] = sum;
   barrier();

@@ -74,7 +74,9 @@ class DepthRenderer {
   // (mm, 0 = no reading) or CV_32FC1 image of the camera's size, uploaded once a frame.
   void SetObservedDepth(const cv::Mat& depth);
   // Delta_k = sum over the pixels of tile k of min(|observed - rendered|, clamp_mm), computed and
-  // reduced on the GPU after RenderTiles; only one float a tile is read back. The observed value of a
+  // reduced on the GPU after RenderTiles; only one float a tile is read back. A negative observed
+  // value -d marks an occluder at depth d (something that is not the hand): there a pixel costs
+  // clamp_mm if the model is rendered in front of d and nothing otherwise (hidden behind it). The observed value of a
   // tile pixel is the observed image's pixel nearest to its centre (tiles coarser than the region
   // skip pixels rather than average them: depth averages across edges are not depths).
   std::vector<float> ScoreTiles(float clamp_mm);

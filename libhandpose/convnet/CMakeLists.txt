@@ -1,0 +1,11 @@
+handpose_add_module(NAME convnet
+  SOURCES
+    src/conv2d.cc
+    src/fully_connected.cc
+    src/gemm.cc
+    src/max_pool.cc
+    src/network_architecture.cc
+    src/network_parameters.cc
+    src/network_pass.cc
+  PUBLIC_DEPS handpose::core Eigen3::Eigen
+  PRIVATE_DEPS opencv_imgproc)

@@ -1,0 +1,117 @@
+#include "handpose/convnet/network_architecture.h"
+
+#include "handpose/core/error.h"
+
+namespace handpose {
+
+int BankArchitecture::SideAfterStage(int stage) const {
+  int side = input_size;
+  for (int s = 0; s <= stage && s < static_cast<int>(stages.size()); ++s) {
+    side = (side - stages[static_cast<std::size_t>(s)].filter_size + 1) / stages[static_cast<std::size_t>(s)].pool_size;
+  }
+  return side;
+}
+
+std::int64_t BankArchitecture::OutputSize() const {
+  const std::int64_t side = SideAfterStage(static_cast<int>(stages.size()) - 1);
+  return OutputChannels() * side * side;
+}
+
+std::int64_t NetworkArchitecture::ConcatenatedSize() const {
+  std::int64_t size = 0;
+  for (const BankArchitecture& bank : banks) size += bank.OutputSize();
+  return size;
+}
+
+void NetworkArchitecture::Check() const {
+  const std::string context = "ConvNet architecture";
+  CheckInput(!banks.empty(), context, "needs at least one bank");
+  for (std::size_t b = 0; b < banks.size(); ++b) {
+    const BankArchitecture& bank = banks[b];
+    const std::string where = context + ", bank " + std::to_string(b);
+    CheckInput(bank.input_size >= 1 && bank.input_size <= 4096, where, "input_size must lie in [1, 4096]");
+    CheckInput(!bank.stages.empty(), where, "needs at least one stage");
+    int side = bank.input_size;
+    for (std::size_t s = 0; s < bank.stages.size(); ++s) {
+      const ConvStage& stage = bank.stages[s];
+      const std::string at = where + " stage " + std::to_string(s);
+      CheckInput(stage.filter_size >= 1 && stage.filter_size <= side, at,
+                 "filter_size " + std::to_string(stage.filter_size) + " must lie in [1, input side " + std::to_string(side) + "]");
+      CheckInput(stage.feature_maps >= 1 && stage.feature_maps <= 4096, at, "feature_maps must lie in [1, 4096]");
+      const int conv = side - stage.filter_size + 1;
+      CheckInput(stage.pool_size >= 1 && conv % stage.pool_size == 0, at,
+                 "pool_size " + std::to_string(stage.pool_size) + " must divide the convolution output side " + std::to_string(conv));
+      side = conv / stage.pool_size;
+    }
+  }
+  CheckInput(!fc_sizes.empty(), context, "needs at least one fully connected layer");
+  for (std::size_t l = 0; l < fc_sizes.size(); ++l) {
+    CheckInput(fc_sizes[l] >= 1 && fc_sizes[l] <= (1 << 20), context + ", fully connected layer " + std::to_string(l),
+               "size must lie in [1, 2^20]");
+  }
+  CheckInput(heatmaps >= 1 && heatmap_size >= 1, context, "heatmaps and heatmap_size must be >= 1");
+  CheckInput(fc_sizes.back() == OutputSize(), context,
+             "the last fully connected layer has " + std::to_string(fc_sizes.back()) + " outputs but " +
+                 std::to_string(heatmaps) + " heat maps of " + std::to_string(heatmap_size) + "^2 need " +
+                 std::to_string(OutputSize()));
+}
+
+nlohmann::json NetworkArchitecture::ToJson() const {
+  nlohmann::json json_banks = nlohmann::json::array();
+  for (const BankArchitecture& bank : banks) {
+    nlohmann::json stages = nlohmann::json::array();
+    for (const ConvStage& s : bank.stages) {
+      stages.push_back({{"filter", s.filter_size}, {"maps", s.feature_maps}, {"pool", s.pool_size}});
+    }
+    json_banks.push_back({{"input", bank.input_size}, {"stages", stages}});
+  }
+  return {{"banks", json_banks}, {"fc", fc_sizes}, {"heatmaps", heatmaps}, {"heatmap_size", heatmap_size}};
+}
+
+NetworkArchitecture NetworkArchitecture::FromJson(const nlohmann::json& json) {
+  NetworkArchitecture arch;
+  try {
+    for (const nlohmann::json& b : json.at("banks")) {
+      BankArchitecture bank;
+      bank.input_size = b.at("input").get<int>();
+      for (const nlohmann::json& s : b.at("stages")) {
+        bank.stages.push_back({s.at("filter").get<int>(), s.at("maps").get<int>(), s.at("pool").get<int>()});
+      }
+      arch.banks.push_back(bank);
+    }
+    arch.fc_sizes = json.at("fc").get<std::vector<int>>();
+    arch.heatmaps = json.at("heatmaps").get<int>();
+    arch.heatmap_size = json.at("heatmap_size").get<int>();
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(std::string("ConvNet architecture JSON: ") + e.what());
+  }
+  arch.Check();
+  return arch;
+}
+
+NetworkArchitecture PaperArchitecture() {
+  NetworkArchitecture arch;
+  arch.banks = {{96, {{5, 16, 4}, {6, 32, 2}}}, {48, {{5, 16, 2}, {5, 32, 2}}}, {24, {{4, 16, 1}, {4, 32, 2}}}};
+  arch.fc_sizes = {4536, 4536};
+  arch.heatmaps = 14;
+  arch.heatmap_size = 18;
+  return arch;
+}
+
+NetworkArchitecture SmallArchitecture() {
+  NetworkArchitecture arch;
+  // 16 -> 14 -> 7 -> 6 -> 3;  8 -> 6 -> 3 -> 2 -> 2 (no pool);  4 -> 3 -> 3 -> 2 -> 1.
+  arch.banks = {{16, {{3, 2, 2}, {2, 3, 2}}}, {8, {{3, 2, 2}, {2, 3, 1}}}, {4, {{2, 2, 1}, {2, 4, 2}}}};
+  arch.fc_sizes = {20, 48};
+  arch.heatmaps = 3;
+  arch.heatmap_size = 4;
+  return arch;
+}
+
+NetworkArchitecture ArchitectureByName(const std::string& name) {
+  if (name == "paper") return PaperArchitecture();
+  if (name == "small") return SmallArchitecture();
+  throw Error("ConvNet architecture: unknown preset '" + name + "' (paper, small)");
+}
+
+}  // namespace handpose

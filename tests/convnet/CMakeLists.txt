@@ -1,0 +1,8 @@
+handpose_add_test(NAME convnet_tests
+  SOURCES
+    gemm_test.cc
+    layers_test.cc
+    network_architecture_test.cc
+    network_pass_test.cc
+  DEPS handpose::convnet
+  LABELS convnet)

@@ -1,0 +1,83 @@
+#include "handpose/convnet/network_architecture.h"
+
+#include <gtest/gtest.h>
+
+#include "handpose/convnet/network_parameters.h"
+#include "handpose/core/error.h"
+
+namespace handpose {
+namespace {
+
+TEST(NetworkArchitecture, PaperBanksEndAt32x9x9AndFeed7776IntoTheHeatMaps) {
+  const NetworkArchitecture arch = PaperArchitecture();
+  ASSERT_NO_THROW(arch.Check());
+  // 96-5+1=92, /4=23, 23-6+1=18, /2=9;  48-5+1=44, /2=22, 22-5+1=18, /2=9;  24-4+1=21, /1=21, 21-4+1=18, /2=9.
+  EXPECT_EQ(arch.banks[0].SideAfterStage(0), 23);
+  EXPECT_EQ(arch.banks[1].SideAfterStage(0), 22);
+  EXPECT_EQ(arch.banks[2].SideAfterStage(0), 21);
+  for (const BankArchitecture& bank : arch.banks) {
+    EXPECT_EQ(bank.SideAfterStage(1), 9);
+    EXPECT_EQ(bank.OutputSize(), 32 * 9 * 9);
+  }
+  EXPECT_EQ(arch.ConcatenatedSize(), 7776);
+  EXPECT_EQ(arch.OutputSize(), 4536);
+  // FC weights: 7776 x 4536 + 4536 x 4536 floats = 224 MB.
+  const std::vector<ParameterInfo> infos = DescribeParameters(arch);
+  ASSERT_EQ(infos.size(), 16u);
+  EXPECT_EQ(infos[12].name, "fc0.weights");
+  EXPECT_EQ(infos[12].size + infos[14].size, 7776LL * 4536 + 4536LL * 4536);
+  EXPECT_EQ(infos[2].name, "bank0.conv1.weights");
+  EXPECT_EQ(infos[2].size, 32 * 16 * 6 * 6);
+}
+
+TEST(NetworkArchitecture, CheckNamesWhatIsWrong) {
+  NetworkArchitecture arch = PaperArchitecture();
+  arch.banks[1].stages[0].pool_size = 3;  // 44 is not a multiple of 3
+  try {
+    arch.Check();
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("bank 1 stage 0"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("44"), std::string::npos) << e.what();
+  }
+  arch = PaperArchitecture();
+  arch.fc_sizes.back() = 4000;
+  EXPECT_THROW(arch.Check(), Error);
+  arch = PaperArchitecture();
+  arch.banks[2].stages[1].filter_size = 30;
+  EXPECT_THROW(arch.Check(), Error);
+  arch = PaperArchitecture();
+  arch.banks.clear();
+  EXPECT_THROW(arch.Check(), Error);
+  EXPECT_THROW(ArchitectureByName("huge"), Error);
+}
+
+TEST(NetworkArchitecture, JsonRoundTripAndBadJson) {
+  for (const NetworkArchitecture& arch : {PaperArchitecture(), SmallArchitecture()}) {
+    const nlohmann::json json = arch.ToJson();
+    EXPECT_EQ(NetworkArchitecture::FromJson(json).ToJson(), json);
+  }
+  nlohmann::json json = SmallArchitecture().ToJson();
+  json["banks"][0]["stages"][0].erase("pool");
+  EXPECT_THROW(NetworkArchitecture::FromJson(json), Error);
+  json = SmallArchitecture().ToJson();
+  json["fc"] = {20, 47};
+  EXPECT_THROW(NetworkArchitecture::FromJson(json), Error);
+}
+
+TEST(NetworkParameters, InitialisationIsSeededAndScaledByFanIn) {
+  const NetworkArchitecture arch = SmallArchitecture();
+  const auto a = InitializeParameters<float>(arch, 7);
+  const auto b = InitializeParameters<float>(arch, 7);
+  const auto c = InitializeParameters<float>(arch, 8);
+  EXPECT_EQ(a.tensors, b.tensors);
+  EXPECT_NE(a.tensors, c.tensors);
+  const std::vector<ParameterInfo> infos = DescribeParameters(arch);
+  for (std::size_t t = 0; t < infos.size(); ++t) {
+    const float bound = 1.0f / std::sqrt(static_cast<float>(infos[t].fan_in));
+    for (float v : a.tensors[t]) EXPECT_LE(std::abs(v), bound);
+  }
+}
+
+}  // namespace
+}  // namespace handpose

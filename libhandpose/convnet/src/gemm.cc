@@ -153,7 +153,8 @@ void GemmBlocked(std::int64_t m, std::int64_t n, std::int64_t k, MatrixRef<T> a,
 }  // namespace
 
 bool GemmUsesAvx512() {
-  static const bool supported = __builtin_cpu_supports("avx512f");
+  static const bool supported = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+                                __builtin_cpu_supports("avx512vl");
   return supported;
 }
 

@@ -1,0 +1,22 @@
+// y = W x + b (then ReLU if asked) for one input vector: the fully connected layers at batch 1. The
+// product is bound by memory bandwidth, not arithmetic: each weight is used once per frame. So W is
+// streamed row-major exactly once, four rows at a time against an x that stays in cache, split into
+// fixed blocks of rows over all cores (each y entry is one task's sum in a fixed order: thread-count
+// independent). Weights are fp32 or bfloat16 (half the bytes; widened to fp32 in registers, fp32
+// accumulation). AVX-512 kernels where the CPU has them, portable loops otherwise.
+#pragma once
+
+#include <cstdint>
+
+#include "handpose/core/parallel_for.h"
+
+namespace handpose {
+
+void MatrixVector(std::int64_t rows, std::int64_t cols, const float* weights, const float* x, const float* bias,
+                  bool relu, float* y, const ParallelOptions& parallel = {});
+
+// weights in bfloat16 (bfloat16.h).
+void MatrixVector(std::int64_t rows, std::int64_t cols, const std::uint16_t* weights, const float* x, const float* bias,
+                  bool relu, float* y, const ParallelOptions& parallel = {});
+
+}  // namespace handpose

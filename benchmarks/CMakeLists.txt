@@ -11,3 +11,4 @@ endfunction()
 
 handpose_add_benchmark(model_benchmark model_benchmark.cc)
 handpose_add_benchmark(render_benchmark render_benchmark.cc)
+handpose_add_benchmark(convnet_benchmark convnet_benchmark.cc)

@@ -38,8 +38,12 @@ void ConvBackward(const ConvShape& shape, const T* col, const T* weights, const 
                   T* d_input, T* d_col, const ParallelOptions& parallel) {
   const std::int64_t k = shape.col_rows(), n = shape.col_cols();
   const int oc = shape.out_channels;
-  // d_weights (oc x k) = d_output (oc x n) * col^T (n x k).
-  Gemm<T>(oc, k, n, RowMajor(d_output, n), Transposed(col, n), false, d_weights, k, parallel);
+  // d_weights^T (k x oc) = col (k x n) * d_output^T (n x oc): this way round the long operand (col)
+  // is read in place (about twice as fast as packing its transpose), then transposed (small).
+  Gemm<T>(k, oc, n, RowMajor(col, n), Transposed(d_output, n), false, d_col, oc, parallel);
+  for (int o = 0; o < oc; ++o) {
+    for (std::int64_t i = 0; i < k; ++i) d_weights[o * k + i] = d_col[i * oc + o];
+  }
   for (int o = 0; o < oc; ++o) {
     T sum = 0;
     for (std::int64_t j = 0; j < n; ++j) sum += d_output[o * n + j];

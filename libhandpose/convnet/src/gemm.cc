@@ -9,55 +9,75 @@ namespace handpose {
 namespace {
 
 constexpr std::int64_t kChunkColumns = 256;  // columns of C a task owns
-constexpr std::int64_t kDepthBlock = 256;    // k per packed panel
-constexpr std::int64_t kRowBlock = 128;      // rows of A per packed block
+constexpr std::int64_t kDepthBlock = 256;    // k per pass over a tile of C
+constexpr std::int64_t kRowBlock = 128;      // rows of C a task owns
+constexpr std::int64_t kPackRows = 64;       // from this many rows of C on, B is packed
 
-// Packs rows [i0, i0 + mc) x depth [p0, p0 + kc) of A into panels of mr rows: panel by panel, for
-// each k the mr values (zero beyond the last row).
+// Where a micro-kernel reads its operands: A(i, p) at a[i * a_row + p * a_depth], B(p, j) at
+// b[p * b_depth + j] (B's columns contiguous). A is read in place whatever its strides (one
+// broadcast per value, so contiguity does not matter); B is read in place when its rows are
+// contiguous, else packed into panels of kernel-width columns first.
+template <typename T>
+struct KernelOperands {
+  const T* a;
+  std::int64_t a_row, a_depth;
+  const T* b;
+  std::int64_t b_depth;
+};
+
+// Packs rows [i0, i0 + mc) x depth [p0, p0 + kc) of A into panels of mr rows: for each k the mr
+// values of the panel side by side (zero beyond mc).
 template <typename T>
 void PackA(MatrixRef<T> a, std::int64_t i0, std::int64_t mc, std::int64_t p0, std::int64_t kc, int mr, T* out) {
   for (std::int64_t ir = 0; ir < mc; ir += mr) {
     const std::int64_t rows = std::min<std::int64_t>(mr, mc - ir);
-    for (std::int64_t p = 0; p < kc; ++p) {
-      const T* column = a.data + (p0 + p) * a.col_stride + (i0 + ir) * a.row_stride;
-      std::int64_t i = 0;
-      for (; i < rows; ++i) out[i] = column[i * a.row_stride];
-      for (; i < mr; ++i) out[i] = T(0);
-      out += mr;
+    for (std::int64_t i = 0; i < rows; ++i) {
+      const T* row = a.data + (i0 + ir + i) * a.row_stride + p0 * a.col_stride;
+      for (std::int64_t p = 0; p < kc; ++p) out[p * mr + i] = row[p * a.col_stride];
     }
+    for (std::int64_t i = rows; i < mr; ++i) {
+      for (std::int64_t p = 0; p < kc; ++p) out[p * mr + i] = T(0);
+    }
+    out += mr * kc;
   }
 }
 
-// Packs depth [p0, p0 + kc) x columns [j0, j0 + nc) of B into panels of nr columns.
+// Packs depth [p0, p0 + kc) x columns [j0, j0 + nc) of B into panels of nr columns (zero beyond nc).
 template <typename T>
 void PackB(MatrixRef<T> b, std::int64_t p0, std::int64_t kc, std::int64_t j0, std::int64_t nc, int nr, T* out) {
   for (std::int64_t jr = 0; jr < nc; jr += nr) {
     const std::int64_t cols = std::min<std::int64_t>(nr, nc - jr);
-    for (std::int64_t p = 0; p < kc; ++p) {
-      const T* row = b.data + (p0 + p) * b.row_stride + (j0 + jr) * b.col_stride;
-      std::int64_t j = 0;
-      if (b.col_stride == 1) {
-        for (; j < cols; ++j) out[j] = row[j];
-      } else {
-        for (; j < cols; ++j) out[j] = row[j * b.col_stride];
+    if (b.col_stride == 1) {
+      for (std::int64_t p = 0; p < kc; ++p) {
+        const T* row = b.data + (p0 + p) * b.row_stride + j0 + jr;
+        std::copy(row, row + cols, out + p * nr);
       }
-      for (; j < nr; ++j) out[j] = T(0);
-      out += nr;
+    } else {
+      for (std::int64_t j = 0; j < cols; ++j) {
+        // Column j of B is contiguous in p when B is a transposed row-major matrix: read it in order.
+        const T* column = b.data + p0 * b.row_stride + (j0 + jr + j) * b.col_stride;
+        for (std::int64_t p = 0; p < kc; ++p) out[p * nr + j] = column[p * b.row_stride];
+      }
     }
+    for (std::int64_t j = cols; j < nr; ++j) {
+      for (std::int64_t p = 0; p < kc; ++p) out[p * nr + j] = T(0);
+    }
+    out += nr * kc;
   }
 }
 
-// Portable micro-kernel: an MR x NR tile of C from packed panels.
+// Portable micro-kernel: an MR x NR tile of C (mr x nr of it stored).
 template <typename T, int MR, int NR>
-void KernelGeneric(std::int64_t kc, const T* a, const T* b, T* c, std::int64_t ldc, int mr, int nr, bool load_c) {
+void KernelGeneric(std::int64_t kc, const KernelOperands<T>& op, T* c, std::int64_t ldc, int mr, int nr, bool load_c) {
   T acc[MR][NR] = {};
+  T b_row[NR] = {};
   for (std::int64_t p = 0; p < kc; ++p) {
-    for (int i = 0; i < MR; ++i) {
-      const T ai = a[i];
-      for (int j = 0; j < NR; ++j) acc[i][j] += ai * b[j];
+    const T* b = op.b + p * op.b_depth;
+    for (int j = 0; j < nr; ++j) b_row[j] = b[j];
+    for (int i = 0; i < mr; ++i) {
+      const T ai = op.a[i * op.a_row + p * op.a_depth];
+      for (int j = 0; j < NR; ++j) acc[i][j] += ai * b_row[j];
     }
-    a += MR;
-    b += NR;
   }
   for (int i = 0; i < mr; ++i) {
     T* row = c + i * ldc;
@@ -68,25 +88,31 @@ void KernelGeneric(std::int64_t kc, const T* a, const T* b, T* c, std::int64_t l
 constexpr int kAvxRows = 8;
 constexpr int kAvxColumns = 32;
 
-__attribute__((target("avx512f"))) void KernelAvx512(std::int64_t kc, const float* a, const float* b, float* c,
+__attribute__((target("avx512f"))) void KernelAvx512(std::int64_t kc, const KernelOperands<float>& op, float* c,
                                                      std::int64_t ldc, int mr, int nr, bool load_c) {
+  // Rows past mr read row 0 (in bounds) and are not stored.
+  const float* rows[kAvxRows];
+#pragma GCC unroll 8
+  for (int i = 0; i < kAvxRows; ++i) rows[i] = op.a + (i < mr ? i : 0) * op.a_row;
+  const __mmask16 mask0 = static_cast<__mmask16>(nr >= 16 ? 0xFFFF : (1u << nr) - 1);
+  const __mmask16 mask1 = static_cast<__mmask16>(nr >= 32 ? 0xFFFF : nr <= 16 ? 0 : (1u << (nr - 16)) - 1);
   __m512 acc[kAvxRows][2];
 #pragma GCC unroll 8
   for (int i = 0; i < kAvxRows; ++i) acc[i][0] = acc[i][1] = _mm512_setzero_ps();
+  const float* b = op.b;
+  const std::int64_t a_depth = op.a_depth, b_depth = op.b_depth;
   for (std::int64_t p = 0; p < kc; ++p) {
-    const __m512 b0 = _mm512_loadu_ps(b);
-    const __m512 b1 = _mm512_loadu_ps(b + 16);
+    const __m512 b0 = _mm512_maskz_loadu_ps(mask0, b);
+    const __m512 b1 = _mm512_maskz_loadu_ps(mask1, b + 16);
+    const std::int64_t offset = p * a_depth;
 #pragma GCC unroll 8
     for (int i = 0; i < kAvxRows; ++i) {
-      const __m512 ai = _mm512_set1_ps(a[i]);
+      const __m512 ai = _mm512_set1_ps(rows[i][offset]);
       acc[i][0] = _mm512_fmadd_ps(ai, b0, acc[i][0]);
       acc[i][1] = _mm512_fmadd_ps(ai, b1, acc[i][1]);
     }
-    a += kAvxRows;
-    b += kAvxColumns;
+    b += b_depth;
   }
-  const __mmask16 mask0 = static_cast<__mmask16>(nr >= 16 ? 0xFFFF : (1u << nr) - 1);
-  const __mmask16 mask1 = static_cast<__mmask16>(nr >= 32 ? 0xFFFF : nr <= 16 ? 0 : (1u << (nr - 16)) - 1);
 #pragma GCC unroll 8
   for (int i = 0; i < kAvxRows; ++i) {
     if (i >= mr) break;
@@ -102,7 +128,7 @@ __attribute__((target("avx512f"))) void KernelAvx512(std::int64_t kc, const floa
 }
 
 template <typename T>
-using Kernel = void (*)(std::int64_t, const T*, const T*, T*, std::int64_t, int, int, bool);
+using Kernel = void (*)(std::int64_t, const KernelOperands<T>&, T*, std::int64_t, int, int, bool);
 
 template <typename T>
 void GemmBlocked(std::int64_t m, std::int64_t n, std::int64_t k, MatrixRef<T> a, MatrixRef<T> b, bool accumulate, T* c,
@@ -114,34 +140,45 @@ void GemmBlocked(std::int64_t m, std::int64_t n, std::int64_t k, MatrixRef<T> a,
     }
     return;
   }
+  // B is packed when its columns are strided, and when enough rows of C reuse each panel to pay for
+  // the copy (reading it in place then costs a TLB miss per row of a panel).
+  const bool pack_b = b.col_stride != 1 || m >= kPackRows;
+  // A is packed unless a kernel's rows are already side by side (A transposed), when the tile of C
+  // is wide enough for the copy to pay.
+  const bool pack_a = a.row_stride != 1 && n > nr;
+  const std::int64_t row_blocks = (m + kRowBlock - 1) / kRowBlock;
   const std::int64_t chunks = (n + kChunkColumns - 1) / kChunkColumns;
   ParallelOptions options = parallel;
   options.grain = 1;
   ParallelFor(
-      0, chunks,
-      [&](std::int64_t chunk_begin, std::int64_t chunk_end) {
+      0, row_blocks * chunks,
+      [&](std::int64_t task_begin, std::int64_t task_end) {
         thread_local std::vector<T> packed_a, packed_b;
-        const std::int64_t mc_max = std::min(kRowBlock, (m + mr - 1) / mr * mr);
-        const std::int64_t kc_max = std::min(kDepthBlock, k);
-        packed_a.resize(static_cast<std::size_t>(mc_max * kc_max));
-        packed_b.resize(static_cast<std::size_t>(kChunkColumns * kc_max));
-        for (std::int64_t chunk = chunk_begin; chunk < chunk_end; ++chunk) {
-          const std::int64_t j0 = chunk * kChunkColumns;
-          const std::int64_t nc = std::min(kChunkColumns, n - j0);
+        if (pack_b) packed_b.resize(static_cast<std::size_t>(kChunkColumns * std::min(kDepthBlock, k)));
+        if (pack_a) packed_a.resize(static_cast<std::size_t>((kRowBlock + mr) * std::min(kDepthBlock, k)));
+        for (std::int64_t task = task_begin; task < task_end; ++task) {
+          const std::int64_t i0 = (task / chunks) * kRowBlock, mc = std::min(kRowBlock, m - i0);
+          const std::int64_t j0 = (task % chunks) * kChunkColumns, nc = std::min(kChunkColumns, n - j0);
           for (std::int64_t p0 = 0; p0 < k; p0 += kDepthBlock) {
             const std::int64_t kc = std::min(kDepthBlock, k - p0);
-            PackB(b, p0, kc, j0, nc, nr, packed_b.data());
+            if (pack_b) PackB(b, p0, kc, j0, nc, nr, packed_b.data());
+            if (pack_a) PackA(a, i0, mc, p0, kc, mr, packed_a.data());
             const bool load_c = accumulate || p0 > 0;
-            for (std::int64_t i0 = 0; i0 < m; i0 += kRowBlock) {
-              const std::int64_t mc = std::min(kRowBlock, m - i0);
-              PackA(a, i0, mc, p0, kc, mr, packed_a.data());
-              for (std::int64_t jr = 0; jr < nc; jr += nr) {
-                const T* panel_b = packed_b.data() + (jr / nr) * nr * kc;
-                for (std::int64_t ir = 0; ir < mc; ir += mr) {
-                  kernel(kc, packed_a.data() + (ir / mr) * mr * kc, panel_b, c + (i0 + ir) * ldc + j0 + jr, ldc,
-                         static_cast<int>(std::min<std::int64_t>(mr, mc - ir)),
-                         static_cast<int>(std::min<std::int64_t>(nr, nc - jr)), load_c);
-                }
+            for (std::int64_t jr = 0; jr < nc; jr += nr) {
+              KernelOperands<T> op;
+              if (pack_b) {
+                op.b = packed_b.data() + (jr / nr) * nr * kc;
+                op.b_depth = nr;
+              } else {
+                op.b = b.data + p0 * b.row_stride + j0 + jr;
+                op.b_depth = b.row_stride;
+              }
+              op.a_row = pack_a ? 1 : a.row_stride;
+              op.a_depth = pack_a ? mr : a.col_stride;
+              for (std::int64_t ir = 0; ir < mc; ir += mr) {
+                op.a = pack_a ? packed_a.data() + ir * kc : a.data + (i0 + ir) * a.row_stride + p0 * a.col_stride;
+                kernel(kc, op, c + (i0 + ir) * ldc + j0 + jr, ldc, static_cast<int>(std::min<std::int64_t>(mr, mc - ir)),
+                       static_cast<int>(std::min<std::int64_t>(nr, nc - jr)), load_c);
               }
             }
           }

@@ -39,7 +39,7 @@ NetworkPass<T>::NetworkPass(const NetworkArchitecture& arch, int batch) : arch_(
       stage.argmax.resize(stage.pooled.size());
       stage.d_weights.resize(b * static_cast<std::size_t>(stage.shape.weight_count()));
       stage.d_bias.resize(b * static_cast<std::size_t>(stage_arch.feature_maps));
-      max_col_size_ = std::max(max_col_size_, stage.col_size);
+      max_col_size_ = std::max(max_col_size_, stage.shape.backward_scratch_size());
       channels = stage_arch.feature_maps;
       side = stage.pooled_side;
       bank.stages.push_back(std::move(stage));

@@ -22,6 +22,10 @@ struct ConvShape {
   std::int64_t col_rows() const { return static_cast<std::int64_t>(in_channels) * filter * filter; }
   std::int64_t col_cols() const { return static_cast<std::int64_t>(out_side()) * out_side(); }
   std::int64_t weight_count() const { return out_channels * col_rows(); }
+  // Values of the backward pass's scratch: col_rows() x max(col_cols(), out_channels).
+  std::int64_t backward_scratch_size() const {
+    return col_rows() * (col_cols() > out_channels ? col_cols() : out_channels);
+  }
 };
 
 // col[(c * filter + dy) * filter + dx][oy * out + ox] = input[c][oy + dy][ox + dx].

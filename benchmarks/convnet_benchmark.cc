@@ -1,0 +1,77 @@
+// Speed of the ConvNet (paper section 5) with the paper's architecture: batch-1 inference with the
+// fully connected weights in fp32 and in bfloat16, and training throughput (batch 64: forward,
+// backward, SGD step). Peer on this machine (PyTorch 1.13 with OpenBLAS, same network): 22.3 ms a
+// frame, 48 training images/s. Figures in docs/results.md. Weights are random (seeded): speed does not
+// depend on their values.
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "handpose/convnet/inference_engine.h"
+#include "handpose/convnet/l2_loss.h"
+#include "handpose/convnet/network_pass.h"
+#include "handpose/convnet/sgd_momentum.h"
+#include "handpose/core/random.h"
+
+namespace handpose {
+namespace {
+
+std::vector<std::vector<float>> RandomInputs(const NetworkArchitecture& arch, int batch, std::uint64_t seed) {
+  std::vector<std::vector<float>> inputs;
+  for (std::size_t b = 0; b < arch.banks.size(); ++b) {
+    Rng rng(seed, b);
+    std::vector<float> values(static_cast<std::size_t>(batch * arch.banks[b].input_size * arch.banks[b].input_size));
+    for (float& v : values) v = static_cast<float>(rng.Uniform());
+    inputs.push_back(std::move(values));
+  }
+  return inputs;
+}
+
+std::vector<const float*> Pointers(const std::vector<std::vector<float>>& inputs) {
+  std::vector<const float*> pointers;
+  for (const auto& input : inputs) pointers.push_back(input.data());
+  return pointers;
+}
+
+void BM_PaperInference(benchmark::State& state) {
+  const NetworkArchitecture arch = PaperArchitecture();
+  const NetworkParameters<float> parameters = InitializeParameters<float>(arch, 1);
+  InferenceOptions options;
+  options.fc_precision = state.range(0) == 0 ? WeightPrecision::kFloat32 : WeightPrecision::kBfloat16;
+  InferenceEngine engine(arch, parameters, options);
+  const auto inputs = RandomInputs(arch, 1, 2);
+  const std::vector<const float*> pointers = Pointers(inputs);
+  for (auto _ : state) {
+    const std::span<const float> out = engine.Run(pointers);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetLabel(state.range(0) == 0 ? "fc fp32" : "fc bf16");
+}
+BENCHMARK(BM_PaperInference)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_PaperTrainingStep(benchmark::State& state) {
+  const NetworkArchitecture arch = PaperArchitecture();
+  const int batch = 64;
+  NetworkParameters<float> parameters = InitializeParameters<float>(arch, 1);
+  NetworkParameters<float> gradients = ZeroParameters<float>(arch), velocity = ZeroParameters<float>(arch);
+  const std::vector<ParameterInfo> infos = DescribeParameters(arch);
+  NetworkPass<float> pass(arch, batch);
+  const auto inputs = RandomInputs(arch, batch, 3);
+  const std::vector<const float*> pointers = Pointers(inputs);
+  const std::int64_t outputs = batch * arch.OutputSize();
+  std::vector<float> targets(static_cast<std::size_t>(outputs), 0.1f), d_output(targets.size());
+  const SgdOptions sgd;
+  for (auto _ : state) {
+    const float* y = pass.Forward(parameters, pointers);
+    benchmark::DoNotOptimize(L2Loss<float>(outputs, y, targets.data(), d_output.data()));
+    pass.Backward(parameters, d_output.data(), gradients);
+    SgdMomentumStep(sgd, infos, gradients, velocity, parameters);
+  }
+  state.counters["images/s"] = benchmark::Counter(static_cast<double>(batch), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_PaperTrainingStep)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+
+}  // namespace
+}  // namespace handpose
+
+BENCHMARK_MAIN();

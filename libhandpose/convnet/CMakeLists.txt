@@ -1,14 +1,19 @@
 handpose_add_module(NAME convnet
   SOURCES
     src/conv2d.cc
+    src/convnet_model_file.cc
     src/fully_connected.cc
     src/gemm.cc
+    src/hand_crop.cc
+    src/heatmap_targets.cc
     src/inference_engine.cc
     src/matrix_vector.cc
     src/max_pool.cc
     src/network_architecture.cc
     src/network_parameters.cc
     src/network_pass.cc
+    src/preprocess_hand.cc
+    src/preprocess_options.cc
     src/sgd_momentum.cc
   PUBLIC_DEPS handpose::core Eigen3::Eigen
   PRIVATE_DEPS opencv_imgproc)

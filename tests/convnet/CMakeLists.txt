@@ -1,10 +1,12 @@
 handpose_add_test(NAME convnet_tests
   SOURCES
+    convnet_model_file_test.cc
     gemm_test.cc
     inference_engine_test.cc
     layers_test.cc
     network_architecture_test.cc
     network_pass_test.cc
+    preprocess_test.cc
     sgd_momentum_test.cc
   DEPS handpose::convnet
   LABELS convnet)

@@ -1,5 +1,7 @@
 #include "handpose/convnet/fully_connected.h"
 
+#include <vector>
+
 #include "handpose/convnet/gemm.h"
 
 namespace handpose {
@@ -7,10 +9,15 @@ namespace handpose {
 template <typename T>
 void FullyConnectedForward(int batch, std::int64_t inputs, std::int64_t outputs, const T* x, const T* weights,
                            const T* bias, T* y, const ParallelOptions& parallel) {
-  Gemm<T>(batch, outputs, inputs, RowMajor(x, inputs), Transposed(weights, inputs), false, y, outputs, parallel);
+  // y^T (out x batch) = W (out x in) * x^T (in x batch): this way round the weights, by far the larger
+  // operand, are read in place (as y = x W^T they would be transposed into panels, which costs
+  // about as much as the product at batch 64); then y = (y^T)^T + b.
+  thread_local std::vector<T> transposed;
+  transposed.resize(static_cast<std::size_t>(outputs * batch));
+  Gemm<T>(outputs, batch, inputs, RowMajor(weights, inputs), Transposed(x, inputs), false, transposed.data(), batch, parallel);
   for (int b = 0; b < batch; ++b) {
     T* row = y + b * outputs;
-    for (std::int64_t o = 0; o < outputs; ++o) row[o] += bias[o];
+    for (std::int64_t o = 0; o < outputs; ++o) row[o] = transposed[static_cast<std::size_t>(o * batch + b)] + bias[o];
   }
 }
 

@@ -1,6 +1,7 @@
 #include "handpose/convnet/gemm.h"
 
 #include <algorithm>
+#include <cstring>
 #include <vector>
 
 #include <immintrin.h>
@@ -8,10 +9,13 @@
 namespace handpose {
 namespace {
 
+constexpr int kAvxRows = 8;      // the AVX-512 kernel's tile of C: 8 rows x 32 columns (2 vectors)
+constexpr int kAvxColumns = 32;
 constexpr std::int64_t kChunkColumns = 256;  // columns of C a task owns
 constexpr std::int64_t kDepthBlock = 256;    // k per pass over a tile of C
 constexpr std::int64_t kRowBlock = 128;      // rows of C a task owns
 constexpr std::int64_t kPackRows = 64;       // from this many rows of C on, B is packed
+constexpr std::int64_t kPackAColumns = 64;   // above this many columns of C, A is packed
 
 // Where a micro-kernel reads its operands: A(i, p) at a[i * a_row + p * a_depth], B(p, j) at
 // b[p * b_depth + j] (B's columns contiguous). A is read in place whatever its strides (one
@@ -50,7 +54,12 @@ void PackB(MatrixRef<T> b, std::int64_t p0, std::int64_t kc, std::int64_t j0, st
     if (b.col_stride == 1) {
       for (std::int64_t p = 0; p < kc; ++p) {
         const T* row = b.data + (p0 + p) * b.row_stride + j0 + jr;
-        std::copy(row, row + cols, out + p * nr);
+        T* target = out + p * nr;
+        if (cols == kAvxColumns) {
+          std::memcpy(target, row, kAvxColumns * sizeof(T));  // constant size: inlined vector moves
+        } else {
+          std::memcpy(target, row, static_cast<std::size_t>(cols) * sizeof(T));
+        }
       }
     } else {
       for (std::int64_t j = 0; j < cols; ++j) {
@@ -84,9 +93,6 @@ void KernelGeneric(std::int64_t kc, const KernelOperands<T>& op, T* c, std::int6
     for (int j = 0; j < nr; ++j) row[j] = load_c ? row[j] + acc[i][j] : acc[i][j];
   }
 }
-
-constexpr int kAvxRows = 8;
-constexpr int kAvxColumns = 32;
 
 __attribute__((target("avx512f"))) void KernelAvx512(std::int64_t kc, const KernelOperands<float>& op, float* c,
                                                      std::int64_t ldc, int mr, int nr, bool load_c) {
@@ -145,7 +151,7 @@ void GemmBlocked(std::int64_t m, std::int64_t n, std::int64_t k, MatrixRef<T> a,
   const bool pack_b = b.col_stride != 1 || m >= kPackRows;
   // A is packed unless a kernel's rows are already side by side (A transposed), when the tile of C
   // is wide enough for the copy to pay.
-  const bool pack_a = a.row_stride != 1 && n > nr;
+  const bool pack_a = a.row_stride != 1 && n > kPackAColumns;
   const std::int64_t row_blocks = (m + kRowBlock - 1) / kRowBlock;
   const std::int64_t chunks = (n + kChunkColumns - 1) / kChunkColumns;
   ParallelOptions options = parallel;

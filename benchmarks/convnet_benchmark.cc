@@ -5,6 +5,8 @@
 // depend on their values.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "handpose/convnet/inference_engine.h"
@@ -33,9 +35,15 @@ std::vector<const float*> Pointers(const std::vector<std::vector<float>>& inputs
   return pointers;
 }
 
+// The paper network's weights (seeded, 224 MB), made once for all benchmarks.
+const NetworkParameters<float>& PaperParameters() {
+  static const NetworkParameters<float> parameters = InitializeParameters<float>(PaperArchitecture(), 1);
+  return parameters;
+}
+
 void BM_PaperInference(benchmark::State& state) {
   const NetworkArchitecture arch = PaperArchitecture();
-  const NetworkParameters<float> parameters = InitializeParameters<float>(arch, 1);
+  const NetworkParameters<float>& parameters = PaperParameters();
   InferenceOptions options;
   options.fc_precision = state.range(0) == 0 ? WeightPrecision::kFloat32 : WeightPrecision::kBfloat16;
   InferenceEngine engine(arch, parameters, options);
@@ -45,6 +53,19 @@ void BM_PaperInference(benchmark::State& state) {
     const std::span<const float> out = engine.Run(pointers);
     benchmark::DoNotOptimize(out.data());
   }
+  if (options.fc_precision == WeightPrecision::kBfloat16) {
+    // Accuracy cost of the 16-bit weights: the largest output difference from fp32 on this input.
+    InferenceEngine reference(arch, parameters);
+    const std::vector<float> exact(reference.Run(pointers).begin(), reference.Run(pointers).end());
+    const std::span<const float> approximate = engine.Run(pointers);
+    double max_difference = 0, max_output = 0;
+    for (std::size_t i = 0; i < exact.size(); ++i) {
+      max_difference = std::max(max_difference, static_cast<double>(std::abs(approximate[i] - exact[i])));
+      max_output = std::max(max_output, static_cast<double>(std::abs(exact[i])));
+    }
+    state.counters["max_abs_diff"] = max_difference;
+    state.counters["max_abs_out"] = max_output;
+  }
   state.SetLabel(state.range(0) == 0 ? "fc fp32" : "fc bf16");
 }
 BENCHMARK(BM_PaperInference)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -52,7 +73,7 @@ BENCHMARK(BM_PaperInference)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Use
 void BM_PaperTrainingStep(benchmark::State& state) {
   const NetworkArchitecture arch = PaperArchitecture();
   const int batch = 64;
-  NetworkParameters<float> parameters = InitializeParameters<float>(arch, 1);
+  NetworkParameters<float> parameters = PaperParameters();
   NetworkParameters<float> gradients = ZeroParameters<float>(arch), velocity = ZeroParameters<float>(arch);
   const std::vector<ParameterInfo> infos = DescribeParameters(arch);
   NetworkPass<float> pass(arch, batch);

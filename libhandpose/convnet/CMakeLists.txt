@@ -1,5 +1,6 @@
 handpose_add_module(NAME convnet
   SOURCES
+    src/augment_crop.cc
     src/conv2d.cc
     src/convnet_model_file.cc
     src/fully_connected.cc
@@ -15,5 +16,6 @@ handpose_add_module(NAME convnet
     src/preprocess_hand.cc
     src/preprocess_options.cc
     src/sgd_momentum.cc
+    src/train_convnet.cc
   PUBLIC_DEPS handpose::core Eigen3::Eigen
-  PRIVATE_DEPS opencv_imgproc)
+  PRIVATE_DEPS opencv_imgproc Threads::Threads)

@@ -8,5 +8,6 @@ handpose_add_test(NAME convnet_tests
     network_pass_test.cc
     preprocess_test.cc
     sgd_momentum_test.cc
+    train_convnet_test.cc
   DEPS handpose::convnet
   LABELS convnet)

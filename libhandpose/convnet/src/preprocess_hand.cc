@@ -23,12 +23,11 @@ cv::Mat LocalContrastNormalize(const cv::Mat& image, const PreprocessOptions& op
   return centred / divisor;
 }
 
-HandInput PreprocessHand(const cv::Mat& depth, const CameraIntrinsics& camera, const Eigen::Vector3d& center_uvd,
-                         const PreprocessOptions& options) {
+cv::Mat CropNormalizedDepth(const cv::Mat& depth, const HandCrop& crop, const PreprocessOptions& options) {
   CheckDepthImage(depth, "preprocessing");
-  HandInput input;
-  input.crop = MakeHandCrop(camera, center_uvd, options);
-  const HandCrop& crop = input.crop;
+  options.Check();
+  CheckInput(crop.size == options.input_size && crop.side_px > 0 && crop.center_depth_mm > 0, "preprocessing",
+             "the crop does not match the options");
   // Integer region of the image under the window (one pixel of margin for the interpolation).
   const Eigen::Vector2d first = crop.CropToImage({-0.5, -0.5}), last = crop.CropToImage({crop.size - 0.5, crop.size - 0.5});
   const int u0 = static_cast<int>(std::floor(first.x())) - 1, v0 = static_cast<int>(std::floor(first.y())) - 1;
@@ -49,17 +48,35 @@ HandInput PreprocessHand(const cv::Mat& depth, const CameraIntrinsics& camera, c
   const double scale = crop.side_px / crop.size;
   const Eigen::Vector2d origin = crop.CropToImage({0, 0});
   const cv::Matx23d crop_to_region(scale, 0, origin.x() - u0, 0, scale, origin.y() - v0);
-  cv::Mat level;
-  cv::warpAffine(normalised, level, crop_to_region, cv::Size(crop.size, crop.size), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
+  cv::Mat result;
+  cv::warpAffine(normalised, result, crop_to_region, cv::Size(crop.size, crop.size), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
                  cv::BORDER_CONSTANT, cv::Scalar(1.0f));
+  return result;
+}
+
+std::vector<cv::Mat> MakeInputPyramid(const cv::Mat& normalized_crop, const PreprocessOptions& options) {
+  options.Check();
+  CheckInput(normalized_crop.type() == CV_32FC1 && normalized_crop.rows == options.input_size &&
+                 normalized_crop.cols == options.input_size,
+             "preprocessing", "the crop must be CV_32FC1 of input_size^2");
+  std::vector<cv::Mat> pyramid;
+  cv::Mat level = normalized_crop;
   for (int l = 0; l < options.levels; ++l) {
     if (l > 0) {
       cv::Mat half;
       cv::resize(level, half, cv::Size(level.cols / 2, level.rows / 2), 0, 0, cv::INTER_AREA);
       level = half;
     }
-    input.pyramid.push_back(LocalContrastNormalize(level, options));
+    pyramid.push_back(LocalContrastNormalize(level, options));
   }
+  return pyramid;
+}
+
+HandInput PreprocessHand(const cv::Mat& depth, const CameraIntrinsics& camera, const Eigen::Vector3d& center_uvd,
+                         const PreprocessOptions& options) {
+  HandInput input;
+  input.crop = MakeHandCrop(camera, center_uvd, options);
+  input.pyramid = MakeInputPyramid(CropNormalizedDepth(depth, input.crop, options), options);
   return input;
 }
 

@@ -25,7 +25,14 @@ struct HandInput {
   std::vector<cv::Mat> pyramid;
 };
 
-// depth: CV_16UC1 millimetres (0 = no reading), of the camera's size. center_uvd: the hand centre.
+// The first step alone: the window resampled to input_size^2, depth mapped to [0, 1] (CV_32FC1).
+// Training keeps these crops, augments them (rotation, scale, shift) and then builds the pyramid.
+cv::Mat CropNormalizedDepth(const cv::Mat& depth, const HandCrop& crop, const PreprocessOptions& options);
+
+// The second step: the levels of a normalised crop, each local-contrast normalised.
+std::vector<cv::Mat> MakeInputPyramid(const cv::Mat& normalized_crop, const PreprocessOptions& options);
+
+// Both steps. depth: CV_16UC1 millimetres (0 = no reading). center_uvd: the hand centre.
 HandInput PreprocessHand(const cv::Mat& depth, const CameraIntrinsics& camera, const Eigen::Vector3d& center_uvd,
                          const PreprocessOptions& options = {});
 

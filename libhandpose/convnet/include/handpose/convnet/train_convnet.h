@@ -1,0 +1,62 @@
+// Trains a ConvNet on crops with keypoints (paper section 5.1): epochs of shuffled mini-batches, each
+// a forward pass, the L2 loss on heat-map targets, a backward pass and an SGD-with-momentum step;
+// validation loss after every epoch. A background thread prepares the next batches (augmentation,
+// pyramid, targets) while the current one trains, and is stopped and joined on every exit path,
+// errors included.
+//
+// Determinism: the epoch's order comes from Rng(seed, epoch) and each sample's augmentation from its
+// own stream (epoch, position), so the result depends only on the data, the options and the seed,
+// never on the thread count or on timing. After every epoch a checkpoint (weights, momentum, the
+// epoch reports) is written atomically when a path is given; a run given an existing checkpoint
+// resumes after its last epoch and ends with the weights an uninterrupted run would have.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include "handpose/convnet/augment_crop.h"
+#include "handpose/convnet/convnet_model_file.h"
+#include "handpose/convnet/sgd_momentum.h"
+#include "handpose/core/parallel_for.h"
+#include "handpose/core/progress.h"
+
+namespace handpose {
+
+struct TrainConvNetOptions {
+  // Passes over the training set.
+  int epochs = 10;
+  // Samples per SGD step (the paper: 64). The last partial batch of an epoch is dropped.
+  int batch = 64;
+  SgdOptions sgd;
+  // Random rotation/scale/shift of the training crops; off keeps them as they are.
+  bool augment = true;
+  AugmentationOptions augmentation;
+  // Deviation of the heat-map targets' Gaussians, heat-map pixels.
+  double heatmap_sigma = 1.0;
+  // Seed of the initial weights (when the model has none), the shuffles and the augmentation.
+  std::uint64_t seed = 1;
+  // Checkpoint written after every epoch and resumed from if it exists; empty for none.
+  std::filesystem::path checkpoint;
+  // Batches the background thread prepares ahead.
+  int prefetch_batches = 2;
+  ParallelOptions parallel;
+
+  void Check() const;
+  nlohmann::json ToJson() const;
+};
+
+struct EpochReport {
+  int epoch = 0;                  // 1-based
+  double training_loss = 0;       // mean over the epoch's batches (L2Loss)
+  double validation_loss = 0;     // L2Loss over the validation set, no augmentation; 0 without one
+};
+
+// Trains model.parameters (initialised from the seed when empty) for the architecture and
+// preprocessing of model; model.training records the options and reports. Returns one report an
+// epoch, resumed ones included. progress is called with (batches done, batches in all epochs).
+std::vector<EpochReport> TrainConvNet(ConvNetModel& model, const std::vector<CropSample>& training,
+                                      const std::vector<CropSample>& validation, const TrainConvNetOptions& options,
+                                      const ProgressCallback& progress = {});
+
+}  // namespace handpose

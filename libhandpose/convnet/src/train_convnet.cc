@@ -1,0 +1,291 @@
+#include "handpose/convnet/train_convnet.h"
+
+#include <cmath>
+#include <condition_variable>
+#include <cstring>
+#include <deque>
+#include <exception>
+#include <mutex>
+#include <numeric>
+#include <optional>
+#include <thread>
+
+#include "handpose/convnet/heatmap_targets.h"
+#include "handpose/convnet/l2_loss.h"
+#include "handpose/convnet/network_pass.h"
+#include "handpose/convnet/preprocess_hand.h"
+#include "handpose/core/binary_file.h"
+#include "handpose/core/error.h"
+
+namespace handpose {
+namespace {
+
+constexpr int kCheckpointVersion = 1;
+constexpr std::string_view kCheckpointKind = "convnet_checkpoint";
+
+// Stream ids: shuffles and augmentation never share a stream.
+constexpr std::uint64_t kShuffleStream = 1ULL << 62;
+std::uint64_t AugmentationStream(int epoch, std::int64_t position) {
+  return (static_cast<std::uint64_t>(epoch) << 32) + static_cast<std::uint64_t>(position);
+}
+
+// The network's inputs (one buffer a bank, image after image) and targets of a batch.
+struct Batch {
+  std::vector<std::vector<float>> inputs;
+  std::vector<float> targets;
+};
+
+void CheckSamples(const std::vector<CropSample>& samples, const ConvNetModel& model, const std::string& which) {
+  const int size = model.preprocessing.input_size;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    CheckInput(samples[i].depth.type() == CV_32FC1 && samples[i].depth.rows == size && samples[i].depth.cols == size,
+               "train-convnet", which + " sample " + std::to_string(i) + " needs a CV_32FC1 crop of " +
+                                    std::to_string(size) + "^2");
+    CheckInput(static_cast<int>(samples[i].keypoints.size()) == model.architecture.heatmaps, "train-convnet",
+               which + " sample " + std::to_string(i) + " needs " + std::to_string(model.architecture.heatmaps) +
+                   " keypoints");
+  }
+}
+
+// Batch of samples[order[first .. first + batch)] (indices wrap for a padded validation batch).
+Batch MakeBatch(const std::vector<CropSample>& samples, const std::vector<std::int64_t>& order, std::int64_t first,
+                int batch, const ConvNetModel& model, const TrainConvNetOptions& options, bool augment, int epoch) {
+  const NetworkArchitecture& arch = model.architecture;
+  Batch out;
+  for (const BankArchitecture& bank : arch.banks) {
+    out.inputs.emplace_back(static_cast<std::size_t>(batch) * bank.input_size * bank.input_size);
+  }
+  const std::size_t plane = static_cast<std::size_t>(arch.OutputSize());
+  out.targets.resize(static_cast<std::size_t>(batch) * plane);
+  const double to_heatmap = static_cast<double>(arch.heatmap_size) / model.preprocessing.input_size;
+  for (int i = 0; i < batch; ++i) {
+    const std::int64_t position = (first + i) % static_cast<std::int64_t>(order.size());
+    const CropSample& original = samples[static_cast<std::size_t>(order[static_cast<std::size_t>(position)])];
+    CropSample moved;
+    if (augment) {
+      Rng rng(options.seed, AugmentationStream(epoch, position));
+      moved = AugmentCrop(original, options.augmentation, rng);
+    }
+    const CropSample& sample = augment ? moved : original;
+    const std::vector<cv::Mat> pyramid = MakeInputPyramid(sample.depth, model.preprocessing);
+    for (std::size_t b = 0; b < pyramid.size(); ++b) {
+      const cv::Mat level = pyramid[b].isContinuous() ? pyramid[b] : pyramid[b].clone();
+      const std::size_t count = level.total();
+      std::memcpy(out.inputs[b].data() + static_cast<std::size_t>(i) * count, level.ptr<float>(), count * sizeof(float));
+    }
+    std::vector<Eigen::Vector2d> heat;
+    for (const Eigen::Vector2d& p : sample.keypoints) heat.push_back((p.array() + 0.5) * to_heatmap - 0.5);
+    const std::vector<float> maps = MakeHeatmapTargets(heat, arch.heatmap_size, options.heatmap_sigma);
+    std::copy(maps.begin(), maps.end(), out.targets.begin() + static_cast<std::ptrdiff_t>(i * plane));
+  }
+  return out;
+}
+
+// Prepares the batches of one epoch on a background thread, at most `capacity` ahead. The
+// destructor stops and joins the thread whatever state it is in.
+class BatchProducer {
+ public:
+  BatchProducer(std::function<Batch(std::int64_t)> make, std::int64_t count, int capacity)
+      : make_(std::move(make)), count_(count), capacity_(static_cast<std::size_t>(capacity)), thread_([this] { Run(); }) {}
+  ~BatchProducer() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    changed_.notify_all();
+    thread_.join();
+  }
+  BatchProducer(const BatchProducer&) = delete;
+  BatchProducer& operator=(const BatchProducer&) = delete;
+
+  // The next batch, in order; rethrows an error of the producer.
+  Batch Next() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait(lock, [&] { return !ready_.empty() || error_ != nullptr; });
+    if (ready_.empty()) std::rethrow_exception(error_);
+    Batch batch = std::move(ready_.front());
+    ready_.pop_front();
+    changed_.notify_all();
+    return batch;
+  }
+
+ private:
+  void Run() {
+    try {
+      for (std::int64_t b = 0; b < count_; ++b) {
+        {
+          std::unique_lock<std::mutex> lock(mutex_);
+          changed_.wait(lock, [&] { return stop_ || ready_.size() < capacity_; });
+          if (stop_) return;
+        }
+        Batch batch = make_(b);
+        std::lock_guard<std::mutex> lock(mutex_);
+        ready_.push_back(std::move(batch));
+        changed_.notify_all();
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      error_ = std::current_exception();
+      changed_.notify_all();
+    }
+  }
+
+  std::function<Batch(std::int64_t)> make_;
+  std::int64_t count_;
+  std::size_t capacity_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<Batch> ready_;
+  std::exception_ptr error_;
+  bool stop_ = false;
+  std::thread thread_;  // last: starts after everything it uses
+};
+
+std::vector<const float*> Pointers(const Batch& batch) {
+  std::vector<const float*> pointers;
+  for (const std::vector<float>& input : batch.inputs) pointers.push_back(input.data());
+  return pointers;
+}
+
+double ValidationLoss(const ConvNetModel& model, const std::vector<CropSample>& validation, NetworkPass<float>& pass,
+                      const TrainConvNetOptions& options) {
+  if (validation.empty()) return 0;
+  std::vector<std::int64_t> order(validation.size());
+  std::iota(order.begin(), order.end(), 0);
+  const std::int64_t outputs = model.architecture.OutputSize();
+  double sum = 0;
+  for (std::int64_t first = 0; first < static_cast<std::int64_t>(validation.size()); first += options.batch) {
+    const Batch batch = MakeBatch(validation, order, first, options.batch, model, options, false, 0);
+    const float* y = pass.Forward(model.parameters, Pointers(batch), options.parallel);
+    const std::int64_t real = std::min<std::int64_t>(options.batch, static_cast<std::int64_t>(validation.size()) - first);
+    sum += L2Loss<float>(real * outputs, y, batch.targets.data(), nullptr) * static_cast<double>(real);
+  }
+  return sum / static_cast<double>(validation.size());
+}
+
+nlohmann::json ReportsToJson(const std::vector<EpochReport>& reports) {
+  nlohmann::json json = nlohmann::json::array();
+  for (const EpochReport& r : reports) {
+    json.push_back({{"epoch", r.epoch}, {"training_loss", r.training_loss}, {"validation_loss", r.validation_loss}});
+  }
+  return json;
+}
+
+void WriteCheckpoint(const std::filesystem::path& path, const ConvNetModel& model, const NetworkParameters<float>& velocity,
+                     const std::vector<EpochReport>& reports) {
+  VersionedFile file;
+  file.kind = kCheckpointKind;
+  file.version = kCheckpointVersion;
+  file.metadata = {{"architecture", model.architecture.ToJson()}, {"reports", ReportsToJson(reports)}};
+  BinaryWriter writer;
+  for (const std::vector<float>& tensor : model.parameters.tensors) writer.WriteArray<float>(tensor);
+  for (const std::vector<float>& tensor : velocity.tensors) writer.WriteArray<float>(tensor);
+  file.payload = writer.bytes();
+  WriteVersionedFile(path, file);
+}
+
+// Loads weights, momentum and reports from a checkpoint of the same architecture.
+void ReadCheckpoint(const std::filesystem::path& path, ConvNetModel& model, NetworkParameters<float>& velocity,
+                    std::vector<EpochReport>& reports) {
+  const VersionedFile file = ReadVersionedFile(path, kCheckpointKind, kCheckpointVersion);
+  if (file.metadata.value("architecture", nlohmann::json()) != model.architecture.ToJson()) {
+    ThrowFileError(path, "the checkpoint is of another architecture");
+  }
+  try {
+    for (const nlohmann::json& r : file.metadata.at("reports")) {
+      reports.push_back({r.at("epoch").get<int>(), r.at("training_loss").get<double>(), r.at("validation_loss").get<double>()});
+    }
+  } catch (const nlohmann::json::exception& e) {
+    ThrowFileError(path, std::string("reports: ") + e.what());
+  }
+  model.parameters = ZeroParameters<float>(model.architecture);
+  velocity = ZeroParameters<float>(model.architecture);
+  const std::vector<ParameterInfo> infos = DescribeParameters(model.architecture);
+  BinaryReader reader(file.payload, path.string());
+  for (std::size_t t = 0; t < infos.size(); ++t) reader.ReadArray<float>(infos[t].name, model.parameters.tensors[t]);
+  for (std::size_t t = 0; t < infos.size(); ++t) reader.ReadArray<float>(infos[t].name + " momentum", velocity.tensors[t]);
+  reader.ExpectEnd();
+}
+
+}  // namespace
+
+void TrainConvNetOptions::Check() const {
+  CheckInput(epochs >= 1, "TrainConvNetOptions", "epochs must be >= 1");
+  CheckInput(batch >= 1, "TrainConvNetOptions", "batch must be >= 1");
+  CheckInput(std::isfinite(heatmap_sigma) && heatmap_sigma > 0, "TrainConvNetOptions", "heatmap_sigma must be > 0");
+  CheckInput(prefetch_batches >= 1, "TrainConvNetOptions", "prefetch_batches must be >= 1");
+  sgd.Check();
+  augmentation.Check();
+  parallel.Check();
+}
+
+nlohmann::json TrainConvNetOptions::ToJson() const {
+  return {{"epochs", epochs}, {"batch", batch}, {"sgd", sgd.ToJson()}, {"augment", augment},
+          {"augmentation", augmentation.ToJson()}, {"heatmap_sigma", heatmap_sigma}, {"seed", seed}};
+}
+
+std::vector<EpochReport> TrainConvNet(ConvNetModel& model, const std::vector<CropSample>& training,
+                                      const std::vector<CropSample>& validation, const TrainConvNetOptions& options,
+                                      const ProgressCallback& progress) {
+  options.Check();
+  model.architecture.Check();
+  model.preprocessing.Check();
+  const NetworkArchitecture& arch = model.architecture;
+  CheckInput(static_cast<int>(arch.banks.size()) == model.preprocessing.levels, "train-convnet",
+             "the architecture needs one bank per pyramid level");
+  for (std::size_t b = 0; b < arch.banks.size(); ++b) {
+    CheckInput(arch.banks[b].input_size == model.preprocessing.input_size >> b, "train-convnet",
+               "bank " + std::to_string(b) + " takes " + std::to_string(arch.banks[b].input_size) +
+                   " px but pyramid level " + std::to_string(b) + " is " +
+                   std::to_string(model.preprocessing.input_size >> b) + " px");
+  }
+  CheckInput(static_cast<int>(training.size()) >= options.batch, "train-convnet",
+             "needs at least one batch (" + std::to_string(options.batch) + ") of training samples");
+  CheckSamples(training, model, "training");
+  CheckSamples(validation, model, "validation");
+
+  const std::vector<ParameterInfo> infos = DescribeParameters(arch);
+  NetworkParameters<float> velocity = ZeroParameters<float>(arch), gradients = ZeroParameters<float>(arch);
+  std::vector<EpochReport> reports;
+  if (!options.checkpoint.empty() && std::filesystem::exists(options.checkpoint)) {
+    ReadCheckpoint(options.checkpoint, model, velocity, reports);
+  } else if (model.parameters.tensors.empty()) {
+    model.parameters = InitializeParameters<float>(arch, options.seed);
+  }
+  CheckInput(model.parameters.tensors.size() == infos.size(), "train-convnet", "the parameters do not match the architecture");
+
+  NetworkPass<float> pass(arch, options.batch);
+  const std::int64_t batches = static_cast<std::int64_t>(training.size()) / options.batch;
+  const std::int64_t outputs = options.batch * arch.OutputSize();
+  std::vector<float> d_output(static_cast<std::size_t>(outputs));
+  const std::int64_t total = batches * options.epochs;
+  for (int epoch = static_cast<int>(reports.size()) + 1; epoch <= options.epochs; ++epoch) {
+    std::vector<std::int64_t> order(training.size());
+    std::iota(order.begin(), order.end(), 0);
+    Rng shuffle(options.seed, kShuffleStream + static_cast<std::uint64_t>(epoch));
+    for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[shuffle.UniformIndex(i)]);
+    double loss_sum = 0;
+    {
+      BatchProducer producer(
+          [&](std::int64_t b) {
+            return MakeBatch(training, order, b * options.batch, options.batch, model, options, options.augment, epoch);
+          },
+          batches, options.prefetch_batches);
+      for (std::int64_t b = 0; b < batches; ++b) {
+        const Batch batch = producer.Next();
+        const float* y = pass.Forward(model.parameters, Pointers(batch), options.parallel);
+        loss_sum += L2Loss<float>(outputs, y, batch.targets.data(), d_output.data());
+        pass.Backward(model.parameters, d_output.data(), gradients, options.parallel);
+        SgdMomentumStep(options.sgd, infos, gradients, velocity, model.parameters, options.parallel);
+        if (progress) progress((epoch - 1) * batches + b + 1, total);
+      }
+    }
+    reports.push_back({epoch, loss_sum / static_cast<double>(batches), ValidationLoss(model, validation, pass, options)});
+    if (!options.checkpoint.empty()) WriteCheckpoint(options.checkpoint, model, velocity, reports);
+  }
+  model.training = options.ToJson();
+  model.training["reports"] = ReportsToJson(reports);
+  return reports;
+}
+
+}  // namespace handpose

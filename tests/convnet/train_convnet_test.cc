@@ -1,0 +1,135 @@
+#include "handpose/convnet/train_convnet.h"
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "handpose/core/error.h"
+#include "testing/temp_dir.h"
+
+namespace handpose {
+namespace {
+
+// Crops of 16 x 16 (background 1) with three dark blobs; the blobs' centres are the keypoints.
+std::vector<CropSample> BlobSamples(int count, std::uint64_t seed) {
+  std::vector<CropSample> samples;
+  Rng rng(seed);
+  for (int i = 0; i < count; ++i) {
+    CropSample sample;
+    sample.depth = cv::Mat(16, 16, CV_32FC1, cv::Scalar(1.0f));
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector2d p(rng.Uniform(3, 12), rng.Uniform(3, 12));
+      cv::circle(sample.depth, cv::Point(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y()))), 1,
+                 cv::Scalar(0.3 + 0.2 * k), cv::FILLED);
+      sample.keypoints.push_back(p);
+    }
+    samples.push_back(sample);
+  }
+  return samples;
+}
+
+ConvNetModel SmallUntrainedModel() {
+  ConvNetModel model;
+  model.architecture = SmallArchitecture();
+  model.preprocessing.input_size = 16;
+  model.preprocessing.lcn_kernel = 3;
+  model.preprocessing.lcn_sigma = 1;
+  return model;
+}
+
+TrainConvNetOptions SmallOptions() {
+  TrainConvNetOptions options;
+  options.epochs = 4;
+  options.batch = 8;
+  options.heatmap_sigma = 0.7;
+  options.seed = 3;
+  return options;
+}
+
+TEST(TrainConvNet, LossFallsAndTheRunIsRecorded) {
+  ConvNetModel model = SmallUntrainedModel();
+  const std::vector<CropSample> training = BlobSamples(64, 1), validation = BlobSamples(12, 2);
+  std::int64_t last_done = 0, last_total = 0;
+  TrainConvNetOptions options = SmallOptions();
+  options.epochs = 8;
+  const std::vector<EpochReport> reports =
+      TrainConvNet(model, training, validation, options, [&](std::int64_t done, std::int64_t total) {
+        last_done = done;
+        last_total = total;
+      });
+  ASSERT_EQ(reports.size(), 8u);
+  EXPECT_EQ(last_done, 8 * 8);
+  EXPECT_EQ(last_total, 8 * 8);
+  EXPECT_LT(reports.back().training_loss, 0.8 * reports.front().training_loss);
+  EXPECT_LT(reports.back().validation_loss, 0.8 * reports.front().validation_loss);
+  EXPECT_GT(reports.back().validation_loss, 0);
+  EXPECT_EQ(model.training.at("reports").size(), 8u);
+  EXPECT_EQ(model.training.at("batch"), 8);
+}
+
+TEST(TrainConvNet, SameResultForAnyThreadCountAndAfterResuming) {
+  const std::vector<CropSample> training = BlobSamples(40, 4);
+  TrainConvNetOptions options = SmallOptions();
+  options.epochs = 2;
+  ConvNetModel serial = SmallUntrainedModel(), parallel = SmallUntrainedModel();
+  options.parallel.num_threads = 1;
+  TrainConvNet(serial, training, {}, options);
+  options.parallel.num_threads = 3;
+  TrainConvNet(parallel, training, {}, options);
+  EXPECT_EQ(serial.parameters.tensors, parallel.parameters.tensors);
+
+  // One epoch, "interrupted", then resumed to two from the checkpoint.
+  testing::TempDir dir;
+  options.checkpoint = dir / "checkpoint.bin";
+  options.epochs = 1;
+  ConvNetModel first = SmallUntrainedModel();
+  TrainConvNet(first, training, {}, options);
+  options.epochs = 2;
+  ConvNetModel resumed = SmallUntrainedModel();
+  const std::vector<EpochReport> reports = TrainConvNet(resumed, training, {}, options);
+  ASSERT_EQ(reports.size(), 2u);
+  EXPECT_EQ(resumed.parameters.tensors, serial.parameters.tensors);
+  // A checkpoint of another network is refused.
+  ConvNetModel other = SmallUntrainedModel();
+  other.architecture.fc_sizes[0] = 21;
+  options.epochs = 3;
+  EXPECT_THROW(TrainConvNet(other, training, {}, options), Error);
+}
+
+TEST(TrainConvNet, RejectsMismatchedInputs) {
+  const std::vector<CropSample> training = BlobSamples(16, 5);
+  ConvNetModel model = SmallUntrainedModel();
+  model.preprocessing.input_size = 32;  // the banks take 16 px
+  EXPECT_THROW(TrainConvNet(model, training, {}, SmallOptions()), Error);
+  model = SmallUntrainedModel();
+  std::vector<CropSample> bad = training;
+  bad[3].keypoints.pop_back();
+  EXPECT_THROW(TrainConvNet(model, bad, {}, SmallOptions()), Error);
+  TrainConvNetOptions too_big = SmallOptions();
+  too_big.batch = 17;
+  EXPECT_THROW(TrainConvNet(model, training, {}, too_big), Error);
+}
+
+TEST(AugmentCrop, MovesPixelsAndKeypointsTogether) {
+  const CropSample sample = BlobSamples(1, 6)[0];
+  AugmentationOptions options;
+  options.max_rotation_deg = 30;
+  options.max_shift_px = 2;
+  Rng rng(9);
+  for (int trial = 0; trial < 5; ++trial) {
+    const CropSample moved = AugmentCrop(sample, options, rng);
+    ASSERT_EQ(moved.keypoints.size(), 3u);
+    for (std::size_t k = 0; k < 3; ++k) {
+      // Each blob (darker than the background) is found where its keypoint went.
+      const Eigen::Vector2d& p = moved.keypoints[k];
+      const float value = moved.depth.at<float>(static_cast<int>(std::lround(p.y())), static_cast<int>(std::lround(p.x())));
+      EXPECT_LT(value, 0.95f) << "keypoint " << k << " at " << p.transpose();
+    }
+  }
+  options.min_scale = 2;
+  options.max_scale = 1;
+  EXPECT_THROW(AugmentCrop(sample, options, rng), Error);
+}
+
+}  // namespace
+}  // namespace handpose

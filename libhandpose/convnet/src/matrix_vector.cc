@@ -1,6 +1,8 @@
 #include "handpose/convnet/matrix_vector.h"
 
 #include <algorithm>
+#include <type_traits>
+#include <vector>
 
 #include <immintrin.h>
 
@@ -30,16 +32,8 @@ void RowsGeneric(std::int64_t begin, std::int64_t end, std::int64_t cols, const 
 }
 
 __attribute__((target("avx512f"))) inline __m512 Load16(const float* p) { return _mm512_loadu_ps(p); }
-__attribute__((target("avx512f"))) inline __m512 Load16(const std::uint16_t* p) {
-  const __m256i half = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
-  return _mm512_castsi512_ps(_mm512_maskz_slli_epi32(kAll, _mm512_maskz_cvtepu16_epi32(kAll, half), 16));
-}
 __attribute__((target("avx512f"))) inline __m512 MaskedLoad16(const float* p, __mmask16 mask) {
   return _mm512_maskz_loadu_ps(mask, p);
-}
-__attribute__((target("avx512f,avx512bw,avx512vl"))) inline __m512 MaskedLoad16(const std::uint16_t* p, __mmask16 mask) {
-  const __m256i half = _mm256_maskz_loadu_epi16(mask, p);
-  return _mm512_castsi512_ps(_mm512_maskz_slli_epi32(kAll, _mm512_maskz_cvtepu16_epi32(kAll, half), 16));
 }
 
 // Horizontal sum (not _mm512_reduce_add_ps, which trips GCC 12's -Wmaybe-uninitialized).
@@ -51,18 +45,17 @@ __attribute__((target("avx512f"))) inline float Sum16(__m512 v) {
   return sum;
 }
 
-template <typename W>
-__attribute__((target("avx512f,avx512bw,avx512vl"))) void RowsAvx512(std::int64_t begin, std::int64_t end,
-                                                                      std::int64_t cols, const W* weights,
-                                                                      const float* x, float* y) {
+// fp32 rows, four at a time against the same x vector.
+__attribute__((target("avx512f"))) void RowsAvx512(std::int64_t begin, std::int64_t end, std::int64_t cols,
+                                                   const float* weights, const float* x, float* y) {
   const std::int64_t full = cols / 16 * 16;
   const auto tail = static_cast<__mmask16>((1u << (cols - full)) - 1);
   std::int64_t r = begin;
   for (; r + 4 <= end; r += 4) {
-    const W* w0 = weights + r * cols;
-    const W* w1 = w0 + cols;
-    const W* w2 = w1 + cols;
-    const W* w3 = w2 + cols;
+    const float* w0 = weights + r * cols;
+    const float* w1 = w0 + cols;
+    const float* w2 = w1 + cols;
+    const float* w3 = w2 + cols;
     __m512 a0 = _mm512_setzero_ps(), a1 = _mm512_setzero_ps(), a2 = _mm512_setzero_ps(), a3 = _mm512_setzero_ps();
     for (std::int64_t c = 0; c < full; c += 16) {
       const __m512 xv = _mm512_loadu_ps(x + c);
@@ -84,11 +77,36 @@ __attribute__((target("avx512f,avx512bw,avx512vl"))) void RowsAvx512(std::int64_
     y[r + 3] = Sum16(a3);
   }
   for (; r < end; ++r) {
-    const W* w0 = weights + r * cols;
+    const float* w0 = weights + r * cols;
     __m512 a0 = _mm512_setzero_ps();
     for (std::int64_t c = 0; c < full; c += 16) a0 = _mm512_fmadd_ps(Load16(w0 + c), _mm512_loadu_ps(x + c), a0);
     if (tail != 0) a0 = _mm512_fmadd_ps(MaskedLoad16(w0 + full, tail), _mm512_maskz_loadu_ps(tail, x + full), a0);
     y[r] = Sum16(a0);
+  }
+}
+
+// bfloat16 rows, 32 weights a step: one 64-byte load holds 16 pairs (even weight in the low half of
+// each 32-bit word, odd in the high half); a shift and a mask turn them into two float vectors, which
+// meet x's even and odd entries (deinterleaved once a call), so widening costs 2 instructions per 32
+// weights instead of 4. Columns past the last multiple of 32 are summed one by one.
+__attribute__((target("avx512f"))) void RowsAvx512Bf16(std::int64_t begin, std::int64_t end, std::int64_t cols,
+                                                       const std::uint16_t* weights, const float* x,
+                                                       const float* x_even, const float* x_odd, float* y) {
+  const std::int64_t full = cols / 32 * 32;
+  const __m512i high_half = _mm512_set1_epi32(static_cast<int>(0xFFFF0000u));
+  for (std::int64_t r = begin; r < end; ++r) {
+    const std::uint16_t* row = weights + r * cols;
+    __m512 even_sum = _mm512_setzero_ps(), odd_sum = _mm512_setzero_ps();
+    for (std::int64_t c = 0; c < full; c += 32) {
+      const __m512i pairs = _mm512_loadu_si512(row + c);
+      const __m512 even = _mm512_castsi512_ps(_mm512_maskz_slli_epi32(kAll, pairs, 16));
+      const __m512 odd = _mm512_castsi512_ps(_mm512_and_si512(pairs, high_half));
+      even_sum = _mm512_fmadd_ps(even, _mm512_loadu_ps(x_even + c / 2), even_sum);
+      odd_sum = _mm512_fmadd_ps(odd, _mm512_loadu_ps(x_odd + c / 2), odd_sum);
+    }
+    float sum = Sum16(_mm512_add_ps(even_sum, odd_sum));
+    for (std::int64_t c = full; c < cols; ++c) sum += Bfloat16ToFloat(row[c]) * x[c];
+    y[r] = sum;
   }
 }
 
@@ -99,14 +117,31 @@ void MatrixVectorImpl(std::int64_t rows, std::int64_t cols, const W* weights, co
   blocks.grain = 1;
   const bool avx512 = GemmUsesAvx512();
   const std::int64_t tasks = (rows + kRowsPerTask - 1) / kRowsPerTask;
+  // x split into its even and odd entries for the bfloat16 kernel (reused across calls).
+  thread_local std::vector<float> x_even, x_odd;
+  if constexpr (std::is_same_v<W, std::uint16_t>) {
+    if (avx512) {
+      x_even.resize(static_cast<std::size_t>(cols / 2 + 1));
+      x_odd.resize(x_even.size());
+      for (std::int64_t c = 0; c + 1 < cols; c += 2) {
+        x_even[static_cast<std::size_t>(c / 2)] = x[c];
+        x_odd[static_cast<std::size_t>(c / 2)] = x[c + 1];
+      }
+    }
+  }
+  const float* even = x_even.data();
+  const float* odd = x_odd.data();
   ParallelFor(
       0, tasks,
       [&](std::int64_t task_begin, std::int64_t task_end) {
         const std::int64_t begin = task_begin * kRowsPerTask;
         const std::int64_t end = std::min(rows, task_end * kRowsPerTask);
-        if (avx512) {
-          RowsAvx512(begin, end, cols, weights, x, y);
+        if constexpr (std::is_same_v<W, std::uint16_t>) {
+          if (avx512) RowsAvx512Bf16(begin, end, cols, weights, x, even, odd, y);
         } else {
+          if (avx512) RowsAvx512(begin, end, cols, weights, x, y);
+        }
+        if (!avx512) {
           RowsGeneric(begin, end, cols, weights, x, y);
         }
         for (std::int64_t r = begin; r < end; ++r) {

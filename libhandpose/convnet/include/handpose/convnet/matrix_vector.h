@@ -1,9 +1,10 @@
 // y = W x + b (then ReLU if asked) for one input vector: the fully connected layers at batch 1. The
 // product is bound by memory bandwidth, not arithmetic: each weight is used once per frame. So W is
-// streamed row-major exactly once, four rows at a time against an x that stays in cache, split into
-// fixed blocks of rows over all cores (each y entry is one task's sum in a fixed order: thread-count
-// independent). Weights are fp32 or bfloat16 (half the bytes; widened to fp32 in registers, fp32
-// accumulation). AVX-512 kernels where the CPU has them, portable loops otherwise.
+// streamed row-major exactly once against an x that stays in cache, in fixed blocks of 64 rows spread
+// over all cores (each y entry is one task's sum in a fixed order: thread-count independent). Weights
+// are fp32 (four rows at a time) or bfloat16 (half the bytes; 32 weights a step widened to fp32 in
+// registers by a shift and a mask, fp32 accumulation). AVX-512 kernels where the CPU has them,
+// portable loops otherwise.
 #pragma once
 
 #include <cstdint>

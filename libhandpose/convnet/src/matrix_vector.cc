@@ -92,21 +92,31 @@ __attribute__((target("avx512f"))) void RowsAvx512(std::int64_t begin, std::int6
 __attribute__((target("avx512f"))) void RowsAvx512Bf16(std::int64_t begin, std::int64_t end, std::int64_t cols,
                                                        const std::uint16_t* weights, const float* x,
                                                        const float* x_even, const float* x_odd, float* y) {
+  constexpr int kRows = 4;  // rows streamed together: one stream per core cannot saturate memory
   const std::int64_t full = cols / 32 * 32;
   const __m512i high_half = _mm512_set1_epi32(static_cast<int>(0xFFFF0000u));
-  for (std::int64_t r = begin; r < end; ++r) {
-    const std::uint16_t* row = weights + r * cols;
-    __m512 even_sum = _mm512_setzero_ps(), odd_sum = _mm512_setzero_ps();
+  for (std::int64_t r = begin; r < end; r += kRows) {
+    const int rows = static_cast<int>(std::min<std::int64_t>(kRows, end - r));
+    const std::uint16_t* row[kRows];
+    for (int i = 0; i < kRows; ++i) row[i] = weights + (r + (i < rows ? i : 0)) * cols;
+    __m512 even_sum[kRows], odd_sum[kRows];
+    for (int i = 0; i < kRows; ++i) even_sum[i] = odd_sum[i] = _mm512_setzero_ps();
     for (std::int64_t c = 0; c < full; c += 32) {
-      const __m512i pairs = _mm512_loadu_si512(row + c);
-      const __m512 even = _mm512_castsi512_ps(_mm512_maskz_slli_epi32(kAll, pairs, 16));
-      const __m512 odd = _mm512_castsi512_ps(_mm512_and_si512(pairs, high_half));
-      even_sum = _mm512_fmadd_ps(even, _mm512_loadu_ps(x_even + c / 2), even_sum);
-      odd_sum = _mm512_fmadd_ps(odd, _mm512_loadu_ps(x_odd + c / 2), odd_sum);
+      const __m512 xe = _mm512_loadu_ps(x_even + c / 2), xo = _mm512_loadu_ps(x_odd + c / 2);
+#pragma GCC unroll 4
+      for (int i = 0; i < kRows; ++i) {
+        const __m512i pairs = _mm512_loadu_si512(row[i] + c);
+        const __m512 even = _mm512_castsi512_ps(_mm512_maskz_slli_epi32(kAll, pairs, 16));
+        const __m512 odd = _mm512_castsi512_ps(_mm512_and_si512(pairs, high_half));
+        even_sum[i] = _mm512_fmadd_ps(even, xe, even_sum[i]);
+        odd_sum[i] = _mm512_fmadd_ps(odd, xo, odd_sum[i]);
+      }
     }
-    float sum = Sum16(_mm512_add_ps(even_sum, odd_sum));
-    for (std::int64_t c = full; c < cols; ++c) sum += Bfloat16ToFloat(row[c]) * x[c];
-    y[r] = sum;
+    for (int i = 0; i < rows; ++i) {
+      float sum = Sum16(_mm512_add_ps(even_sum[i], odd_sum[i]));
+      for (std::int64_t c = full; c < cols; ++c) sum += Bfloat16ToFloat(row[i][c]) * x[c];
+      y[r + i] = sum;
+    }
   }
 }
 

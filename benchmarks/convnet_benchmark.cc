@@ -88,7 +88,8 @@ void BM_PaperTrainingStep(benchmark::State& state) {
     pass.Backward(parameters, d_output.data(), gradients);
     SgdMomentumStep(sgd, infos, gradients, velocity, parameters);
   }
-  state.counters["images/s"] = benchmark::Counter(static_cast<double>(batch), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["images/s"] =
+      benchmark::Counter(static_cast<double>(batch), benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_PaperTrainingStep)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
 

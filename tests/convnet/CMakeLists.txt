@@ -2,6 +2,7 @@ handpose_add_test(NAME convnet_tests
   SOURCES
     convnet_model_file_test.cc
     gemm_test.cc
+    inference_allocation_test.cc
     inference_engine_test.cc
     layers_test.cc
     network_architecture_test.cc

@@ -70,8 +70,10 @@ TEST(Gemm, ResultDoesNotDependOnTheThreadCount) {
   const std::vector<float> a = RandomValues<float>(static_cast<std::size_t>(m * k), 4);
   const std::vector<float> b = RandomValues<float>(static_cast<std::size_t>(k * n), 5);
   std::vector<float> one(static_cast<std::size_t>(m * n)), many(one.size());
-  Gemm<float>(m, n, k, RowMajor(a.data(), k), RowMajor(b.data(), n), false, one.data(), n, {.num_threads = 1, .grain = 0});
-  Gemm<float>(m, n, k, RowMajor(a.data(), k), RowMajor(b.data(), n), false, many.data(), n, {.num_threads = 3, .grain = 0});
+  Gemm<float>(m, n, k, RowMajor(a.data(), k), RowMajor(b.data(), n), false, one.data(), n,
+              {.num_threads = 1, .grain = 0});
+  Gemm<float>(m, n, k, RowMajor(a.data(), k), RowMajor(b.data(), n), false, many.data(), n,
+              {.num_threads = 3, .grain = 0});
   EXPECT_EQ(one, many);
 }
 

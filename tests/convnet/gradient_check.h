@@ -21,8 +21,7 @@ inline std::vector<double> RandomVector(std::size_t count, std::uint64_t seed, d
 // Largest relative error |analytic - numeric| / max(|analytic| + |numeric|, floor) over every entry of
 // `values`, where loss() reads `values` and analytic[i] is the claimed d loss / d values[i].
 inline double MaxRelativeGradientError(std::vector<double>& values, const std::vector<double>& analytic,
-                                       const std::function<double()>& loss, double step = 1e-6,
-                                       double floor = 1e-7) {
+                                       const std::function<double()>& loss, double step = 1e-6, double floor = 1e-7) {
   double worst = 0;
   for (std::size_t i = 0; i < values.size(); ++i) {
     const double saved = values[i];
@@ -32,7 +31,8 @@ inline double MaxRelativeGradientError(std::vector<double>& values, const std::v
     const double minus = loss();
     values[i] = saved;
     const double numeric = (plus - minus) / (2 * step);
-    worst = std::max(worst, std::abs(analytic[i] - numeric) / std::max(std::abs(analytic[i]) + std::abs(numeric), floor));
+    worst =
+        std::max(worst, std::abs(analytic[i] - numeric) / std::max(std::abs(analytic[i]) + std::abs(numeric), floor));
   }
   return worst;
 }

@@ -31,7 +31,8 @@ TEST(Bfloat16, RoundsToNearestEven) {
 TEST(MatrixVector, MatchesTheDefinitionForFloatAndBfloat16) {
   for (const auto& [rows, cols] : {std::pair<int, int>{1, 1}, {7, 15}, {70, 33}, {130, 200}}) {
     const std::vector<double> w = RandomVector(static_cast<std::size_t>(rows * cols), 1);
-    const std::vector<double> xd = RandomVector(static_cast<std::size_t>(cols), 2), bd = RandomVector(static_cast<std::size_t>(rows), 3);
+    const std::vector<double> xd = RandomVector(static_cast<std::size_t>(cols), 2),
+                              bd = RandomVector(static_cast<std::size_t>(rows), 3);
     const std::vector<float> wf(w.begin(), w.end()), x(xd.begin(), xd.end()), b(bd.begin(), bd.end());
     std::vector<std::uint16_t> w16(wf.size());
     for (std::size_t i = 0; i < wf.size(); ++i) w16[i] = FloatToBfloat16(wf[i]);
@@ -58,7 +59,8 @@ TEST(InferenceEngine, MatchesTheTrainingPassAndBfloat16StaysClose) {
   std::vector<std::vector<float>> inputs;
   std::vector<const float*> pointers;
   for (std::size_t b = 0; b < arch.banks.size(); ++b) {
-    const auto values = RandomVector(static_cast<std::size_t>(arch.banks[b].input_size * arch.banks[b].input_size), 50 + b, 0, 1);
+    const auto values =
+        RandomVector(static_cast<std::size_t>(arch.banks[b].input_size * arch.banks[b].input_size), 50 + b, 0, 1);
     inputs.emplace_back(values.begin(), values.end());
   }
   for (const auto& input : inputs) pointers.push_back(input.data());

@@ -41,7 +41,8 @@ TEST(Conv2d, ForwardMatchesTheDefinition) {
 TEST(Conv2d, BackwardMatchesFiniteDifferences) {
   // 4 x 4 outputs but 20 maps: the scratch must hold the transposed weight gradient.
   const ConvShape shape{3, 6, 20, 3};
-  std::vector<double> input = RandomVector(3 * 36, 1), weights = RandomVector(static_cast<std::size_t>(shape.weight_count()), 2),
+  std::vector<double> input = RandomVector(3 * 36, 1),
+                      weights = RandomVector(static_cast<std::size_t>(shape.weight_count()), 2),
                       bias = RandomVector(20, 3);
   const std::vector<double> probe = RandomVector(static_cast<std::size_t>(20 * shape.col_cols()), 4);
   std::vector<double> col(static_cast<std::size_t>(shape.col_rows() * shape.col_cols())),
@@ -112,7 +113,8 @@ TEST(FullyConnected, BackwardMatchesFiniteDifferences) {
     return Dot(y.data(), probe);
   };
   loss();
-  EXPECT_NEAR(y[out + 2], b[2] + Dot(x.data() + in, std::vector<double>(w.begin() + 2 * in, w.begin() + 3 * in)), 1e-12);
+  EXPECT_NEAR(y[out + 2], b[2] + Dot(x.data() + in, std::vector<double>(w.begin() + 2 * in, w.begin() + 3 * in)),
+              1e-12);
   std::vector<double> d_w(w.size()), d_b(b.size()), d_x(x.size());
   FullyConnectedBackward(batch, in, out, x.data(), w.data(), probe.data(), d_w.data(), d_b.data(), d_x.data());
   EXPECT_LT(MaxRelativeGradientError(w, d_w, loss), 1e-6);

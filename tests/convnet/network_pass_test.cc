@@ -18,8 +18,8 @@ template <typename T>
 std::vector<std::vector<T>> RandomInputs(const NetworkArchitecture& arch, int batch, std::uint64_t seed) {
   std::vector<std::vector<T>> inputs;
   for (std::size_t b = 0; b < arch.banks.size(); ++b) {
-    const std::vector<double> values =
-        RandomVector(static_cast<std::size_t>(batch * arch.banks[b].input_size * arch.banks[b].input_size), seed + b, 0, 1);
+    const std::vector<double> values = RandomVector(
+        static_cast<std::size_t>(batch * arch.banks[b].input_size * arch.banks[b].input_size), seed + b, 0, 1);
     inputs.emplace_back(values.begin(), values.end());
   }
   return inputs;

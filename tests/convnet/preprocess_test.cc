@@ -1,10 +1,9 @@
-#include "handpose/convnet/preprocess_hand.h"
-
 #include <gtest/gtest.h>
 
 #include <opencv2/imgproc.hpp>
 
 #include "handpose/convnet/heatmap_targets.h"
+#include "handpose/convnet/preprocess_hand.h"
 #include "handpose/core/camera_presets.h"
 #include "handpose/core/error.h"
 

@@ -122,7 +122,8 @@ TEST(AugmentCrop, MovesPixelsAndKeypointsTogether) {
     for (std::size_t k = 0; k < 3; ++k) {
       // Each blob (darker than the background) is found where its keypoint went.
       const Eigen::Vector2d& p = moved.keypoints[k];
-      const float value = moved.depth.at<float>(static_cast<int>(std::lround(p.y())), static_cast<int>(std::lround(p.x())));
+      const float value =
+          moved.depth.at<float>(static_cast<int>(std::lround(p.y())), static_cast<int>(std::lround(p.x())));
       EXPECT_LT(value, 0.95f) << "keypoint " << k << " at " << p.transpose();
     }
   }

@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <numbers>
-
 #include <opencv2/imgproc.hpp>
 
 #include "handpose/core/error.h"
@@ -19,7 +18,9 @@ void AugmentationOptions::Check() const {
 }
 
 nlohmann::json AugmentationOptions::ToJson() const {
-  return {{"max_rotation_deg", max_rotation_deg}, {"min_scale", min_scale}, {"max_scale", max_scale},
+  return {{"max_rotation_deg", max_rotation_deg},
+          {"min_scale", min_scale},
+          {"max_scale", max_scale},
           {"max_shift_px", max_shift_px}};
 }
 

@@ -8,7 +8,8 @@ namespace handpose {
 void WriteConvNetFile(const std::filesystem::path& path, const ConvNetModel& model) {
   const std::vector<ParameterInfo> infos = DescribeParameters(model.architecture);
   model.preprocessing.Check();
-  CheckInput(model.parameters.tensors.size() == infos.size(), path.string(), "the parameters do not match the architecture");
+  CheckInput(model.parameters.tensors.size() == infos.size(), path.string(),
+             "the parameters do not match the architecture");
   nlohmann::json tensors = nlohmann::json::array();
   BinaryWriter writer;
   for (std::size_t t = 0; t < infos.size(); ++t) {

@@ -14,7 +14,8 @@ void FullyConnectedForward(int batch, std::int64_t inputs, std::int64_t outputs,
   // about as much as the product at batch 64); then y = (y^T)^T + b.
   thread_local std::vector<T> transposed;
   transposed.resize(static_cast<std::size_t>(outputs * batch));
-  Gemm<T>(outputs, batch, inputs, RowMajor(weights, inputs), Transposed(x, inputs), false, transposed.data(), batch, parallel);
+  Gemm<T>(outputs, batch, inputs, RowMajor(weights, inputs), Transposed(x, inputs), false, transposed.data(), batch,
+          parallel);
   for (int b = 0; b < batch; ++b) {
     T* row = y + b * outputs;
     for (std::int64_t o = 0; o < outputs; ++o) row[o] = transposed[static_cast<std::size_t>(o * batch + b)] + bias[o];

@@ -1,15 +1,15 @@
 #include "handpose/convnet/gemm.h"
 
+#include <immintrin.h>
+
 #include <algorithm>
 #include <cstring>
 #include <vector>
 
-#include <immintrin.h>
-
 namespace handpose {
 namespace {
 
-constexpr int kAvxRows = 8;      // the AVX-512 kernel's tile of C: 8 rows x 32 columns (2 vectors)
+constexpr int kAvxRows = 8;  // the AVX-512 kernel's tile of C: 8 rows x 32 columns (2 vectors)
 constexpr int kAvxColumns = 32;
 constexpr std::int64_t kChunkColumns = 256;  // columns of C a task owns
 constexpr std::int64_t kDepthBlock = 256;    // k per pass over a tile of C
@@ -156,54 +156,55 @@ void GemmBlocked(std::int64_t m, std::int64_t n, std::int64_t k, MatrixRef<T> a,
   const std::int64_t chunks = (n + kChunkColumns - 1) / kChunkColumns;
   ParallelOptions options = parallel;
   options.grain = 1;
-  ParallelFor(
-      0, row_blocks * chunks,
-      [&](std::int64_t task_begin, std::int64_t task_end) {
-        thread_local std::vector<T> packed_a, packed_b;
-        if (pack_b) packed_b.resize(static_cast<std::size_t>(kChunkColumns * std::min(kDepthBlock, k)));
-        if (pack_a) packed_a.resize(static_cast<std::size_t>((kRowBlock + mr) * std::min(kDepthBlock, k)));
-        for (std::int64_t task = task_begin; task < task_end; ++task) {
-          const std::int64_t i0 = (task / chunks) * kRowBlock, mc = std::min(kRowBlock, m - i0);
-          const std::int64_t j0 = (task % chunks) * kChunkColumns, nc = std::min(kChunkColumns, n - j0);
-          for (std::int64_t p0 = 0; p0 < k; p0 += kDepthBlock) {
-            const std::int64_t kc = std::min(kDepthBlock, k - p0);
-            if (pack_b) PackB(b, p0, kc, j0, nc, nr, packed_b.data());
-            if (pack_a) PackA(a, i0, mc, p0, kc, mr, packed_a.data());
-            const bool load_c = accumulate || p0 > 0;
-            for (std::int64_t jr = 0; jr < nc; jr += nr) {
-              KernelOperands<T> op;
-              if (pack_b) {
-                op.b = packed_b.data() + (jr / nr) * nr * kc;
-                op.b_depth = nr;
-              } else {
-                op.b = b.data + p0 * b.row_stride + j0 + jr;
-                op.b_depth = b.row_stride;
-              }
-              op.a_row = pack_a ? 1 : a.row_stride;
-              op.a_depth = pack_a ? mr : a.col_stride;
-              for (std::int64_t ir = 0; ir < mc; ir += mr) {
-                op.a = pack_a ? packed_a.data() + ir * kc : a.data + (i0 + ir) * a.row_stride + p0 * a.col_stride;
-                kernel(kc, op, c + (i0 + ir) * ldc + j0 + jr, ldc, static_cast<int>(std::min<std::int64_t>(mr, mc - ir)),
-                       static_cast<int>(std::min<std::int64_t>(nr, nc - jr)), load_c);
-              }
-            }
+  const auto body = [&](std::int64_t task_begin, std::int64_t task_end) {
+    thread_local std::vector<T> packed_a, packed_b;
+    if (pack_b) packed_b.resize(static_cast<std::size_t>(kChunkColumns * std::min(kDepthBlock, k)));
+    if (pack_a) packed_a.resize(static_cast<std::size_t>((kRowBlock + mr) * std::min(kDepthBlock, k)));
+    for (std::int64_t task = task_begin; task < task_end; ++task) {
+      const std::int64_t i0 = (task / chunks) * kRowBlock, mc = std::min(kRowBlock, m - i0);
+      const std::int64_t j0 = (task % chunks) * kChunkColumns, nc = std::min(kChunkColumns, n - j0);
+      for (std::int64_t p0 = 0; p0 < k; p0 += kDepthBlock) {
+        const std::int64_t kc = std::min(kDepthBlock, k - p0);
+        if (pack_b) PackB(b, p0, kc, j0, nc, nr, packed_b.data());
+        if (pack_a) PackA(a, i0, mc, p0, kc, mr, packed_a.data());
+        const bool load_c = accumulate || p0 > 0;
+        for (std::int64_t jr = 0; jr < nc; jr += nr) {
+          KernelOperands<T> op;
+          if (pack_b) {
+            op.b = packed_b.data() + (jr / nr) * nr * kc;
+            op.b_depth = nr;
+          } else {
+            op.b = b.data + p0 * b.row_stride + j0 + jr;
+            op.b_depth = b.row_stride;
+          }
+          op.a_row = pack_a ? 1 : a.row_stride;
+          op.a_depth = pack_a ? mr : a.col_stride;
+          for (std::int64_t ir = 0; ir < mc; ir += mr) {
+            op.a = pack_a ? packed_a.data() + ir * kc : a.data + (i0 + ir) * a.row_stride + p0 * a.col_stride;
+            kernel(kc, op, c + (i0 + ir) * ldc + j0 + jr, ldc, static_cast<int>(std::min<std::int64_t>(mr, mc - ir)),
+                   static_cast<int>(std::min<std::int64_t>(nr, nc - jr)), load_c);
           }
         }
-      },
-      options);
+      }
+    }
+  };
+  // Handed over through a one-reference lambda, small enough for std::function to hold without
+  // allocating (the batch-1 engine allocates nothing a frame).
+  ParallelFor(
+      0, row_blocks * chunks, [&body](std::int64_t begin, std::int64_t end) { body(begin, end); }, options);
 }
 
 }  // namespace
 
 bool GemmUsesAvx512() {
-  static const bool supported = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
-                                __builtin_cpu_supports("avx512vl");
+  static const bool supported =
+      __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl");
   return supported;
 }
 
 template <>
-void Gemm<float>(std::int64_t m, std::int64_t n, std::int64_t k, MatrixRef<float> a, MatrixRef<float> b, bool accumulate,
-                 float* c, std::int64_t ldc, const ParallelOptions& parallel) {
+void Gemm<float>(std::int64_t m, std::int64_t n, std::int64_t k, MatrixRef<float> a, MatrixRef<float> b,
+                 bool accumulate, float* c, std::int64_t ldc, const ParallelOptions& parallel) {
   if (GemmUsesAvx512()) {
     GemmBlocked<float>(m, n, k, a, b, accumulate, c, ldc, parallel, KernelAvx512, kAvxRows, kAvxColumns);
   } else {

@@ -16,9 +16,11 @@ Eigen::Vector2d HandCrop::GridToImage(const Eigen::Vector2d& xy, int grid) const
   return {center_u + (xy.x() + 0.5 - 0.5 * grid) * scale, center_v + (xy.y() + 0.5 - 0.5 * grid) * scale};
 }
 
-HandCrop MakeHandCrop(const CameraIntrinsics& camera, const Eigen::Vector3d& center_uvd, const PreprocessOptions& options) {
+HandCrop MakeHandCrop(const CameraIntrinsics& camera, const Eigen::Vector3d& center_uvd,
+                      const PreprocessOptions& options) {
   options.Check();
-  CheckInput(center_uvd.allFinite() && center_uvd.z() > 0, "hand crop", "the hand centre needs finite u, v and a depth > 0");
+  CheckInput(center_uvd.allFinite() && center_uvd.z() > 0, "hand crop",
+             "the hand centre needs finite u, v and a depth > 0");
   CheckInput(std::isfinite(camera.fx) && camera.fx > 0, "hand crop", "the camera needs fx > 0");
   HandCrop crop;
   crop.center_u = center_uvd.x();

@@ -19,7 +19,8 @@ std::vector<float> MakeHeatmapTargets(const std::vector<Eigen::Vector2d>& keypoi
     for (int y = 0; y < heatmap_size; ++y) {
       for (int x = 0; x < heatmap_size; ++x) {
         const double du = x - uv.x(), dv = y - uv.y();
-        maps[k * plane + static_cast<std::size_t>(y * heatmap_size + x)] = static_cast<float>(std::exp(-(du * du + dv * dv) * inverse));
+        maps[k * plane + static_cast<std::size_t>(y * heatmap_size + x)] =
+            static_cast<float>(std::exp(-(du * du + dv * dv) * inverse));
       }
     }
   }

@@ -17,7 +17,8 @@ InferenceEngine::InferenceEngine(const NetworkArchitecture& arch, const NetworkP
     : arch_(arch), options_(options) {
   options_.Check();
   const std::vector<ParameterInfo> infos = DescribeParameters(arch_);
-  CheckInput(parameters.tensors.size() == infos.size(), "InferenceEngine", "the parameters do not match the architecture");
+  CheckInput(parameters.tensors.size() == infos.size(), "InferenceEngine",
+             "the parameters do not match the architecture");
   for (std::size_t t = 0; t < infos.size(); ++t) {
     CheckInput(static_cast<std::int64_t>(parameters.tensors[t].size()) == infos[t].size, "InferenceEngine",
                infos[t].name + " has the wrong size");

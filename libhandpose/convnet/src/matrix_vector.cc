@@ -1,10 +1,10 @@
 #include "handpose/convnet/matrix_vector.h"
 
+#include <immintrin.h>
+
 #include <algorithm>
 #include <type_traits>
 #include <vector>
-
-#include <immintrin.h>
 
 #include "handpose/convnet/bfloat16.h"
 #include "handpose/convnet/gemm.h"
@@ -141,25 +141,25 @@ void MatrixVectorImpl(std::int64_t rows, std::int64_t cols, const W* weights, co
   }
   const float* even = x_even.data();
   const float* odd = x_odd.data();
+  const auto body = [&](std::int64_t task_begin, std::int64_t task_end) {
+    const std::int64_t begin = task_begin * kRowsPerTask;
+    const std::int64_t end = std::min(rows, task_end * kRowsPerTask);
+    if constexpr (std::is_same_v<W, std::uint16_t>) {
+      if (avx512) RowsAvx512Bf16(begin, end, cols, weights, x, even, odd, y);
+    } else {
+      if (avx512) RowsAvx512(begin, end, cols, weights, x, y);
+    }
+    if (!avx512) {
+      RowsGeneric(begin, end, cols, weights, x, y);
+    }
+    for (std::int64_t r = begin; r < end; ++r) {
+      const float value = y[r] + (bias != nullptr ? bias[r] : 0.0f);
+      y[r] = relu && value < 0 ? 0.0f : value;
+    }
+  };
+  // A one-reference lambda: std::function holds it without allocating.
   ParallelFor(
-      0, tasks,
-      [&](std::int64_t task_begin, std::int64_t task_end) {
-        const std::int64_t begin = task_begin * kRowsPerTask;
-        const std::int64_t end = std::min(rows, task_end * kRowsPerTask);
-        if constexpr (std::is_same_v<W, std::uint16_t>) {
-          if (avx512) RowsAvx512Bf16(begin, end, cols, weights, x, even, odd, y);
-        } else {
-          if (avx512) RowsAvx512(begin, end, cols, weights, x, y);
-        }
-        if (!avx512) {
-          RowsGeneric(begin, end, cols, weights, x, y);
-        }
-        for (std::int64_t r = begin; r < end; ++r) {
-          const float value = y[r] + (bias != nullptr ? bias[r] : 0.0f);
-          y[r] = relu && value < 0 ? 0.0f : value;
-        }
-      },
-      blocks);
+      0, tasks, [&body](std::int64_t begin, std::int64_t end) { body(begin, end); }, blocks);
 }
 
 }  // namespace

@@ -36,11 +36,13 @@ void NetworkArchitecture::Check() const {
       const ConvStage& stage = bank.stages[s];
       const std::string at = where + " stage " + std::to_string(s);
       CheckInput(stage.filter_size >= 1 && stage.filter_size <= side, at,
-                 "filter_size " + std::to_string(stage.filter_size) + " must lie in [1, input side " + std::to_string(side) + "]");
+                 "filter_size " + std::to_string(stage.filter_size) + " must lie in [1, input side " +
+                     std::to_string(side) + "]");
       CheckInput(stage.feature_maps >= 1 && stage.feature_maps <= 4096, at, "feature_maps must lie in [1, 4096]");
       const int conv = side - stage.filter_size + 1;
       CheckInput(stage.pool_size >= 1 && conv % stage.pool_size == 0, at,
-                 "pool_size " + std::to_string(stage.pool_size) + " must divide the convolution output side " + std::to_string(conv));
+                 "pool_size " + std::to_string(stage.pool_size) + " must divide the convolution output side " +
+                     std::to_string(conv));
       side = conv / stage.pool_size;
     }
   }

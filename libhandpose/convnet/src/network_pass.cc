@@ -104,8 +104,8 @@ const T* NetworkPass<T>::Forward(const NetworkParameters<T>& parameters, std::sp
 }
 
 template <typename T>
-void NetworkPass<T>::Backward(const NetworkParameters<T>& parameters, const T* d_output, NetworkParameters<T>& gradients,
-                              const ParallelOptions& parallel) {
+void NetworkPass<T>::Backward(const NetworkParameters<T>& parameters, const T* d_output,
+                              NetworkParameters<T>& gradients, const ParallelOptions& parallel) {
   if (gradients.tensors.size() != parameters.tensors.size()) gradients = ZeroParameters<T>(arch_);
   const std::size_t layers = arch_.fc_sizes.size();
   std::copy(d_output, d_output + batch_ * arch_.OutputSize(), d_fc_.back().data());
@@ -142,8 +142,7 @@ void NetworkPass<T>::Backward(const NetworkParameters<T>& parameters, const T* d
                             stage.d_pooled.data() + image * stage.pooled_size,
                             stage.argmax.data() + image * stage.pooled_size, d_conv);
             ReluBackward(stage.conv_size, stage.conv.data() + image * stage.conv_size, d_conv, d_conv);
-            T* d_input = s == 0 ? nullptr
-                                : bank.stages[s - 1].d_pooled.data() + image * bank.stages[s - 1].pooled_size;
+            T* d_input = s == 0 ? nullptr : bank.stages[s - 1].d_pooled.data() + image * bank.stages[s - 1].pooled_size;
             ConvBackward(stage.shape, stage.col.data() + image * stage.col_size,
                          parameters.tensors[stage.weights_index].data(), d_conv,
                          stage.d_weights.data() + image * stage.shape.weight_count(),

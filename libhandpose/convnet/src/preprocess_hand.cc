@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <opencv2/imgproc.hpp>
 
 #include "handpose/core/depth_image.h"
@@ -29,7 +28,8 @@ cv::Mat CropNormalizedDepth(const cv::Mat& depth, const HandCrop& crop, const Pr
   CheckInput(crop.size == options.input_size && crop.side_px > 0 && crop.center_depth_mm > 0, "preprocessing",
              "the crop does not match the options");
   // Integer region of the image under the window (one pixel of margin for the interpolation).
-  const Eigen::Vector2d first = crop.CropToImage({-0.5, -0.5}), last = crop.CropToImage({crop.size - 0.5, crop.size - 0.5});
+  const Eigen::Vector2d first = crop.CropToImage({-0.5, -0.5}),
+                        last = crop.CropToImage({crop.size - 0.5, crop.size - 0.5});
   const int u0 = static_cast<int>(std::floor(first.x())) - 1, v0 = static_cast<int>(std::floor(first.y())) - 1;
   const int u1 = static_cast<int>(std::ceil(last.x())) + 1, v1 = static_cast<int>(std::ceil(last.y())) + 1;
   cv::Mat normalised(v1 - v0 + 1, u1 - u0 + 1, CV_32FC1, cv::Scalar(1.0f));
@@ -49,8 +49,8 @@ cv::Mat CropNormalizedDepth(const cv::Mat& depth, const HandCrop& crop, const Pr
   const Eigen::Vector2d origin = crop.CropToImage({0, 0});
   const cv::Matx23d crop_to_region(scale, 0, origin.x() - u0, 0, scale, origin.y() - v0);
   cv::Mat result;
-  cv::warpAffine(normalised, result, crop_to_region, cv::Size(crop.size, crop.size), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
-                 cv::BORDER_CONSTANT, cv::Scalar(1.0f));
+  cv::warpAffine(normalised, result, crop_to_region, cv::Size(crop.size, crop.size),
+                 cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_CONSTANT, cv::Scalar(1.0f));
   return result;
 }
 

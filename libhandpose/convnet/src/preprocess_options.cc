@@ -19,7 +19,7 @@ void PreprocessOptions::Check() const {
 }
 
 nlohmann::json PreprocessOptions::ToJson() const {
-  return {{"crop_side_mm", crop_side_mm}, {"input_size", input_size},   {"levels", levels},
+  return {{"crop_side_mm", crop_side_mm},       {"input_size", input_size}, {"levels", levels},
           {"depth_window_mm", depth_window_mm}, {"lcn_kernel", lcn_kernel}, {"lcn_sigma", lcn_sigma},
           {"lcn_epsilon", lcn_epsilon}};
 }

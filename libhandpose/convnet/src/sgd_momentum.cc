@@ -15,11 +15,13 @@ nlohmann::json SgdOptions::ToJson() const {
 }
 
 template <typename T>
-void SgdMomentumStep(const SgdOptions& options, const std::vector<ParameterInfo>& infos, const NetworkParameters<T>& gradients,
-                     NetworkParameters<T>& velocity, NetworkParameters<T>& parameters, const ParallelOptions& parallel) {
+void SgdMomentumStep(const SgdOptions& options, const std::vector<ParameterInfo>& infos,
+                     const NetworkParameters<T>& gradients, NetworkParameters<T>& velocity,
+                     NetworkParameters<T>& parameters, const ParallelOptions& parallel) {
   options.Check();
   const std::size_t count = parameters.tensors.size();
-  CheckInput(gradients.tensors.size() == count && infos.size() == count, "SGD", "gradients do not match the parameters");
+  CheckInput(gradients.tensors.size() == count && infos.size() == count, "SGD",
+             "gradients do not match the parameters");
   velocity.tensors.resize(count);
   for (std::size_t t = 0; t < count; ++t) {
     std::vector<T>& w = parameters.tensors[t];
@@ -43,9 +45,11 @@ void SgdMomentumStep(const SgdOptions& options, const std::vector<ParameterInfo>
   }
 }
 
-template void SgdMomentumStep<float>(const SgdOptions&, const std::vector<ParameterInfo>&, const NetworkParameters<float>&,
-                                     NetworkParameters<float>&, NetworkParameters<float>&, const ParallelOptions&);
-template void SgdMomentumStep<double>(const SgdOptions&, const std::vector<ParameterInfo>&, const NetworkParameters<double>&,
-                                      NetworkParameters<double>&, NetworkParameters<double>&, const ParallelOptions&);
+template void SgdMomentumStep<float>(const SgdOptions&, const std::vector<ParameterInfo>&,
+                                     const NetworkParameters<float>&, NetworkParameters<float>&,
+                                     NetworkParameters<float>&, const ParallelOptions&);
+template void SgdMomentumStep<double>(const SgdOptions&, const std::vector<ParameterInfo>&,
+                                      const NetworkParameters<double>&, NetworkParameters<double>&,
+                                      NetworkParameters<double>&, const ParallelOptions&);
 
 }  // namespace handpose

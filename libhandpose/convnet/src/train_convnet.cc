@@ -39,8 +39,8 @@ void CheckSamples(const std::vector<CropSample>& samples, const ConvNetModel& mo
   const int size = model.preprocessing.input_size;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     CheckInput(samples[i].depth.type() == CV_32FC1 && samples[i].depth.rows == size && samples[i].depth.cols == size,
-               "train-convnet", which + " sample " + std::to_string(i) + " needs a CV_32FC1 crop of " +
-                                    std::to_string(size) + "^2");
+               "train-convnet",
+               which + " sample " + std::to_string(i) + " needs a CV_32FC1 crop of " + std::to_string(size) + "^2");
     CheckInput(static_cast<int>(samples[i].keypoints.size()) == model.architecture.heatmaps, "train-convnet",
                which + " sample " + std::to_string(i) + " needs " + std::to_string(model.architecture.heatmaps) +
                    " keypoints");
@@ -71,7 +71,8 @@ Batch MakeBatch(const std::vector<CropSample>& samples, const std::vector<std::i
     for (std::size_t b = 0; b < pyramid.size(); ++b) {
       const cv::Mat level = pyramid[b].isContinuous() ? pyramid[b] : pyramid[b].clone();
       const std::size_t count = level.total();
-      std::memcpy(out.inputs[b].data() + static_cast<std::size_t>(i) * count, level.ptr<float>(), count * sizeof(float));
+      std::memcpy(out.inputs[b].data() + static_cast<std::size_t>(i) * count, level.ptr<float>(),
+                  count * sizeof(float));
     }
     std::vector<Eigen::Vector2d> heat;
     for (const Eigen::Vector2d& p : sample.keypoints) heat.push_back((p.array() + 0.5) * to_heatmap - 0.5);
@@ -86,7 +87,10 @@ Batch MakeBatch(const std::vector<CropSample>& samples, const std::vector<std::i
 class BatchProducer {
  public:
   BatchProducer(std::function<Batch(std::int64_t)> make, std::int64_t count, int capacity)
-      : make_(std::move(make)), count_(count), capacity_(static_cast<std::size_t>(capacity)), thread_([this] { Run(); }) {}
+      : make_(std::move(make)),
+        count_(count),
+        capacity_(static_cast<std::size_t>(capacity)),
+        thread_([this] { Run(); }) {}
   ~BatchProducer() {
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -157,7 +161,8 @@ double ValidationLoss(const ConvNetModel& model, const std::vector<CropSample>& 
   for (std::int64_t first = 0; first < static_cast<std::int64_t>(validation.size()); first += options.batch) {
     const Batch batch = MakeBatch(validation, order, first, options.batch, model, options, false, 0);
     const float* y = pass.Forward(model.parameters, Pointers(batch), options.parallel);
-    const std::int64_t real = std::min<std::int64_t>(options.batch, static_cast<std::int64_t>(validation.size()) - first);
+    const std::int64_t real =
+        std::min<std::int64_t>(options.batch, static_cast<std::int64_t>(validation.size()) - first);
     sum += L2Loss<float>(real * outputs, y, batch.targets.data(), nullptr) * static_cast<double>(real);
   }
   return sum / static_cast<double>(validation.size());
@@ -171,8 +176,8 @@ nlohmann::json ReportsToJson(const std::vector<EpochReport>& reports) {
   return json;
 }
 
-void WriteCheckpoint(const std::filesystem::path& path, const ConvNetModel& model, const NetworkParameters<float>& velocity,
-                     const std::vector<EpochReport>& reports) {
+void WriteCheckpoint(const std::filesystem::path& path, const ConvNetModel& model,
+                     const NetworkParameters<float>& velocity, const std::vector<EpochReport>& reports) {
   VersionedFile file;
   file.kind = kCheckpointKind;
   file.version = kCheckpointVersion;
@@ -193,7 +198,8 @@ void ReadCheckpoint(const std::filesystem::path& path, ConvNetModel& model, Netw
   }
   try {
     for (const nlohmann::json& r : file.metadata.at("reports")) {
-      reports.push_back({r.at("epoch").get<int>(), r.at("training_loss").get<double>(), r.at("validation_loss").get<double>()});
+      reports.push_back(
+          {r.at("epoch").get<int>(), r.at("training_loss").get<double>(), r.at("validation_loss").get<double>()});
     }
   } catch (const nlohmann::json::exception& e) {
     ThrowFileError(path, std::string("reports: ") + e.what());
@@ -203,7 +209,8 @@ void ReadCheckpoint(const std::filesystem::path& path, ConvNetModel& model, Netw
   const std::vector<ParameterInfo> infos = DescribeParameters(model.architecture);
   BinaryReader reader(file.payload, path.string());
   for (std::size_t t = 0; t < infos.size(); ++t) reader.ReadArray<float>(infos[t].name, model.parameters.tensors[t]);
-  for (std::size_t t = 0; t < infos.size(); ++t) reader.ReadArray<float>(infos[t].name + " momentum", velocity.tensors[t]);
+  for (std::size_t t = 0; t < infos.size(); ++t)
+    reader.ReadArray<float>(infos[t].name + " momentum", velocity.tensors[t]);
   reader.ExpectEnd();
 }
 
@@ -220,8 +227,13 @@ void TrainConvNetOptions::Check() const {
 }
 
 nlohmann::json TrainConvNetOptions::ToJson() const {
-  return {{"epochs", epochs}, {"batch", batch}, {"sgd", sgd.ToJson()}, {"augment", augment},
-          {"augmentation", augmentation.ToJson()}, {"heatmap_sigma", heatmap_sigma}, {"seed", seed}};
+  return {{"epochs", epochs},
+          {"batch", batch},
+          {"sgd", sgd.ToJson()},
+          {"augment", augment},
+          {"augmentation", augmentation.ToJson()},
+          {"heatmap_sigma", heatmap_sigma},
+          {"seed", seed}};
 }
 
 std::vector<EpochReport> TrainConvNet(ConvNetModel& model, const std::vector<CropSample>& training,
@@ -252,7 +264,8 @@ std::vector<EpochReport> TrainConvNet(ConvNetModel& model, const std::vector<Cro
   } else if (model.parameters.tensors.empty()) {
     model.parameters = InitializeParameters<float>(arch, options.seed);
   }
-  CheckInput(model.parameters.tensors.size() == infos.size(), "train-convnet", "the parameters do not match the architecture");
+  CheckInput(model.parameters.tensors.size() == infos.size(), "train-convnet",
+             "the parameters do not match the architecture");
 
   NetworkPass<float> pass(arch, options.batch);
   const std::int64_t batches = static_cast<std::int64_t>(training.size()) / options.batch;
@@ -280,7 +293,8 @@ std::vector<EpochReport> TrainConvNet(ConvNetModel& model, const std::vector<Cro
         if (progress) progress((epoch - 1) * batches + b + 1, total);
       }
     }
-    reports.push_back({epoch, loss_sum / static_cast<double>(batches), ValidationLoss(model, validation, pass, options)});
+    reports.push_back(
+        {epoch, loss_sum / static_cast<double>(batches), ValidationLoss(model, validation, pass, options)});
     if (!options.checkpoint.empty()) WriteCheckpoint(options.checkpoint, model, velocity, reports);
   }
   model.training = options.ToJson();

@@ -3,11 +3,10 @@
 // applied to the normalised depth crop (new pixels read as background, 1) and to its keypoints alike.
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 #include <opencv2/core/mat.hpp>
+#include <vector>
 
 #include "handpose/core/random.h"
 

@@ -17,6 +17,8 @@ inline std::uint16_t FloatToBfloat16(float value) {
   return static_cast<std::uint16_t>((bits + rounding) >> 16);
 }
 
-inline float Bfloat16ToFloat(std::uint16_t value) { return std::bit_cast<float>(static_cast<std::uint32_t>(value) << 16); }
+inline float Bfloat16ToFloat(std::uint16_t value) {
+  return std::bit_cast<float>(static_cast<std::uint32_t>(value) << 16);
+}
 
 }  // namespace handpose

@@ -5,7 +5,6 @@
 #pragma once
 
 #include <filesystem>
-
 #include <nlohmann/json.hpp>
 
 #include "handpose/convnet/network_architecture.h"

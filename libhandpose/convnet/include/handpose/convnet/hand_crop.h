@@ -28,6 +28,7 @@ struct HandCrop {
 };
 
 // The window around the hand centre (u, v, d mm): side crop_side_mm * fx / d pixels. d must be > 0.
-HandCrop MakeHandCrop(const CameraIntrinsics& camera, const Eigen::Vector3d& center_uvd, const PreprocessOptions& options);
+HandCrop MakeHandCrop(const CameraIntrinsics& camera, const Eigen::Vector3d& center_uvd,
+                      const PreprocessOptions& options);
 
 }  // namespace handpose

@@ -4,9 +4,8 @@
 // Gaussian's tail, or zero far away.
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 namespace handpose {
 

@@ -13,10 +13,10 @@
 namespace handpose {
 
 struct ParameterInfo {
-  std::string name;           // e.g. "bank0.conv1.weights", "fc0.bias"
-  std::int64_t size = 0;      // number of values
-  std::int64_t fan_in = 0;    // inputs of one output (initialisation scale)
-  bool is_bias = false;       // biases get no weight decay
+  std::string name;         // e.g. "bank0.conv1.weights", "fc0.bias"
+  std::int64_t size = 0;    // number of values
+  std::int64_t fan_in = 0;  // inputs of one output (initialisation scale)
+  bool is_bias = false;     // biases get no weight decay
 };
 
 // The tensors of arch, in the order above.

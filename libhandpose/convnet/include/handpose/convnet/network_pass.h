@@ -41,13 +41,13 @@ class NetworkPass {
     int pool = 1;
     int pooled_side = 1;
     std::int64_t col_size = 0, conv_size = 0, pooled_size = 0;  // per image
-    std::size_t weights_index = 0;                               // in NetworkParameters::tensors
+    std::size_t weights_index = 0;                              // in NetworkParameters::tensors
     std::vector<T> col, conv, pooled, d_conv, d_pooled, d_weights, d_bias;
     std::vector<std::int32_t> argmax;
   };
   struct Bank {
     std::vector<Stage> stages;
-    std::int64_t input_size = 0;   // values of one input image
+    std::int64_t input_size = 0;  // values of one input image
     std::int64_t concat_offset = 0;
   };
 

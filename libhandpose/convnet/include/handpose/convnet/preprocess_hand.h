@@ -8,10 +8,9 @@
 // SpatialContrastiveNormalization, used by the published code, computes the same).
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
 #include <opencv2/core/mat.hpp>
+#include <vector>
 
 #include "handpose/convnet/hand_crop.h"
 #include "handpose/convnet/preprocess_options.h"

@@ -7,9 +7,8 @@
 // biases. dL/dw is the gradient of the batch loss (l2_loss.h: a mean over the batch).
 #pragma once
 
-#include <vector>
-
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "handpose/convnet/network_parameters.h"
 #include "handpose/core/parallel_for.h"
@@ -32,7 +31,8 @@ struct SgdOptions {
 // taken as zero and allocated) from gradients. infos says which tensors are biases. Element-wise, so
 // independent of the thread count.
 template <typename T>
-void SgdMomentumStep(const SgdOptions& options, const std::vector<ParameterInfo>& infos, const NetworkParameters<T>& gradients,
-                     NetworkParameters<T>& velocity, NetworkParameters<T>& parameters, const ParallelOptions& parallel = {});
+void SgdMomentumStep(const SgdOptions& options, const std::vector<ParameterInfo>& infos,
+                     const NetworkParameters<T>& gradients, NetworkParameters<T>& velocity,
+                     NetworkParameters<T>& parameters, const ParallelOptions& parallel = {});
 
 }  // namespace handpose

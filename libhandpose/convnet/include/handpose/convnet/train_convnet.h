@@ -47,9 +47,9 @@ struct TrainConvNetOptions {
 };
 
 struct EpochReport {
-  int epoch = 0;                  // 1-based
-  double training_loss = 0;       // mean over the epoch's batches (L2Loss)
-  double validation_loss = 0;     // L2Loss over the validation set, no augmentation; 0 without one
+  int epoch = 0;               // 1-based
+  double training_loss = 0;    // mean over the epoch's batches (L2Loss)
+  double validation_loss = 0;  // L2Loss over the validation set, no augmentation; 0 without one
 };
 
 // Trains model.parameters (initialised from the seed when empty) for the architecture and

@@ -1,0 +1,47 @@
+// The batch-1 engine allocates nothing per frame: this file replaces the global operator new of the
+// test program with one that counts calls (it only counts; every other test is unaffected).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <vector>
+
+#include "handpose/convnet/inference_engine.h"
+
+namespace {
+std::atomic<long> allocation_count{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  ++allocation_count;
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace handpose {
+namespace {
+
+TEST(InferenceEngine, RunAllocatesNothingAfterTheFirstFrames) {
+  const NetworkArchitecture arch = SmallArchitecture();
+  const NetworkParameters<float> parameters = InitializeParameters<float>(arch, 1);
+  std::vector<std::vector<float>> inputs;
+  std::vector<const float*> pointers;
+  for (const BankArchitecture& bank : arch.banks) inputs.emplace_back(bank.input_size * bank.input_size, 0.25f);
+  for (const auto& input : inputs) pointers.push_back(input.data());
+  for (const WeightPrecision precision : {WeightPrecision::kFloat32, WeightPrecision::kBfloat16}) {
+    for (const int threads : {1, 2}) {
+      InferenceEngine engine(arch, parameters,
+                             {.fc_precision = precision, .parallel = {.num_threads = threads, .grain = 0}});
+      for (int frame = 0; frame < 3; ++frame) engine.Run(pointers);  // per-thread scratch grows here
+      const long before = allocation_count;
+      for (int frame = 0; frame < 20; ++frame) engine.Run(pointers);
+      EXPECT_EQ(allocation_count - before, 0) << "threads " << threads;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace handpose

@@ -12,3 +12,6 @@ handpose_add_test(NAME convnet_tests
     train_convnet_test.cc
   DEPS handpose::convnet
   LABELS convnet)
+# The same suite on the portable kernels (the AVX-512 ones are what runs above on machines that have it).
+gtest_discover_tests(convnet_tests TEST_PREFIX "portable_kernels." DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS convnet ENVIRONMENT "HANDPOSE_DISABLE_AVX512=1")

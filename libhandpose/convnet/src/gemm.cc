@@ -3,6 +3,7 @@
 #include <immintrin.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <vector>
 
@@ -197,8 +198,13 @@ void GemmBlocked(std::int64_t m, std::int64_t n, std::int64_t k, MatrixRef<T> a,
 }  // namespace
 
 bool GemmUsesAvx512() {
-  static const bool supported =
-      __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl");
+  // HANDPOSE_DISABLE_AVX512 (any non-empty value) selects the portable kernels: for testing them on
+  // AVX-512 machines, and for CPUs whose 512-bit units are slow.
+  static const bool supported = [] {
+    const char* disable = std::getenv("HANDPOSE_DISABLE_AVX512");
+    if (disable != nullptr && *disable != '\0') return false;
+    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl");
+  }();
   return supported;
 }
 

@@ -38,7 +38,8 @@ template <typename T>
 void Gemm(std::int64_t m, std::int64_t n, std::int64_t k, MatrixRef<T> a, MatrixRef<T> b, bool accumulate, T* c,
           std::int64_t ldc, const ParallelOptions& parallel = {});
 
-// Whether the float kernels use AVX-512 (F, BW and VL) on this CPU.
+// Whether the float kernels use AVX-512 (F, BW and VL): the CPU has it and the environment variable
+// HANDPOSE_DISABLE_AVX512 is unset or empty (read once).
 bool GemmUsesAvx512();
 
 }  // namespace handpose

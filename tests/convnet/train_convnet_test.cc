@@ -110,6 +110,22 @@ TEST(TrainConvNet, RejectsMismatchedInputs) {
   EXPECT_THROW(TrainConvNet(model, training, {}, too_big), Error);
 }
 
+TEST(TrainConvNet, StopsTheBatchThreadCleanlyWhenTrainingFails) {
+  // A failure in the training loop (here the progress callback) leaves with the error while the
+  // background thread is blocked on a full queue; it must be stopped and joined, not left running.
+  const std::vector<CropSample> training = BlobSamples(64, 7);
+  ConvNetModel model = SmallUntrainedModel();
+  TrainConvNetOptions options = SmallOptions();
+  options.prefetch_batches = 1;
+  int calls = 0;
+  EXPECT_THROW(TrainConvNet(model, training, {}, options,
+                            [&](std::int64_t, std::int64_t) {
+                              if (++calls == 2) throw Error("stop here");
+                            }),
+               Error);
+  EXPECT_EQ(calls, 2);
+}
+
 TEST(AugmentCrop, MovesPixelsAndKeypointsTogether) {
   const CropSample sample = BlobSamples(1, 6)[0];
   AugmentationOptions options;

@@ -28,10 +28,16 @@ PoseCoefficients RandomHandPose(const PoseGeneratorOptions& options, const Camer
     const double centre = base ? (*base)[i] : rng.Uniform(info.lower, info.upper);
     pose[i] = std::clamp(centre + rng.Normal(0, options.angle_spread * (info.upper - info.lower)), info.lower, info.upper);
   }
-  // Orientation: a random axis, an angle up to max_rotation.
-  Eigen::Vector3d axis(rng.Normal(), rng.Normal(), rng.Normal());
-  axis.normalize();
-  pose.segment<3>(coeff::kOrientationX) = axis * rng.Uniform(0, options.max_rotation);
+  // Orientation: a random axis, an angle up to max_rotation (drawn again while the forearm would
+  // point at the camera; a bounded number of tries keeps the stream's length bounded).
+  constexpr int kOrientationTries = 20;
+  for (int attempt = 0; attempt < kOrientationTries; ++attempt) {
+    Eigen::Vector3d axis(rng.Normal(), rng.Normal(), rng.Normal());
+    axis.normalize();
+    pose.segment<3>(coeff::kOrientationX) = axis * rng.Uniform(0, options.max_rotation);
+    if (!options.forearm_direction) break;
+    if (-options.forearm_direction(pose).normalized().z() <= options.max_forearm_towards_camera) break;
+  }
   // Position: a depth, then a pixel well inside the image, back-projected.
   const double z = rng.Uniform(options.min_depth_mm, options.max_depth_mm);
   const double margin = 0.15;

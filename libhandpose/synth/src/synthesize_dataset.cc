@@ -117,15 +117,24 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
   Rng user_rng(options.seed, kUserStream);
   for (int u = 0; u < options.users; ++u) report.users.push_back(DrawSynthUser(options.user_shape, user_rng));
   Rng pose_rng(options.seed, kPoseStream);
+  PoseGeneratorOptions pose_options = options.poses;
+  if (!pose_options.forearm_direction) {
+    const int forearm_joint = base_model.mesh().skeleton.Require("carpals", "synth");
+    pose_options.forearm_direction = [&base_model, forearm_joint](const PoseCoefficients& pose) {
+      std::vector<RigidTransform<double>> joints;
+      base_model.rig().Pose(pose.data(), 1.0, joints);
+      return Eigen::Vector3d(joints[static_cast<std::size_t>(forearm_joint)].linear.col(1));
+    };
+  }
   std::vector<PoseCoefficients> poses;
   for (int u = 0; u < options.users; ++u) {
     int count = 0;
     for (int f = 0; f < options.frames; ++f) count += SynthUserOfFrame(f, options.frames, options.users) == u ? 1 : 0;
     if (options.sequence) {
-      const std::vector<PoseCoefficients> motion = RandomHandMotion(options.poses, options.camera, count, pose_rng);
+      const std::vector<PoseCoefficients> motion = RandomHandMotion(pose_options, options.camera, count, pose_rng);
       poses.insert(poses.end(), motion.begin(), motion.end());
     } else {
-      for (int f = 0; f < count; ++f) poses.push_back(RandomHandPose(options.poses, options.camera, pose_rng));
+      for (int f = 0; f < count; ++f) poses.push_back(RandomHandPose(pose_options, options.camera, pose_rng));
     }
   }
 

@@ -3,7 +3,10 @@
 // placed at 300-1,500 mm in front of the camera and mostly inside its view.
 #pragma once
 
+#include <functional>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "handpose/core/camera.h"
 #include "handpose/core/random.h"
@@ -27,6 +30,12 @@ struct PoseGeneratorOptions {
   int keyframe_interval = 24;
   // Joint angles of named poses (positions and orientations are ignored).
   std::vector<PoseCoefficients> named_poses;
+  // The forearm's direction (away from the hand, camera frame) of a pose; when set, orientations
+  // whose forearm points towards the camera by more than max_forearm_towards_camera (the cosine
+  // with -z) are drawn again: people rarely hold a hand behind their own forearm, and such frames
+  // hide the hand from the camera.
+  std::function<Eigen::Vector3d(const PoseCoefficients&)> forearm_direction;
+  double max_forearm_towards_camera = 0.4;
 
   void Check() const;
 };

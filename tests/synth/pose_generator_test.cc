@@ -1,0 +1,40 @@
+#include "handpose/synth/pose_generator.h"
+
+#include <gtest/gtest.h>
+
+#include "handpose/core/camera_presets.h"
+
+namespace handpose {
+namespace {
+
+// The orientation's rotation of a fixed "forearm" axis (+y, pointing down in the image at rest).
+Eigen::Vector3d ForearmOf(const PoseCoefficients& pose) {
+  const Eigen::Vector3d omega = pose.segment<3>(coeff::kOrientationX);
+  const double angle = omega.norm();
+  const Eigen::Matrix3d rotation =
+      angle > 0 ? Eigen::AngleAxisd(angle, omega / angle).toRotationMatrix() : Eigen::Matrix3d::Identity();
+  return rotation * Eigen::Vector3d::UnitY();
+}
+
+TEST(RandomHandPose, ForearmsDoNotPointAtTheCameraWhenAsked) {
+  PoseGeneratorOptions options;
+  const CameraIntrinsics camera = NyuCameraIntrinsics();
+  Rng free_rng(3);
+  int towards = 0;
+  for (int i = 0; i < 300; ++i) towards += -ForearmOf(RandomHandPose(options, camera, free_rng)).z() > 0.4 ? 1 : 0;
+  EXPECT_GT(towards, 10) << "without the constraint some forearms point at the camera";
+  options.forearm_direction = ForearmOf;
+  Rng rng(3);
+  for (int i = 0; i < 300; ++i) {
+    const PoseCoefficients pose = RandomHandPose(options, camera, rng);
+    EXPECT_LE(-ForearmOf(pose).z(), options.max_forearm_towards_camera + 1e-12) << "pose " << i;
+    for (int c = coeff::kWristTheta; c < kPoseCoefficientCount; ++c) {
+      const CoefficientInfo& info = PoseCoefficientTable()[static_cast<std::size_t>(c)];
+      ASSERT_GE(pose[c], info.lower);
+      ASSERT_LE(pose[c], info.upper);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace handpose

@@ -11,6 +11,7 @@ endfunction()
 
 handpose_add_benchmark(model_benchmark model_benchmark.cc)
 handpose_add_benchmark(render_benchmark render_benchmark.cc)
+handpose_add_benchmark(forest_benchmark forest_benchmark.cc)
 
 # A plain program (not Google Benchmark): PSO, PrPSO and Nelder-Mead on the standard test functions of
 # tests/testing/optim_test_functions.h; prints the table of docs/results.md "Optimisers".

@@ -19,7 +19,7 @@ double MeanKeypointError(const HandModel& model, const PoseCoefficients& a, cons
 TEST(FitFrame, RecoversARenderedPoseFromAPerturbedStart) {
   const HandModel& model = testing::DefaultHandModel();
   const EglContext context;
-  DepthRenderer renderer(context, model);
+  DepthRenderer renderer(context, model, testing::HandOnlyRendererOptions());
   const CameraIntrinsics intrinsics = testing::HalfNyuCamera();
   const PoseCoefficients truth = testing::TestHandPose();
   const testing::RenderedFrame frame = testing::RenderFrame(renderer, truth, intrinsics);

@@ -13,7 +13,7 @@ namespace {
 
 class FitObjectiveTest : public ::testing::Test {
  protected:
-  FitObjectiveTest() : renderer_(context_, testing::DefaultHandModel()) {}
+  FitObjectiveTest() : renderer_(context_, testing::DefaultHandModel(), testing::HandOnlyRendererOptions()) {}
   EglContext context_;
   DepthRenderer renderer_;
   CameraIntrinsics camera_ = testing::HalfNyuCamera();
@@ -33,15 +33,9 @@ TEST_F(FitObjectiveTest, DataTermIsTheMeanClampedErrorPerHandPixel) {
   options.mask_margin_mm = 0;
   options.prior_weight = 0;
   options.interpenetration_weight = 0;
-  {
-    FitObjective objective(context_, testing::DefaultHandModel(), {camera}, options);
-    objective.SetFrame({shifted}, {frame.mask}, 1.0);
-    EXPECT_NEAR(objective.EvaluateTerms(truth).data, 8.0, 0.8);
-  }
-  options.clamp_mm = 5;
-  FitObjective clamped(context_, testing::DefaultHandModel(), {camera}, options);
-  clamped.SetFrame({shifted}, {frame.mask}, 1.0);
-  EXPECT_NEAR(clamped.EvaluateTerms(truth).data, 5.0, 0.5);
+  FitObjective objective(context_, testing::DefaultHandModel(), {camera}, options);
+  objective.SetFrame({shifted}, {frame.mask}, 1.0);
+  EXPECT_NEAR(objective.EvaluateTerms(truth).data, 8.0, 0.8);
   // A pose 30 mm to the side is worse, and Evaluate agrees with EvaluateTerms.
   PoseCoefficients moved = truth;
   moved[coeff::kPositionX] += 30;
@@ -49,9 +43,26 @@ TEST_F(FitObjectiveTest, DataTermIsTheMeanClampedErrorPerHandPixel) {
   particles.col(0) = truth;
   particles.col(1) = moved;
   Eigen::VectorXd values;
+  objective.Evaluate(particles, values);
+  EXPECT_GT(values[1], values[0] + 2);
+  EXPECT_NEAR(values[0], objective.EvaluateTerms(truth).total, 1e-4);
+
+  options.clamp_mm = 5;
+  FitObjective clamped(context_, testing::DefaultHandModel(), {camera}, options);
+  clamped.SetFrame({shifted}, {frame.mask}, 1.0);
+  EXPECT_NEAR(clamped.EvaluateTerms(truth).data, 5.0, 0.5);
+
+  // A wall behind the hand: a model drawn over it (in front of it) pays the clamp for every pixel
+  // there, so the moved pose costs more than with no readings around the hand.
+  cv::Mat with_wall = shifted.clone();
+  with_wall.setTo(1500, frame.mask == 0);
+  FitObjective walled(context_, testing::DefaultHandModel(), {camera}, options);
+  walled.SetFrame({with_wall}, {frame.mask}, 1.0);
+  Eigen::VectorXd walled_values;
+  walled.Evaluate(particles, walled_values);
   clamped.Evaluate(particles, values);
-  EXPECT_GT(values[1], values[0] + 0.5);
-  EXPECT_NEAR(values[0], clamped.EvaluateTerms(truth).total, 1e-4);
+  EXPECT_NEAR(walled_values[0], values[0], 0.3);
+  EXPECT_GT(walled_values[1], values[1] + 1);
 }
 
 TEST_F(FitObjectiveTest, PriorAndInterpenetrationTermsAreTheModelsWeighted) {
@@ -98,13 +109,13 @@ TEST(MaskObservedDepth, KeepsDepthNearTheHandAndGrowsTheRegion) {
   const ObservedHand observed = MaskObservedDepth(depth, mask, camera, 30, 0.25);
   EXPECT_EQ(observed.hand_pixels, 1600);
   EXPECT_EQ(observed.median_depth_mm, 600);
-  EXPECT_EQ(observed.depth.at<float>(100, 150), 0);  // 10 px right of the mask, but 300 mm behind
+  EXPECT_EQ(observed.depth.at<float>(100, 150), -870);  // 10 px right of the mask, but 300 mm behind
   depth(cv::Rect(140, 80, 40, 40)).setTo(620);                 // an "arm" beside the hand
   const ObservedHand with_arm = MaskObservedDepth(depth, mask, camera, 30, 0.25);
   EXPECT_EQ(with_arm.depth.at<float>(100, 150), 620);  // 10 px right, 20 mm behind: kept
-  EXPECT_EQ(with_arm.depth.at<float>(100, 170), 0);    // 30 px right: dropped
+  EXPECT_EQ(with_arm.depth.at<float>(100, 170), -590);  // 30 px right: not the hand
   depth(cv::Rect(0, 0, 20, 20)).setTo(400);                   // something in front of the hand
-  EXPECT_EQ(MaskObservedDepth(depth, mask, camera, 30, 0.25).depth.at<float>(5, 5), -400);
+  EXPECT_EQ(MaskObservedDepth(depth, mask, camera, 30, 0.25).depth.at<float>(5, 5), -370);
   EXPECT_EQ(observed.region, cv::Rect(90, 70, 60, 60));
 }
 

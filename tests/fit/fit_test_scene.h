@@ -35,6 +35,13 @@ inline PoseCoefficients TestHandPose() {
   return pose;
 }
 
+// The hand without its forearm stub, as synth's masks (cut at the wrist) and the fitting see it.
+inline DepthRendererOptions HandOnlyRendererOptions() {
+  DepthRendererOptions options;
+  options.hidden_joints = {"carpals"};
+  return options;
+}
+
 struct RenderedFrame {
   cv::Mat depth;  // CV_16UC1 mm
   cv::Mat mask;   // CV_8UC1

@@ -118,7 +118,7 @@ double CpuTileScore(const cv::Mat& tile, const cv::Mat& observed, const cv::Rect
       const int v = static_cast<int>(std::floor(region.y + (j + 0.5) * sy));
       const float o = (u >= 0 && v >= 0 && u < observed.cols && v < observed.rows) ? observed.at<float>(v, u) : 0.0f;
       const float r = tile.at<float>(j, i);
-      sum += o < 0 ? ((r > 0 && r < -o) ? clamp_mm : 0.0f) : std::min(std::abs(o - r), clamp_mm);
+      sum += o < 0 ? ((r > 0 && r < -o) ? clamp_mm : 0.0f) : (o > 0 ? std::min(std::abs(o - r), clamp_mm) : 0.0f);
     }
   }
   return sum;

@@ -23,6 +23,15 @@
 namespace handpose {
 namespace {
 
+// One pose at a time, near and far planes for a whole room.
+DepthRendererOptions FullFrameRendererOptions() {
+  DepthRendererOptions options;
+  options.max_poses = 1;
+  options.near_mm = 50;
+  options.far_mm = 10000;
+  return options;
+}
+
 // A run of frames fitted one from the next, and the user (hand shape) it shows.
 struct Sequence {
   int first = 1, last = 1;  // 1-based, inclusive
@@ -192,12 +201,16 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
     const Sequence& sequence = sequences[s];
     const HandModel model = ScaleFingerLengths(base_model, sequence.finger_lengths);
     FitObjective objective(context, model, cameras, options.objective);
-    DepthRenderer full_renderer(context, model, DepthRendererOptions{1, 50, 10000});
+    DepthRenderer full_renderer(context, model, FullFrameRendererOptions());
     PoseCoefficients previous = init[init.size() == 1 ? 0 : static_cast<std::size_t>(sequence.first - 1)];
+    PoseCoefficients before_previous = previous;
+    bool have_velocity = false;
     double previous_value = 0;
     for (int f = sequence.first; f <= sequence.last; ++f, ++visited) {
       const std::filesystem::path result_path = FrameResultPath(options.out, f);
       if (std::filesystem::exists(result_path, ec)) {  // resume
+        before_previous = previous;
+        have_velocity = f > sequence.first;
         previous = ReadFramePose(result_path, &previous_value);
         continue;
       }
@@ -219,7 +232,10 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
       objective.SetFrame(depth, masks, sequence.scale);
       FitFrameOptions frame_options = options.frame;
       frame_options.swarm.seed = options.seed ^ (static_cast<std::uint64_t>(f) * 0x9E3779B97F4A7C15ull);
-      FitFrameResult result = FitFrame(objective, previous, frame_options);
+      // The start: the previous frame's pose, moved on by its last step (constant velocity).
+      PoseCoefficients start = previous;
+      if (options.predict_motion && have_velocity) start += previous - before_previous;
+      FitFrameResult result = FitFrame(objective, start, frame_options);
       bool restarted = false;
       if (options.restart_ratio > 0 && f > sequence.first && result.terms.total > options.restart_ratio * previous_value) {
         FitFrameOptions wide = frame_options;
@@ -228,7 +244,7 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
         wide.angle_radius_fraction *= options.restart_widening;
         wide.swarm.max_generations = static_cast<int>(wide.swarm.max_generations * options.restart_widening);
         wide.swarm.seed ^= 0x5bd1e995ull;
-        const FitFrameResult retry = FitFrame(objective, previous, wide);
+        const FitFrameResult retry = FitFrame(objective, start, wide);
         restarted = true;
         ++report.restarts;
         if (retry.terms.total < result.terms.total) result = retry;
@@ -253,6 +269,8 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
                                          {"restarted", restarted}};
       // Written last: its presence means the frame and its pictures are complete.
       WriteFileAtomically(result_path, frame_json.dump(1) + "\n");
+      before_previous = previous;
+      have_velocity = f > sequence.first;
       previous = result.pose;
       previous_value = result.terms.total;
       objective_sum += result.terms.total;

@@ -12,6 +12,8 @@ namespace handpose {
 
 // Tiles a render pass holds (the swarm of the paper).
 constexpr int kPosesPerPass = 64;
+// The rig's joint of the forearm stub (LibHand's name, kept by the default hand).
+constexpr const char* kForearmJoint = "carpals";
 
 struct FitObjective::CameraState {
   std::unique_ptr<DepthRenderer> renderer;
@@ -39,6 +41,7 @@ FitObjective::FitObjective(const EglContext& context, const HandModel& model, st
   DepthRendererOptions render_options;
   render_options.max_poses = kPosesPerPass;
   render_options.triangles = options_.triangles;
+  if (options_.hide_forearm) render_options.hidden_joints = {kForearmJoint};
   for (const Camera& camera : cameras_) {
     camera.intrinsics.Check();
     CameraState state;

@@ -37,21 +37,18 @@ ObservedHand MaskObservedDepth(const cv::Mat& depth, const cv::Mat& hand_mask, c
   } else {
     near_hand = hand;
   }
-  // Near in depth as well: the arm at the wrist stays, the body and the wall behind the hand do not.
-  // Whatever lies in front of the hand's depth range is an occluder, kept as -depth (see
-  // DepthRenderer::ScoreTiles), so that a model hidden behind it is not blamed.
+  // Near the hand in the image and in depth: compared as depth (the margin forgives a mask a few
+  // pixels too small). Every other pixel with a reading is something that is not the hand, kept as
+  // -(depth - margin) (see DepthRenderer::ScoreTiles): a model drawn clearly in front of it would have
+  // been seen there and pays, a model behind it is hidden and does not.
   const double nearest = *std::min_element(depths.begin(), depths.end()) - margin_mm;
   const double farthest = *std::max_element(depths.begin(), depths.end()) + margin_mm;
   for (int v = 0; v < depth.rows; ++v) {
     for (int u = 0; u < depth.cols; ++u) {
       const std::uint16_t d = depth.at<std::uint16_t>(v, u);
       if (d == 0) continue;
-      float& kept = observed.depth.at<float>(v, u);
-      if (d < nearest) {
-        kept = -static_cast<float>(d);
-      } else if (near_hand.at<std::uint8_t>(v, u) && d <= farthest) {
-        kept = static_cast<float>(d);
-      }
+      const bool near = near_hand.at<std::uint8_t>(v, u) && d >= nearest && d <= farthest;
+      observed.depth.at<float>(v, u) = near ? static_cast<float>(d) : -static_cast<float>(std::max(1.0, d - margin_mm));
     }
   }
   const cv::Rect box = cv::boundingRect(hand);

@@ -108,9 +108,9 @@ void main() {
     float r = texelFetch(rendered, origin + p, 0).r;
     ivec2 q = ivec2(floor(region.xy + (vec2(p) + 0.5) * to_image));
     float o = (q.x >= 0 && q.y >= 0 && q.x < image_size.x && q.y < image_size.y) ? texelFetch(observed, q, 0).r : 0.0;
-    // o < 0 marks an occluder at depth -o (not hand): a model behind it is hidden, one in front of
-    // it would be seen where the camera saw the occluder.
-    sum += o < 0.0 ? ((r > 0.0 && r < -o) ? clamp_mm : 0.0) : min(abs(o - r), clamp_mm);
+    // o < 0 marks a surface at depth -o that is not the hand: a model behind it is hidden, one in
+    // front of it would have been seen there. o == 0: no reading, no evidence either way.
+    sum += o < 0.0 ? ((r > 0.0 && r < -o) ? clamp_mm : 0.0) : (o > 0.0 ? min(abs(o - r), clamp_mm) : 0.0);
   }
   partial[gl_LocalInvocationID.x] = sum;
   barrier();
@@ -243,7 +243,20 @@ DepthRenderer::DepthRenderer(const EglContext& context, const HandModel& model, 
     }
   }
   const Eigen::Matrix3Xi triangles = Triangles(limited);
-  std::vector<GLuint> indices(triangles.data(), triangles.data() + triangles.size());
+  std::vector<bool> hidden(static_cast<std::size_t>(limited.skeleton.size()), false);
+  for (const std::string& name : options.hidden_joints) {
+    hidden[static_cast<std::size_t>(limited.skeleton.Require(name, "DepthRenderer"))] = true;
+  }
+  const auto vertex_hidden = [&](int v) {
+    return hidden[static_cast<std::size_t>(limited.influences[static_cast<std::size_t>(v)].front().joint)];
+  };
+  std::vector<GLuint> indices;
+  indices.reserve(static_cast<std::size_t>(triangles.size()));
+  for (Eigen::Index t = 0; t < triangles.cols(); ++t) {
+    if (vertex_hidden(triangles(0, t)) && vertex_hidden(triangles(1, t)) && vertex_hidden(triangles(2, t))) continue;
+    for (int c = 0; c < 3; ++c) indices.push_back(static_cast<GLuint>(triangles(c, t)));
+  }
+  CheckInput(!indices.empty(), "DepthRenderer", "hidden_joints leave no triangle to draw");
   state_->index_count = static_cast<GLsizei>(indices.size());
   state_->joint_count = limited.skeleton.size();
   state_->vertex_count = limited.vertex_count();

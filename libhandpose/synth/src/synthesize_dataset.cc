@@ -22,6 +22,15 @@
 namespace handpose {
 namespace {
 
+// One pose at a time, near and far planes for a whole room.
+DepthRendererOptions FullFrameRendererOptions() {
+  DepthRendererOptions options;
+  options.max_poses = 1;
+  options.near_mm = 50;
+  options.far_mm = 10000;
+  return options;
+}
+
 // Streams of the seed (Rng(seed, stream)): one for the poses, one for the room, one for the users, and
 // one per frame and camera for the sensor.
 constexpr std::uint64_t kPoseStream = 0;
@@ -165,7 +174,7 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
       current_user = user_index;
       renderer.reset();
       model = ScaleFingerLengths(base_model, user.finger_lengths);
-      renderer = std::make_unique<DepthRenderer>(context, model, DepthRendererOptions{1, 50, 10000});
+      renderer = std::make_unique<DepthRenderer>(context, model, FullFrameRendererOptions());
     }
     const double scale = user.scale;
     const PoseCoefficients& pose = poses[static_cast<std::size_t>(f)];

@@ -1,6 +1,7 @@
 // Labels a depth dataset by model fitting (paper section 4), the way the NYU labels were made: every
 // sequence is fitted frame by frame, frame t starting from frame t-1's result (the first from an
-// initial pose, which the paper posed by hand), by FitFrame (PrPSO, then Nelder-Mead) against 1-3
+// initial pose, which the paper posed by hand; with predict_motion, from t-1 moved on by its last
+// step), by FitFrame (PrPSO, then Nelder-Mead) against 1-3
 // cameras. A frame whose objective jumps (fast motion, a dropped frame) is fitted again from a wider
 // swarm, and the better result is kept.
 //
@@ -46,6 +47,10 @@ struct FitDatasetOptions {
   // Last frame to fit (0: all), for trying settings on the start of a dataset.
   int max_frames = 0;
   std::uint64_t seed = 1;
+  // Start frame t from frame t-1's pose plus its step from frame t-2 (constant velocity) rather than
+  // from frame t-1's pose (the paper). Off by default: on a synthetic sequence it compounded errors
+  // (15 frames: 157 mm mean keypoint error with it, 10.8 mm without; docs/results.md).
+  bool predict_motion = false;
   // Refit a frame whose objective exceeds restart_ratio x the previous frame's (0: never), with the
   // search radii and generations scaled by restart_widening.
   double restart_ratio = 1.6;

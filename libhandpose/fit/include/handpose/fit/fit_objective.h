@@ -7,9 +7,11 @@
 // as a mean error in mm per hand pixel whatever the distance and the number of cameras. Phi is the
 // soft bound term and P the sphere-overlap term of the hand model.
 //
-// The observed depth is kept only near the hand: within mask_margin_mm of the frame's hand mask (the
-// forest's or a given one) in the image and in depth, so that the model's forearm stub meets the real
-// forearm and the body and room do not enter the sum. The region of interest of each camera is the mask's bounding box grown
+// The observed depth is compared as depth only near the hand: within mask_margin_mm of the frame's
+// hand mask (the forest's or a given one) in the image and in depth. Elsewhere the camera saw
+// something that is not the hand: a model drawn in front of it pays clamp_mm a pixel, a model behind
+// it (hidden by the arm, the other hand) nothing. The model's forearm stub is not drawn, since the
+// observed hand ends at the wrist. The region of interest of each camera is the mask's bounding box grown
 // by region_margin; tiles of tile_size x tile_size pixels show it, 64 poses a render pass.
 #pragma once
 
@@ -36,7 +38,10 @@ struct FitObjectiveOptions {
   // The region of interest: the mask's bounding box grown by this fraction of its size on every side.
   double region_margin = 0.3;
   // Observed depth farther than this (mm, at the hand's depth) from the hand mask is dropped.
-  double mask_margin_mm = 30;
+  double mask_margin_mm = 10;
+  // Leave the model's forearm stub out of the rendering: the observed hand (mask) ends at the wrist,
+  // and a stub drawn over masked-out pixels pays clamp_mm each, which pushes the fit to hide it.
+  bool hide_forearm = true;
   double data_weight = 1;
   // Phi(C): per radian outside the bounds, times the coefficient's penalty weight (docs/model.md).
   double prior_weight = 1;

@@ -10,6 +10,7 @@
 
 #include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -39,6 +40,10 @@ struct DepthRendererOptions {
   // a pixel, where a 1,000-triangle decimation (0.3 mm mean surface error for the default hand)
   // looks the same and renders ~2.7x faster on llvmpipe (docs/results.md).
   int triangles = 0;
+  // Joints whose triangles are not drawn: a triangle whose three vertices all follow one of these
+  // most strongly is left out. Fitting hides the forearm stub ("carpals") this way, since the
+  // observed hand it is compared with ends at the wrist.
+  std::vector<std::string> hidden_joints;
 
   void Check() const;
 };
@@ -75,8 +80,9 @@ class DepthRenderer {
   void SetObservedDepth(const cv::Mat& depth);
   // Delta_k = sum over the pixels of tile k of min(|observed - rendered|, clamp_mm), computed and
   // reduced on the GPU after RenderTiles; only one float a tile is read back. A negative observed
-  // value -d marks an occluder at depth d (something that is not the hand): there a pixel costs
-  // clamp_mm if the model is rendered in front of d and nothing otherwise (hidden behind it). The observed value of a
+  // value -d marks a surface at depth d that is not the hand: there a pixel costs clamp_mm if the
+  // model is rendered in front of d and nothing otherwise (hidden behind it). An observed 0 (no
+  // reading: shadows, dropouts) costs nothing: it says neither that the hand is there nor that it is not. The observed value of a
   // tile pixel is the observed image's pixel nearest to its centre (tiles coarser than the region
   // skip pixels rather than average them: depth averages across edges are not depths).
   std::vector<float> ScoreTiles(float clamp_mm);

@@ -1,0 +1,56 @@
+// Per-frame forest inference (paper section 3): P(hand) of a 640x480 NYU frame, evaluated at every
+// pixel and at stride 4 (160x120, the published code's quarter resolution, then upsampled), all cores.
+// The forest comes from HANDPOSE_FOREST_FILE (a train-forest output); the frame is NYU's test frame 1
+// from ../shared/data. Either missing: the benchmark reports the reason and is skipped.
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+
+#include "handpose/core/camera_presets.h"
+#include "handpose/core/depth_png.h"
+#include "handpose/forest/decision_forest.h"
+
+namespace {
+
+struct Inputs {
+  handpose::DecisionForest forest;
+  cv::Mat depth;
+  std::string missing;
+};
+
+const Inputs& LoadInputs() {
+  static const std::unique_ptr<Inputs> inputs = [] {
+    auto loaded = std::make_unique<Inputs>();
+    const char* forest_path = std::getenv("HANDPOSE_FOREST_FILE");
+    const std::filesystem::path frame = std::filesystem::path(HANDPOSE_SHARED_DATA_DIR) / "nyu" / "depth_1_0000001.png";
+    if (forest_path == nullptr) {
+      loaded->missing = "set HANDPOSE_FOREST_FILE to a forest file";
+    } else if (!std::filesystem::exists(frame)) {
+      loaded->missing = frame.string() + " is missing";
+    } else {
+      loaded->forest = handpose::ReadForestFile(forest_path);
+      loaded->depth = handpose::ReadDepthPng(frame, handpose::NyuCameraIntrinsics());
+    }
+    return loaded;
+  }();
+  return *inputs;
+}
+
+void BM_HandProbability(benchmark::State& state) {
+  const Inputs& inputs = LoadInputs();
+  if (!inputs.missing.empty()) {
+    state.SkipWithError(inputs.missing.c_str());
+    return;
+  }
+  handpose::ForestInferenceOptions options;
+  options.stride = static_cast<int>(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(inputs.forest.HandProbability(inputs.depth, options));
+  state.counters["trees"] = static_cast<double>(inputs.forest.trees().size());
+}
+BENCHMARK(BM_HandProbability)->Arg(4)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -3,6 +3,7 @@ handpose_add_module(NAME forest
     src/clean_hand_mask.cc
     src/decision_forest.cc
     src/depth_feature.cc
+    src/learning_curve.cc
     src/flood_fill_depth.cc
     src/hand_color_distance.cc
     src/keep_largest_blobs.cc

@@ -1,5 +1,7 @@
 #include "handpose/forest/train_forest.h"
 
+#include <fstream>
+
 #include <gtest/gtest.h>
 
 #include <opencv2/core.hpp>
@@ -7,6 +9,7 @@
 
 #include "handpose/core/error.h"
 #include "handpose/core/file_io.h"
+#include "handpose/forest/learning_curve.h"
 #include "testing/temp_dir.h"
 
 namespace handpose {
@@ -57,8 +60,32 @@ TEST(TrainForest, ATinyForestLearnsASeparableToyScene) {
   const DecisionForest forest = TrainDecisionForest(ToyImages(60, 1), SmallOptions());
   EXPECT_EQ(forest.trees().size(), 3u);
   EXPECT_LT(ErrorRatio(forest, ToyImages(10, 99)), 0.01) << "held-out toy images";
-  const cv::Mat strided = forest.HandProbability(ToyImages(1, 5)[0].depth, {2, {}});
+  ForestInferenceOptions strided_options;
+  strided_options.stride = 2;
+  const cv::Mat strided = forest.HandProbability(ToyImages(1, 5)[0].depth, strided_options);
   EXPECT_EQ(strided.size(), cv::Size(80, 60));
+}
+
+TEST(LearningCurve, EveryTreeCountAtEveryHeightAndDeeperIsBetterOnTheToyScene) {
+  const DecisionForest forest = TrainDecisionForest(ToyImages(60, 1), SmallOptions());
+  const std::vector<LearningCurvePoint> curve = MeasureLearningCurve(forest, ToyImages(10, 99), {1, 3, 100});
+  // Heights 1, 3 and the forest's own (100 is past it), for 1..3 trees.
+  ASSERT_EQ(curve.size(), 9u);
+  EXPECT_EQ(curve[0].trees, 1);
+  EXPECT_EQ(curve[0].height, 1);
+  EXPECT_EQ(curve[8].trees, 3);
+  int height = 0;
+  for (const DecisionTree& tree : forest.trees()) height = std::max(height, tree.Height());
+  EXPECT_EQ(curve[8].height, height);
+  EXPECT_LT(curve[8].error_ratio, curve[6].error_ratio) << "a whole forest beats one cut at height 1";
+  testing::TempDir dir;
+  WriteLearningCurveCsv(dir / "curve.csv", curve);
+  WriteLearningCurvePlot(dir / "curve.png", curve);
+  EXPECT_GT(std::filesystem::file_size(dir / "curve.png"), 1000u);
+  std::ifstream csv(dir / "curve.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "trees,height,error_ratio,false_positive_share,false_negative_share");
 }
 
 TEST(TrainForest, TheSameForestForOneAndTwoThreads) {

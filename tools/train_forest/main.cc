@@ -10,6 +10,7 @@
 
 #include "common/run_tool.h"
 #include "handpose/core/file_io.h"
+#include "handpose/forest/learning_curve.h"
 #include "handpose/forest/segmentation_dataset.h"
 
 int main(int argc, char** argv) {
@@ -27,7 +28,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--validation", validation, "Validation dataset folder (repeatable)")->check(CLI::ExistingDirectory);
   app.add_option("--seed", options.seed, "Seed")->capture_default_str();
-  app.add_option("--report", report_path, "Write the validation error per tree count as JSON");
+  app.add_option("--report", report_path, "Write the validation error per tree count and height as JSON");
+  std::string curve_path, plot_path;
+  app.add_option("--curve", curve_path, "Write the learning curve (trees x height) as CSV (needs --validation)");
+  app.add_option("--curve-plot", plot_path, "Write the learning curve as a PNG plot (needs --validation)");
   return handpose::RunTool(app, argc, argv, [&] {
     options.pixels_per_class = std::max(1, pixels_per_image / 2);
     std::vector<handpose::ForestTrainingImage> images;
@@ -46,21 +50,22 @@ int main(int argc, char** argv) {
         auto loaded = handpose::LoadSegmentationDataset(dir);
         held_out.insert(held_out.end(), std::make_move_iterator(loaded.begin()), std::make_move_iterator(loaded.end()));
       }
+      // The learning report (the paper's Figure 10): every tree count at every height.
+      const std::vector<handpose::LearningCurvePoint> curve =
+          handpose::MeasureLearningCurve(forest, held_out, {5, 10, 15, 20, 25, 30});
       nlohmann::json per_tree_count = nlohmann::json::array();
-      for (std::size_t t = 1; t <= forest.trees().size(); ++t) {
-        const handpose::DecisionForest first(std::vector<handpose::DecisionTree>(forest.trees().begin(), forest.trees().begin() + static_cast<std::ptrdiff_t>(t)));
-        handpose::SegmentationErrors errors;
-        for (const auto& image : held_out) {
-          const cv::Mat predicted = first.HandProbability(image.depth) > 0.5;
-          errors.Add(handpose::CompareMasks(predicted, image.mask, image.depth));
-        }
-        std::printf("%zu trees: error ratio %.4f (false positives %.1f %%, false negatives %.1f %%)\n", t, errors.ErrorRatio(),
-                    100 * errors.FalsePositiveShare(), 100 * errors.FalseNegativeShare());
-        per_tree_count.push_back({{"trees", t}, {"error_ratio", errors.ErrorRatio()},
-                                  {"false_positive_share", errors.FalsePositiveShare()},
-                                  {"false_negative_share", errors.FalseNegativeShare()}});
+      for (const handpose::LearningCurvePoint& p : curve) {
+        if (p.height != curve.back().height) continue;
+        std::printf("%d trees: error ratio %.4f (false positives %.1f %%, false negatives %.1f %%)\n", p.trees, p.error_ratio,
+                    100 * p.false_positive_share, 100 * p.false_negative_share);
+        per_tree_count.push_back({{"trees", p.trees}, {"error_ratio", p.error_ratio},
+                                  {"false_positive_share", p.false_positive_share},
+                                  {"false_negative_share", p.false_negative_share}});
       }
       report["validation"] = per_tree_count;
+      report["learning_curve"] = handpose::LearningCurveToJson(curve);
+      if (!curve_path.empty()) handpose::WriteLearningCurveCsv(curve_path, curve);
+      if (!plot_path.empty()) handpose::WriteLearningCurvePlot(plot_path, curve);
     }
     if (!report_path.empty()) handpose::WriteFileAtomically(report_path, report.dump(2) + "\n");
   });

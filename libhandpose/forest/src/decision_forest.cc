@@ -1,6 +1,7 @@
 #include "handpose/forest/decision_forest.h"
 
 #include <algorithm>
+#include <limits>
 
 #include <opencv2/imgproc.hpp>
 
@@ -10,9 +11,10 @@
 
 namespace handpose {
 
-float DecisionTree::Classify(const cv::Mat& depth, int u, int v, float d) const {
+float DecisionTree::Classify(const cv::Mat& depth, int u, int v, float d, int max_height) const {
   const ForestNode* node = &nodes[0];
-  while (!node->is_leaf()) {
+  const int limit = max_height > 0 ? max_height : std::numeric_limits<int>::max();
+  for (int height = 0; !node->is_leaf() && height < limit; ++height) {
     node = &nodes[static_cast<std::size_t>(FeatureResponse(node->feature, depth, u, v, d) < node->feature.threshold ? node->left
                                                                                                                        : node->right)];
   }
@@ -35,6 +37,7 @@ int DecisionTree::Height() const {
 
 void ForestInferenceOptions::Check() const {
   CheckInput(stride >= 1 && stride <= 16, "ForestInferenceOptions", "stride must lie in [1, 16]");
+  CheckInput(max_height >= 0, "ForestInferenceOptions", "max_height must be >= 0");
   parallel.Check();
 }
 
@@ -58,7 +61,7 @@ cv::Mat DecisionForest::HandProbability(const cv::Mat& depth, const ForestInfere
             if (depth_row[u] == 0) continue;
             const auto d = static_cast<float>(depth_row[u]);
             float sum = 0;
-            for (const DecisionTree& tree : trees_) sum += tree.Classify(depth, u, v, d);
+            for (const DecisionTree& tree : trees_) sum += tree.Classify(depth, u, v, d, options.max_height);
             out[c] = sum * inverse_trees;
           }
         }

@@ -29,14 +29,17 @@ struct ForestNode {
 struct DecisionTree {
   std::vector<ForestNode> nodes;  // nodes[0] is the root
 
-  // P(hand) at pixel (u, v), whose depth d > 0.
-  float Classify(const cv::Mat& depth, int u, int v, float d) const;
+  // P(hand) at pixel (u, v), whose depth d > 0; with max_height > 0, the answer of the node reached
+  // at that height (every node keeps the P(hand) of its training pixels), as a shallower tree would.
+  float Classify(const cv::Mat& depth, int u, int v, float d, int max_height = 0) const;
   int Height() const;
 };
 
 struct ForestInferenceOptions {
   // Evaluate every stride-th pixel in both directions and upsample (the published code used 4).
   int stride = 1;
+  // Evaluate the trees as if cut at this height (0: whole), for learning curves over height.
+  int max_height = 0;
   ParallelOptions parallel;
 
   void Check() const;

@@ -29,6 +29,8 @@ int main(int argc, char** argv) {
   app.add_option("--shard", shard, "Part k of N of the sequences, as k/N")->capture_default_str();
   app.add_option("--frames", options.max_frames, "Fit only the first N frames (0: all)")->capture_default_str();
   app.add_option("--generations", options.frame.swarm.max_generations, "PrPSO generations a frame")->capture_default_str();
+  app.add_option("--global-generations", options.frame.global_generations,
+                 "Generations of the first swarm over the global pose only (0: none)")->capture_default_str();
   app.add_option("--simplex-evaluations", options.frame.simplex.max_evaluations, "Nelder-Mead budget a frame (0: none)")
       ->capture_default_str();
   app.add_option("--tile-size", options.objective.tile_size, "Tile edge (pixels) poses are scored at")->capture_default_str();

@@ -10,7 +10,7 @@ namespace handpose {
 
 FitFrameOptions::FitFrameOptions() {
   swarm.swarm_size = 64;
-  swarm.max_generations = 120;
+  swarm.max_generations = 80;
   simplex.max_evaluations = 800;
   simplex.adaptive = true;
   simplex.speculative_trials = true;
@@ -25,6 +25,8 @@ void FitFrameOptions::Check() const {
              "search radii must be positive");
   CheckInput(position_box_mm > 0 && orientation_box > 0, "FitFrameOptions", "the search box must be positive");
   CheckInput(simplex_step_fraction > 0, "FitFrameOptions", "simplex_step_fraction must be positive");
+  CheckInput(global_generations >= 0 && global_radius_scale > 0, "FitFrameOptions",
+             "global_generations must be >= 0 and global_radius_scale positive");
 }
 
 Eigen::VectorXd FitSearchRadii(const FitFrameOptions& options) {
@@ -74,11 +76,22 @@ FitFrameResult FitFrame(FitObjective& objective, const PoseCoefficients& start, 
     objective.Evaluate(particles, values);
   };
 
+  FitFrameResult result;
+  Eigen::VectorXd swarm_start = start;
+  if (options.global_generations > 0) {
+    ParticleSwarmOptions global = options.swarm;
+    global.max_generations = options.global_generations;
+    global.seed = options.swarm.seed ^ 0x9e3779b9ull;
+    global.search_radius = Eigen::VectorXd::Zero(kPoseCoefficientCount);
+    global.search_radius.head<coeff::kWristPhi + 1>() = options.global_radius_scale * radii.head<coeff::kWristPhi + 1>();
+    const ParticleSwarmResult global_result = MinimizeParticleSwarm(batch, bounds, start, global);
+    swarm_start = global_result.x;
+    result.generations += global_result.generations;
+  }
   ParticleSwarmOptions swarm = options.swarm;
   swarm.search_radius = radii;
-  const ParticleSwarmResult swarm_result = MinimizeParticleSwarm(batch, bounds, start, swarm);
-  FitFrameResult result;
-  result.generations = swarm_result.generations;
+  const ParticleSwarmResult swarm_result = MinimizeParticleSwarm(batch, bounds, swarm_start, swarm);
+  result.generations += swarm_result.generations;
   result.swarm_value = swarm_result.value;
   Eigen::VectorXd best = swarm_result.x;
   if (options.simplex.max_evaluations > 0) {

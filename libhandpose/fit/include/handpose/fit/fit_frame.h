@@ -1,6 +1,7 @@
 // Fits the 42 coefficients of one frame (paper section 4): PrPSO from a start pose (the previous
 // frame's result in a sequence), the whole swarm scored in one tiled render pass a generation, then
-// Nelder-Mead from the swarm's best to polish. The search box is the coefficients' own bounds for
+// Nelder-Mead from the swarm's best to polish. A first, shorter swarm over the hand's global pose
+// alone (position, orientation, wrist) catches up with fast motion before the fingers are searched. The search box is the coefficients' own bounds for
 // the angles and a box around the start for position and orientation. The search radii (which also
 // scale the simplex) are smaller than the paper's published code's (25 mm, 0.4 rad, 0.4 x each
 // angle's range): starting from the previous frame, a swarm scattered that widely over 42 dimensions
@@ -31,6 +32,11 @@ struct FitFrameOptions {
   double orientation_box = 1.2;
   // The simplex's initial edges as a fraction of the search radii.
   double simplex_step_fraction = 0.1;
+  // Coarse to fine: first this many generations over the hand's global pose only (position,
+  // orientation, wrist: the 8 coefficients that move the whole hand), the fingers held, with the
+  // global radii scaled by global_radius_scale; then the full swarm from there. 0: one stage.
+  int global_generations = 40;
+  double global_radius_scale = 2.0;
 
   FitFrameOptions();
   void Check() const;
@@ -40,8 +46,8 @@ struct FitFrameResult {
   PoseCoefficients pose = PoseCoefficients::Zero();
   FitObjectiveTerms terms;           // F at pose
   double swarm_value = 0;            // F after the swarm, before Nelder-Mead
-  int generations = 0;
-  std::int64_t evaluations = 0;      // poses scored (swarm + simplex)
+  int generations = 0;               // both swarm stages
+  std::int64_t evaluations = 0;      // poses scored (swarms + simplex)
   double seconds = 0;
 };
 

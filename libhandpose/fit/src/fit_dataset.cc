@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
@@ -22,15 +23,6 @@
 
 namespace handpose {
 namespace {
-
-// One pose at a time, near and far planes for a whole room.
-DepthRendererOptions FullFrameRendererOptions() {
-  DepthRendererOptions options;
-  options.max_poses = 1;
-  options.near_mm = 50;
-  options.far_mm = 10000;
-  return options;
-}
 
 // A run of frames fitted one from the next, and the user (hand shape) it shows.
 struct Sequence {

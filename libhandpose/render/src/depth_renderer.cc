@@ -124,6 +124,14 @@ void main() {
 
 }  // namespace
 
+DepthRendererOptions FullFrameRendererOptions() {
+  DepthRendererOptions options;
+  options.max_poses = 1;
+  options.near_mm = 50;
+  options.far_mm = 10000;
+  return options;
+}
+
 void DepthRendererOptions::Check() const {
   CheckInput(max_poses >= 1 && max_poses <= 4096, "DepthRendererOptions", "max_poses must lie in [1, 4096]");
   CheckInput(near_mm > 0 && far_mm > near_mm, "DepthRendererOptions", "need 0 < near_mm < far_mm");

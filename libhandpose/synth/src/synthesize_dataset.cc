@@ -22,15 +22,6 @@
 namespace handpose {
 namespace {
 
-// One pose at a time, near and far planes for a whole room.
-DepthRendererOptions FullFrameRendererOptions() {
-  DepthRendererOptions options;
-  options.max_poses = 1;
-  options.near_mm = 50;
-  options.far_mm = 10000;
-  return options;
-}
-
 // Streams of the seed (Rng(seed, stream)): one for the poses, one for the room, one for the users, and
 // one per frame and camera for the sensor.
 constexpr std::uint64_t kPoseStream = 0;

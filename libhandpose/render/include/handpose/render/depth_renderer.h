@@ -48,6 +48,9 @@ struct DepthRendererOptions {
   void Check() const;
 };
 
+// Options for whole frames: one pose at a time, near and far planes that hold a room (50-10,000 mm).
+DepthRendererOptions FullFrameRendererOptions();
+
 // What every tile shows: a region of the camera image (pixels of the full image, x, y, width,
 // height), scaled to tile_width x tile_height. Tiles are laid out tiles_per_row to a row.
 struct TileLayout {

@@ -10,6 +10,7 @@
 #include "handpose/model/pose_file.h"
 #include "handpose/synth/synthesize_dataset.h"
 #include "testing/libhand_model.h"
+#include "testing/small_camera.h"
 #include "testing/temp_dir.h"
 
 namespace handpose {
@@ -24,12 +25,7 @@ std::filesystem::path MakeSequences(const std::filesystem::path& dir) {
   synth.cameras = 2;
   synth.sequence = true;
   synth.seed = 5;
-  synth.camera.width = 160;
-  synth.camera.height = 120;
-  synth.camera.fx /= 4;
-  synth.camera.fy /= 4;
-  synth.camera.cx /= 4;
-  synth.camera.cy /= 4;
+  synth.camera = testing::SmallNyuCamera(4);
   synth.sensor.thin_width_px /= 4;
   synth.poses.min_depth_mm = 350;
   synth.poses.max_depth_mm = 550;

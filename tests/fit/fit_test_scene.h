@@ -7,19 +7,11 @@
 #include "handpose/core/camera_presets.h"
 #include "handpose/model/hand_model.h"
 #include "handpose/render/depth_renderer.h"
+#include "testing/small_camera.h"
 
 namespace handpose::testing {
 
-inline CameraIntrinsics HalfNyuCamera() {
-  CameraIntrinsics camera = NyuCameraIntrinsics();
-  camera.width /= 2;
-  camera.height /= 2;
-  camera.fx /= 2;
-  camera.fy /= 2;
-  camera.cx /= 2;
-  camera.cy /= 2;
-  return camera;
-}
+inline CameraIntrinsics HalfNyuCamera() { return SmallNyuCamera(2); }
 
 inline PoseCoefficients TestHandPose() {
   PoseCoefficients pose = PoseCoefficients::Zero();

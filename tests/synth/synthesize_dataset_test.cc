@@ -15,6 +15,7 @@
 #include "handpose/core/png_io.h"
 #include "handpose/model/pose_file.h"
 #include "testing/libhand_model.h"
+#include "testing/small_camera.h"
 #include "testing/temp_dir.h"
 
 namespace handpose {
@@ -27,12 +28,7 @@ SynthOptions TinyOptions(const std::filesystem::path& out) {
   options.frames = 5;
   options.cameras = 2;
   options.seed = 11;
-  options.camera.width = 160;
-  options.camera.height = 120;
-  options.camera.fx /= 4;
-  options.camera.fy /= 4;
-  options.camera.cx /= 4;
-  options.camera.cy /= 4;
+  options.camera = testing::SmallNyuCamera(4);
   options.poses.min_depth_mm = 350;
   options.poses.max_depth_mm = 600;
   // The sensor's small-surface limit is in VGA pixels; at a quarter of the resolution it is a quarter.

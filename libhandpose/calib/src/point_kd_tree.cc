@@ -50,12 +50,11 @@ std::int32_t PointKdTree::Build(std::int32_t begin, std::int32_t end) {
   return id;
 }
 
-PointKdTree::Neighbor PointKdTree::Nearest(const Eigen::Vector3d& query, double max_distance) const {
-  Neighbor best;
-  double best_squared =
-      max_distance < 0 ? std::numeric_limits<double>::infinity() : max_distance * max_distance;
-  if (nodes_.empty()) return best;
-  // Depth-first with an explicit stack of (node, squared distance of its side to the query).
+template <typename Bound, typename Visit>
+void PointKdTree::Search(const Eigen::Vector3d& query, Bound bound, Visit visit) const {
+  if (nodes_.empty()) return;
+  // Depth-first with an explicit stack of (node, squared distance of its side to the query); a side
+  // is skipped when it lies beyond bound(), the squared distance a point must beat.
   struct Pending {
     std::int32_t node;
     double squared_gap;
@@ -65,25 +64,34 @@ PointKdTree::Neighbor PointKdTree::Nearest(const Eigen::Vector3d& query, double 
   stack[top++] = {0, 0};
   while (top > 0) {
     const Pending pending = stack[--top];
-    if (pending.squared_gap >= best_squared) continue;
+    if (pending.squared_gap >= bound()) continue;
     const Node* node = &nodes_[static_cast<std::size_t>(pending.node)];
     while (node->left >= 0) {
       const double gap = query(node->axis) - node->value;
       const std::int32_t near = gap < 0 ? node->left : node->right;
       const std::int32_t far = gap < 0 ? node->right : node->left;
-      if (gap * gap < best_squared) stack[top++] = {far, gap * gap};
+      if (gap * gap < bound()) stack[top++] = {far, gap * gap};
       node = &nodes_[static_cast<std::size_t>(near)];
     }
     for (std::int32_t i = node->begin; i < node->end; ++i) {
       const std::int32_t index = order_[static_cast<std::size_t>(i)];
       const double squared = (points_[static_cast<std::size_t>(index)] - query).squaredNorm();
-      if (squared < best_squared) {
+      if (squared < bound()) visit(index, squared);
+    }
+  }
+}
+
+PointKdTree::Neighbor PointKdTree::Nearest(const Eigen::Vector3d& query, double max_distance) const {
+  Neighbor best;
+  double best_squared =
+      max_distance < 0 ? std::numeric_limits<double>::infinity() : max_distance * max_distance;
+  Search(
+      query, [&] { return best_squared; },
+      [&](std::int32_t index, double squared) {
         best_squared = squared;
         best.index = index;
         best.squared_distance = squared;
-      }
-    }
-  }
+      });
   return best;
 }
 
@@ -91,42 +99,16 @@ std::vector<PointKdTree::Neighbor> PointKdTree::KNearest(const Eigen::Vector3d& 
   CheckInput(k >= 1, "PointKdTree::KNearest", "k must be at least 1");
   std::vector<Neighbor> best;  // sorted, closest first
   best.reserve(static_cast<std::size_t>(k) + 1);
-  if (nodes_.empty()) return best;
-  const auto worst = [&] {
-    return static_cast<int>(best.size()) < k ? std::numeric_limits<double>::infinity() : best.back().squared_distance;
-  };
-  struct Pending {
-    std::int32_t node;
-    double squared_gap;
-  };
-  Pending stack[64];
-  int top = 0;
-  stack[top++] = {0, 0};
-  while (top > 0) {
-    const Pending pending = stack[--top];
-    if (pending.squared_gap >= worst()) continue;
-    const Node* node = &nodes_[static_cast<std::size_t>(pending.node)];
-    while (node->left >= 0) {
-      const double gap = query(node->axis) - node->value;
-      const std::int32_t near = gap < 0 ? node->left : node->right;
-      const std::int32_t far = gap < 0 ? node->right : node->left;
-      if (gap * gap < worst()) stack[top++] = {far, gap * gap};
-      node = &nodes_[static_cast<std::size_t>(near)];
-    }
-    for (std::int32_t i = node->begin; i < node->end; ++i) {
-      const std::int32_t index = order_[static_cast<std::size_t>(i)];
-      const double squared = (points_[static_cast<std::size_t>(index)] - query).squaredNorm();
-      if (squared < worst()) {
+  Search(
+      query,
+      [&] { return static_cast<int>(best.size()) < k ? std::numeric_limits<double>::infinity() : best.back().squared_distance; },
+      [&](std::int32_t index, double squared) {
         const Neighbor candidate{index, squared};
         best.insert(std::upper_bound(best.begin(), best.end(), candidate,
-                                     [](const Neighbor& a, const Neighbor& b) {
-                                       return a.squared_distance < b.squared_distance;
-                                     }),
+                                     [](const Neighbor& a, const Neighbor& b) { return a.squared_distance < b.squared_distance; }),
                     candidate);
         if (static_cast<int>(best.size()) > k) best.pop_back();
-      }
-    }
-  }
+      });
   return best;
 }
 

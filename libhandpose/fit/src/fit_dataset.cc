@@ -47,9 +47,8 @@ nlohmann::json ReadJsonFile(const std::filesystem::path& path) {
   }
 }
 
-// The poses of a finished frame's file.
-PoseCoefficients ReadFramePose(const std::filesystem::path& path, double* total) {
-  const nlohmann::json json = ReadJsonFile(path);
+// The pose (and F, when total is given) of a finished frame's file, read as json from path.
+PoseCoefficients FramePose(const nlohmann::json& json, const std::filesystem::path& path, double* total) {
   PoseCoefficients pose;
   try {
     const auto& values = json.at("coefficients");
@@ -203,7 +202,7 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
       if (std::filesystem::exists(result_path, ec)) {  // resume
         before_previous = previous;
         have_velocity = f > sequence.first;
-        previous = ReadFramePose(result_path, &previous_value);
+        previous = FramePose(ReadJsonFile(result_path), result_path, &previous_value);
         continue;
       }
       for (std::size_t k = 0; k < cameras.size(); ++k) {
@@ -281,12 +280,13 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
       const std::filesystem::path result_path = FrameResultPath(options.out, f);
       if (!std::filesystem::exists(result_path, ec)) continue;
       const nlohmann::json frame_json = ReadJsonFile(result_path);
-      poses.push_back(ReadFramePose(result_path, nullptr));
+      double total = 0;
+      poses.push_back(FramePose(frame_json, result_path, &total));
       scales.push_back(sequence.scale);
       per_frame.push_back({{"frame", f},
-                           {"objective", frame_json.at("objective").at("total")},
-                           {"seconds", frame_json.at("seconds")},
-                           {"restarted", frame_json.at("restarted")}});
+                           {"objective", total},
+                           {"seconds", frame_json.value("seconds", 0.0)},
+                           {"restarted", frame_json.value("restarted", false)}});
     }
   }
   report.frames_done = static_cast<int>(poses.size());

@@ -36,6 +36,11 @@ class PointKdTree {
   std::int64_t size() const { return static_cast<std::int64_t>(points_.size()); }
 
  private:
+  // The traversal both queries share: visit(index, squared distance) for every point nearer than
+  // bound(), which the visitor may lower as it goes.
+  template <typename Bound, typename Visit>
+  void Search(const Eigen::Vector3d& query, Bound bound, Visit visit) const;
+
   struct Node {
     // Leaves: order_[begin, end). Inner nodes: children left and right, split plane axis = value.
     std::int32_t begin = 0, end = 0;

@@ -9,6 +9,7 @@ packages=(
   libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libmatio-dev libtbb-dev libassimp-dev libpng-dev
+  libopenni2-dev
 )
 
 missing=()

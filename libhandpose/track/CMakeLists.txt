@@ -1,0 +1,17 @@
+set(track_sources
+    src/convert_sensor_depth.cc
+    src/depth_directory_source.cc
+    src/find_hand_center.cc)
+set(track_private_deps opencv_imgproc)
+if(HANDPOSE_HAVE_OPENNI2)
+  list(APPEND track_sources src/openni2_source.cc)
+  list(APPEND track_private_deps PkgConfig::OPENNI2)
+endif()
+
+handpose_add_module(NAME track
+  SOURCES ${track_sources}
+  PUBLIC_DEPS handpose::forest handpose::convnet
+  PRIVATE_DEPS ${track_private_deps})
+if(HANDPOSE_HAVE_OPENNI2)
+  target_compile_definitions(handpose_track PUBLIC HANDPOSE_HAVE_OPENNI2=1)
+endif()

@@ -6,6 +6,7 @@ handpose_add_module(NAME core
     src/camera_presets.cc
     src/dataset_layout.cc
     src/depth_image.cc
+    src/draw_depth_preview.cc
     src/depth_png.cc
     src/error.cc
     src/file_io.cc

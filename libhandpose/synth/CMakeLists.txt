@@ -1,6 +1,5 @@
 handpose_add_module(NAME synth
   SOURCES
-    src/draw_depth_preview.cc
     src/pose_generator.cc
     src/render_color_frame.cc
     src/scene.cc

@@ -16,7 +16,7 @@
 #include "handpose/core/file_io.h"
 #include "handpose/core/nyu_mat_files.h"
 #include "handpose/core/png_io.h"
-#include "handpose/synth/draw_depth_preview.h"
+#include "handpose/core/draw_depth_preview.h"
 #include "handpose/model/hand_model.h"
 #include "handpose/model/libhand_pose.h"
 #include "handpose/synth/synthesize_dataset.h"

@@ -1,4 +1,4 @@
-#include "handpose/synth/draw_depth_preview.h"
+#include "handpose/core/draw_depth_preview.h"
 
 #include <opencv2/imgproc.hpp>
 

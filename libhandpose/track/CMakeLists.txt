@@ -1,6 +1,7 @@
 set(track_sources
     src/convert_sensor_depth.cc
     src/depth_directory_source.cc
+    src/draw_tracked_frame.cc
     src/find_hand_center.cc)
 set(track_private_deps opencv_imgproc)
 if(HANDPOSE_HAVE_OPENNI2)

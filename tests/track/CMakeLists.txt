@@ -2,6 +2,7 @@ handpose_add_test(NAME track_tests
   SOURCES
     convert_sensor_depth_test.cc
     depth_directory_source_test.cc
+    draw_tracked_frame_test.cc
     find_hand_center_test.cc
     openni2_source_test.cc
   DEPS handpose::track handpose::testing

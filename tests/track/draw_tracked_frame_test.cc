@@ -1,0 +1,46 @@
+#include "handpose/track/draw_tracked_frame.h"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "handpose/core/camera_presets.h"
+
+namespace handpose {
+namespace {
+
+bool IsGrey(const cv::Vec3b& pixel) { return pixel[0] == pixel[1] && pixel[1] == pixel[2]; }
+
+TEST(DrawTrackedFrame, LaysTheHeatMapsOverTheCropAndTheMeshWhereItProjects) {
+  const CameraIntrinsics camera = NyuCameraIntrinsics();
+  const cv::Mat depth(camera.height, camera.width, CV_16UC1, cv::Scalar(1000));
+  TrackedFrameOverlay overlay;
+  overlay.crop.center_u = 200;
+  overlay.crop.center_v = 200;
+  overlay.crop.center_depth_mm = 1000;
+  overlay.crop.side_px = 180;  // 10 image pixels a heat-map pixel
+  overlay.heatmap_size = 18;
+  std::vector<float> maps(2 * 18 * 18, 0.0f);
+  maps[18 * 18 + 4 * 18 + 3] = 1.0f;  // map 2, heat-map pixel (x 3, y 4)
+  overlay.heatmaps = maps;
+  // A square of two triangles 1 m away around the principal point, 100 mm wide (about 59 px).
+  overlay.mesh_positions.resize(3, 4);
+  overlay.mesh_positions << -50, 50, 50, -50, -50, -50, 50, 50, 1000, 1000, 1000, 1000;
+  overlay.triangles.resize(3, 2);
+  overlay.triangles << 0, 0, 1, 2, 2, 3;
+  overlay.keypoints.resize(1, 3);
+  overlay.keypoints << 500, 400, 1000;
+
+  const cv::Mat picture = DrawTrackedFrame(depth, cv::Mat(), camera, overlay);
+  ASSERT_EQ(picture.type(), CV_8UC3);
+  ASSERT_EQ(picture.size(), depth.size());
+  // Heat-map pixel (3, 4) covers image u in [110 + 30, 110 + 40), v in [110 + 40, 110 + 50).
+  EXPECT_FALSE(IsGrey(picture.at<cv::Vec3b>(145, 135))) << "the heat map's peak is coloured";
+  EXPECT_TRUE(IsGrey(picture.at<cv::Vec3b>(260, 260))) << "the rest of the crop is left grey";
+  EXPECT_FALSE(IsGrey(picture.at<cv::Vec3b>(240, 320))) << "the mesh covers the image centre";
+  EXPECT_TRUE(IsGrey(picture.at<cv::Vec3b>(240, 420))) << "and not beyond its edge";
+  EXPECT_FALSE(IsGrey(picture.at<cv::Vec3b>(400, 500))) << "the keypoint is drawn";
+}
+
+}  // namespace
+}  // namespace handpose

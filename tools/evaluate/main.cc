@@ -1,6 +1,6 @@
 // evaluate: accuracy of keypoint predictions against ground truth (NYU metrics), as a table on
 // stdout, an optional JSON report and an optional success-rate plot.
-//   evaluate joints --truth LABELS --pred PRED [--pred PRED2 ...] [--camera nyu|FILE]
+//   evaluate joints --truth LABELS --pred PRED [--pred PRED2 ...] (PRED: also poses.jsonl) [--camera nyu|FILE]
 //                   [--plot out.png] [--report out.json]
 //   evaluate segmentation --forest forest.bin --data DIR [--report out.json] [--raw]
 //   evaluate fit --truth DIR --pred DIR [--camera-view K] [--report out.json]
@@ -19,6 +19,7 @@
 #include "handpose/eval/load_joint_file.h"
 #include "handpose/eval/success_plot.h"
 #include "handpose/fit/evaluate_fit.h"
+#include "handpose/ik/pose_record.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Evaluates keypoint predictions against ground truth with the NYU hand pose metrics.", "evaluate"};
@@ -34,7 +35,7 @@ int main(int argc, char** argv) {
   joints->add_option("--truth", truth_path, "Ground truth: 14-joint uvd text file or joint_data.mat")
       ->required()->check(CLI::ExistingFile);
   joints->add_option("--pred", prediction_paths,
-                     "Predictions: 14-joint uvd text file, test_predictions.mat or joint_data.mat (repeatable)")
+                     "Predictions: 14-joint uvd text file, test_predictions.mat, joint_data.mat or poses.jsonl (repeatable)")
       ->required()->check(CLI::ExistingFile);
   joints->add_option("--camera", camera_name, "Camera preset (nyu, sr305) or camera file for uvd -> xyz")
       ->capture_default_str();
@@ -101,7 +102,14 @@ int main(int argc, char** argv) {
     if (!truth.has_depth) throw handpose::Error(truth_path + ": ground truth must have depth (u, v, d)");
     std::vector<handpose::NamedJointErrors> methods;
     for (const std::string& path : prediction_paths) {
-      const handpose::JointFile prediction = handpose::LoadJointFile(path, view);
+      handpose::JointFile prediction;
+      if (std::filesystem::path(path).extension() == ".jsonl") {  // poses.jsonl of fit-keypoints or track
+        prediction.name = std::filesystem::path(path).stem().string();
+        prediction.uvd = handpose::PoseRecordsUvd(handpose::ReadPoseRecords(path));
+        prediction.has_depth = true;
+      } else {
+        prediction = handpose::LoadJointFile(path, view);
+      }
       methods.push_back({prediction.name, handpose::EvaluateJoints(truth.uvd, prediction.uvd, prediction.has_depth,
                                                                    camera.intrinsics, options)});
     }

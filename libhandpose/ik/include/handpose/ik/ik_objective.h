@@ -1,0 +1,90 @@
+// The IK objective of the paper (Eq. 4) with the soft bound term Phi(C):
+//   f(C) = sum_i c_i |r_i(C)|^2 + lambda Phi(C),
+// where, for target i of confidence c_i at (u_i, v_i, d_i) and the model keypoint projected to
+// (u, v, d) = project(x_k(C, s)) through the camera,
+//   r_i = (u - u_i, v - v_i, w_d (d - d_i))   for a 3D target (a depth was found),
+//   r_i = (u - u_i, v - v_i, 0)               for a 2D target.
+// Image differences are in pixels, depth differences in mm times depth_weight (1 px ~ 1 mm at 590 mm
+// from the NYU camera). The paper sums distances |r_i|; handpose sums their squares, so that the local
+// solver (Ceres Levenberg-Marquardt, ik_levenberg_marquardt.h) minimises the same function as the
+// swarm, and the comparison between them is fair. Phi(C) (pose_coefficients.h) is zero inside the
+// coefficient bounds and linear outside; the swarm searches slightly beyond the bounds so that it is a
+// soft term there, and LM holds the angles inside them (where Phi is zero).
+//
+// The residuals are a template on the scalar, so Ceres differentiates the very code the swarm calls.
+// A keypoint behind or at the camera (z < min_depth_mm) gets a large constant residual instead of a
+// projection.
+#pragma once
+
+#include <vector>
+
+#include "handpose/core/camera.h"
+#include "handpose/ik/ik_target.h"
+#include "handpose/model/hand_model.h"
+
+namespace handpose {
+
+struct IkObjectiveOptions {
+  // w_d: weight of a depth difference (per mm) relative to an image difference (per px). >= 0.
+  double depth_weight = 1.0;
+  // lambda: weight of Phi(C). >= 0.
+  double bound_weight = 1.0;
+  // Keypoints nearer than this (mm) are treated as invalid (behind the camera). > 0.
+  double min_depth_mm = 50;
+
+  void Check() const;
+};
+
+class IkObjective {
+ public:
+  // The residual each component gets for a keypoint nearer than min_depth_mm.
+  static constexpr double kInvalidResidual = 1e4;
+
+  IkObjective(const HandModel& model, const CameraIntrinsics& camera, const IkObjectiveOptions& options = {});
+
+  const HandModel& model() const { return *model_; }
+  const CameraIntrinsics& camera() const { return camera_; }
+  const IkObjectiveOptions& options() const { return options_; }
+
+  // 3 residuals a target (the third 0 for 2D targets), weighted by sqrt(confidence), into residuals
+  // (3 * targets.size() values). joints is a reused buffer.
+  template <typename T>
+  void Residuals(const T* coefficients, const T& scale, const std::vector<IkTarget>& targets,
+                 std::vector<RigidTransform<T>>& joints, T* residuals) const;
+
+  // f(C) for 42 coefficients; joints is a reused buffer (no allocation once sized).
+  double Value(const PoseCoefficients& coefficients, double scale, const std::vector<IkTarget>& targets,
+               std::vector<RigidTransform<double>>& joints) const;
+  double Value(const PoseCoefficients& coefficients, double scale, const std::vector<IkTarget>& targets) const;
+
+ private:
+  const HandModel* model_;
+  CameraIntrinsics camera_;
+  IkObjectiveOptions options_;
+};
+
+template <typename T>
+void IkObjective::Residuals(const T* coefficients, const T& scale, const std::vector<IkTarget>& targets,
+                            std::vector<RigidTransform<T>>& joints, T* residuals) const {
+  using std::sqrt;
+  model_->rig().Pose(coefficients, scale, joints);
+  const std::vector<Keypoint>& keypoints = model_->keypoints();
+  for (std::size_t i = 0; i < targets.size(); ++i) {
+    const IkTarget& target = targets[i];
+    const Keypoint& keypoint = keypoints[static_cast<std::size_t>(target.keypoint)];
+    const Eigen::Matrix<T, 3, 1> p = joints[static_cast<std::size_t>(keypoint.joint)] * keypoint.local.cast<T>();
+    T* r = residuals + 3 * i;
+    if (!(p.z() > T(options_.min_depth_mm))) {
+      r[0] = r[1] = r[2] = T(kInvalidResidual);
+      continue;
+    }
+    const double weight = std::sqrt(target.confidence);
+    const T u = T(camera_.fx) * p.x() / p.z() + T(camera_.cx);
+    const T v = T(camera_.fy) * p.y() / p.z() + T(camera_.cy);
+    r[0] = T(weight) * (u - T(target.uvd.x()));
+    r[1] = T(weight) * (v - T(target.uvd.y()));
+    r[2] = target.has_depth ? T(weight * options_.depth_weight) * (p.z() - T(target.uvd.z())) : T(0);
+  }
+}
+
+}  // namespace handpose

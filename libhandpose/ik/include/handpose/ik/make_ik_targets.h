@@ -1,0 +1,66 @@
+// From the ConvNet's keypoint estimates to IK targets (paper section 6). The heat-map peak fit (the
+// convnet module) gives each keypoint a sub-pixel position in its heat map and a confidence; here that
+// position is mapped into the full (e.g. 640 x 480) image through the crop the heat maps were made
+// from, and the depth there is looked up robustly: the median of the valid readings in a small window
+// (5 x 5 by default) that lie inside the hand's depth band (reading within band_mm of the hand's
+// depth), so that a keypoint on the silhouette does not take the background's depth. A keypoint with
+// too few such readings becomes a 2D target (u, v only).
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "handpose/core/camera.h"
+#include "handpose/ik/ik_target.h"
+
+namespace handpose {
+
+// The crop of the image the heat maps cover: heat-map cell (i, j) (centres at integers) has its centre
+// at image pixel origin + (cell + 0.5) * pixels_per_cell - 0.5.
+struct HeatMapCrop {
+  // Image position (pixels) of the crop's top-left corner (the corner, not a pixel centre).
+  Eigen::Vector2d origin = Eigen::Vector2d::Zero();
+  // Image pixels per heat-map cell (e.g. 96 px crop / 18 cells scaled by the crop's zoom), > 0.
+  double pixels_per_cell = 1.0;
+
+  void Check() const;
+};
+
+// Image (u, v) of a heat-map position (u, v in cells).
+Eigen::Vector2d HeatMapToImage(const HeatMapCrop& crop, const Eigen::Vector2d& heat_map_uv);
+
+// A keypoint estimate in image pixels with its confidence.
+struct KeypointObservation {
+  Eigen::Vector2d uv = Eigen::Vector2d::Zero();
+  double confidence = 1.0;
+};
+
+struct DepthLookupOptions {
+  // Side of the square window around the rounded (u, v), odd, >= 1.
+  int window = 5;
+  // Readings further than this from the hand's depth (mm) are ignored; 0 or less: no band.
+  double band_mm = 150;
+  // Fewest valid readings in the window for a depth; fewer gives a 2D target. >= 1.
+  int min_readings = 3;
+
+  void Check() const;
+};
+
+// The median (mm) of the valid readings (non-zero, within the band around hand_depth_mm when that and
+// band_mm are > 0) in the window around uv of a CV_16UC1 depth image in the camera's raw units, or
+// nullopt when there are fewer than min_readings. Allocates nothing.
+std::optional<double> LookUpDepth(const cv::Mat& depth, const CameraIntrinsics& camera, const Eigen::Vector2d& uv,
+                                  double hand_depth_mm, const DepthLookupOptions& options = {});
+
+// One target per observation (keypoints[i] is the model keypoint of observations[i]): 3D where
+// LookUpDepth finds a depth, 2D otherwise (always 2D when depth is empty). targets is resized to the
+// observations' count and reused, so a caller that keeps it allocates nothing per frame. Throws Error on
+// mismatched sizes, a non-finite observation or a negative confidence.
+void MakeIkTargets(const std::vector<int>& keypoints, const std::vector<KeypointObservation>& observations,
+                   const cv::Mat& depth, const CameraIntrinsics& camera, double hand_depth_mm,
+                   const DepthLookupOptions& options, std::vector<IkTarget>& targets);
+
+}  // namespace handpose

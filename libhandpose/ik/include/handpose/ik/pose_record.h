@@ -1,0 +1,63 @@
+// poses.jsonl: the poses the IK (fit-keypoints) and the real-time pipeline (track) write, one JSON
+// object a line, one line a frame (docs/formats.md "poses.jsonl"):
+//   {"frame": 1, "coefficients": [42 numbers], "scale": 1.03,
+//    "keypoints": [{"name": "F1_KNU3_A", "uvd": [u, v, d], "xyz": [x, y, z], "confidence": 0.9}, ...],
+//    "objective": 12.5, "residual_px": 0.8, "residual_mm": 1.1, "timings_ms": {"swarm": 0.9, ...}}
+// keypoints are the 14 NYU evaluation joints in the label order (xyz in handpose's camera frame, y
+// down, mm; uvd in pixels and mm); residual_mm is null where the frame had no 3D target. A line is a
+// complete record or the file is bad: readers throw Error naming the file and line of a truncated
+// line, a missing field, a wrong count or a non-finite number. Writing is atomic.
+#pragma once
+
+#include <filesystem>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "handpose/core/joint_frames.h"
+#include "handpose/model/pose_coefficients.h"
+
+namespace handpose {
+
+struct PoseRecordKeypoint {
+  std::string name;
+  Eigen::Vector3d uvd = Eigen::Vector3d::Zero();
+  Eigen::Vector3d xyz = Eigen::Vector3d::Zero();
+  double confidence = 1.0;
+};
+
+struct PoseRecord {
+  // 1-based frame number of the input.
+  int frame = 1;
+  PoseCoefficients coefficients = PoseCoefficients::Zero();
+  double scale = 1.0;
+  std::vector<PoseRecordKeypoint> keypoints;
+  // The IK objective at the pose, the mean image distance (px) of the fitted keypoints to all their
+  // targets and the mean 3D distance (mm) to the 3D targets (NaN: none; null in the file).
+  double objective = 0;
+  double residual_px = 0;
+  double residual_mm = std::numeric_limits<double>::quiet_NaN();
+  // Stage timings, in order (e.g. "targets", "swarm", "lm", "total").
+  std::vector<std::pair<std::string, double>> timings_ms;
+};
+
+// Keypoints a record must hold (the 14 NYU evaluation joints).
+inline constexpr int kPoseRecordKeypointCount = 14;
+
+// One line of JSON (without the newline). Throws Error on a record with non-finite numbers or the
+// wrong keypoint count.
+std::string PoseRecordToJsonLine(const PoseRecord& record);
+// Parses one line; errors read "path: line N: what".
+PoseRecord ParsePoseRecordLine(const std::string& line, const std::filesystem::path& path, int line_number);
+
+// Whole files: every non-empty line a record, written atomically.
+void WritePoseRecords(const std::filesystem::path& path, const std::vector<PoseRecord>& records);
+std::vector<PoseRecord> ReadPoseRecords(const std::filesystem::path& path);
+
+// The records' keypoints as (u, v, d) frames for the evaluation (one 14 x 3 frame a record).
+JointFrames PoseRecordsUvd(const std::vector<PoseRecord>& records);
+
+}  // namespace handpose

@@ -1,0 +1,177 @@
+#include "handpose/ik/pose_record.h"
+
+#include <cmath>
+#include <sstream>
+#include <utility>
+
+#include <nlohmann/json.hpp>
+
+#include "handpose/core/error.h"
+#include "handpose/core/file_io.h"
+
+namespace handpose {
+namespace {
+
+class LineError {
+ public:
+  LineError(const std::filesystem::path& path, int line) : path_(path), line_(line) {}
+  [[noreturn]] void operator()(const std::string& what) const {
+    ThrowFileError(path_, "line " + std::to_string(line_) + ": " + what);
+  }
+
+ private:
+  const std::filesystem::path& path_;
+  int line_;
+};
+
+double Number(const nlohmann::ordered_json& json, const std::string& field, const LineError& fail) {
+  if (!json.is_number()) fail("'" + field + "' must be a number");
+  const double value = json.get<double>();
+  if (!std::isfinite(value)) fail("'" + field + "' is not finite");
+  return value;
+}
+
+const nlohmann::ordered_json& Field(const nlohmann::ordered_json& object, const std::string& field, const LineError& fail) {
+  const auto it = object.find(field);
+  if (it == object.end()) fail("missing field '" + field + "'");
+  return *it;
+}
+
+template <typename Vector>
+void NumberArray(const nlohmann::ordered_json& json, const std::string& field, Vector& out, const LineError& fail) {
+  if (!json.is_array() || json.size() != static_cast<std::size_t>(out.size())) {
+    fail("'" + field + "' must be an array of " + std::to_string(out.size()) + " numbers");
+  }
+  for (Eigen::Index i = 0; i < out.size(); ++i) out[i] = Number(json[static_cast<std::size_t>(i)], field, fail);
+}
+
+nlohmann::ordered_json Array(const Eigen::Ref<const Eigen::VectorXd>& values) {
+  nlohmann::ordered_json array = nlohmann::ordered_json::array();
+  for (Eigen::Index i = 0; i < values.size(); ++i) array.push_back(values[i]);
+  return array;
+}
+
+void CheckFinite(double value, const std::string& what) {
+  CheckInput(std::isfinite(value), "PoseRecord", what + " is not finite");
+}
+
+}  // namespace
+
+std::string PoseRecordToJsonLine(const PoseRecord& record) {
+  CheckInput(static_cast<int>(record.keypoints.size()) == kPoseRecordKeypointCount, "PoseRecord",
+             "frame " + std::to_string(record.frame) + " holds " + std::to_string(record.keypoints.size()) +
+                 " keypoints, expected 14");
+  const std::string frame = "frame " + std::to_string(record.frame);
+  CheckPoseCoefficients(record.coefficients, "PoseRecord " + frame);
+  CheckFinite(record.scale, frame + " scale");
+  CheckFinite(record.objective, frame + " objective");
+  CheckFinite(record.residual_px, frame + " residual_px");
+  nlohmann::ordered_json keypoints = nlohmann::ordered_json::array();
+  for (const PoseRecordKeypoint& keypoint : record.keypoints) {
+    CheckInput(keypoint.uvd.allFinite() && keypoint.xyz.allFinite() && std::isfinite(keypoint.confidence),
+               "PoseRecord", frame + " keypoint " + keypoint.name + " is not finite");
+    keypoints.push_back({{"name", keypoint.name}, {"uvd", Array(keypoint.uvd)}, {"xyz", Array(keypoint.xyz)},
+                         {"confidence", keypoint.confidence}});
+  }
+  nlohmann::ordered_json timings = nlohmann::ordered_json::object();
+  for (const auto& [stage, ms] : record.timings_ms) timings[stage] = ms;
+  nlohmann::ordered_json json = {{"frame", record.frame},
+                         {"coefficients", Array(record.coefficients)},
+                         {"scale", record.scale},
+                         {"keypoints", keypoints},
+                         {"objective", record.objective},
+                         {"residual_px", record.residual_px},
+                         {"residual_mm", nullptr},
+                         {"timings_ms", timings}};
+  if (std::isfinite(record.residual_mm)) json["residual_mm"] = record.residual_mm;
+  return json.dump();
+}
+
+PoseRecord ParsePoseRecordLine(const std::string& line, const std::filesystem::path& path, int line_number) {
+  const LineError fail(path, line_number);
+  nlohmann::ordered_json json;
+  try {
+    json = nlohmann::ordered_json::parse(line);
+  } catch (const nlohmann::ordered_json::parse_error&) {
+    fail("not a complete JSON object (truncated?)");
+  }
+  if (!json.is_object()) fail("not a JSON object");
+  PoseRecord record;
+  const nlohmann::ordered_json& frame = Field(json, "frame", fail);
+  if (!frame.is_number_integer() || frame.get<long long>() < 1) fail("'frame' must be a positive integer");
+  record.frame = frame.get<int>();
+  NumberArray(Field(json, "coefficients", fail), "coefficients", record.coefficients, fail);
+  record.scale = Number(Field(json, "scale", fail), "scale", fail);
+  if (record.scale <= 0) fail("'scale' must be positive");
+  const nlohmann::ordered_json& keypoints = Field(json, "keypoints", fail);
+  if (!keypoints.is_array() || keypoints.size() != static_cast<std::size_t>(kPoseRecordKeypointCount)) {
+    fail("'keypoints' must hold 14 keypoints");
+  }
+  for (const nlohmann::ordered_json& entry : keypoints) {
+    if (!entry.is_object()) fail("a keypoint must be an object");
+    PoseRecordKeypoint keypoint;
+    const nlohmann::ordered_json& name = Field(entry, "name", fail);
+    if (!name.is_string()) fail("a keypoint's 'name' must be a string");
+    keypoint.name = name.get<std::string>();
+    NumberArray(Field(entry, "uvd", fail), "uvd", keypoint.uvd, fail);
+    NumberArray(Field(entry, "xyz", fail), "xyz", keypoint.xyz, fail);
+    keypoint.confidence = Number(Field(entry, "confidence", fail), "confidence", fail);
+    record.keypoints.push_back(keypoint);
+  }
+  record.objective = Number(Field(json, "objective", fail), "objective", fail);
+  record.residual_px = Number(Field(json, "residual_px", fail), "residual_px", fail);
+  const nlohmann::ordered_json& residual_mm = Field(json, "residual_mm", fail);
+  if (!residual_mm.is_null()) record.residual_mm = Number(residual_mm, "residual_mm", fail);
+  const nlohmann::ordered_json& timings = Field(json, "timings_ms", fail);
+  if (!timings.is_object()) fail("'timings_ms' must be an object");
+  for (const auto& [stage, ms] : timings.items()) record.timings_ms.emplace_back(stage, Number(ms, "timings_ms." + stage, fail));
+  return record;
+}
+
+void WritePoseRecords(const std::filesystem::path& path, const std::vector<PoseRecord>& records) {
+  std::string text;
+  for (const PoseRecord& record : records) {
+    try {
+      text += PoseRecordToJsonLine(record);
+    } catch (const Error& e) {
+      ThrowFileError(path, e.what());
+    }
+    text += '\n';
+  }
+  WriteFileAtomically(path, text);
+}
+
+std::vector<PoseRecord> ReadPoseRecords(const std::filesystem::path& path) {
+  const std::string text = ReadFileText(path);
+  std::vector<PoseRecord> records;
+  std::istringstream stream(text);
+  std::string line;
+  int number = 0;
+  while (std::getline(stream, line)) {
+    ++number;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    PoseRecord record = ParsePoseRecordLine(line, path, number);
+    if (!records.empty() && record.frame <= records.back().frame) {
+      ThrowFileError(path, "line " + std::to_string(number) + ": frame " + std::to_string(record.frame) +
+                               " does not follow frame " + std::to_string(records.back().frame));
+    }
+    records.push_back(std::move(record));
+  }
+  if (records.empty()) ThrowFileError(path, "holds no pose records");
+  return records;
+}
+
+JointFrames PoseRecordsUvd(const std::vector<PoseRecord>& records) {
+  JointFrames frames;
+  frames.reserve(records.size());
+  for (const PoseRecord& record : records) {
+    JointFrame frame(static_cast<Eigen::Index>(record.keypoints.size()), 3);
+    for (std::size_t k = 0; k < record.keypoints.size(); ++k) {
+      frame.row(static_cast<Eigen::Index>(k)) = record.keypoints[k].uvd.transpose();
+    }
+    frames.push_back(frame);
+  }
+  return frames;
+}
+
+}  // namespace handpose

@@ -1,0 +1,163 @@
+#include "handpose/ik/ik_solver.h"
+
+#include <gtest/gtest.h>
+
+#include "handpose/core/camera_presets.h"
+#include "handpose/core/error.h"
+#include "handpose/ik/initial_ik_pose.h"
+#include "handpose/ik/make_pose_record.h"
+#include "handpose/ik/solve_ik_sequence.h"
+#include "handpose/model/reduced_pose.h"
+#include "testing/libhand_model.h"
+
+namespace handpose {
+namespace {
+
+// A pose inside the 23-DOF reduction: moved, turned, fingers and thumb bent.
+PoseCoefficients KnownPose(double phase = 0) {
+  ReducedPose reduced = ReducedPose::Zero();
+  reduced.head<3>() << 15 + 10 * phase, -20, 640 + 20 * phase;
+  reduced.segment<3>(3) << 0.25, -0.3 + 0.2 * phase, 0.1;
+  reduced[7] = -0.3;   // THUMB_PHI
+  reduced[9] = -0.4;   // THUMB_K1_PHI
+  reduced[12] = -0.5 - 0.3 * phase;  // F0 PHI
+  reduced[13] = -0.6;  // F0 CURL
+  reduced[16] = -0.2;  // F1 CURL
+  reduced[18] = -0.7 + 0.2 * phase;  // F2 PHI
+  reduced[20] = 0.1;   // F3 THETA
+  return ExpandReducedPose(reduced);
+}
+
+// The 14 NYU keypoints of a pose as targets; 3D where has_depth says so.
+std::vector<IkTarget> TargetsOf(const IkObjective& objective, const PoseCoefficients& pose, double scale,
+                                bool palm_depth_only) {
+  const std::vector<Eigen::Vector3d> positions = objective.model().KeypointPositions(pose, scale);
+  std::vector<IkTarget> targets;
+  for (int k : NyuEvaluationKeypoints(objective.model())) {
+    IkTarget target;
+    target.keypoint = k;
+    target.uvd = XyzToUvd(objective.camera(), positions[static_cast<std::size_t>(k)]);
+    target.has_depth = !palm_depth_only || objective.model().keypoints()[static_cast<std::size_t>(k)].group == "PALM";
+    if (!target.has_depth) target.uvd.z() = 0;
+    targets.push_back(target);
+  }
+  return targets;
+}
+
+double MeanKeypointError(const HandModel& model, const PoseCoefficients& a, const PoseCoefficients& b, double scale) {
+  const auto pa = model.KeypointPositions(a, scale);
+  const auto pb = model.KeypointPositions(b, scale);
+  double sum = 0;
+  for (int k : NyuEvaluationKeypoints(model)) sum += (pa[static_cast<std::size_t>(k)] - pb[static_cast<std::size_t>(k)]).norm();
+  return sum / 14;
+}
+
+PoseCoefficients Perturbed(const PoseCoefficients& pose) {
+  PoseCoefficients start = pose;
+  start.head<3>() += Eigen::Vector3d(8, -6, 10);
+  start.segment<3>(3) += Eigen::Vector3d(0.1, 0.08, -0.05);
+  for (int i = coeff::kWristTheta; i < kPoseCoefficientCount; ++i) start[i] *= 0.7;
+  return start;
+}
+
+class IkSolverTest : public ::testing::TestWithParam<IkMethod> {};
+
+TEST_P(IkSolverTest, RecoversAKnownPoseFromItsOwnKeypoints) {
+  const HandModel& model = testing::DefaultHandModel();
+  const IkObjective objective(model, NyuCameraIntrinsics());
+  const PoseCoefficients truth = KnownPose();
+  const std::vector<IkTarget> targets = TargetsOf(objective, truth, 1.0, false);
+  IkSolverOptions options;
+  options.method = GetParam();
+  IkSolver solver(objective, options);
+  const PoseCoefficients start = Perturbed(truth);
+  const double start_error = MeanKeypointError(model, start, truth, 1.0);
+  const IkResult result = solver.Solve(targets, start, 1.0, 0);
+  const double error = MeanKeypointError(model, result.coefficients, truth, 1.0);
+  EXPECT_GT(start_error, 10);
+  EXPECT_LT(error, GetParam() == IkMethod::kSwarm ? 5.0 : 0.5) << ToString(GetParam());
+  EXPECT_LT(result.value, objective.Value(start, 1.0, targets));
+}
+
+INSTANTIATE_TEST_SUITE_P(Methods, IkSolverTest,
+                         ::testing::Values(IkMethod::kSwarm, IkMethod::kLevenbergMarquardt,
+                                           IkMethod::kSwarmThenLevenbergMarquardt, IkMethod::kBetterOfBoth));
+
+TEST(IkSolver, TwoDimensionalTargetsWithPalmDepthFitTheImage) {
+  const HandModel& model = testing::DefaultHandModel();
+  const IkObjective objective(model, NyuCameraIntrinsics());
+  const PoseCoefficients truth = KnownPose();
+  const std::vector<IkTarget> targets = TargetsOf(objective, truth, 1.0, true);
+  int three_d = 0;
+  for (const IkTarget& target : targets) three_d += target.has_depth ? 1 : 0;
+  ASSERT_EQ(three_d, 3);  // PALM_1..3 of the 14
+  IkSolver solver(objective, {});
+  const IkResult result = solver.Solve(targets, Perturbed(truth), 1.0, 0);
+  const PoseRecord record = MakePoseRecord(objective, 1, result, targets);
+  EXPECT_LT(record.residual_px, 0.3);
+  EXPECT_LT(record.residual_mm, 1.0);  // the palm's depth
+  EXPECT_LT((result.coefficients.head<3>() - truth.head<3>()).norm(), 3.0);
+}
+
+TEST(IkSolver, SameSeedSameResultForAnyThreadCount) {
+  const HandModel& model = testing::DefaultHandModel();
+  const IkObjective objective(model, NyuCameraIntrinsics());
+  const std::vector<IkTarget> targets = TargetsOf(objective, KnownPose(), 1.0, false);
+  std::vector<IkResult> results;
+  for (int threads : {1, 2, 4}) {
+    IkSolverOptions options;
+    options.method = IkMethod::kSwarm;
+    options.parallel.num_threads = threads;
+    options.seed = 11;
+    IkSolver solver(objective, options);
+    results.push_back(solver.Solve(targets, Perturbed(KnownPose()), 1.0, 5));
+  }
+  EXPECT_EQ(results[0].coefficients, results[1].coefficients);
+  EXPECT_EQ(results[0].coefficients, results[2].coefficients);
+  // Another seed or another frame gives another swarm.
+  IkSolverOptions options;
+  options.method = IkMethod::kSwarm;
+  options.seed = 12;
+  IkSolver other(objective, options);
+  EXPECT_NE(other.Solve(targets, Perturbed(KnownPose()), 1.0, 5).coefficients, results[0].coefficients);
+}
+
+TEST(IkSolver, BadInputIsAnError) {
+  const HandModel& model = testing::DefaultHandModel();
+  const IkObjective objective(model, NyuCameraIntrinsics());
+  IkSolver solver(objective, {});
+  EXPECT_THROW(solver.Solve({}, KnownPose(), 1.0, 0), Error);
+  PoseCoefficients nan = KnownPose();
+  nan[3] = NAN;
+  EXPECT_THROW(solver.Solve(TargetsOf(objective, KnownPose(), 1.0, false), nan, 1.0, 0), Error);
+  IkSolverOptions bad;
+  bad.generations = 0;
+  EXPECT_THROW(IkSolver(objective, bad), Error);
+  EXPECT_THROW(ParseIkMethod("newton"), Error);
+}
+
+TEST(SolveIkSequence, EstimatesTheUserScaleAndTracks) {
+  const HandModel& model = testing::DefaultHandModel();
+  const IkObjective objective(model, NyuCameraIntrinsics());
+  const double scale = 1.08;
+  std::vector<std::vector<IkTarget>> frames;
+  std::vector<PoseCoefficients> truth;
+  for (int f = 0; f < 12; ++f) {
+    truth.push_back(KnownPose(f / 11.0));
+    frames.push_back(TargetsOf(objective, truth.back(), scale, false));
+  }
+  IkSequenceOptions options;
+  options.scale_frames = 6;
+  EXPECT_NEAR(EstimateIkScale(objective, frames, options), scale, 0.01);
+  const IkSequenceResult result = SolveIkSequence(objective, frames, options);
+  EXPECT_NEAR(result.scale, scale, 0.01);
+  ASSERT_EQ(result.frames.size(), frames.size());
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    EXPECT_LT(MeanKeypointError(model, result.frames[f].coefficients, truth[f], scale), 1.0) << "frame " << f + 1;
+  }
+  frames[3].resize(2);
+  EXPECT_THROW(SolveIkSequence(objective, frames, options), Error);
+}
+
+}  // namespace
+}  // namespace handpose

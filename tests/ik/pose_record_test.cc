@@ -1,0 +1,127 @@
+#include "handpose/ik/pose_record.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "handpose/core/error.h"
+#include "handpose/core/file_io.h"
+#include "testing/temp_dir.h"
+
+namespace handpose {
+namespace {
+
+PoseRecord Record(int frame) {
+  PoseRecord record;
+  record.frame = frame;
+  for (int i = 0; i < kPoseCoefficientCount; ++i) record.coefficients[i] = 0.01 * i - 0.2 + frame;
+  record.scale = 1.0312;
+  for (int k = 0; k < kPoseRecordKeypointCount; ++k) {
+    PoseRecordKeypoint keypoint;
+    keypoint.name = "K" + std::to_string(k);
+    keypoint.uvd = {300.125 + k, 200.5 - k, 650.25};
+    keypoint.xyz = {-10.5 + k, 20.25, 650.25};
+    keypoint.confidence = 0.1 * k;
+    record.keypoints.push_back(keypoint);
+  }
+  record.objective = 3.25;
+  record.residual_px = 0.75;
+  record.residual_mm = frame == 2 ? std::numeric_limits<double>::quiet_NaN() : 1.5;
+  record.timings_ms = {{"targets", 0.01}, {"swarm", 0.9}, {"lm", 0.4}};
+  return record;
+}
+
+// The error of reading text as poses.jsonl; the test fails when reading succeeds.
+std::string ReadError(const testing::TempDir& dir, const std::string& text) {
+  testing::WriteBytes(dir / "poses.jsonl", text);
+  try {
+    ReadPoseRecords(dir / "poses.jsonl");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no error for: " << text.substr(0, 80);
+  return "";
+}
+
+TEST(PoseRecord, RoundTrip) {
+  testing::TempDir dir;
+  const std::vector<PoseRecord> records = {Record(1), Record(2), Record(5)};
+  WritePoseRecords(dir / "poses.jsonl", records);
+  const std::string text = ReadFileText(dir / "poses.jsonl");
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 3);
+  const std::vector<PoseRecord> read = ReadPoseRecords(dir / "poses.jsonl");
+  ASSERT_EQ(read.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(read[i].frame, records[i].frame);
+    EXPECT_EQ(read[i].coefficients, records[i].coefficients);
+    EXPECT_EQ(read[i].scale, records[i].scale);
+    EXPECT_EQ(read[i].objective, records[i].objective);
+    EXPECT_EQ(read[i].timings_ms, records[i].timings_ms);
+    ASSERT_EQ(read[i].keypoints.size(), 14u);
+    EXPECT_EQ(read[i].keypoints[13].name, "K13");
+    EXPECT_EQ(read[i].keypoints[13].uvd, records[i].keypoints[13].uvd);
+    EXPECT_EQ(read[i].keypoints[13].xyz, records[i].keypoints[13].xyz);
+    EXPECT_DOUBLE_EQ(read[i].keypoints[13].confidence, 1.3);
+  }
+  EXPECT_TRUE(std::isnan(read[1].residual_mm));
+  EXPECT_EQ(read[0].residual_mm, 1.5);
+  const JointFrames uvd = PoseRecordsUvd(read);
+  ASSERT_EQ(uvd.size(), 3u);
+  EXPECT_EQ(uvd[0].rows(), 14);
+  EXPECT_DOUBLE_EQ(uvd[0](2, 0), 302.125);
+}
+
+TEST(PoseRecord, BadFilesGiveOneLineErrorsNamingFileAndLine) {
+  testing::TempDir dir;
+  const std::string good = PoseRecordToJsonLine(Record(1)) + "\n";
+  const std::string second = PoseRecordToJsonLine(Record(2));
+  struct Case {
+    std::string text;
+    std::string expected;
+  };
+  std::string nan_line = second;
+  nan_line.replace(nan_line.find("\"scale\":1.0312"), 14, "\"scale\":NaN");
+  std::string short_coefficients = second;
+  short_coefficients.replace(short_coefficients.find("[1.8,"), 5, "[");
+  std::string missing = second;
+  missing.replace(missing.find("\"objective\""), 11, "\"objectiv\"");
+  std::string thirteen = PoseRecordToJsonLine(Record(2));
+  const std::size_t last = thirteen.rfind(",{\"name\"");
+  thirteen.erase(last, thirteen.find('}', last) - last + 1);
+  const std::vector<Case> cases = {
+      {good + second.substr(0, second.size() / 2) + "\n", "line 2: not a complete JSON object"},
+      {good + nan_line + "\n", "line 2: not a complete JSON object"},
+      {good + short_coefficients + "\n", "line 2: 'coefficients' must be an array of 42 numbers"},
+      {good + missing + "\n", "line 2: missing field 'objective'"},
+      {good + thirteen + "\n", "line 2: 'keypoints' must hold 14 keypoints"},
+      {good + good, "line 2: frame 1 does not follow frame 1"},
+      {"\n", "holds no pose records"},
+  };
+  for (const Case& c : cases) {
+    const std::string message = ReadError(dir, c.text);
+    EXPECT_NE(message.find("poses.jsonl: "), std::string::npos) << message;
+    EXPECT_NE(message.find(c.expected), std::string::npos) << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  }
+  try {
+    ReadPoseRecords(dir / "missing.jsonl");
+    ADD_FAILURE() << "no error for a missing file";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("missing.jsonl: no such file"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PoseRecord, WritingNonFiniteValuesIsAnError) {
+  testing::TempDir dir;
+  PoseRecord record = Record(1);
+  record.keypoints[3].xyz.x() = NAN;
+  EXPECT_THROW(WritePoseRecords(dir / "poses.jsonl", {record}), Error);
+  EXPECT_FALSE(std::filesystem::exists(dir / "poses.jsonl"));
+  record = Record(1);
+  record.keypoints.pop_back();
+  EXPECT_THROW(PoseRecordToJsonLine(record), Error);
+}
+
+}  // namespace
+}  // namespace handpose

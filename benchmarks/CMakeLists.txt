@@ -20,3 +20,10 @@ target_link_libraries(optim_comparison PRIVATE handpose::optim)
 target_include_directories(optim_comparison PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 handpose_set_warnings(optim_comparison)
 handpose_add_benchmark(convnet_benchmark convnet_benchmark.cc)
+handpose_add_benchmark(ik_benchmark ik_benchmark.cc)
+
+# A plain program: jitter against lag of the IK's Kalman filter on a synthetic track (docs/results.md
+# "Inverse kinematics").
+add_executable(ik_filter_comparison ik_filter_comparison.cc)
+target_link_libraries(ik_filter_comparison PRIVATE handpose::ik)
+handpose_set_warnings(ik_filter_comparison)

@@ -69,6 +69,8 @@ int main(int argc, char** argv) {
   app.add_flag("--filter", filter, "Smooth the coefficients with a constant-velocity Kalman filter");
   app.add_option("--generations", options.solver.generations, "PrPSO generations")->capture_default_str();
   app.add_option("--swarm-size", options.solver.swarm_size, "PrPSO particles")->capture_default_str();
+  app.add_option("--lm-iterations", options.solver.lm.max_iterations, "Levenberg-Marquardt iteration budget")
+      ->capture_default_str();
   app.add_option("--scale-frames", options.scale_frames, "Frames the per-user scale is estimated on")
       ->capture_default_str();
   app.add_option("--seed", options.solver.seed, "Seed of the swarm")->capture_default_str();

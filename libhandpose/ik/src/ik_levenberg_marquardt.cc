@@ -69,7 +69,14 @@ IkLevenbergMarquardtResult MinimizeIkLevenbergMarquardt(const IkObjective& objec
   ceres::Problem problem(problem_options);
   auto* functor = new IkResidualFunctor{&objective, &targets, options.reduced ? &fixed : nullptr};
   ceres::CostFunction* cost = nullptr;
-  if (options.reduced) {
+  if (options.numeric_derivatives && options.reduced) {
+    cost = new ceres::NumericDiffCostFunction<IkResidualFunctor, ceres::CENTRAL, ceres::DYNAMIC, kReducedPoseCount, 1>(
+        functor, ceres::TAKE_OWNERSHIP, residual_count);
+  } else if (options.numeric_derivatives) {
+    cost = new ceres::NumericDiffCostFunction<IkResidualFunctor, ceres::CENTRAL, ceres::DYNAMIC,
+                                              kPoseCoefficientCount, 1>(functor, ceres::TAKE_OWNERSHIP,
+                                                                        residual_count);
+  } else if (options.reduced) {
     cost = new ceres::AutoDiffCostFunction<IkResidualFunctor, ceres::DYNAMIC, kReducedPoseCount, 1>(functor,
                                                                                                     residual_count);
   } else {

@@ -21,6 +21,10 @@ struct IkLevenbergMarquardtOptions {
   double max_scale = 1.5;
   // Iteration budget (>= 1) and Ceres' relative function tolerance (> 0).
   int max_iterations = 30;
+  // Jacobians by central differences of the double residuals (about 2 x 24 evaluations of the rig)
+  // instead of automatic differentiation (one evaluation with 24- or 43-wide Jets, several times
+  // slower here; docs/results.md "Inverse kinematics").
+  bool numeric_derivatives = true;
   double function_tolerance = 1e-8;
 
   void Check() const;

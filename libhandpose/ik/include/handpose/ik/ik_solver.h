@@ -13,7 +13,8 @@
 //
 // Determinism: the swarm of frame f is seeded with (seed, f), the objective of each particle writes its
 // own value from its own buffers, and LM runs on one thread, so a seed gives the same poses for any
-// thread count. Solve allocates only inside the optimisers (their buffers) and Ceres.
+// thread count. Scoring a particle allocates nothing (buffers are made at construction); a frame
+// allocates a few small vectors (search box, swarm options) and whatever the optimisers and Ceres do.
 #pragma once
 
 #include <cstdint>

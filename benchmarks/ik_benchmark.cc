@@ -57,7 +57,8 @@ std::vector<std::vector<IkTarget>> Targets(const Data& data, bool two_d) {
   return frames;
 }
 
-void RunIk(benchmark::State& state, IkMethod method, bool two_d) {
+// fast: the configuration tuned for tracking speed (16 particles, 20 generations, dense LM, 8 iterations).
+void RunIk(benchmark::State& state, IkMethod method, bool two_d, bool fast = false) {
   const Data* data = LoadData();
   if (data == nullptr) {
     state.SkipWithError("../shared/data (LibHand model, NYU labels) is absent");
@@ -69,6 +70,12 @@ void RunIk(benchmark::State& state, IkMethod method, bool two_d) {
   options.method = method;
   options.reduced = state.range(0) == 23;
   options.parallel.num_threads = static_cast<int>(state.range(1));
+  if (fast) {
+    options.swarm_size = 16;
+    options.generations = 20;
+    options.lm.backend = IkLevenbergMarquardtBackend::kDense;
+    options.lm.max_iterations = 8;
+  }
   IkSequenceOptions sequence;
   sequence.solver = options;
   const double scale = EstimateIkScale(objective, frames, sequence);
@@ -91,6 +98,9 @@ void RunIk(benchmark::State& state, IkMethod method, bool two_d) {
 void BM_IkSwarm(benchmark::State& state) { RunIk(state, IkMethod::kSwarm, false); }
 void BM_IkLm(benchmark::State& state) { RunIk(state, IkMethod::kLevenbergMarquardt, false); }
 void BM_IkSwarmThenLm(benchmark::State& state) { RunIk(state, IkMethod::kSwarmThenLevenbergMarquardt, false); }
+void BM_IkSwarmThenDenseLmFast(benchmark::State& state) {
+  RunIk(state, IkMethod::kSwarmThenLevenbergMarquardt, false, true);
+}
 void BM_IkSwarmThenLm2d(benchmark::State& state) { RunIk(state, IkMethod::kSwarmThenLevenbergMarquardt, true); }
 
 // The peer: model/fit_keypoints.h (Ceres LM on 3D keypoints, its default budget), from the previous frame.
@@ -124,6 +134,7 @@ BENCHMARK(BM_LmPeer)->Args({23, 1})->Args({42, 1})->Unit(benchmark::kMillisecond
 BENCHMARK(BM_IkLm)->Args({23, 1})->Args({42, 1})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_IkSwarm)->Args({23, 1})->Args({23, 2})->Args({42, 2})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_IkSwarmThenLm)->Args({23, 1})->Args({23, 2})->Args({42, 2})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_IkSwarmThenDenseLmFast)->Args({23, 1})->Args({23, 2})->Args({42, 2})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_IkSwarmThenLm2d)->Args({23, 2})->Unit(benchmark::kMillisecond);
 
 }  // namespace

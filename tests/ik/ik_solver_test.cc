@@ -83,6 +83,23 @@ INSTANTIATE_TEST_SUITE_P(Methods, IkSolverTest,
                          ::testing::Values(IkMethod::kSwarm, IkMethod::kLevenbergMarquardt,
                                            IkMethod::kSwarmThenLevenbergMarquardt, IkMethod::kBetterOfBoth));
 
+TEST(IkSolver, DenseLevenbergMarquardtRecoversAKnownPose) {
+  const HandModel& model = testing::DefaultHandModel();
+  const IkObjective objective(model, NyuCameraIntrinsics());
+  const PoseCoefficients truth = KnownPose();
+  const std::vector<IkTarget> targets = TargetsOf(objective, truth, 1.0, false);
+  for (bool reduced : {true, false}) {
+    IkSolverOptions options;
+    options.method = IkMethod::kLevenbergMarquardt;
+    options.reduced = reduced;
+    options.lm.backend = IkLevenbergMarquardtBackend::kDense;
+    IkSolver solver(objective, options);
+    const IkResult result = solver.Solve(targets, Perturbed(truth), 1.0, 0);
+    EXPECT_LT(MeanKeypointError(model, result.coefficients, truth, 1.0), 0.5) << (reduced ? 23 : 42) << " DOF";
+    EXPECT_GT(result.lm_iterations, 1);
+  }
+}
+
 TEST(IkSolver, TwoDimensionalTargetsWithPalmDepthFitTheImage) {
   const HandModel& model = testing::DefaultHandModel();
   const IkObjective objective(model, NyuCameraIntrinsics());

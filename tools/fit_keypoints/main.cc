@@ -71,6 +71,9 @@ int main(int argc, char** argv) {
   app.add_option("--swarm-size", options.solver.swarm_size, "PrPSO particles")->capture_default_str();
   app.add_option("--lm-iterations", options.solver.lm.max_iterations, "Levenberg-Marquardt iteration budget")
       ->capture_default_str();
+  std::string lm_backend = "ceres";
+  app.add_option("--lm-backend", lm_backend, "Levenberg-Marquardt: ceres or dense (a small LM without Ceres' set-up)")
+      ->check(CLI::IsMember({"ceres", "dense"}))->capture_default_str();
   app.add_option("--scale-frames", options.scale_frames, "Frames the per-user scale is estimated on")
       ->capture_default_str();
   app.add_option("--seed", options.solver.seed, "Seed of the swarm")->capture_default_str();
@@ -117,6 +120,8 @@ int main(int argc, char** argv) {
         static_cast<double>(std::max<std::size_t>(1, frames.size()));
 
     options.solver.reduced = dof == 23;
+    options.solver.lm.backend = lm_backend == "dense" ? handpose::IkLevenbergMarquardtBackend::kDense
+                                                      : handpose::IkLevenbergMarquardtBackend::kCeres;
     options.solver.method = handpose::ParseIkMethod(method);
     options.solver.parallel.num_threads = threads;
     options.temporal_start = !independent;

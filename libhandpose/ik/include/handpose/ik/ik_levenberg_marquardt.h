@@ -11,7 +11,16 @@
 
 namespace handpose {
 
+enum class IkLevenbergMarquardtBackend {
+  // Ceres' Levenberg-Marquardt (trust region, bounds), a problem built per call.
+  kCeres,
+  // A small dense LM here (Nielsen's damping update, steps projected into the bounds, central
+  // differences), without Ceres' per-call set-up; not for fit_scale (which uses Ceres).
+  kDense,
+};
+
 struct IkLevenbergMarquardtOptions {
+  IkLevenbergMarquardtBackend backend = IkLevenbergMarquardtBackend::kCeres;
   // Optimise the 23-DOF reduction (reduced_pose.h; removed coefficients keep the start's values)
   // instead of all 42 coefficients.
   bool reduced = true;

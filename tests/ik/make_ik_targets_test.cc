@@ -73,16 +73,5 @@ TEST(MakeIkTargets, SwitchesBetweenThreeAndTwoDimensionalTargets) {
   EXPECT_THROW(MakeIkTargets({1}, {{{NAN, 1}, 1}}, depth, NyuCameraIntrinsics(), 700, {}, targets), Error);
 }
 
-TEST(HeatMapToImage, CellCentresMapIntoTheCrop) {
-  HeatMapCrop crop;
-  crop.origin = {200, 100};
-  crop.pixels_per_cell = 8;
-  const Eigen::Vector2d first = HeatMapToImage(crop, {0, 0});
-  EXPECT_DOUBLE_EQ(first.x(), 203.5);  // centre of the first 8-pixel cell
-  EXPECT_DOUBLE_EQ(first.y(), 103.5);
-  const Eigen::Vector2d last = HeatMapToImage(crop, {17, 17});
-  EXPECT_DOUBLE_EQ(last.x(), 200 + 17 * 8 + 3.5);
-}
-
 }  // namespace
 }  // namespace handpose

@@ -15,15 +15,6 @@ constexpr int kMaxWindow = 15;
 
 }  // namespace
 
-void HeatMapCrop::Check() const {
-  CheckInput(origin.allFinite(), "HeatMapCrop", "origin must be finite");
-  CheckInput(std::isfinite(pixels_per_cell) && pixels_per_cell > 0, "HeatMapCrop", "pixels_per_cell must be > 0");
-}
-
-Eigen::Vector2d HeatMapToImage(const HeatMapCrop& crop, const Eigen::Vector2d& heat_map_uv) {
-  return crop.origin + (heat_map_uv.array() + 0.5).matrix() * crop.pixels_per_cell - Eigen::Vector2d::Constant(0.5);
-}
-
 void DepthLookupOptions::Check() const {
   CheckInput(window >= 1 && window % 2 == 1 && window <= kMaxWindow, "DepthLookupOptions",
              "window must be odd and in [1, " + std::to_string(kMaxWindow) + "]");

@@ -1,7 +1,7 @@
 // From the ConvNet's keypoint estimates to IK targets (paper section 6). The heat-map peak fit (the
 // convnet module) gives each keypoint a sub-pixel position in its heat map and a confidence; here that
 // position is mapped into the full (e.g. 640 x 480) image through the crop the heat maps were made
-// from, and the depth there is looked up robustly: the median of the valid readings in a small window
+// from (HandCrop::GridToImage, convnet/hand_crop.h), and the depth there is looked up robustly: the median of the valid readings in a small window
 // (5 x 5 by default) that lie inside the hand's depth band (reading within band_mm of the hand's
 // depth), so that a keypoint on the silhouette does not take the background's depth. A keypoint with
 // too few such readings becomes a 2D target (u, v only).
@@ -17,20 +17,6 @@
 #include "handpose/ik/ik_target.h"
 
 namespace handpose {
-
-// The crop of the image the heat maps cover: heat-map cell (i, j) (centres at integers) has its centre
-// at image pixel origin + (cell + 0.5) * pixels_per_cell - 0.5.
-struct HeatMapCrop {
-  // Image position (pixels) of the crop's top-left corner (the corner, not a pixel centre).
-  Eigen::Vector2d origin = Eigen::Vector2d::Zero();
-  // Image pixels per heat-map cell (e.g. 96 px crop / 18 cells scaled by the crop's zoom), > 0.
-  double pixels_per_cell = 1.0;
-
-  void Check() const;
-};
-
-// Image (u, v) of a heat-map position (u, v in cells).
-Eigen::Vector2d HeatMapToImage(const HeatMapCrop& crop, const Eigen::Vector2d& heat_map_uv);
 
 // A keypoint estimate in image pixels with its confidence.
 struct KeypointObservation {

@@ -20,3 +20,9 @@ target_link_libraries(optim_comparison PRIVATE handpose::optim)
 target_include_directories(optim_comparison PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 handpose_set_warnings(optim_comparison)
 handpose_add_benchmark(convnet_benchmark convnet_benchmark.cc)
+
+# A plain program for scripts/convnet_pytorch_peer.py: our outputs and gradients on a fixed batch
+# (parity with PyTorch), and our timings of the same network.
+add_executable(convnet_parity_dump convnet_parity_dump.cc)
+target_link_libraries(convnet_parity_dump PRIVATE handpose::convnet nlohmann_json::nlohmann_json)
+handpose_set_warnings(convnet_parity_dump)

@@ -5,7 +5,7 @@ target_link_libraries(handpose_tool_common PUBLIC handpose::core CLI11::CLI11)
 handpose_set_warnings(handpose_tool_common)
 handpose_add_sanitizers(handpose_tool_common)
 
-handpose_add_tool(NAME evaluate SOURCES evaluate/main.cc DEPS handpose::eval handpose::fit handpose_tool_common)
+handpose_add_tool(NAME evaluate SOURCES evaluate/main.cc DEPS handpose::eval handpose::fit handpose::convnet handpose_tool_common)
 handpose_add_tool(NAME fit-dataset SOURCES fit_dataset/main.cc DEPS handpose::fit handpose_tool_common)
 handpose_add_tool(NAME hand-model SOURCES hand_model/main.cc DEPS handpose::model handpose_tool_common)
 handpose_add_tool(NAME make-hand-model SOURCES make_hand_model/main.cc DEPS handpose::model handpose_tool_common)
@@ -14,3 +14,4 @@ handpose_add_tool(NAME train-forest SOURCES train_forest/main.cc DEPS handpose::
 handpose_add_tool(NAME segment SOURCES segment/main.cc DEPS handpose::forest handpose_tool_common)
 handpose_add_tool(NAME calibrate SOURCES calibrate/main.cc DEPS handpose::calib handpose_tool_common)
 handpose_add_tool(NAME label-hands SOURCES label_hands/main.cc DEPS handpose::forest handpose_tool_common nlohmann_json::nlohmann_json)
+handpose_add_tool(NAME train-convnet SOURCES train_convnet/main.cc DEPS handpose::convnet handpose_tool_common nlohmann_json::nlohmann_json)

@@ -3,11 +3,15 @@ handpose_add_module(NAME convnet
     src/augment_crop.cc
     src/conv2d.cc
     src/convnet_model_file.cc
+    src/evaluate_heatmaps.cc
+    src/fit_heatmap_peak.cc
     src/fully_connected.cc
     src/gemm.cc
     src/hand_crop.cc
     src/heatmap_targets.cc
     src/inference_engine.cc
+    src/load_crop_dataset.cc
+    src/make_convnet_model.cc
     src/matrix_vector.cc
     src/max_pool.cc
     src/network_architecture.cc
@@ -17,5 +21,6 @@ handpose_add_module(NAME convnet
     src/preprocess_options.cc
     src/sgd_momentum.cc
     src/train_convnet.cc
+    src/training_curve.cc
   PUBLIC_DEPS handpose::core Eigen3::Eigen
-  PRIVATE_DEPS opencv_imgproc Threads::Threads)
+  PRIVATE_DEPS opencv_imgproc Threads::Threads Ceres::ceres)

@@ -1,6 +1,8 @@
 handpose_add_test(NAME convnet_tests
   SOURCES
     convnet_model_file_test.cc
+    crop_dataset_test.cc
+    fit_heatmap_peak_test.cc
     gemm_test.cc
     inference_allocation_test.cc
     inference_engine_test.cc
@@ -15,3 +17,12 @@ handpose_add_test(NAME convnet_tests
 # The same suite on the portable kernels (the AVX-512 ones are what runs above on machines that have it).
 gtest_discover_tests(convnet_tests TEST_PREFIX "portable_kernels." DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS convnet ENVIRONMENT "HANDPOSE_DISABLE_AVX512=1")
+
+# Parity with PyTorch: needs the helper (benchmarks) and, at run time, /usr/bin/python3 with torch.
+if(TARGET convnet_parity_dump)
+  handpose_add_test(NAME convnet_pytorch_parity_test SOURCES pytorch_parity_test.cc LABELS convnet)
+  target_compile_definitions(convnet_pytorch_parity_test PRIVATE
+      HANDPOSE_PARITY_HELPER="$<TARGET_FILE:convnet_parity_dump>"
+      HANDPOSE_PEER_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/convnet_pytorch_peer.py")
+  add_dependencies(convnet_pytorch_parity_test convnet_parity_dump)
+endif()

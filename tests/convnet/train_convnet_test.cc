@@ -96,6 +96,54 @@ TEST(TrainConvNet, SameResultForAnyThreadCountAndAfterResuming) {
   EXPECT_THROW(TrainConvNet(other, training, {}, options), Error);
 }
 
+TEST(TrainConvNet, EarlyStoppingKeepsTheBestEpochAndResumesAlike) {
+  // Validation keypoints that do not match their crops: the validation loss soon stops falling.
+  const std::vector<CropSample> training = BlobSamples(32, 5);
+  std::vector<CropSample> validation = BlobSamples(8, 6);
+  for (std::size_t i = 0; i < validation.size(); ++i) validation[i].keypoints = training[i].keypoints;
+  TrainConvNetOptions options = SmallOptions();
+  options.epochs = 12;
+  options.sgd.learning_rate = 0.5;
+  options.keep_best_weights = false;
+  ConvNetModel full = SmallUntrainedModel();
+  const std::vector<EpochReport> all = TrainConvNet(full, training, validation, options);
+  // Where a patience of 2 must stop, from the uninterrupted run's reports.
+  options.early_stopping_patience = 2;
+  int stop = options.epochs;
+  for (int e = 1; e <= options.epochs; ++e) {
+    if (e - BestEpoch(std::vector<EpochReport>(all.begin(), all.begin() + e)) >= 2) {
+      stop = e;
+      break;
+    }
+  }
+  ASSERT_LT(stop, options.epochs) << "the scenario must stop early";
+  const int best = BestEpoch(std::vector<EpochReport>(all.begin(), all.begin() + stop));
+  ConvNetModel at_best = SmallUntrainedModel();
+  TrainConvNetOptions plain = options;
+  plain.early_stopping_patience = 0;
+  plain.epochs = best;
+  TrainConvNet(at_best, training, validation, plain);
+
+  options.keep_best_weights = true;
+  ConvNetModel stopped = SmallUntrainedModel();
+  const std::vector<EpochReport> reports = TrainConvNet(stopped, training, validation, options);
+  EXPECT_EQ(static_cast<int>(reports.size()), stop);
+  EXPECT_EQ(stopped.training.at("best_epoch"), best);
+  EXPECT_TRUE(stopped.training.at("stopped_early").get<bool>());
+  EXPECT_EQ(stopped.parameters.tensors, at_best.parameters.tensors) << "the best epoch's weights";
+
+  // Interrupted after one epoch and resumed: the same end.
+  testing::TempDir dir;
+  options.checkpoint = dir / "checkpoint.bin";
+  options.epochs = 1;
+  ConvNetModel first = SmallUntrainedModel();
+  TrainConvNet(first, training, validation, options);
+  options.epochs = 12;
+  ConvNetModel resumed = SmallUntrainedModel();
+  EXPECT_EQ(static_cast<int>(TrainConvNet(resumed, training, validation, options).size()), stop);
+  EXPECT_EQ(resumed.parameters.tensors, at_best.parameters.tensors);
+}
+
 TEST(TrainConvNet, RejectsMismatchedInputs) {
   const std::vector<CropSample> training = BlobSamples(16, 5);
   ConvNetModel model = SmallUntrainedModel();

@@ -4,12 +4,14 @@
 //                   [--plot out.png] [--report out.json]
 //   evaluate segmentation --forest forest.bin --data DIR [--report out.json] [--raw]
 //   evaluate fit --truth DIR --pred DIR [--camera-view K] [--report out.json]
+//   evaluate heatmaps --convnet convnet.bin --data DIR [--precision fp32|bf16] [--report out.json]
 #include <cstdio>
 #include <iostream>
 
 #include <opencv2/core.hpp>
 
 #include "common/run_tool.h"
+#include "handpose/convnet/evaluate_heatmaps.h"
 #include "handpose/core/camera_presets.h"
 #include "handpose/core/error.h"
 #include "handpose/core/file_io.h"
@@ -62,7 +64,48 @@ int main(int argc, char** argv) {
   fit->add_option("--view", fit_view, "Camera of joint_data.mat compared (1-based)")->capture_default_str();
   fit->add_option("--report", fit_report, "Write the JSON report to this file");
 
+  CLI::App* heatmaps = app.add_subcommand("heatmaps", "ConvNet heat-map UV error (peak fits) on a labelled dataset");
+  std::string convnet_path, heatmap_data, heatmap_report, precision = "fp32", heatmap_camera = "nyu";
+  std::vector<int> heatmap_cameras;
+  heatmaps->add_option("--convnet", convnet_path, "ConvNet model file (train-convnet)")->required();
+  heatmaps->add_option("--data", heatmap_data, "Dataset folder in NYU's layout with joint_data.mat")->required();
+  heatmaps->add_option("--precision", precision, "Fully connected weights: fp32 or bf16")
+      ->check(CLI::IsMember({"fp32", "bf16"}))->capture_default_str();
+  heatmaps->add_option("--camera", heatmap_camera, "Camera preset (nyu, sr305) or camera file of the dataset")
+      ->capture_default_str();
+  heatmaps->add_option("--cameras", heatmap_cameras, "Camera views to evaluate, 1-based (default: all)");
+  heatmaps->add_option("--report", heatmap_report, "Write the JSON report to this file");
+
   return handpose::RunTool(app, argc, argv, [&] {
+    if (*heatmaps) {
+      const handpose::ConvNetModel model = handpose::ReadConvNetFile(convnet_path);
+      handpose::CropDatasetOptions dataset_options;
+      dataset_options.camera = handpose::LoadCamera(heatmap_camera).intrinsics;
+      dataset_options.cameras = heatmap_cameras;
+      const handpose::CropDataset dataset = handpose::LoadCropDataset(heatmap_data, model.preprocessing, dataset_options);
+      handpose::HeatmapEvaluationOptions options;
+      options.inference.fc_precision =
+          precision == "bf16" ? handpose::WeightPrecision::kBfloat16 : handpose::WeightPrecision::kFloat32;
+      const handpose::HeatmapEvaluation evaluation = handpose::EvaluateHeatmaps(model, dataset, options);
+      std::printf("%d views, %s weights, heat maps %dx%d
+", evaluation.views, evaluation.precision.c_str(),
+                  evaluation.heatmap_size, evaluation.heatmap_size);
+      std::printf("%-12s %7s %14s %9s %14s %9s %6s
+", "feature", "count", "heat-map px", "sd", "image px", "sd", "conf");
+      std::vector<handpose::HeatmapErrorSummary> rows = evaluation.feature_types;
+      rows.push_back(evaluation.all);
+      for (const handpose::HeatmapErrorSummary& s : rows) {
+        std::printf("%-12s %7lld %14.3f %9.3f %14.2f %9.2f %6.3f\n", s.name.c_str(), static_cast<long long>(s.count),
+                    s.mean_uv_error_px, s.sd_uv_error_px, s.mean_image_error_px, s.sd_image_error_px, s.mean_confidence);
+      }
+      if (!heatmap_report.empty()) {
+        nlohmann::json report = evaluation.ToJson();
+        report["convnet"] = convnet_path;
+        report["data"] = heatmap_data;
+        handpose::WriteFileAtomically(heatmap_report, report.dump(2) + "\n");
+      }
+      return;
+    }
     if (*fit) {
       const handpose::FitEvaluation evaluation = handpose::EvaluateFit(fit_truth, fit_prediction, fit_view);
       std::printf("%d frames: mean keypoint error %.3f mm (36 keypoints), %.3f mm (14 evaluation keypoints), "

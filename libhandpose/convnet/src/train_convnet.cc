@@ -20,7 +20,7 @@
 namespace handpose {
 namespace {
 
-constexpr int kCheckpointVersion = 1;
+constexpr int kCheckpointVersion = 2;
 constexpr std::string_view kCheckpointKind = "convnet_checkpoint";
 
 // Stream ids: shuffles and augmentation never share a stream.
@@ -177,21 +177,26 @@ nlohmann::json ReportsToJson(const std::vector<EpochReport>& reports) {
 }
 
 void WriteCheckpoint(const std::filesystem::path& path, const ConvNetModel& model,
-                     const NetworkParameters<float>& velocity, const std::vector<EpochReport>& reports) {
+                     const NetworkParameters<float>& velocity, const std::vector<EpochReport>& reports,
+                     const NetworkParameters<float>& best) {
   VersionedFile file;
   file.kind = kCheckpointKind;
   file.version = kCheckpointVersion;
-  file.metadata = {{"architecture", model.architecture.ToJson()}, {"reports", ReportsToJson(reports)}};
+  file.metadata = {{"architecture", model.architecture.ToJson()},
+                   {"reports", ReportsToJson(reports)},
+                   {"best_weights", !best.tensors.empty()}};
   BinaryWriter writer;
   for (const std::vector<float>& tensor : model.parameters.tensors) writer.WriteArray<float>(tensor);
   for (const std::vector<float>& tensor : velocity.tensors) writer.WriteArray<float>(tensor);
+  for (const std::vector<float>& tensor : best.tensors) writer.WriteArray<float>(tensor);
   file.payload = writer.bytes();
   WriteVersionedFile(path, file);
 }
 
-// Loads weights, momentum and reports from a checkpoint of the same architecture.
+// Loads weights, momentum, reports and the best weights (if kept) from a checkpoint of the same
+// architecture.
 void ReadCheckpoint(const std::filesystem::path& path, ConvNetModel& model, NetworkParameters<float>& velocity,
-                    std::vector<EpochReport>& reports) {
+                    std::vector<EpochReport>& reports, NetworkParameters<float>& best) {
   const VersionedFile file = ReadVersionedFile(path, kCheckpointKind, kCheckpointVersion);
   if (file.metadata.value("architecture", nlohmann::json()) != model.architecture.ToJson()) {
     ThrowFileError(path, "the checkpoint is of another architecture");
@@ -211,6 +216,11 @@ void ReadCheckpoint(const std::filesystem::path& path, ConvNetModel& model, Netw
   for (std::size_t t = 0; t < infos.size(); ++t) reader.ReadArray<float>(infos[t].name, model.parameters.tensors[t]);
   for (std::size_t t = 0; t < infos.size(); ++t)
     reader.ReadArray<float>(infos[t].name + " momentum", velocity.tensors[t]);
+  best = NetworkParameters<float>();
+  if (file.metadata.value("best_weights", false)) {
+    best = ZeroParameters<float>(model.architecture);
+    for (std::size_t t = 0; t < infos.size(); ++t) reader.ReadArray<float>(infos[t].name + " best", best.tensors[t]);
+  }
   reader.ExpectEnd();
 }
 
@@ -220,6 +230,7 @@ void TrainConvNetOptions::Check() const {
   CheckInput(epochs >= 1, "TrainConvNetOptions", "epochs must be >= 1");
   CheckInput(batch >= 1, "TrainConvNetOptions", "batch must be >= 1");
   CheckInput(std::isfinite(heatmap_sigma) && heatmap_sigma > 0, "TrainConvNetOptions", "heatmap_sigma must be > 0");
+  CheckInput(early_stopping_patience >= 0, "TrainConvNetOptions", "early_stopping_patience must be >= 0");
   CheckInput(prefetch_batches >= 1, "TrainConvNetOptions", "prefetch_batches must be >= 1");
   sgd.Check();
   augmentation.Check();
@@ -233,7 +244,21 @@ nlohmann::json TrainConvNetOptions::ToJson() const {
           {"augment", augment},
           {"augmentation", augmentation.ToJson()},
           {"heatmap_sigma", heatmap_sigma},
-          {"seed", seed}};
+          {"seed", seed},
+          {"early_stopping_patience", early_stopping_patience},
+          {"keep_best_weights", keep_best_weights}};
+}
+
+int BestEpoch(const std::vector<EpochReport>& reports) {
+  int best = 0;
+  double least = 0;
+  for (const EpochReport& r : reports) {
+    if (best == 0 || r.validation_loss < least) {
+      best = r.epoch;
+      least = r.validation_loss;
+    }
+  }
+  return best;
 }
 
 std::vector<EpochReport> TrainConvNet(ConvNetModel& model, const std::vector<CropSample>& training,
@@ -259,8 +284,13 @@ std::vector<EpochReport> TrainConvNet(ConvNetModel& model, const std::vector<Cro
   const std::vector<ParameterInfo> infos = DescribeParameters(arch);
   NetworkParameters<float> velocity = ZeroParameters<float>(arch), gradients = ZeroParameters<float>(arch);
   std::vector<EpochReport> reports;
+  // The weights of the epoch of least validation loss, kept when asked for and there is validation.
+  const bool keep_best = options.keep_best_weights && !validation.empty();
+  NetworkParameters<float> best;
   if (!options.checkpoint.empty() && std::filesystem::exists(options.checkpoint)) {
-    ReadCheckpoint(options.checkpoint, model, velocity, reports);
+    ReadCheckpoint(options.checkpoint, model, velocity, reports, best);
+    CheckInput(!keep_best || reports.empty() || !best.tensors.empty(), options.checkpoint.string(),
+               "the checkpoint holds no best weights but this run keeps them (run it again without the checkpoint)");
   } else if (model.parameters.tensors.empty()) {
     model.parameters = InitializeParameters<float>(arch, options.seed);
   }
@@ -272,7 +302,13 @@ std::vector<EpochReport> TrainConvNet(ConvNetModel& model, const std::vector<Cro
   const std::int64_t outputs = options.batch * arch.OutputSize();
   std::vector<float> d_output(static_cast<std::size_t>(outputs));
   const std::int64_t total = batches * options.epochs;
+  const bool early_stopping = options.early_stopping_patience > 0 && !validation.empty();
+  bool stopped_early = false;
   for (int epoch = static_cast<int>(reports.size()) + 1; epoch <= options.epochs; ++epoch) {
+    if (early_stopping && epoch - 1 - BestEpoch(reports) >= options.early_stopping_patience) {
+      stopped_early = true;
+      break;
+    }
     std::vector<std::int64_t> order(training.size());
     std::iota(order.begin(), order.end(), 0);
     Rng shuffle(options.seed, kShuffleStream + static_cast<std::uint64_t>(epoch));
@@ -295,10 +331,14 @@ std::vector<EpochReport> TrainConvNet(ConvNetModel& model, const std::vector<Cro
     }
     reports.push_back(
         {epoch, loss_sum / static_cast<double>(batches), ValidationLoss(model, validation, pass, options)});
-    if (!options.checkpoint.empty()) WriteCheckpoint(options.checkpoint, model, velocity, reports);
+    if (keep_best && BestEpoch(reports) == epoch) best = model.parameters;
+    if (!options.checkpoint.empty()) WriteCheckpoint(options.checkpoint, model, velocity, reports, best);
   }
+  if (keep_best && !best.tensors.empty()) model.parameters = best;
   model.training = options.ToJson();
   model.training["reports"] = ReportsToJson(reports);
+  model.training["best_epoch"] = validation.empty() ? 0 : BestEpoch(reports);
+  model.training["stopped_early"] = stopped_early;
   return reports;
 }
 

@@ -9,6 +9,12 @@
 // never on the thread count or on timing. After every epoch a checkpoint (weights, momentum, the
 // epoch reports) is written atomically when a path is given; a run given an existing checkpoint
 // resumes after its last epoch and ends with the weights an uninterrupted run would have.
+//
+// Early stopping (the paper trained until the validation error stopped falling): with a validation
+// set, the run stops once `early_stopping_patience` epochs have passed without a new least
+// validation loss, and the model ends with the weights of that best epoch (keep_best_weights). The
+// checkpoint holds the best weights too, so a resumed run stops and ends where an uninterrupted one
+// would.
 #pragma once
 
 #include <cstdint>
@@ -38,6 +44,10 @@ struct TrainConvNetOptions {
   std::uint64_t seed = 1;
   // Checkpoint written after every epoch and resumed from if it exists; empty for none.
   std::filesystem::path checkpoint;
+  // Stop after this many epochs without a lower validation loss; 0 trains all epochs.
+  int early_stopping_patience = 0;
+  // With a validation set, end with the weights of the epoch of least validation loss (else the last).
+  bool keep_best_weights = true;
   // Batches the background thread prepares ahead.
   int prefetch_batches = 2;
   ParallelOptions parallel;
@@ -52,9 +62,13 @@ struct EpochReport {
   double validation_loss = 0;  // L2Loss over the validation set, no augmentation; 0 without one
 };
 
+// The epoch (1-based) of least validation loss, the earliest of ties; 0 for no reports.
+int BestEpoch(const std::vector<EpochReport>& reports);
+
 // Trains model.parameters (initialised from the seed when empty) for the architecture and
-// preprocessing of model; model.training records the options and reports. Returns one report an
-// epoch, resumed ones included. progress is called with (batches done, batches in all epochs).
+// preprocessing of model; model.training records the options, the reports, "best_epoch" and
+// "stopped_early". Returns one report an epoch run, resumed ones included (fewer than
+// options.epochs when it stopped early). progress is called with (batches done, batches in all epochs).
 std::vector<EpochReport> TrainConvNet(ConvNetModel& model, const std::vector<CropSample>& training,
                                       const std::vector<CropSample>& validation, const TrainConvNetOptions& options,
                                       const ProgressCallback& progress = {});

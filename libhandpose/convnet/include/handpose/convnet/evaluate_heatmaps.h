@@ -1,0 +1,71 @@
+// Heat-map accuracy of a trained network on a labelled dataset, the paper's Table I: each view's
+// crop goes through the batch-1 InferenceEngine (the real-time path, fp32 or bfloat16 weights), every
+// heat map through FitHeatmapPeaks, and the fitted position is compared with the true keypoint, in
+// heat-map pixels (18 x 18 for the paper's network) and in image pixels (the same error scaled by the
+// window's side over the heat-map side). Errors are summarised over all keypoints, per feature type
+// (palm, thumb, knuckles, tips, from the NYU keypoint names) and per keypoint.
+//
+// The crops come from LoadCropDataset, i.e. centred on the labels' hand centre: the figure isolates
+// the network (and the peak fit) from the segmentation that centres the crop at run time.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "handpose/convnet/convnet_model_file.h"
+#include "handpose/convnet/fit_heatmap_peak.h"
+#include "handpose/convnet/inference_engine.h"
+#include "handpose/convnet/load_crop_dataset.h"
+#include "handpose/core/progress.h"
+
+namespace handpose {
+
+struct HeatmapEvaluationOptions {
+  // The engine's settings (weight precision of the fully connected layers, threads).
+  InferenceOptions inference;
+  // Peak fitting of every heat map.
+  HeatmapPeakOptions peaks;
+
+  void Check() const;
+};
+
+// Mean and standard deviation of a group of keypoint errors.
+struct HeatmapErrorSummary {
+  std::string name;      // "all", a feature type or a keypoint name
+  std::int64_t count = 0;  // keypoint instances
+  double mean_uv_error_px = 0, sd_uv_error_px = 0;        // heat-map pixels
+  double mean_image_error_px = 0, sd_image_error_px = 0;  // image pixels
+  double mean_confidence = 0;                             // of the fitted lobes
+
+  nlohmann::json ToJson() const;
+};
+
+struct HeatmapEvaluation {
+  int views = 0;
+  int heatmap_size = 0;
+  std::string precision;  // "fp32" or "bf16"
+  HeatmapErrorSummary all;
+  // palm, thumb, knuckles, tips (those present), then every keypoint in heat-map order.
+  std::vector<HeatmapErrorSummary> feature_types;
+  std::vector<HeatmapErrorSummary> keypoints;
+  // Per view: mean heat-map error over its keypoints.
+  std::vector<double> view_errors_px;
+  // Wall time of preprocessing + network + peak fits, mean per view (not a benchmark).
+  double mean_milliseconds = 0;
+
+  // {"views", "heatmap_size", "precision", "mean_uv_error_px", "sd_uv_error_px", "mean_image_error_px",
+  //  "sd_image_error_px", "mean_confidence", "feature_types": [...], "keypoints": [...], ...}
+  nlohmann::json ToJson() const;
+};
+
+// "palm" (PALM_*), "tips" (*_KNU3_A, thumb's included), "thumb" (the thumb's other keypoints),
+// "knuckles" (the fingers' other keypoints); names that are not NYU's give "other".
+std::string KeypointFeatureType(const std::string& nyu_name);
+
+// The network's heat maps must be as many as the dataset's keypoints, its input the dataset's crops.
+HeatmapEvaluation EvaluateHeatmaps(const ConvNetModel& model, const CropDataset& dataset,
+                                   const HeatmapEvaluationOptions& options = {},
+                                   const ProgressCallback& progress = {});
+
+}  // namespace handpose

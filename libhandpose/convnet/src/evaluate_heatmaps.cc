@@ -1,0 +1,153 @@
+#include "handpose/convnet/evaluate_heatmaps.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <map>
+
+#include "handpose/convnet/preprocess_hand.h"
+#include "handpose/core/error.h"
+
+namespace handpose {
+namespace {
+
+// Sums for a mean and a deviation.
+struct Accumulator {
+  std::int64_t count = 0;
+  double uv = 0, uv2 = 0, image = 0, image2 = 0, confidence = 0;
+
+  void Add(double uv_error, double image_error, double c) {
+    ++count;
+    uv += uv_error, uv2 += uv_error * uv_error;
+    image += image_error, image2 += image_error * image_error;
+    confidence += c;
+  }
+  HeatmapErrorSummary Summary(const std::string& name) const {
+    HeatmapErrorSummary s;
+    s.name = name;
+    s.count = count;
+    if (count == 0) return s;
+    const double n = static_cast<double>(count);
+    s.mean_uv_error_px = uv / n;
+    s.sd_uv_error_px = std::sqrt(std::max(0.0, uv2 / n - s.mean_uv_error_px * s.mean_uv_error_px));
+    s.mean_image_error_px = image / n;
+    s.sd_image_error_px = std::sqrt(std::max(0.0, image2 / n - s.mean_image_error_px * s.mean_image_error_px));
+    s.mean_confidence = confidence / n;
+    return s;
+  }
+};
+
+}  // namespace
+
+void HeatmapEvaluationOptions::Check() const {
+  inference.Check();
+  peaks.Check();
+}
+
+nlohmann::json HeatmapErrorSummary::ToJson() const {
+  return {{"name", name},
+          {"count", count},
+          {"mean_uv_error_px", mean_uv_error_px},
+          {"sd_uv_error_px", sd_uv_error_px},
+          {"mean_image_error_px", mean_image_error_px},
+          {"sd_image_error_px", sd_image_error_px},
+          {"mean_confidence", mean_confidence}};
+}
+
+nlohmann::json HeatmapEvaluation::ToJson() const {
+  nlohmann::json types = nlohmann::json::array(), points = nlohmann::json::array();
+  for (const HeatmapErrorSummary& s : feature_types) types.push_back(s.ToJson());
+  for (const HeatmapErrorSummary& s : keypoints) points.push_back(s.ToJson());
+  return {{"views", views},
+          {"heatmap_size", heatmap_size},
+          {"precision", precision},
+          {"mean_uv_error_px", all.mean_uv_error_px},
+          {"sd_uv_error_px", all.sd_uv_error_px},
+          {"mean_image_error_px", all.mean_image_error_px},
+          {"sd_image_error_px", all.sd_image_error_px},
+          {"mean_confidence", all.mean_confidence},
+          {"mean_milliseconds", mean_milliseconds},
+          {"feature_types", types},
+          {"keypoints", points},
+          {"view_errors_px", view_errors_px}};
+}
+
+std::string KeypointFeatureType(const std::string& nyu_name) {
+  const auto starts = [&](const char* prefix) { return nyu_name.rfind(prefix, 0) == 0; };
+  const auto ends = [&](const std::string& suffix) {
+    return nyu_name.size() >= suffix.size() && nyu_name.compare(nyu_name.size() - suffix.size(), suffix.size(), suffix) == 0;
+  };
+  if (starts("PALM_")) return "palm";
+  const bool finger = starts("F1_") || starts("F2_") || starts("F3_") || starts("F4_");
+  if ((finger || starts("TH_")) && ends("KNU3_A")) return "tips";
+  if (starts("TH_")) return "thumb";
+  if (finger) return "knuckles";
+  return "other";
+}
+
+HeatmapEvaluation EvaluateHeatmaps(const ConvNetModel& model, const CropDataset& dataset,
+                                   const HeatmapEvaluationOptions& options, const ProgressCallback& progress) {
+  options.Check();
+  const NetworkArchitecture& arch = model.architecture;
+  arch.Check();
+  CheckInput(dataset.samples.size() == dataset.info.size() && !dataset.samples.empty(), "evaluate heatmaps",
+             dataset.directory.string() + ": no samples");
+  CheckInput(static_cast<std::size_t>(arch.heatmaps) == dataset.keypoint_names.size(), "evaluate heatmaps",
+             "the network has " + std::to_string(arch.heatmaps) + " heat maps but the dataset " +
+                 std::to_string(dataset.keypoint_names.size()) + " keypoints");
+  CheckInput(static_cast<int>(arch.banks.size()) == model.preprocessing.levels, "evaluate heatmaps",
+             "the network needs one bank per pyramid level");
+  InferenceEngine engine(arch, model.parameters, options.inference);
+  const int size = arch.heatmap_size;
+  std::vector<Accumulator> per_keypoint(static_cast<std::size_t>(arch.heatmaps));
+  std::map<std::string, Accumulator> per_type;
+  Accumulator all;
+  HeatmapEvaluation evaluation;
+  evaluation.views = static_cast<int>(dataset.samples.size());
+  evaluation.heatmap_size = size;
+  evaluation.precision = options.inference.fc_precision == WeightPrecision::kBfloat16 ? "bf16" : "fp32";
+  double seconds = 0;
+  for (std::size_t i = 0; i < dataset.samples.size(); ++i) {
+    const CropSample& sample = dataset.samples[i];
+    const CropSampleInfo& info = dataset.info[i];
+    CheckInput(sample.depth.rows == model.preprocessing.input_size && sample.keypoints.size() == per_keypoint.size(),
+               "evaluate heatmaps", "sample " + std::to_string(i) + " does not match the network's input");
+    const auto start = std::chrono::steady_clock::now();
+    const std::vector<cv::Mat> pyramid = MakeInputPyramid(sample.depth, model.preprocessing);
+    std::vector<cv::Mat> levels;
+    std::vector<const float*> inputs;
+    for (std::size_t b = 0; b < pyramid.size(); ++b) {
+      levels.push_back(pyramid[b].isContinuous() ? pyramid[b] : pyramid[b].clone());
+      CheckInput(levels.back().rows == arch.banks[b].input_size, "evaluate heatmaps",
+                 "pyramid level " + std::to_string(b) + " does not match bank " + std::to_string(b));
+      inputs.push_back(levels.back().ptr<float>());
+    }
+    const std::span<const float> maps = engine.Run(inputs);
+    const std::vector<HeatmapPeak> peaks = FitHeatmapPeaks(maps, arch.heatmaps, size, options.peaks);
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double to_image = info.crop.side_px / size;
+    double view_sum = 0;
+    for (std::size_t k = 0; k < peaks.size(); ++k) {
+      const Eigen::Vector2d truth = info.crop.ImageToGrid(info.keypoints_uvd[k].head<2>(), size);
+      const double error = (peaks[k].uv - truth).norm();
+      view_sum += error;
+      per_keypoint[k].Add(error, error * to_image, peaks[k].confidence);
+      per_type[KeypointFeatureType(dataset.keypoint_names[k])].Add(error, error * to_image, peaks[k].confidence);
+      all.Add(error, error * to_image, peaks[k].confidence);
+    }
+    evaluation.view_errors_px.push_back(view_sum / static_cast<double>(peaks.size()));
+    if (progress) progress(static_cast<std::int64_t>(i) + 1, static_cast<std::int64_t>(dataset.samples.size()));
+  }
+  evaluation.all = all.Summary("all");
+  for (const char* type : {"palm", "thumb", "knuckles", "tips", "other"}) {
+    const auto found = per_type.find(type);
+    if (found != per_type.end()) evaluation.feature_types.push_back(found->second.Summary(type));
+  }
+  for (std::size_t k = 0; k < per_keypoint.size(); ++k) {
+    evaluation.keypoints.push_back(per_keypoint[k].Summary(dataset.keypoint_names[k]));
+  }
+  evaluation.mean_milliseconds = 1000 * seconds / static_cast<double>(dataset.samples.size());
+  return evaluation;
+}
+
+}  // namespace handpose

@@ -1,0 +1,102 @@
+// train-convnet and evaluate heatmaps on tiny synthetic datasets (synth, the small architecture).
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "handpose/convnet/convnet_model_file.h"
+#include "handpose/core/file_io.h"
+#include "testing/temp_dir.h"
+#include "tools/run_command.h"
+
+namespace handpose {
+namespace {
+
+using testing::RunTool;
+
+// One training set (16 frames, 2 users) and one held-out set (4 frames, another seed) for the suite.
+class ConvNetToolTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = std::make_unique<testing::TempDir>();
+    const auto train = RunTool("synth", "--out " + (*dir_ / "train").string() + " --frames 16 --users 2 --seed 1");
+    ASSERT_EQ(train.exit_code, 0) << train.stderr_text;
+    const auto val = RunTool("synth", "--out " + (*dir_ / "val").string() + " --frames 4 --seed 2");
+    ASSERT_EQ(val.exit_code, 0) << val.stderr_text;
+  }
+  static void TearDownTestSuite() { dir_.reset(); }
+
+  static std::string Path(const std::string& name) { return (*dir_ / name).string(); }
+  static std::string Train(const std::string& out, int epochs, const std::string& extra = "") {
+    return "--data " + Path("train") + " --val " + Path("val") + " --out " + Path(out) +
+           " --arch small --batch 4 --seed 3 --epochs " + std::to_string(epochs) + " " + extra;
+  }
+
+  static std::unique_ptr<testing::TempDir> dir_;
+};
+
+std::unique_ptr<testing::TempDir> ConvNetToolTest::dir_;
+
+TEST_F(ConvNetToolTest, TrainsWritesTheCurveAndResumes) {
+  const auto result = RunTool("train-convnet", Train("a.bin", 2, "--report " + Path("a.json") + " --curve " +
+                                                                     Path("a.csv") + " --curve-plot " + Path("a.png")));
+  ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
+  EXPECT_NE(result.stdout_text.find("training on 16 crops, validating on 4"), std::string::npos) << result.stdout_text;
+  const nlohmann::json report = nlohmann::json::parse(ReadFileText(Path("a.json")));
+  EXPECT_EQ(report.at("reports").size(), 2u);
+  EXPECT_FALSE(report.at("resumed").get<bool>());
+  ASSERT_EQ(report.at("validation").size(), 1u);
+  EXPECT_GT(report.at("validation")[0].at("mean_uv_error_px").get<double>(), 0);
+  const std::string csv = ReadFileText(Path("a.csv"));
+  EXPECT_EQ(csv.rfind("epoch,training_mse,validation_mse\n1,", 0), 0u) << csv;
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3);
+  EXPECT_GT(std::filesystem::file_size(Path("a.png")), 1000u);
+  EXPECT_TRUE(std::filesystem::exists(Path("a.bin.ckpt")));
+
+  // Resumed to 3 epochs, it ends where a run of 3 from scratch ends.
+  const auto resumed = RunTool("train-convnet", Train("a.bin", 3, "--report " + Path("a.json")));
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.stderr_text;
+  EXPECT_NE(resumed.stdout_text.find("resuming from"), std::string::npos);
+  EXPECT_TRUE(nlohmann::json::parse(ReadFileText(Path("a.json"))).at("resumed").get<bool>());
+  const auto fresh = RunTool("train-convnet", Train("b.bin", 3));
+  ASSERT_EQ(fresh.exit_code, 0) << fresh.stderr_text;
+  const ConvNetModel a = ReadConvNetFile(Path("a.bin")), b = ReadConvNetFile(Path("b.bin"));
+  EXPECT_EQ(a.parameters.tensors, b.parameters.tensors);
+  EXPECT_EQ(a.architecture.heatmaps, 14) << "the small network, resized to the 14 keypoints";
+
+  // evaluate heatmaps: the table and the report.
+  const auto evaluation =
+      RunTool("evaluate", "heatmaps --convnet " + Path("a.bin") + " --data " + Path("val") + " --report " + Path("e.json"));
+  ASSERT_EQ(evaluation.exit_code, 0) << evaluation.stderr_text;
+  EXPECT_NE(evaluation.stdout_text.find("tips"), std::string::npos) << evaluation.stdout_text;
+  const nlohmann::json e = nlohmann::json::parse(ReadFileText(Path("e.json")));
+  EXPECT_EQ(e.at("views"), 4);
+  EXPECT_EQ(e.at("feature_types").size(), 4u);
+  EXPECT_EQ(e.at("mean_uv_error_px"), report.at("validation")[0].at("mean_uv_error_px"))
+      << "train-convnet's validation figure is evaluate's";
+  const auto bf16 = RunTool("evaluate", "heatmaps --precision bf16 --convnet " + Path("a.bin") + " --data " + Path("val"));
+  EXPECT_EQ(bf16.exit_code, 0) << bf16.stderr_text;
+}
+
+TEST_F(ConvNetToolTest, BadInputsGetOneClearLine) {
+  const auto missing = RunTool("train-convnet", "--data " + Path("nowhere") + " --val " + Path("val") + " --out " +
+                                                    Path("x.bin") + " --arch small --epochs 1");
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.stderr_text.find("nowhere: no such dataset folder"), std::string::npos) << missing.stderr_text;
+  EXPECT_FALSE(std::filesystem::exists(Path("x.bin")));
+  const auto arch = RunTool("train-convnet", Train("x.bin", 1, "--arch huge"));
+  EXPECT_EQ(arch.exit_code, 1);
+  EXPECT_NE(arch.stderr_text.find("huge: neither an architecture name"), std::string::npos) << arch.stderr_text;
+  const auto model = RunTool("evaluate", "heatmaps --convnet " + Path("train/joint_data.mat") + " --data " + Path("val"));
+  EXPECT_EQ(model.exit_code, 1);
+  EXPECT_NE(model.stderr_text.find("joint_data.mat: not a handpose file"), std::string::npos) << model.stderr_text;
+  const auto no_model = RunTool("evaluate", "heatmaps --convnet " + Path("none.bin") + " --data " + Path("val"));
+  EXPECT_EQ(no_model.exit_code, 1);
+  EXPECT_NE(no_model.stderr_text.find("none.bin"), std::string::npos) << no_model.stderr_text;
+  const auto no_labels = RunTool("evaluate", "heatmaps --convnet " + Path("none.bin") + " --data " + Path("nowhere"));
+  EXPECT_EQ(no_labels.exit_code, 1);
+}
+
+}  // namespace
+}  // namespace handpose

@@ -1,0 +1,149 @@
+// train-convnet: trains the heat-map ConvNet (paper section 5) on labelled datasets in NYU's layout
+// (synth or fit-dataset output), validating after every epoch, checkpointing after every epoch
+// (rerun the same command to resume), with optional early stopping, and writes the model, the
+// learning curve and a report with the validation set's heat-map accuracy.
+//   train-convnet --data DIR [--data DIR ...] --val DIR --out convnet.bin [--arch FILE|paper|small]
+//                 [--epochs N] [--batch 64] [--seed S] [--patience N] [--checkpoint FILE]
+//                 [--report out.json] [--curve FILE.csv] [--curve-plot FILE.png]
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "common/run_tool.h"
+#include "handpose/convnet/evaluate_heatmaps.h"
+#include "handpose/convnet/load_crop_dataset.h"
+#include "handpose/convnet/make_convnet_model.h"
+#include "handpose/convnet/train_convnet.h"
+#include "handpose/convnet/training_curve.h"
+#include "handpose/core/camera_presets.h"
+#include "handpose/core/error.h"
+#include "handpose/core/file_io.h"
+
+namespace {
+
+// "paper", "small", or a JSON file holding an architecture (docs/formats.md).
+handpose::NetworkArchitecture LoadArchitecture(const std::string& name_or_path) {
+  if (name_or_path == "paper" || name_or_path == "small") return handpose::ArchitectureByName(name_or_path);
+  if (!std::filesystem::is_regular_file(name_or_path)) {
+    throw handpose::Error(name_or_path + ": neither an architecture name (paper, small) nor a file");
+  }
+  try {
+    return handpose::NetworkArchitecture::FromJson(nlohmann::json::parse(handpose::ReadFileText(name_or_path)));
+  } catch (const nlohmann::json::exception& e) {
+    handpose::ThrowFileError(name_or_path, std::string("not an architecture JSON file: ") + e.what());
+  } catch (const handpose::Error& e) {
+    handpose::ThrowFileError(name_or_path, e.what());
+  }
+}
+
+std::vector<handpose::CropSample> LoadSamples(const std::vector<std::string>& dirs,
+                                              const handpose::PreprocessOptions& preprocessing,
+                                              const handpose::CropDatasetOptions& options, const char* what) {
+  std::vector<handpose::CropSample> samples;
+  for (const std::string& dir : dirs) {
+    handpose::ProgressPrinter progress(std::string("reading ") + what + " " + dir, std::cerr,
+                                       handpose::StandardErrorIsTerminal());
+    handpose::CropDataset dataset = handpose::LoadCropDataset(dir, preprocessing, options, progress.Callback());
+    samples.insert(samples.end(), std::make_move_iterator(dataset.samples.begin()),
+                   std::make_move_iterator(dataset.samples.end()));
+  }
+  return samples;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Trains the heat-map ConvNet (checkpoints after every epoch; rerun the same command to resume).",
+               "train-convnet"};
+  std::vector<std::string> data, validation;
+  std::string out, arch_name = "paper", checkpoint, report_path, curve_path, plot_path, camera_name = "nyu";
+  handpose::TrainConvNetOptions options;
+  handpose::CropDatasetOptions dataset_options;
+  bool no_augment = false, fresh = false;
+  app.add_option("--data", data, "Training dataset folder, NYU layout (repeatable)")->required();
+  app.add_option("--val", validation, "Validation dataset folder (repeatable)")->required();
+  app.add_option("--out", out, "Model file to write")->required();
+  app.add_option("--arch", arch_name, "Architecture: paper, small or a JSON file")->capture_default_str();
+  app.add_option("--epochs", options.epochs, "Epochs at most")->capture_default_str();
+  app.add_option("--batch", options.batch, "Batch size")->capture_default_str();
+  app.add_option("--seed", options.seed, "Seed of the weights, shuffles and augmentation")->capture_default_str();
+  app.add_option("--learning-rate", options.sgd.learning_rate, "SGD step size")->capture_default_str();
+  app.add_option("--momentum", options.sgd.momentum, "SGD momentum")->capture_default_str();
+  app.add_option("--weight-decay", options.sgd.weight_decay, "L2 factor on the weights")->capture_default_str();
+  app.add_option("--patience", options.early_stopping_patience,
+                 "Stop after this many epochs without a lower validation loss (0: never)")
+      ->capture_default_str();
+  app.add_flag("--no-augment", no_augment, "Train on the crops as they are (no random rotation, scale, shift)");
+  app.add_option("--heatmap-sigma", options.heatmap_sigma, "Deviation of the target Gaussians, heat-map pixels")
+      ->capture_default_str();
+  app.add_option("--camera", camera_name, "Camera preset (nyu, sr305) or camera file of the datasets")
+      ->capture_default_str();
+  app.add_option("--cameras", dataset_options.cameras, "Camera views to use, 1-based (default: all)");
+  app.add_option("--checkpoint", checkpoint, "Checkpoint file (default: OUT.ckpt)");
+  app.add_flag("--fresh", fresh, "Ignore (overwrite) an existing checkpoint");
+  app.add_option("--threads", options.parallel.num_threads, "Threads (0: all cores)")->capture_default_str();
+  app.add_option("--report", report_path, "Write a JSON report (epochs, validation accuracy)");
+  app.add_option("--curve", curve_path, "Write the learning curve as CSV");
+  app.add_option("--curve-plot", plot_path, "Write the learning curve as a PNG plot");
+  return handpose::RunTool(app, argc, argv, [&] {
+    const auto start = std::chrono::steady_clock::now();
+    options.augment = !no_augment;
+    options.checkpoint = checkpoint.empty() ? out + ".ckpt" : checkpoint;
+    if (fresh) std::filesystem::remove(options.checkpoint);
+    dataset_options.camera = handpose::LoadCamera(camera_name).intrinsics;
+    dataset_options.parallel = options.parallel;
+    handpose::ConvNetModel model = handpose::MakeUntrainedConvNetModel(
+        LoadArchitecture(arch_name), static_cast<int>(dataset_options.keypoints.size()));
+    const std::vector<handpose::CropSample> training =
+        LoadSamples(data, model.preprocessing, dataset_options, "training");
+    std::vector<handpose::CropDataset> held_out;
+    std::vector<handpose::CropSample> validation_samples;
+    for (const std::string& dir : validation) {
+      held_out.push_back(handpose::LoadCropDataset(dir, model.preprocessing, dataset_options));
+      validation_samples.insert(validation_samples.end(), held_out.back().samples.begin(),
+                                held_out.back().samples.end());
+    }
+    const bool resuming = std::filesystem::exists(options.checkpoint);
+    std::printf("training on %zu crops, validating on %zu%s\n", training.size(), validation_samples.size(),
+                resuming ? (" (resuming from " + options.checkpoint.string() + ")").c_str() : "");
+    std::fflush(stdout);
+    std::vector<handpose::EpochReport> reports;
+    {
+      handpose::ProgressPrinter progress("training", std::cerr, handpose::StandardErrorIsTerminal());
+      reports = handpose::TrainConvNet(model, training, validation_samples, options, progress.Callback());
+    }
+    handpose::WriteConvNetFile(out, model);
+    for (const handpose::EpochReport& r : reports) {
+      std::printf("epoch %3d: training MSE %.6f, validation MSE %.6f\n", r.epoch, r.training_loss, r.validation_loss);
+    }
+    const int best = model.training.at("best_epoch").get<int>();
+    std::printf("best epoch %d%s; wrote %s\n", best,
+                model.training.at("stopped_early").get<bool>() ? " (stopped early)" : "", out.c_str());
+    if (!curve_path.empty()) handpose::WriteTrainingCurveCsv(curve_path, reports);
+    if (!plot_path.empty()) handpose::WriteTrainingCurvePlot(plot_path, reports);
+    nlohmann::json report = {{"model", out},
+                             {"training_samples", training.size()},
+                             {"validation_samples", validation_samples.size()},
+                             {"options", options.ToJson()},
+                             {"reports", model.training.at("reports")},
+                             {"best_epoch", best},
+                             {"stopped_early", model.training.at("stopped_early")},
+                             {"resumed", resuming}};
+    nlohmann::json accuracy = nlohmann::json::array();
+    for (const handpose::CropDataset& dataset : held_out) {
+      const handpose::HeatmapEvaluation evaluation = handpose::EvaluateHeatmaps(model, dataset);
+      std::printf("%s: mean heat-map UV error %.3f px (%dx%d), %.2f px in the image\n",
+                  dataset.directory.string().c_str(), evaluation.all.mean_uv_error_px, evaluation.heatmap_size,
+                  evaluation.heatmap_size, evaluation.all.mean_image_error_px);
+      nlohmann::json json = evaluation.ToJson();
+      json.erase("view_errors_px");
+      json["data"] = dataset.directory.string();
+      accuracy.push_back(json);
+    }
+    report["validation"] = accuracy;
+    report["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!report_path.empty()) handpose::WriteFileAtomically(report_path, report.dump(2) + "\n");
+  });
+}

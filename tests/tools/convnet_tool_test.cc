@@ -58,7 +58,9 @@ TEST_F(ConvNetToolTest, TrainsWritesTheCurveAndResumes) {
   const auto resumed = RunTool("train-convnet", Train("a.bin", 3, "--report " + Path("a.json")));
   ASSERT_EQ(resumed.exit_code, 0) << resumed.stderr_text;
   EXPECT_NE(resumed.stdout_text.find("resuming from"), std::string::npos);
-  EXPECT_TRUE(nlohmann::json::parse(ReadFileText(Path("a.json"))).at("resumed").get<bool>());
+  const nlohmann::json resumed_report = nlohmann::json::parse(ReadFileText(Path("a.json")));
+  EXPECT_TRUE(resumed_report.at("resumed").get<bool>());
+  EXPECT_EQ(resumed_report.at("reports").size(), 3u);
   const auto fresh = RunTool("train-convnet", Train("b.bin", 3));
   ASSERT_EQ(fresh.exit_code, 0) << fresh.stderr_text;
   const ConvNetModel a = ReadConvNetFile(Path("a.bin")), b = ReadConvNetFile(Path("b.bin"));
@@ -73,7 +75,7 @@ TEST_F(ConvNetToolTest, TrainsWritesTheCurveAndResumes) {
   const nlohmann::json e = nlohmann::json::parse(ReadFileText(Path("e.json")));
   EXPECT_EQ(e.at("views"), 4);
   EXPECT_EQ(e.at("feature_types").size(), 4u);
-  EXPECT_EQ(e.at("mean_uv_error_px"), report.at("validation")[0].at("mean_uv_error_px"))
+  EXPECT_EQ(e.at("mean_uv_error_px"), resumed_report.at("validation")[0].at("mean_uv_error_px"))
       << "train-convnet's validation figure is evaluate's";
   const auto bf16 = RunTool("evaluate", "heatmaps --precision bf16 --convnet " + Path("a.bin") + " --data " + Path("val"));
   EXPECT_EQ(bf16.exit_code, 0) << bf16.stderr_text;
@@ -85,7 +87,8 @@ TEST_F(ConvNetToolTest, BadInputsGetOneClearLine) {
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_NE(missing.stderr_text.find("nowhere: no such dataset folder"), std::string::npos) << missing.stderr_text;
   EXPECT_FALSE(std::filesystem::exists(Path("x.bin")));
-  const auto arch = RunTool("train-convnet", Train("x.bin", 1, "--arch huge"));
+  const auto arch = RunTool("train-convnet", "--data " + Path("train") + " --val " + Path("val") + " --out " +
+                                                 Path("x.bin") + " --arch huge");
   EXPECT_EQ(arch.exit_code, 1);
   EXPECT_NE(arch.stderr_text.find("huge: neither an architecture name"), std::string::npos) << arch.stderr_text;
   const auto model = RunTool("evaluate", "heatmaps --convnet " + Path("train/joint_data.mat") + " --data " + Path("val"));

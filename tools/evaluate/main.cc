@@ -87,11 +87,9 @@ int main(int argc, char** argv) {
       options.inference.fc_precision =
           precision == "bf16" ? handpose::WeightPrecision::kBfloat16 : handpose::WeightPrecision::kFloat32;
       const handpose::HeatmapEvaluation evaluation = handpose::EvaluateHeatmaps(model, dataset, options);
-      std::printf("%d views, %s weights, heat maps %dx%d
-", evaluation.views, evaluation.precision.c_str(),
+      std::printf("%d views, %s weights, heat maps %dx%d\n", evaluation.views, evaluation.precision.c_str(),
                   evaluation.heatmap_size, evaluation.heatmap_size);
-      std::printf("%-12s %7s %14s %9s %14s %9s %6s
-", "feature", "count", "heat-map px", "sd", "image px", "sd", "conf");
+      std::printf("%-12s %7s %14s %9s %14s %9s %6s\n", "feature", "count", "heat-map px", "sd", "image px", "sd", "conf");
       std::vector<handpose::HeatmapErrorSummary> rows = evaluation.feature_types;
       rows.push_back(evaluation.all);
       for (const handpose::HeatmapErrorSummary& s : rows) {

@@ -27,3 +27,9 @@ handpose_add_benchmark(ik_benchmark ik_benchmark.cc)
 add_executable(ik_filter_comparison ik_filter_comparison.cc)
 target_link_libraries(ik_filter_comparison PRIVATE handpose::ik)
 handpose_set_warnings(ik_filter_comparison)
+
+# A plain program for scripts/convnet_pytorch_peer.py: our outputs and gradients on a fixed batch
+# (parity with PyTorch), and our timings of the same network.
+add_executable(convnet_parity_dump convnet_parity_dump.cc)
+target_link_libraries(convnet_parity_dump PRIVATE handpose::convnet nlohmann_json::nlohmann_json)
+handpose_set_warnings(convnet_parity_dump)

@@ -2,7 +2,9 @@ set(track_sources
     src/convert_sensor_depth.cc
     src/depth_directory_source.cc
     src/draw_tracked_frame.cc
-    src/find_hand_center.cc)
+    src/find_hand_center.cc
+    src/hand_tracker.cc
+    src/tracking_summary.cc)
 set(track_private_deps opencv_imgproc)
 if(HANDPOSE_HAVE_OPENNI2)
   list(APPEND track_sources src/openni2_source.cc)
@@ -11,7 +13,7 @@ endif()
 
 handpose_add_module(NAME track
   SOURCES ${track_sources}
-  PUBLIC_DEPS handpose::forest handpose::convnet
+  PUBLIC_DEPS handpose::forest handpose::convnet handpose::ik
   PRIVATE_DEPS ${track_private_deps})
 if(HANDPOSE_HAVE_OPENNI2)
   target_compile_definitions(handpose_track PUBLIC HANDPOSE_HAVE_OPENNI2=1)

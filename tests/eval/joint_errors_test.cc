@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "handpose/core/camera_presets.h"
 #include "handpose/core/error.h"
 #include "handpose/eval/load_joint_file.h"
@@ -56,6 +58,27 @@ TEST(JointErrors, UvOnlyPredictionsGetPixelFiguresOnly) {
   EXPECT_TRUE(errors.per_joint_mm.empty());
   EXPECT_DOUBLE_EQ(errors.SuccessAt(3.9), 0.0);
   EXPECT_DOUBLE_EQ(errors.SuccessAt(4), 1.0);
+}
+
+TEST(JointErrors, FramesWithoutAPredictionFailEveryThresholdAndStayOutOfTheMeans) {
+  JointFrames truth = Frames(4, 2, 800);
+  for (JointFrame& frame : truth) {
+    frame.col(0).setConstant(320);  // on the optical axis: a depth error is a 3D error of the same size
+    frame.col(1).setConstant(240);
+  }
+  JointFrames predicted = truth;
+  predicted[0](0, 2) += 10;  // 10 mm off in frame 1
+  predicted[3] = JointFrame::Constant(2, 3, std::numeric_limits<double>::quiet_NaN());
+  const JointErrors errors = EvaluateJoints(truth, predicted, true, NyuCameraIntrinsics());
+  EXPECT_EQ(errors.frames, 4);
+  EXPECT_EQ(errors.missing_frames, 1);
+  EXPECT_NEAR(errors.per_joint_mm[0], 10.0 / 3, 1e-9) << "the mean over the three predicted frames";
+  EXPECT_DOUBLE_EQ(errors.SuccessAt(0), 0.5);
+  EXPECT_DOUBLE_EQ(errors.SuccessAt(80), 0.75) << "the missing frame never succeeds";
+  // A frame that is only partly NaN is an error, not a missing frame.
+  predicted[3] = truth[3];
+  predicted[3](1, 1) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(EvaluateJoints(truth, predicted, true, NyuCameraIntrinsics()), Error);
 }
 
 TEST(JointErrors, MismatchedInputsAreErrors) {

@@ -66,10 +66,30 @@ TEST(PoseRecord, RoundTrip) {
   }
   EXPECT_TRUE(std::isnan(read[1].residual_mm));
   EXPECT_EQ(read[0].residual_mm, 1.5);
+  // Indexed by frame number: frames 3 and 4 have no record and read as missing (NaN).
   const JointFrames uvd = PoseRecordsUvd(read);
-  ASSERT_EQ(uvd.size(), 3u);
+  ASSERT_EQ(uvd.size(), 5u);
   EXPECT_EQ(uvd[0].rows(), 14);
   EXPECT_DOUBLE_EQ(uvd[0](2, 0), 302.125);
+  EXPECT_TRUE(uvd[2].array().isNaN().all());
+  EXPECT_EQ(uvd[4], PoseRecordUvd(read[2]));
+  EXPECT_EQ(PoseRecordsUvd(read, 7).size(), 7u);
+}
+
+TEST(PoseRecord, AFrameWithoutAPoseIsALineOfItsOwn) {
+  testing::TempDir dir;
+  const std::vector<PoseRecord> records = {Record(1), MissingPoseRecord(2, "no hand: nothing found"), Record(3)};
+  WritePoseRecords(dir / "poses.jsonl", records);
+  const std::vector<PoseRecord> read = ReadPoseRecords(dir / "poses.jsonl");
+  ASSERT_EQ(read.size(), 3u);
+  EXPECT_TRUE(read[0].has_pose);
+  EXPECT_FALSE(read[1].has_pose);
+  EXPECT_EQ(read[1].frame, 2);
+  EXPECT_EQ(read[1].note, "no hand: nothing found");
+  EXPECT_TRUE(read[1].keypoints.empty());
+  EXPECT_TRUE(PoseRecordUvd(read[1]).array().isNaN().all());
+  EXPECT_TRUE(read[2].has_pose);
+  EXPECT_NE(ReadError(dir, "{\"frame\": 1, \"has_pose\": 0}\n").find("has_pose"), std::string::npos);
 }
 
 TEST(PoseRecord, BadFilesGiveOneLineErrorsNamingFileAndLine) {

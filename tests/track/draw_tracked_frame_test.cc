@@ -34,12 +34,24 @@ TEST(DrawTrackedFrame, LaysTheHeatMapsOverTheCropAndTheMeshWhereItProjects) {
   const cv::Mat picture = DrawTrackedFrame(depth, cv::Mat(), camera, overlay);
   ASSERT_EQ(picture.type(), CV_8UC3);
   ASSERT_EQ(picture.size(), depth.size());
-  // Heat-map pixel (3, 4) covers image u in [110 + 30, 110 + 40), v in [110 + 40, 110 + 50).
-  EXPECT_FALSE(IsGrey(picture.at<cv::Vec3b>(145, 135))) << "the heat map's peak is coloured";
+  // Heat-map pixel (3, 4) covers image u in [110 + 30, 110 + 40), v in [110 + 40, 110 + 50): its centre
+  // is at (145, 155).
+  EXPECT_FALSE(IsGrey(picture.at<cv::Vec3b>(155, 145))) << "the heat map's peak is coloured";
   EXPECT_TRUE(IsGrey(picture.at<cv::Vec3b>(260, 260))) << "the rest of the crop is left grey";
   EXPECT_FALSE(IsGrey(picture.at<cv::Vec3b>(240, 320))) << "the mesh covers the image centre";
   EXPECT_TRUE(IsGrey(picture.at<cv::Vec3b>(240, 420))) << "and not beyond its edge";
   EXPECT_FALSE(IsGrey(picture.at<cv::Vec3b>(400, 500))) << "the keypoint is drawn";
+
+  // Flat maps colour the whole window, and nothing outside it.
+  std::vector<float> flat(18 * 18, 0.5f);
+  TrackedFrameOverlay flat_overlay;
+  flat_overlay.crop = overlay.crop;
+  flat_overlay.heatmaps = flat;
+  const cv::Mat flat_picture = DrawTrackedFrame(depth, cv::Mat(), camera, flat_overlay);
+  EXPECT_FALSE(IsGrey(flat_picture.at<cv::Vec3b>(113, 113))) << "inside the window's corner";
+  EXPECT_FALSE(IsGrey(flat_picture.at<cv::Vec3b>(287, 287))) << "inside the opposite corner";
+  EXPECT_TRUE(IsGrey(flat_picture.at<cv::Vec3b>(105, 105))) << "outside the window";
+  EXPECT_TRUE(IsGrey(flat_picture.at<cv::Vec3b>(295, 200))) << "outside the window";
 }
 
 }  // namespace

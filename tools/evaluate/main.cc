@@ -146,7 +146,7 @@ int main(int argc, char** argv) {
       handpose::JointFile prediction;
       if (std::filesystem::path(path).extension() == ".jsonl") {  // poses.jsonl of fit-keypoints or track
         prediction.name = std::filesystem::path(path).stem().string();
-        prediction.uvd = handpose::PoseRecordsUvd(handpose::ReadPoseRecords(path));
+        prediction.uvd = handpose::PoseRecordsUvd(handpose::ReadPoseRecords(path), static_cast<int>(truth.uvd.size()));
         prediction.has_depth = true;
       } else {
         prediction = handpose::LoadJointFile(path, view);
@@ -164,6 +164,12 @@ int main(int argc, char** argv) {
       } else {
         std::printf("%-36s %7d %10s %10.3f %8s %8s %8s\n", method.name.c_str(), e.frames, "-", e.mean_error_px, "-",
                     "-", "-");
+      }
+    }
+    for (const auto& method : methods) {
+      if (method.errors.missing_frames > 0) {
+        std::printf("%s: %d of %d frames without a prediction (failures in the success rate, not in the means)\n",
+                    method.name.c_str(), method.errors.missing_frames, method.errors.frames);
       }
     }
     if (!report_path.empty()) {

@@ -7,6 +7,7 @@ namespace handpose {
 nlohmann::json JointErrorsToJson(const JointErrors& errors) {
   nlohmann::json json;
   json["frames"] = errors.frames;
+  json["missing_frames"] = errors.missing_frames;
   if (errors.has_depth) {
     json["mean_error_mm"] = errors.mean_error_mm;
     json["per_joint_mm"] = errors.per_joint_mm;

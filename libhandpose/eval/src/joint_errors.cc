@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "handpose/core/error.h"
@@ -44,6 +45,15 @@ JointErrors EvaluateJoints(const JointFrames& truth_uvd, const JointFrames& pred
       throw Error("evaluation: frame " + std::to_string(f + 1) + " has " + std::to_string(predicted.rows()) +
                   " predicted and " + std::to_string(truth.rows()) + " true joints, expected " + std::to_string(joints));
     }
+    // A frame without a prediction (all NaN: the tracker found no hand) fails at every threshold and
+    // is left out of the means.
+    if (predicted.array().isNaN().all()) {
+      ++result.missing_frames;
+      worst_per_frame[f] = std::numeric_limits<double>::infinity();
+      continue;
+    }
+    CheckInput(predicted.allFinite(), "evaluation",
+               "predicted frame " + std::to_string(f + 1) + " holds a non-finite value");
     for (Eigen::Index j = 0; j < joints; ++j) {
       const double error_px = (truth.row(j).head<2>() - predicted.row(j).head<2>()).norm();
       result.per_joint_px[static_cast<std::size_t>(j)] += error_px;
@@ -63,9 +73,10 @@ JointErrors EvaluateJoints(const JointFrames& truth_uvd, const JointFrames& pred
   }
 
   const auto frames = static_cast<double>(truth_uvd.size());
+  const double predicted_frames = std::max(1.0, frames - result.missing_frames);
   for (std::size_t j = 0; j < result.per_joint_px.size(); ++j) {
-    result.per_joint_px[j] /= frames;
-    result.per_joint_mm[j] /= frames;
+    result.per_joint_px[j] /= predicted_frames;
+    result.per_joint_mm[j] /= predicted_frames;
   }
   const auto mean = [](const std::vector<double>& values) {
     double sum = 0;

@@ -1,6 +1,8 @@
 #include "handpose/ik/pose_record.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <utility>
 
@@ -57,7 +59,18 @@ void CheckFinite(double value, const std::string& what) {
 
 }  // namespace
 
+PoseRecord MissingPoseRecord(int frame, const std::string& note) {
+  PoseRecord record;
+  record.frame = frame;
+  record.has_pose = false;
+  record.note = note;
+  return record;
+}
+
 std::string PoseRecordToJsonLine(const PoseRecord& record) {
+  if (!record.has_pose) {
+    return nlohmann::ordered_json{{"frame", record.frame}, {"has_pose", false}, {"note", record.note}}.dump();
+  }
   CheckInput(static_cast<int>(record.keypoints.size()) == kPoseRecordKeypointCount, "PoseRecord",
              "frame " + std::to_string(record.frame) + " holds " + std::to_string(record.keypoints.size()) +
                  " keypoints, expected 14");
@@ -100,6 +113,15 @@ PoseRecord ParsePoseRecordLine(const std::string& line, const std::filesystem::p
   const nlohmann::ordered_json& frame = Field(json, "frame", fail);
   if (!frame.is_number_integer() || frame.get<long long>() < 1) fail("'frame' must be a positive integer");
   record.frame = frame.get<int>();
+  if (const auto has_pose = json.find("has_pose"); has_pose != json.end()) {
+    if (!has_pose->is_boolean()) fail("'has_pose' must be true or false");
+    if (!has_pose->get<bool>()) {
+      record.has_pose = false;
+      const auto note = json.find("note");
+      if (note != json.end() && note->is_string()) record.note = note->get<std::string>();
+      return record;
+    }
+  }
   NumberArray(Field(json, "coefficients", fail), "coefficients", record.coefficients, fail);
   record.scale = Number(Field(json, "scale", fail), "scale", fail);
   if (record.scale <= 0) fail("'scale' must be positive");
@@ -161,17 +183,25 @@ std::vector<PoseRecord> ReadPoseRecords(const std::filesystem::path& path) {
   return records;
 }
 
-JointFrames PoseRecordsUvd(const std::vector<PoseRecord>& records) {
-  JointFrames frames;
-  frames.reserve(records.size());
-  for (const PoseRecord& record : records) {
-    JointFrame frame(static_cast<Eigen::Index>(record.keypoints.size()), 3);
-    for (std::size_t k = 0; k < record.keypoints.size(); ++k) {
-      frame.row(static_cast<Eigen::Index>(k)) = record.keypoints[k].uvd.transpose();
-    }
-    frames.push_back(frame);
+JointFrame PoseRecordUvd(const PoseRecord& record) {
+  JointFrame frame = JointFrame::Constant(kPoseRecordKeypointCount, 3, std::numeric_limits<double>::quiet_NaN());
+  if (!record.has_pose) return frame;
+  CheckInput(static_cast<int>(record.keypoints.size()) == kPoseRecordKeypointCount, "PoseRecord",
+             "frame " + std::to_string(record.frame) + " holds " + std::to_string(record.keypoints.size()) +
+                 " keypoints, expected 14");
+  for (std::size_t k = 0; k < record.keypoints.size(); ++k) {
+    frame.row(static_cast<Eigen::Index>(k)) = record.keypoints[k].uvd.transpose();
   }
-  return frames;
+  return frame;
+}
+
+JointFrames PoseRecordsUvd(const std::vector<PoseRecord>& records, int frames) {
+  int last = frames;
+  for (const PoseRecord& record : records) last = std::max(last, record.frame);
+  const PoseRecord missing = MissingPoseRecord(1, "");
+  JointFrames uvd(static_cast<std::size_t>(last), PoseRecordUvd(missing));
+  for (const PoseRecord& record : records) uvd[static_cast<std::size_t>(record.frame - 1)] = PoseRecordUvd(record);
+  return uvd;
 }
 
 }  // namespace handpose

@@ -27,12 +27,19 @@ void DrawHeatmaps(const TrackedFrameOverlay& overlay, cv::Mat& picture) {
   double peak = 0;
   cv::minMaxLoc(combined, nullptr, &peak);
   if (peak <= 0) return;
-  // Heat-map pixel x covers image u in [u0 + x s, u0 + (x + 1) s): map the grid's corners.
-  const Eigen::Vector2d corner = overlay.crop.GridToImage(Eigen::Vector2d(-0.5, -0.5), size);
+  // Heat-map pixel centre x lies at image u = GridToImage(x): an affine map from map to image pixels.
+  const Eigen::Vector2d first_centre = overlay.crop.GridToImage(Eigen::Vector2d(0, 0), size);
   const double scale = overlay.crop.side_px / size;
-  const cv::Mat to_image = (cv::Mat_<double>(2, 3) << scale, 0, corner.x(), 0, scale, corner.y());
+  const cv::Mat to_image = (cv::Mat_<double>(2, 3) << scale, 0, first_centre.x(), 0, scale, first_centre.y());
   cv::Mat upsampled;
-  cv::warpAffine(combined / peak, upsampled, to_image, picture.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
+  cv::warpAffine(combined / peak, upsampled, to_image, picture.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  // Only the crop window shows the maps.
+  const Eigen::Vector2d corner = overlay.crop.GridToImage(Eigen::Vector2d(-0.5, -0.5), size);
+  cv::Mat window(picture.size(), CV_8UC1, cv::Scalar(0));
+  cv::rectangle(window, cv::Point2d(corner.x(), corner.y()),
+                cv::Point2d(corner.x() + overlay.crop.side_px - 1, corner.y() + overlay.crop.side_px - 1), cv::Scalar(255),
+                cv::FILLED);
+  upsampled.setTo(0, window == 0);
   cv::Mat levels;
   upsampled.convertTo(levels, CV_8U, 255.0);
   cv::Mat colours;

@@ -25,6 +25,9 @@ struct JointErrorOptions {
 
 struct JointErrors {
   int frames = 0;
+  // Frames without a prediction (rows of NaN, e.g. no hand found): counted as failures in the success
+  // rate, left out of the mean errors.
+  int missing_frames = 0;
   // Whether the predictions had depth, so that the 3D figures below are filled in.
   bool has_depth = false;
   double mean_error_mm = 0;
@@ -39,7 +42,7 @@ struct JointErrors {
   double SuccessAt(double threshold) const;
 };
 
-// Compares predictions with the truth frame by frame. Both must have the same number of joints a frame;
+// Compares predictions with the truth frame by frame; a predicted frame of NaN only is a missing one. Both must have the same number of joints a frame;
 // predictions may have more frames than the truth (the paper's file covers all 8,252 test frames while a
 // label file may cover fewer): the first truth.size() are compared. Throws Error on fewer frames,
 // mismatched joints or a non-positive truth depth (3D only).

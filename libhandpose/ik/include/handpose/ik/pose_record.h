@@ -3,6 +3,7 @@
 //   {"frame": 1, "coefficients": [42 numbers], "scale": 1.03,
 //    "keypoints": [{"name": "F1_KNU3_A", "uvd": [u, v, d], "xyz": [x, y, z], "confidence": 0.9}, ...],
 //    "objective": 12.5, "residual_px": 0.8, "residual_mm": 1.1, "timings_ms": {"swarm": 0.9, ...}}
+// A frame without a pose is {"frame": 7, "has_pose": false, "note": "no hand: ..."}.
 // keypoints are the 14 NYU evaluation joints in the label order (xyz in handpose's camera frame, y
 // down, mm; uvd in pixels and mm); residual_mm is null where the frame had no 3D target. A line is a
 // complete record or the file is bad: readers throw Error naming the file and line of a truncated
@@ -32,6 +33,10 @@ struct PoseRecordKeypoint {
 struct PoseRecord {
   // 1-based frame number of the input.
   int frame = 1;
+  // False for a frame without a pose (track found no hand, or could not read the frame); such a line
+  // holds only frame, "has_pose": false and note, and the fields below are unset.
+  bool has_pose = true;
+  std::string note;
   PoseCoefficients coefficients = PoseCoefficients::Zero();
   double scale = 1.0;
   std::vector<PoseRecordKeypoint> keypoints;
@@ -57,7 +62,13 @@ PoseRecord ParsePoseRecordLine(const std::string& line, const std::filesystem::p
 void WritePoseRecords(const std::filesystem::path& path, const std::vector<PoseRecord>& records);
 std::vector<PoseRecord> ReadPoseRecords(const std::filesystem::path& path);
 
-// The records' keypoints as (u, v, d) frames for the evaluation (one 14 x 3 frame a record).
-JointFrames PoseRecordsUvd(const std::vector<PoseRecord>& records);
+// A record of a frame without a pose.
+PoseRecord MissingPoseRecord(int frame, const std::string& note);
+// The record's keypoints as a 14 x 3 (u, v, d) frame; all NaN for a record without a pose.
+JointFrame PoseRecordUvd(const PoseRecord& record);
+// The records' keypoints as (u, v, d) frames for the evaluation, indexed by frame number: entry f - 1
+// is frame f, for frames 1 to max(frames, the last record's frame); frames without a record or
+// without a pose are NaN, which the evaluation counts as missing.
+JointFrames PoseRecordsUvd(const std::vector<PoseRecord>& records, int frames = 0);
 
 }  // namespace handpose

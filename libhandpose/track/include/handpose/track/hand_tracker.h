@@ -1,0 +1,127 @@
+// The real-time pipeline of the paper, one depth frame at a time (Fig. 2): the decision forest labels
+// the hand's pixels, the mask is cleaned up, the hand's centre picks the crop, the crop becomes the
+// ConvNet's input pyramid, the network gives 14 heat maps, their peaks (with the depth at each) become
+// IK targets and the IK fits the 42-coefficient model to them, starting from the previous frame's pose.
+// Each stage is timed. The per-user scale is estimated over the first frames with a hand, then fixed.
+//
+// Frames go in in order and each result comes out before the next frame is taken, so the latency is
+// the frame itself. A frame without a hand (or whose fit is unusable) gives a result with
+// hand_found = false and a reason, and the next frame starts cold.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <opencv2/core/mat.hpp>
+
+#include "handpose/convnet/convnet_model_file.h"
+#include "handpose/convnet/fit_heatmap_peak.h"
+#include "handpose/convnet/hand_crop.h"
+#include "handpose/convnet/inference_engine.h"
+#include "handpose/core/camera.h"
+#include "handpose/forest/clean_hand_mask.h"
+#include "handpose/forest/decision_forest.h"
+#include "handpose/ik/constant_velocity_filter.h"
+#include "handpose/ik/ik_solver.h"
+#include "handpose/ik/make_ik_targets.h"
+#include "handpose/ik/pose_record.h"
+#include "handpose/model/hand_model.h"
+#include "handpose/track/find_hand_center.h"
+
+namespace handpose {
+
+struct HandTrackerOptions {
+  // Forest inference (the published code evaluates every 4th pixel) and the mask clean-up.
+  ForestInferenceOptions forest;
+  HandMaskOptions mask;
+  HandCenterOptions center;
+  // ConvNet inference: bf16 fully connected weights halve the memory traffic (docs/results.md).
+  InferenceOptions convnet;
+  // Heat maps -> sub-pixel keypoints with confidences, and the depth looked up at each.
+  HeatmapPeakOptions peaks;
+  DepthLookupOptions depth_lookup;
+  // Peaks whose confidence is below this give no target.
+  double min_confidence = 0.05;
+  // The IK: PrPSO on the 23-DOF reduction, then LM (ik_solver.h).
+  IkSolverOptions ik;
+  // Per-user scale: estimated (median of free-scale fits) over the first scale_frames frames with a
+  // hand, `scale` until then; or `scale` throughout.
+  bool estimate_scale = true;
+  int scale_frames = 10;
+  double scale = 1.0;
+  // Start from the previous frame's pose (the paper); false solves every frame cold.
+  bool temporal_start = true;
+  // A fit whose mean image distance to its targets exceeds this (px) is not used as the next start.
+  double restart_residual_px = 8;
+  // Smooth the coefficients with a constant-velocity Kalman filter (the paper's future work).
+  bool filter = false;
+  ConstantVelocityFilterOptions filter_options;
+
+  HandTrackerOptions();
+  void Check() const;
+};
+
+struct TrackedFrame {
+  int frame = 0;
+  // Whether a pose was recovered; otherwise `note` says why.
+  bool hand_found = false;
+  std::string note;
+  // The cleaned forest mask (CV_8UC1, 255 = hand) and the crop the network saw.
+  cv::Mat mask;
+  HandCrop crop;
+  // The heat maps (valid until the next Track), their peaks and the targets made from them.
+  std::vector<float> heatmaps;
+  std::vector<HeatmapPeak> peaks;
+  std::vector<IkTarget> targets;
+  IkResult ik;
+  // The poses.jsonl record of the frame (its timings_ms has every stage and "total").
+  PoseRecord record;
+};
+
+class HandTracker {
+ public:
+  // forest, convnet and model are used by reference and must outlive the tracker. Throws Error when
+  // the network does not output the 14 NYU evaluation keypoints or the model lacks one of them.
+  HandTracker(const DecisionForest& forest, const ConvNetModel& convnet, const HandModel& model,
+              const CameraIntrinsics& camera, const HandTrackerOptions& options = {});
+  ~HandTracker();
+  HandTracker(const HandTracker&) = delete;
+  HandTracker& operator=(const HandTracker&) = delete;
+
+  // One frame (CV_16UC1 millimetres of the camera's size); the result is valid until the next call.
+  const TrackedFrame& Track(const cv::Mat& depth, int frame);
+  // Forgets the previous pose (the next frame starts cold); the estimated scale is kept.
+  void ResetTemporalState();
+
+  double scale() const { return scale_; }
+  bool scale_fixed() const { return scale_fixed_; }
+  const HandModel& model() const { return *model_; }
+  const CameraIntrinsics& camera() const { return camera_; }
+
+ private:
+  void SolvePose(const cv::Mat& depth, TrackedFrame& out);
+
+  const DecisionForest* forest_;
+  const ConvNetModel* convnet_;
+  const HandModel* model_;
+  CameraIntrinsics camera_;
+  HandTrackerOptions options_;
+  HandCenterFinder center_finder_;
+  InferenceEngine engine_;
+  IkObjective objective_;
+  IkSolver solver_;
+  ConstantVelocityFilter filter_;
+  std::vector<int> keypoints_;  // model keypoints of the 14 heat maps
+  std::vector<KeypointObservation> observations_;
+  // Temporal state.
+  bool have_previous_ = false;
+  PoseCoefficients previous_ = PoseCoefficients::Zero();
+  double scale_ = 1.0;
+  bool scale_fixed_ = false;
+  std::vector<std::vector<IkTarget>> scale_frames_;
+  TrackedFrame result_;
+};
+
+}  // namespace handpose

@@ -1,0 +1,184 @@
+#include "handpose/track/hand_tracker.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "handpose/convnet/preprocess_hand.h"
+#include "handpose/core/depth_image.h"
+#include "handpose/core/error.h"
+#include "handpose/ik/initial_ik_pose.h"
+#include "handpose/ik/make_pose_record.h"
+#include "handpose/ik/solve_ik_sequence.h"
+
+namespace handpose {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double MillisecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+const NetworkArchitecture& CheckedArchitecture(const ConvNetModel& convnet) {
+  CheckInput(convnet.architecture.heatmaps == kPoseRecordKeypointCount, "HandTracker",
+             "the ConvNet outputs " + std::to_string(convnet.architecture.heatmaps) +
+                 " heat maps; tracking needs the 14 NYU evaluation keypoints");
+  CheckInput(static_cast<int>(convnet.architecture.banks.size()) == convnet.preprocessing.levels, "HandTracker",
+             "the ConvNet's banks do not match its preprocessing's pyramid levels");
+  return convnet.architecture;
+}
+
+}  // namespace
+
+HandTrackerOptions::HandTrackerOptions() {
+  forest.stride = 4;
+  convnet.fc_precision = WeightPrecision::kBfloat16;
+}
+
+void HandTrackerOptions::Check() const {
+  forest.Check();
+  mask.Check();
+  center.Check();
+  convnet.Check();
+  peaks.Check();
+  depth_lookup.Check();
+  CheckInput(std::isfinite(min_confidence) && min_confidence >= 0 && min_confidence < 1, "HandTrackerOptions",
+             "min_confidence must lie in [0, 1)");
+  ik.Check();
+  CheckInput(scale_frames >= 1, "HandTrackerOptions", "scale_frames must be >= 1");
+  CheckInput(std::isfinite(scale) && scale > 0, "HandTrackerOptions", "scale must be positive");
+  CheckInput(std::isfinite(restart_residual_px) && restart_residual_px > 0, "HandTrackerOptions",
+             "restart_residual_px must be positive");
+  filter_options.Check();
+}
+
+HandTracker::HandTracker(const DecisionForest& forest, const ConvNetModel& convnet, const HandModel& model,
+                         const CameraIntrinsics& camera, const HandTrackerOptions& options)
+    : forest_(&forest),
+      convnet_(&convnet),
+      model_(&model),
+      camera_(camera),
+      options_(options),
+      center_finder_(options.center),
+      engine_(CheckedArchitecture(convnet), convnet.parameters, options.convnet),
+      objective_(model, camera, options.ik.objective),
+      solver_(objective_, options.ik),
+      filter_(kPoseCoefficientCount, options.filter_options),
+      keypoints_(NyuEvaluationKeypoints(model)),
+      observations_(keypoints_.size()),
+      scale_(options.scale) {
+  options_.Check();
+  camera_.Check();
+  CheckInput(!forest.trees().empty(), "HandTracker", "the forest has no trees");
+}
+
+HandTracker::~HandTracker() = default;
+
+void HandTracker::ResetTemporalState() {
+  have_previous_ = false;
+  filter_.Reset();
+}
+
+const TrackedFrame& HandTracker::Track(const cv::Mat& depth, int frame) {
+  const Clock::time_point start = Clock::now();
+  CheckDepthImage(depth, "frame " + std::to_string(frame));
+  CheckInput(depth.cols == camera_.width && depth.rows == camera_.height, "frame " + std::to_string(frame),
+             "depth is " + std::to_string(depth.cols) + "x" + std::to_string(depth.rows) + ", the camera's is " +
+                 std::to_string(camera_.width) + "x" + std::to_string(camera_.height));
+  TrackedFrame& out = result_;
+  out.frame = frame;
+  out.hand_found = false;
+  out.note.clear();
+  out.targets.clear();
+  out.peaks.clear();
+  out.record = PoseRecord();
+  out.record.frame = frame;
+  auto& timings = out.record.timings_ms;
+
+  Clock::time_point stage = Clock::now();
+  const cv::Mat probability = forest_->HandProbability(depth, options_.forest);
+  timings.emplace_back("forest", MillisecondsSince(stage));
+
+  stage = Clock::now();
+  out.mask = CleanHandMask(probability, depth, options_.mask);
+  const std::optional<Eigen::Vector3d> center = center_finder_.Find(out.mask, depth);
+  timings.emplace_back("mask", MillisecondsSince(stage));
+  if (!center) {
+    out.note = "no hand: the forest found no hand-sized region with depth";
+    ResetTemporalState();
+    timings.emplace_back("total", MillisecondsSince(start));
+    return out;
+  }
+
+  stage = Clock::now();
+  const HandInput input = PreprocessHand(depth, camera_, *center, convnet_->preprocessing);
+  out.crop = input.crop;
+  timings.emplace_back("preprocess", MillisecondsSince(stage));
+
+  stage = Clock::now();
+  std::vector<const float*> levels;
+  levels.reserve(input.pyramid.size());
+  for (const cv::Mat& level : input.pyramid) levels.push_back(level.ptr<float>());
+  const std::span<const float> maps = engine_.Run(levels);
+  out.heatmaps.assign(maps.begin(), maps.end());
+  timings.emplace_back("convnet", MillisecondsSince(stage));
+
+  stage = Clock::now();
+  const int size = convnet_->architecture.heatmap_size;
+  out.peaks = FitHeatmapPeaks(out.heatmaps, convnet_->architecture.heatmaps, size, options_.peaks);
+  for (std::size_t k = 0; k < out.peaks.size(); ++k) {
+    observations_[k].uv = out.crop.GridToImage(out.peaks[k].uv, size);
+    observations_[k].confidence = out.peaks[k].valid ? out.peaks[k].confidence : 0.0;
+  }
+  MakeIkTargets(keypoints_, observations_, depth, camera_, center->z(), options_.depth_lookup, out.targets);
+  std::erase_if(out.targets, [&](const IkTarget& t) { return t.confidence < options_.min_confidence; });
+  timings.emplace_back("targets", MillisecondsSince(stage));
+  if (out.targets.size() < 3) {
+    out.note = "no pose: fewer than 3 heat maps with a confident peak";
+    ResetTemporalState();
+    timings.emplace_back("total", MillisecondsSince(start));
+    return out;
+  }
+
+  stage = Clock::now();
+  SolvePose(depth, out);
+  timings.emplace_back("ik", MillisecondsSince(stage));
+  timings.emplace_back("total", MillisecondsSince(start));
+  return out;
+}
+
+void HandTracker::SolvePose(const cv::Mat& /*depth*/, TrackedFrame& out) {
+  const PoseCoefficients start = options_.temporal_start && have_previous_
+                                     ? previous_
+                                     : InitialIkPose(objective_, out.targets, scale_, out.crop.center_depth_mm);
+  out.ik = solver_.Solve(out.targets, start, scale_, static_cast<std::uint64_t>(out.frame));
+
+  if (options_.estimate_scale && !scale_fixed_) {
+    scale_frames_.push_back(out.targets);
+    if (static_cast<int>(scale_frames_.size()) >= options_.scale_frames) {
+      IkSequenceOptions sequence;
+      sequence.solver = options_.ik;
+      sequence.scale_frames = options_.scale_frames;
+      scale_ = EstimateIkScale(objective_, scale_frames_, sequence);
+      scale_fixed_ = true;
+      scale_frames_.clear();
+      scale_frames_.shrink_to_fit();
+    }
+  }
+
+  IkResult reported = out.ik;
+  if (options_.filter) filter_.Update(out.ik.coefficients, reported.coefficients);
+  const auto stage_timings = std::move(out.record.timings_ms);
+  out.record = MakePoseRecord(objective_, out.frame, reported, out.targets);
+  auto solver_timings = std::move(out.record.timings_ms);
+  out.record.timings_ms = stage_timings;
+  out.record.timings_ms.insert(out.record.timings_ms.end(), solver_timings.begin(), solver_timings.end());
+  out.hand_found = true;
+
+  // A poor fit is not a start for the next frame: it would drag the swarm into the same basin.
+  have_previous_ = out.record.residual_px <= options_.restart_residual_px;
+  previous_ = out.ik.coefficients;
+}
+
+}  // namespace handpose

@@ -1,0 +1,59 @@
+#include "handpose/track/tracking_summary.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+
+namespace handpose {
+namespace {
+
+// The q-quantile of values by the nearest-rank rule (values not empty).
+double Quantile(std::vector<double> values, double q) {
+  std::sort(values.begin(), values.end());
+  const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(values.size())));
+  return values[std::min(values.size() - 1, rank == 0 ? 0 : rank - 1)];
+}
+
+}  // namespace
+
+void TrackingSummary::AddTracked(const PoseRecord& record) {
+  ++tracked_;
+  for (const auto& [stage, ms] : record.timings_ms) {
+    auto [it, inserted] = stage_ms_.try_emplace(stage);
+    if (inserted) stage_order_.push_back(stage);
+    it->second.push_back(ms);
+  }
+}
+
+void TrackingSummary::AddMissing(int frame, const std::string& reason) { missing_.emplace_back(frame, reason); }
+
+nlohmann::json TrackingSummary::ToJson(double scale) const {
+  nlohmann::json json = {{"frames", frames()}, {"tracked", tracked_}, {"scale", scale}};
+  json["missing"] = nlohmann::json::array();
+  for (const auto& [frame, reason] : missing_) json["missing"].push_back({{"frame", frame}, {"reason", reason}});
+  nlohmann::json timings = nlohmann::json::object();
+  for (const std::string& stage : stage_order_) {
+    const std::vector<double>& ms = stage_ms_.at(stage);
+    const double mean = std::accumulate(ms.begin(), ms.end(), 0.0) / static_cast<double>(ms.size());
+    timings[stage] = {{"mean", mean}, {"median", Quantile(ms, 0.5)}, {"p95", Quantile(ms, 0.95)}};
+  }
+  json["timings_ms"] = timings;
+  json["stage_order"] = stage_order_;
+  return json;
+}
+
+std::string TrackingSummary::Describe() const {
+  std::string text = std::to_string(frames()) + " frames, " + std::to_string(tracked_) + " with a pose\n";
+  text += "mean ms a frame:";
+  for (const std::string& stage : stage_order_) {
+    const std::vector<double>& ms = stage_ms_.at(stage);
+    char item[96];
+    std::snprintf(item, sizeof(item), " %s %.2f", stage.c_str(),
+                  std::accumulate(ms.begin(), ms.end(), 0.0) / static_cast<double>(ms.size()));
+    text += item;
+  }
+  return text;
+}
+
+}  // namespace handpose

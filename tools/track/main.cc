@@ -1,0 +1,140 @@
+// track: the real-time pipeline over a stream of depth frames (paper Fig. 2): forest -> mask -> crop
+// -> ConvNet -> heat-map peaks -> IK -> pose, one line of poses.jsonl a frame.
+//   track --forest forest.bin --convnet convnet.bin --input DIR|FILE.oni|openni [--model FILE]
+//         [--camera nyu|FILE] --out poses.jsonl [--viz DIR] [--report out.json]
+// DIR is an NYU dataset directory (depth_<camera>_<frame>.png; --nyu-camera picks the camera) or any
+// folder of depth PNGs; FILE.oni an OpenNI2 recording and `openni` the first live sensor (builds with
+// OpenNI2). A frame that cannot be read or holds no hand gets a line with "hand_found": false and the
+// reason, and the run goes on; a missing model or forest stops it before anything is written. Lines are
+// appended to <out>.partial as frames are done (so an interrupted run keeps them) and the file is
+// renamed to <out> at the end.
+#include <cstdio>
+#include <fstream>
+#include <memory>
+
+#include "common/run_tool.h"
+#include "handpose/convnet/convnet_model_file.h"
+#include "handpose/core/camera_presets.h"
+#include "handpose/core/error.h"
+#include "handpose/core/file_io.h"
+#include "handpose/core/png_io.h"
+#include "handpose/forest/decision_forest.h"
+#include "handpose/model/hand_model.h"
+#include "handpose/track/depth_directory_source.h"
+#include "handpose/track/draw_tracked_frame.h"
+#include "handpose/track/hand_tracker.h"
+#include "handpose/track/tracking_summary.h"
+#ifdef HANDPOSE_HAVE_OPENNI2
+#include "handpose/track/openni2_source.h"
+#endif
+
+namespace {
+
+std::unique_ptr<handpose::DepthFrameSource> OpenSource(const std::string& input, const handpose::Camera& camera,
+                                                       const handpose::DepthDirectoryOptions& directory) {
+  const std::filesystem::path path(input);
+  if (input == "openni" || path.extension() == ".oni") {
+#ifdef HANDPOSE_HAVE_OPENNI2
+    handpose::OpenNi2SourceOptions options;
+    if (input != "openni") options.uri = input;
+    return std::make_unique<handpose::OpenNi2Source>(options, camera.intrinsics);
+#else
+    throw handpose::Error(input + ": this build has no OpenNI2 support (install libopenni2-dev and rebuild)");
+#endif
+  }
+  return std::make_unique<handpose::DepthDirectorySource>(path, camera.intrinsics, directory);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Tracks the hand's full pose in a stream of depth frames.", "track"};
+  std::string forest_path, convnet_path, input, model_path, camera_name = "nyu", out, viz, report_path;
+  handpose::DepthDirectoryOptions directory;
+  handpose::HandTrackerOptions options;
+  std::string method = handpose::ToString(options.ik.method);
+  bool cold = false, fp32 = false;
+  double fixed_scale = 0;
+  app.add_option("--forest", forest_path, "Forest file (train-forest)")->required()->check(CLI::ExistingFile);
+  app.add_option("--convnet", convnet_path, "ConvNet file (train-convnet)")->required()->check(CLI::ExistingFile);
+  app.add_option("--input", input, "Folder of depth PNGs or NYU dataset, an .oni recording, or 'openni'")->required();
+  app.add_option("--model", model_path, "Hand model (default: the default hand; LibHand .dae works)");
+  app.add_option("--camera", camera_name, "Camera preset (nyu, sr305) or camera file")->capture_default_str();
+  app.add_option("--out", out, "poses.jsonl to write")->required();
+  app.add_option("--viz", viz, "Write a picture of every frame into this folder (Figure 14)");
+  app.add_option("--report", report_path, "Write a JSON summary (frames, hands found, stage timings)");
+  app.add_option("--nyu-camera", directory.nyu_camera, "Camera of an NYU dataset folder")->capture_default_str();
+  app.add_option("--first", directory.first, "First frame (1-based position)")->capture_default_str();
+  app.add_option("--frames", directory.count, "Frames to track (-1: all)")->capture_default_str();
+  app.add_option("--stride", options.forest.stride, "Forest: classify every n-th pixel")->capture_default_str();
+  app.add_option("--ik", method, "IK solver: swarm, lm, swarm+lm, both")->capture_default_str();
+  app.add_option("--particles", options.ik.swarm_size, "IK swarm size")->capture_default_str();
+  app.add_option("--generations", options.ik.generations, "IK swarm generations")->capture_default_str();
+  app.add_option("--scale", fixed_scale, "Fix the hand's scale instead of estimating it over the first frames");
+  app.add_option("--seed", options.ik.seed, "Seed of the IK swarm")->capture_default_str();
+  app.add_flag("--filter", options.filter, "Smooth the coefficients with a constant-velocity Kalman filter");
+  app.add_flag("--cold", cold, "Solve every frame from scratch (no temporal start)");
+  app.add_flag("--fp32", fp32, "Fully connected weights in fp32 instead of bf16");
+  return handpose::RunTool(app, argc, argv, [&] {
+    options.ik.method = handpose::ParseIkMethod(method);
+    options.temporal_start = !cold;
+    if (fp32) options.convnet.fc_precision = handpose::WeightPrecision::kFloat32;
+    if (fixed_scale > 0) {
+      options.estimate_scale = false;
+      options.scale = fixed_scale;
+    }
+    options.Check();
+    const handpose::DecisionForest forest = handpose::ReadForestFile(forest_path);
+    const handpose::ConvNetModel convnet = handpose::ReadConvNetFile(convnet_path);
+    const handpose::HandModel model =
+        handpose::LoadHandModel(model_path.empty() ? handpose::DefaultHandModelPath() : std::filesystem::path(model_path));
+    const handpose::Camera camera = handpose::LoadCamera(camera_name);
+    const std::unique_ptr<handpose::DepthFrameSource> source = OpenSource(input, camera, directory);
+    handpose::HandTracker tracker(forest, convnet, model, camera.intrinsics, options);
+    if (!viz.empty()) std::filesystem::create_directories(viz);
+
+    const std::filesystem::path partial = out + ".partial";
+    std::ofstream lines(partial, std::ios::trunc);
+    if (!lines) throw handpose::Error(partial.string() + ": cannot write");
+    handpose::TrackingSummary summary;
+    Eigen::Matrix3Xf mesh;
+    while (const std::optional<handpose::DepthFrame> frame = source->Next()) {
+      if (!frame->error.empty()) {
+        std::fprintf(stderr, "track: frame %d skipped: %s\n", frame->number, frame->error.c_str());
+        lines << handpose::PoseRecordToJsonLine(handpose::MissingPoseRecord(frame->number, frame->error)) << '\n' << std::flush;
+        summary.AddMissing(frame->number, frame->error);
+        tracker.ResetTemporalState();
+        continue;
+      }
+      const handpose::TrackedFrame& tracked = tracker.Track(frame->depth, frame->number);
+      if (tracked.hand_found) {
+        lines << handpose::PoseRecordToJsonLine(tracked.record) << '\n' << std::flush;
+        summary.AddTracked(tracked.record);
+      } else {
+        lines << handpose::PoseRecordToJsonLine(handpose::MissingPoseRecord(frame->number, tracked.note)) << '\n' << std::flush;
+        summary.AddMissing(frame->number, tracked.note);
+      }
+      if (!viz.empty()) {
+        handpose::TrackedFrameOverlay overlay;
+        overlay.crop = tracked.crop;
+        overlay.heatmap_size = convnet.architecture.heatmap_size;
+        overlay.heatmaps = tracked.heatmaps;
+        if (tracked.hand_found) {
+          overlay.keypoints = handpose::PoseRecordUvd(tracked.record);
+          model.PoseMesh(tracked.ik.coefficients, tracker.scale(), mesh);
+          overlay.mesh_positions = mesh;
+          overlay.triangles = handpose::Triangles(model.mesh());
+        }
+        char name[64];
+        std::snprintf(name, sizeof(name), "track_%07d.png", frame->number);
+        handpose::WritePng(std::filesystem::path(viz) / name, handpose::DrawTrackedFrame(frame->depth, tracked.mask, camera.intrinsics, overlay));
+      }
+    }
+    lines.close();
+    if (!lines) throw handpose::Error(partial.string() + ": write failed");
+    std::filesystem::rename(partial, out);
+    const nlohmann::json report = summary.ToJson(tracker.scale());
+    std::printf("%s\n", summary.Describe().c_str());
+    if (!report_path.empty()) handpose::WriteFileAtomically(report_path, report.dump(2) + "\n");
+  });
+}

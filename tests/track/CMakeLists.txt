@@ -7,3 +7,9 @@ handpose_add_test(NAME track_tests
     openni2_source_test.cc
   DEPS handpose::track handpose::testing
   LABELS track)
+
+# The whole pipeline on rendered frames (needs EGL).
+handpose_add_test(NAME track_pipeline_tests
+  SOURCES hand_tracker_test.cc
+  DEPS handpose::track handpose::render handpose::testing_model opencv_imgproc
+  LABELS track)

@@ -1,0 +1,149 @@
+// The pipeline end to end on a rendered hand: a one-leaf forest (every pixel with depth is hand), an
+// untrained 14-keypoint network and the default hand. What can be checked without trained models:
+// the crop lands on the hand, every stage runs and is timed, frames without a hand are reported as
+// such, bad frames are errors, and the result does not depend on the thread count.
+#include "handpose/track/hand_tracker.h"
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "handpose/convnet/make_convnet_model.h"
+#include "handpose/core/error.h"
+#include "handpose/render/depth_renderer.h"
+#include "handpose/render/egl_context.h"
+#include "testing/libhand_model.h"
+#include "testing/small_camera.h"
+
+namespace handpose {
+namespace {
+
+DecisionForest EverythingIsHand() {
+  DecisionTree tree;
+  tree.nodes.resize(1);
+  tree.nodes[0].hand_probability = 1.0f;
+  return DecisionForest({tree});
+}
+
+ConvNetModel UntrainedNetwork() {
+  ConvNetModel model = MakeUntrainedConvNetModel(SmallArchitecture(), 14);
+  model.parameters = InitializeParameters<float>(model.architecture, 7);
+  return model;
+}
+
+PoseCoefficients HandPose(double x) {
+  PoseCoefficients pose = PoseCoefficients::Zero();
+  pose[coeff::kPositionX] = x;
+  pose[coeff::kPositionY] = -10;
+  pose[coeff::kPositionZ] = 600;
+  pose[coeff::kOrientationX] = 0.2;
+  pose[coeff::FingerKnuckleMid(1)] = -0.6;
+  return pose;
+}
+
+class HandTrackerTest : public ::testing::Test {
+ protected:
+  HandTrackerTest() : renderer_(context_, testing::DefaultHandModel(), HiddenForearm()) {
+    for (double x : {0.0, 4.0, 8.0}) {
+      cv::Mat depth;
+      renderer_.Render(HandPose(x), 1.0, camera_).convertTo(depth, CV_16UC1);
+      frames_.push_back(depth);
+    }
+  }
+  static DepthRendererOptions HiddenForearm() {
+    DepthRendererOptions options;
+    options.hidden_joints = {"carpals"};
+    return options;
+  }
+  static HandTrackerOptions SmallOptions() {
+    HandTrackerOptions options;
+    options.forest.stride = 1;
+    options.mask.min_blob_pixels = 20;
+    options.center.min_pixels = 20;
+    options.min_confidence = 0;
+    options.scale_frames = 2;
+    options.ik.swarm_size = 8;
+    options.ik.generations = 5;
+    return options;
+  }
+
+  const CameraIntrinsics camera_ = testing::SmallNyuCamera(2);
+  const EglContext context_;
+  DepthRenderer renderer_;
+  std::vector<cv::Mat> frames_;
+  const DecisionForest forest_ = EverythingIsHand();
+  const ConvNetModel network_ = UntrainedNetwork();
+};
+
+TEST_F(HandTrackerTest, CropsTheHandAndTimesEveryStage) {
+  HandTracker tracker(forest_, network_, testing::DefaultHandModel(), camera_, SmallOptions());
+  const TrackedFrame& result = tracker.Track(frames_[0], 1);
+  // The crop is centred on the hand's pixels.
+  const cv::Mat hand = frames_[0] > 0;
+  const cv::Moments moments = cv::moments(hand, true);
+  EXPECT_NEAR(result.crop.center_u, moments.m10 / moments.m00, 1.0);
+  EXPECT_NEAR(result.crop.center_v, moments.m01 / moments.m00, 1.0);
+  EXPECT_NEAR(result.crop.center_depth_mm, 600, 40);
+  // The clean-up's median filter trims the silhouette a little and closes gaps between fingers.
+  EXPECT_GT(cv::countNonZero(result.mask & hand), 0.9 * cv::countNonZero(hand));
+  EXPECT_LT(cv::countNonZero(result.mask & ~hand), 0.03 * cv::countNonZero(hand));
+  EXPECT_EQ(result.heatmaps.size(), 14u * 16u);
+  EXPECT_EQ(result.peaks.size(), 14u);
+  ASSERT_TRUE(result.hand_found) << result.note;
+  ASSERT_EQ(result.record.keypoints.size(), 14u);
+  for (const PoseRecordKeypoint& keypoint : result.record.keypoints) EXPECT_TRUE(keypoint.uvd.allFinite());
+  std::vector<std::string> stages;
+  for (const auto& [stage, ms] : result.record.timings_ms) {
+    stages.push_back(stage);
+    EXPECT_GE(ms, 0) << stage;
+  }
+  for (const char* stage : {"forest", "mask", "preprocess", "convnet", "targets", "ik", "total"}) {
+    EXPECT_NE(std::find(stages.begin(), stages.end(), stage), stages.end()) << stage;
+  }
+}
+
+TEST_F(HandTrackerTest, ReportsFramesWithoutAHandAndRejectsBadFrames) {
+  HandTracker tracker(forest_, network_, testing::DefaultHandModel(), camera_, SmallOptions());
+  const cv::Mat empty(camera_.height, camera_.width, CV_16UC1, cv::Scalar(0));
+  const TrackedFrame& none = tracker.Track(empty, 1);
+  EXPECT_FALSE(none.hand_found);
+  EXPECT_NE(none.note.find("no hand"), std::string::npos) << none.note;
+  EXPECT_TRUE(tracker.Track(frames_[0], 2).hand_found) << "the run goes on after an empty frame";
+  const cv::Mat wrong_size(camera_.height + 1, camera_.width, CV_16UC1, cv::Scalar(600));
+  try {
+    tracker.Track(wrong_size, 3);
+    FAIL() << "a frame of the wrong size was taken";
+  } catch (const Error& error) {
+    EXPECT_NE(std::string(error.what()).find("frame 3"), std::string::npos) << error.what();
+  }
+  NetworkArchitecture three_maps = SmallArchitecture();
+  ConvNetModel wrong_network = MakeUntrainedConvNetModel(three_maps, 3);
+  wrong_network.parameters = InitializeParameters<float>(wrong_network.architecture, 1);
+  EXPECT_THROW(HandTracker(forest_, wrong_network, testing::DefaultHandModel(), camera_, SmallOptions()), Error);
+}
+
+TEST_F(HandTrackerTest, FixesTheScaleAfterItsFramesAndGivesTheSamePosesForAnyThreadCount) {
+  std::vector<std::vector<PoseRecord>> runs;
+  for (int threads : {1, 2}) {
+    HandTrackerOptions options = SmallOptions();
+    options.forest.parallel.num_threads = threads;
+    options.convnet.parallel.num_threads = threads;
+    options.ik.parallel.num_threads = threads;
+    HandTracker tracker(forest_, network_, testing::DefaultHandModel(), camera_, options);
+    std::vector<PoseRecord> records;
+    for (std::size_t f = 0; f < frames_.size(); ++f) {
+      const TrackedFrame& result = tracker.Track(frames_[f], static_cast<int>(f) + 1);
+      ASSERT_TRUE(result.hand_found) << result.note;
+      records.push_back(result.record);
+      EXPECT_EQ(tracker.scale_fixed(), f + 1 >= 2) << "frame " << f + 1;
+    }
+    EXPECT_GT(tracker.scale(), 0.5);
+    runs.push_back(records);
+  }
+  for (std::size_t f = 0; f < frames_.size(); ++f) {
+    EXPECT_EQ(runs[0][f].coefficients, runs[1][f].coefficients) << "frame " << f + 1;
+  }
+}
+
+}  // namespace
+}  // namespace handpose

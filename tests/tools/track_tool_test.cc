@@ -1,0 +1,114 @@
+// track as a user runs it: synth -> train-forest -> train-convnet -> track -> evaluate on a tiny
+// synthetic sequence; one line of poses.jsonl a frame; a frame that cannot be read gets its own line
+// and the run goes on; a missing model stops the run before anything is written.
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "handpose/core/file_io.h"
+#include "handpose/ik/pose_record.h"
+#include "testing/temp_dir.h"
+#include "tools/run_command.h"
+
+namespace handpose {
+namespace {
+
+using testing::RunTool;
+
+class TrackToolTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = std::make_unique<testing::TempDir>();
+    const auto train = RunTool("synth", "--out " + Path("train") + " --frames 12 --users 2 --seed 1");
+    ASSERT_EQ(train.exit_code, 0) << train.stderr_text;
+    const auto sequence = RunTool("synth", "--out " + Path("sequence") + " --frames 4 --sequence --seed 2");
+    ASSERT_EQ(sequence.exit_code, 0) << sequence.stderr_text;
+    const auto forest = RunTool("train-forest", "--data " + Path("train") + " --out " + Path("forest.bin") +
+                                                    " --trees 1 --height 8 --candidates 200 --pixels-per-image 200");
+    ASSERT_EQ(forest.exit_code, 0) << forest.stderr_text;
+    const auto convnet = RunTool("train-convnet", "--data " + Path("train") + " --val " + Path("sequence") + " --out " +
+                                                      Path("convnet.bin") + " --arch small --batch 4 --epochs 1");
+    ASSERT_EQ(convnet.exit_code, 0) << convnet.stderr_text;
+  }
+  static void TearDownTestSuite() { dir_.reset(); }
+  static std::string Path(const std::string& name) { return (*dir_ / name).string(); }
+  static std::string Models() {
+    return "--forest " + Path("forest.bin") + " --convnet " + Path("convnet.bin") + " --particles 8 --generations 5 ";
+  }
+
+  static std::unique_ptr<testing::TempDir> dir_;
+};
+
+std::unique_ptr<testing::TempDir> TrackToolTest::dir_;
+
+int CountLines(const std::string& text) {
+  std::istringstream lines(text);
+  int count = 0;
+  for (std::string line; std::getline(lines, line);) count += line.empty() ? 0 : 1;
+  return count;
+}
+
+TEST_F(TrackToolTest, WritesALinePerFrameThePicturesAndAReportThatEvaluateReads) {
+  const auto result = RunTool("track", Models() + "--input " + Path("sequence") + " --out " + Path("poses.jsonl") +
+                                           " --viz " + Path("viz") + " --report " + Path("report.json"));
+  ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
+  EXPECT_NE(result.stdout_text.find("4 frames"), std::string::npos) << result.stdout_text;
+  EXPECT_EQ(CountLines(ReadFileText(Path("poses.jsonl"))), 4);
+  EXPECT_FALSE(std::filesystem::exists(Path("poses.jsonl.partial")));
+  const std::vector<PoseRecord> records = ReadPoseRecords(Path("poses.jsonl"));
+  for (int f = 0; f < 4; ++f) EXPECT_EQ(records[static_cast<std::size_t>(f)].frame, f + 1);
+  for (int f = 1; f <= 4; ++f) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "track_%07d.png", f);
+    EXPECT_TRUE(std::filesystem::exists(*dir_ / "viz" / name)) << name;
+  }
+  const nlohmann::json report = nlohmann::json::parse(ReadFileText(Path("report.json")));
+  EXPECT_EQ(report.at("frames"), 4);
+  const int tracked = report.at("tracked").get<int>();
+  EXPECT_EQ(tracked + static_cast<int>(report.at("missing").size()), 4);
+  if (tracked > 0) {
+    for (const char* stage : {"forest", "mask", "convnet", "ik", "total"}) {
+      EXPECT_TRUE(report.at("timings_ms").contains(stage)) << stage;
+    }
+  }
+  const auto evaluation = RunTool("evaluate", "joints --truth " + Path("sequence/joint_data.mat") + " --pred " +
+                                                  Path("poses.jsonl") + " --report " + Path("evaluation.json"));
+  ASSERT_EQ(evaluation.exit_code, 0) << evaluation.stderr_text;
+  const nlohmann::json scores = nlohmann::json::parse(ReadFileText(Path("evaluation.json")));
+  EXPECT_EQ(scores.at("predictions")[0].at("frames"), 4);
+}
+
+TEST_F(TrackToolTest, ABadFrameGetsItsOwnLineAndAMissingModelStopsTheRun) {
+  std::filesystem::create_directories(*dir_ / "damaged");
+  for (int f = 1; f <= 3; ++f) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "depth_1_%07d.png", f);
+    std::filesystem::copy_file(*dir_ / "sequence" / name, *dir_ / "damaged" / name);
+  }
+  testing::WriteTruncatedCopy(*dir_ / "sequence" / "depth_1_0000001.png", *dir_ / "damaged" / "depth_1_0000002.png", 100);
+  const auto result = RunTool("track", Models() + "--input " + Path("damaged") + " --out " + Path("damaged.jsonl"));
+  ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
+  EXPECT_NE(result.stderr_text.find("depth_1_0000002.png"), std::string::npos) << result.stderr_text;
+  const std::vector<PoseRecord> records = ReadPoseRecords(Path("damaged.jsonl"));
+  ASSERT_EQ(records.size(), 3u);
+  EXPECT_FALSE(records[1].has_pose);
+  EXPECT_NE(records[1].note.find("depth_1_0000002.png"), std::string::npos) << records[1].note;
+
+  const auto missing = RunTool("track", "--forest " + Path("forest.bin") + " --convnet " + Path("nothing.bin") +
+                                            " --input " + Path("sequence") + " --out " + Path("never.jsonl"));
+  EXPECT_NE(missing.exit_code, 0);
+  EXPECT_NE(missing.stderr_text.find("nothing.bin"), std::string::npos) << missing.stderr_text;
+  EXPECT_FALSE(std::filesystem::exists(Path("never.jsonl")));
+  EXPECT_FALSE(std::filesystem::exists(Path("never.jsonl.partial")));
+
+  const auto wrong = RunTool("track", "--forest " + Path("convnet.bin") + " --convnet " + Path("convnet.bin") +
+                                          " --input " + Path("sequence") + " --out " + Path("never.jsonl"));
+  EXPECT_EQ(wrong.exit_code, 1);
+  EXPECT_NE(wrong.stderr_text.find("convnet.bin"), std::string::npos) << wrong.stderr_text;
+}
+
+}  // namespace
+}  // namespace handpose

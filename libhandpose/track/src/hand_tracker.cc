@@ -34,6 +34,12 @@ const NetworkArchitecture& CheckedArchitecture(const ConvNetModel& convnet) {
 HandTrackerOptions::HandTrackerOptions() {
   forest.stride = 4;
   convnet.fc_precision = WeightPrecision::kBfloat16;
+  // The IK's real-time configuration (docs/results.md "Inverse kinematics", speed): a small swarm
+  // from the previous pose, then a few iterations of the dense LM.
+  ik.swarm_size = 16;
+  ik.generations = 20;
+  ik.lm.backend = IkLevenbergMarquardtBackend::kDense;
+  ik.lm.max_iterations = 8;
 }
 
 void HandTrackerOptions::Check() const {

@@ -32,6 +32,8 @@
 
 namespace handpose {
 
+// The defaults are the real-time ones: forest at stride 4, bf16 fully connected weights, the IK's fast
+// configuration.
 struct HandTrackerOptions {
   // Forest inference (the published code evaluates every 4th pixel) and the mask clean-up.
   ForestInferenceOptions forest;
@@ -44,7 +46,8 @@ struct HandTrackerOptions {
   DepthLookupOptions depth_lookup;
   // Peaks whose confidence is below this give no target.
   double min_confidence = 0.05;
-  // The IK: PrPSO on the 23-DOF reduction, then LM (ik_solver.h).
+  // The IK: PrPSO on the 23-DOF reduction, then LM (ik_solver.h); by default its real-time
+  // configuration (16 particles, 20 generations, 8 iterations of the dense LM).
   IkSolverOptions ik;
   // Per-user scale: estimated (median of free-scale fits) over the first scale_frames frames with a
   // hand, `scale` until then; or `scale` throughout.

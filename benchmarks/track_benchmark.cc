@@ -1,0 +1,88 @@
+// The whole real-time pipeline per frame (paper Fig. 2 and its 24.9 ms with a GPU): HandTracker on a
+// sequence of depth frames in order, with the stage split as counters (mean ms a frame of forest,
+// mask, preprocess, convnet, targets, ik). Models and frames come from the environment:
+//   HANDPOSE_FOREST_FILE   a train-forest output
+//   HANDPOSE_CONVNET_FILE  a train-convnet output
+//   HANDPOSE_TRACK_DATA    a dataset folder (depth_1_<frame>.png ...); default: NYU test frame 1
+//   HANDPOSE_HAND_MODEL    the hand model (default: the default hand)
+// Without the models the benchmark reports why and is skipped.
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <map>
+#include <memory>
+
+#include "handpose/convnet/convnet_model_file.h"
+#include "handpose/core/camera_presets.h"
+#include "handpose/core/depth_png.h"
+#include "handpose/forest/decision_forest.h"
+#include "handpose/model/hand_model.h"
+#include "handpose/track/depth_directory_source.h"
+#include "handpose/track/hand_tracker.h"
+
+namespace {
+
+struct Inputs {
+  handpose::DecisionForest forest;
+  handpose::ConvNetModel convnet;
+  std::unique_ptr<handpose::HandModel> model;
+  std::vector<cv::Mat> frames;
+  std::string missing;
+};
+
+const Inputs& LoadInputs() {
+  static const std::unique_ptr<Inputs> inputs = [] {
+    auto loaded = std::make_unique<Inputs>();
+    const char* forest = std::getenv("HANDPOSE_FOREST_FILE");
+    const char* convnet = std::getenv("HANDPOSE_CONVNET_FILE");
+    const char* data = std::getenv("HANDPOSE_TRACK_DATA");
+    if (forest == nullptr || convnet == nullptr) {
+      loaded->missing = "set HANDPOSE_FOREST_FILE and HANDPOSE_CONVNET_FILE";
+      return loaded;
+    }
+    loaded->forest = handpose::ReadForestFile(forest);
+    loaded->convnet = handpose::ReadConvNetFile(convnet);
+    loaded->model = std::make_unique<handpose::HandModel>(handpose::LoadHandModel(handpose::DefaultHandModelPath()));
+    const handpose::CameraIntrinsics camera = handpose::NyuCameraIntrinsics();
+    if (data != nullptr) {
+      handpose::DepthDirectorySource source(data, camera);
+      while (const auto frame = source.Next()) {
+        if (frame->error.empty()) loaded->frames.push_back(frame->depth);
+      }
+    } else {
+      loaded->frames.push_back(handpose::ReadDepthPng(
+          std::filesystem::path(HANDPOSE_SHARED_DATA_DIR) / "nyu" / "depth_1_0000001.png", camera));
+    }
+    return loaded;
+  }();
+  return *inputs;
+}
+
+void BM_TrackFrame(benchmark::State& state) {
+  const Inputs& inputs = LoadInputs();
+  if (!inputs.missing.empty()) {
+    state.SkipWithError(inputs.missing.c_str());
+    return;
+  }
+  handpose::HandTrackerOptions options;
+  options.forest.parallel.num_threads = static_cast<int>(state.range(0));
+  options.convnet.parallel.num_threads = static_cast<int>(state.range(0));
+  options.ik.parallel.num_threads = static_cast<int>(state.range(0));
+  handpose::HandTracker tracker(inputs.forest, inputs.convnet, *inputs.model, handpose::NyuCameraIntrinsics(), options);
+  std::map<std::string, double> stage_ms;
+  std::int64_t frames = 0, found = 0;
+  for (auto _ : state) {
+    const cv::Mat& depth = inputs.frames[static_cast<std::size_t>(frames) % inputs.frames.size()];
+    const handpose::TrackedFrame& result = tracker.Track(depth, static_cast<int>(frames) + 1);
+    for (const auto& [stage, ms] : result.record.timings_ms) stage_ms[stage] += ms;
+    ++frames;
+    found += result.hand_found ? 1 : 0;
+  }
+  for (const auto& [stage, ms] : stage_ms) state.counters[stage + "_ms"] = ms / static_cast<double>(frames);
+  state.counters["found"] = static_cast<double>(found) / static_cast<double>(frames);
+}
+BENCHMARK(BM_TrackFrame)->Arg(2)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -76,7 +76,9 @@ class HandTrackerTest : public ::testing::Test {
 };
 
 TEST_F(HandTrackerTest, CropsTheHandAndTimesEveryStage) {
-  HandTracker tracker(forest_, network_, testing::DefaultHandModel(), camera_, SmallOptions());
+  HandTrackerOptions options = SmallOptions();
+  options.recenter_crop = false;  // the untrained network's peaks would move the crop anywhere
+  HandTracker tracker(forest_, network_, testing::DefaultHandModel(), camera_, options);
   const TrackedFrame& result = tracker.Track(frames_[0], 1);
   // The crop is centred on the hand's pixels.
   const cv::Mat hand = frames_[0] > 0;

@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
   handpose::DepthDirectoryOptions directory;
   handpose::HandTrackerOptions options;
   std::string method = handpose::ToString(options.ik.method);
-  bool cold = false, fp32 = false;
+  bool cold = false, fp32 = false, mask_centred = false;
   double fixed_scale = 0;
   app.add_option("--forest", forest_path, "Forest file (train-forest)")->required()->check(CLI::ExistingFile);
   app.add_option("--convnet", convnet_path, "ConvNet file (train-convnet)")->required()->check(CLI::ExistingFile);
@@ -74,10 +74,12 @@ int main(int argc, char** argv) {
   app.add_option("--seed", options.ik.seed, "Seed of the IK swarm")->capture_default_str();
   app.add_flag("--filter", options.filter, "Smooth the coefficients with a constant-velocity Kalman filter");
   app.add_flag("--cold", cold, "Solve every frame from scratch (no temporal start)");
+  app.add_flag("--mask-centred", mask_centred, "Centre the crop on the mask's centroid (no recentring on the keypoints)");
   app.add_flag("--fp32", fp32, "Fully connected weights in fp32 instead of bf16");
   return handpose::RunTool(app, argc, argv, [&] {
     options.ik.method = handpose::ParseIkMethod(method);
     options.temporal_start = !cold;
+    options.recenter_crop = !mask_centred;
     if (fp32) options.convnet.fc_precision = handpose::WeightPrecision::kFloat32;
     if (fixed_scale > 0) {
       options.estimate_scale = false;

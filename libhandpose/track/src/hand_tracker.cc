@@ -73,6 +73,7 @@ HandTracker::HandTracker(const DecisionForest& forest, const ConvNetModel& convn
       filter_(kPoseCoefficientCount, options.filter_options),
       keypoints_(NyuEvaluationKeypoints(model)),
       observations_(keypoints_.size()),
+      levels_(static_cast<std::size_t>(convnet.preprocessing.levels)),
       scale_(options.scale) {
   options_.Check();
   camera_.Check();
@@ -117,29 +118,36 @@ const TrackedFrame& HandTracker::Track(const cv::Mat& depth, int frame) {
     return out;
   }
 
-  stage = Clock::now();
-  const HandInput input = PreprocessHand(depth, camera_, *center, convnet_->preprocessing);
-  out.crop = input.crop;
-  timings.emplace_back("preprocess", MillisecondsSince(stage));
-
-  stage = Clock::now();
-  std::vector<const float*> levels;
-  levels.reserve(input.pyramid.size());
-  for (const cv::Mat& level : input.pyramid) levels.push_back(level.ptr<float>());
-  const std::span<const float> maps = engine_.Run(levels);
-  out.heatmaps.assign(maps.begin(), maps.end());
-  timings.emplace_back("convnet", MillisecondsSince(stage));
-
-  stage = Clock::now();
-  const int size = convnet_->architecture.heatmap_size;
-  out.peaks = FitHeatmapPeaks(out.heatmaps, convnet_->architecture.heatmaps, size, options_.peaks);
-  for (std::size_t k = 0; k < out.peaks.size(); ++k) {
-    observations_[k].uv = out.crop.GridToImage(out.peaks[k].uv, size);
-    observations_[k].confidence = out.peaks[k].valid ? out.peaks[k].confidence : 0.0;
+  // The crop's centre. The network was trained on crops centred on the mean of the 14 keypoints,
+  // which the mask's centroid only approximates (the mask holds part of the wrist, misses occluded
+  // fingers); so while tracking, the centre is the previous pose's keypoint mean moved as the mask
+  // moved, and on a cold frame the network runs twice, the second time centred on its own peaks.
+  Eigen::Vector3d crop_center = *center;
+  const bool warm = options_.temporal_start && have_previous_;
+  if (warm && options_.recenter_crop) crop_center = previous_keypoint_center_ + (*center - previous_mask_center_);
+  double preprocess_ms = 0, convnet_ms = 0, peaks_ms = 0;
+  RunNetwork(depth, crop_center, out, preprocess_ms, convnet_ms, peaks_ms);
+  if (!warm && options_.recenter_crop) {
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    int valid = 0;
+    for (const KeypointObservation& observation : observations_) {
+      if (observation.confidence <= 0) continue;
+      sum += observation.uv;
+      ++valid;
+    }
+    if (valid >= 3) {
+      crop_center.head<2>() = sum / valid;
+      RunNetwork(depth, crop_center, out, preprocess_ms, convnet_ms, peaks_ms);
+    }
   }
+  previous_mask_center_ = *center;
+  timings.emplace_back("preprocess", preprocess_ms);
+  timings.emplace_back("convnet", convnet_ms);
+
+  stage = Clock::now();
   MakeIkTargets(keypoints_, observations_, depth, camera_, center->z(), options_.depth_lookup, out.targets);
   std::erase_if(out.targets, [&](const IkTarget& t) { return t.confidence < options_.min_confidence; });
-  timings.emplace_back("targets", MillisecondsSince(stage));
+  timings.emplace_back("targets", peaks_ms + MillisecondsSince(stage));
   if (out.targets.size() < 3) {
     out.note = "no pose: fewer than 3 heat maps with a confident peak";
     ResetTemporalState();
@@ -152,6 +160,29 @@ const TrackedFrame& HandTracker::Track(const cv::Mat& depth, int frame) {
   timings.emplace_back("ik", MillisecondsSince(stage));
   timings.emplace_back("total", MillisecondsSince(start));
   return out;
+}
+
+void HandTracker::RunNetwork(const cv::Mat& depth, const Eigen::Vector3d& crop_center, TrackedFrame& out,
+                             double& preprocess_ms, double& convnet_ms, double& peaks_ms) {
+  Clock::time_point stage = Clock::now();
+  const HandInput input = PreprocessHand(depth, camera_, crop_center, convnet_->preprocessing);
+  out.crop = input.crop;
+  for (std::size_t level = 0; level < input.pyramid.size(); ++level) levels_[level] = input.pyramid[level].ptr<float>();
+  preprocess_ms += MillisecondsSince(stage);
+
+  stage = Clock::now();
+  const std::span<const float> maps = engine_.Run(levels_);
+  out.heatmaps.assign(maps.begin(), maps.end());
+  convnet_ms += MillisecondsSince(stage);
+
+  stage = Clock::now();
+  const int size = convnet_->architecture.heatmap_size;
+  out.peaks = FitHeatmapPeaks(out.heatmaps, convnet_->architecture.heatmaps, size, options_.peaks);
+  for (std::size_t k = 0; k < out.peaks.size(); ++k) {
+    observations_[k].uv = out.crop.GridToImage(out.peaks[k].uv, size);
+    observations_[k].confidence = out.peaks[k].valid ? out.peaks[k].confidence : 0.0;
+  }
+  peaks_ms += MillisecondsSince(stage);
 }
 
 void HandTracker::SolvePose(const cv::Mat& /*depth*/, TrackedFrame& out) {
@@ -185,6 +216,9 @@ void HandTracker::SolvePose(const cv::Mat& /*depth*/, TrackedFrame& out) {
   // A poor fit is not a start for the next frame: it would drag the swarm into the same basin.
   have_previous_ = out.record.residual_px <= options_.restart_residual_px;
   previous_ = out.ik.coefficients;
+  previous_keypoint_center_.setZero();
+  for (const PoseRecordKeypoint& keypoint : out.record.keypoints) previous_keypoint_center_ += keypoint.uvd;
+  previous_keypoint_center_ /= static_cast<double>(out.record.keypoints.size());
 }
 
 }  // namespace handpose

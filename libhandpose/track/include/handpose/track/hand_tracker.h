@@ -44,6 +44,10 @@ struct HandTrackerOptions {
   // Heat maps -> sub-pixel keypoints with confidences, and the depth looked up at each.
   HeatmapPeakOptions peaks;
   DepthLookupOptions depth_lookup;
+  // Centre the crop as the network's training crops were (on the mean of the keypoints): from the
+  // previous pose while tracking, by a second pass centred on the first pass's peaks on a cold frame.
+  // Off: the mask's centroid.
+  bool recenter_crop = true;
   // Peaks whose confidence is below this give no target.
   double min_confidence = 0.05;
   // The IK: PrPSO on the 23-DOF reduction, then LM (ik_solver.h); by default its real-time
@@ -104,6 +108,10 @@ class HandTracker {
   const CameraIntrinsics& camera() const { return camera_; }
 
  private:
+  // Preprocessing, network and peak fits for a crop centred at crop_center (u, v, d); the peaks'
+  // image positions go to observations_; the stage times are added to the three totals.
+  void RunNetwork(const cv::Mat& depth, const Eigen::Vector3d& crop_center, TrackedFrame& out, double& preprocess_ms,
+                  double& convnet_ms, double& peaks_ms);
   void SolvePose(const cv::Mat& depth, TrackedFrame& out);
 
   const DecisionForest* forest_;
@@ -118,9 +126,12 @@ class HandTracker {
   ConstantVelocityFilter filter_;
   std::vector<int> keypoints_;  // model keypoints of the 14 heat maps
   std::vector<KeypointObservation> observations_;
+  std::vector<const float*> levels_;  // the pyramid's levels, the network's inputs
   // Temporal state.
   bool have_previous_ = false;
   PoseCoefficients previous_ = PoseCoefficients::Zero();
+  Eigen::Vector3d previous_keypoint_center_ = Eigen::Vector3d::Zero();  // mean (u, v, d) of its keypoints
+  Eigen::Vector3d previous_mask_center_ = Eigen::Vector3d::Zero();
   double scale_ = 1.0;
   bool scale_fixed_ = false;
   std::vector<std::vector<IkTarget>> scale_frames_;

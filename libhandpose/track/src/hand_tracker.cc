@@ -156,7 +156,7 @@ const TrackedFrame& HandTracker::Track(const cv::Mat& depth, int frame) {
   }
 
   stage = Clock::now();
-  SolvePose(depth, out);
+  SolvePose(out);
   timings.emplace_back("ik", MillisecondsSince(stage));
   timings.emplace_back("total", MillisecondsSince(start));
   return out;
@@ -185,7 +185,7 @@ void HandTracker::RunNetwork(const cv::Mat& depth, const Eigen::Vector3d& crop_c
   peaks_ms += MillisecondsSince(stage);
 }
 
-void HandTracker::SolvePose(const cv::Mat& /*depth*/, TrackedFrame& out) {
+void HandTracker::SolvePose(TrackedFrame& out) {
   const PoseCoefficients start = options_.temporal_start && have_previous_
                                      ? previous_
                                      : InitialIkPose(objective_, out.targets, scale_, out.crop.center_depth_mm);

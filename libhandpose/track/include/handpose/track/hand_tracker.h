@@ -112,7 +112,8 @@ class HandTracker {
   // image positions go to observations_; the stage times are added to the three totals.
   void RunNetwork(const cv::Mat& depth, const Eigen::Vector3d& crop_center, TrackedFrame& out, double& preprocess_ms,
                   double& convnet_ms, double& peaks_ms);
-  void SolvePose(const cv::Mat& depth, TrackedFrame& out);
+  // IK from out.targets (temporal or cold start), the scale estimate, the filter, the record.
+  void SolvePose(TrackedFrame& out);
 
   const DecisionForest* forest_;
   const ConvNetModel* convnet_;

@@ -5,8 +5,9 @@
 // Each stage is timed. The per-user scale is estimated over the first frames with a hand, then fixed.
 //
 // Frames go in in order and each result comes out before the next frame is taken, so the latency is
-// the frame itself. A frame without a hand (or whose fit is unusable) gives a result with
-// hand_found = false and a reason, and the next frame starts cold.
+// the frame itself. A frame without a hand (or with fewer than 3 confident heat maps) gives a result
+// with hand_found = false and a reason, and the next frame starts cold; so does the frame after a fit
+// whose image residual exceeds restart_residual_px, although that fit is still reported.
 #pragma once
 
 #include <memory>

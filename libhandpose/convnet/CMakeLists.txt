@@ -10,6 +10,7 @@ handpose_add_module(NAME convnet
     src/hand_crop.cc
     src/heatmap_targets.cc
     src/inference_engine.cc
+    src/learning_rate_schedule.cc
     src/load_crop_dataset.cc
     src/make_convnet_model.cc
     src/matrix_vector.cc

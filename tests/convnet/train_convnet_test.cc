@@ -196,5 +196,56 @@ TEST(AugmentCrop, MovesPixelsAndKeypointsTogether) {
   EXPECT_THROW(AugmentCrop(sample, options, rng), Error);
 }
 
+TEST(ScheduledLearningRate, DropsAfterEachPlateauAndNeverBelowTheFloor) {
+  LearningRateSchedule schedule;
+  EXPECT_DOUBLE_EQ(ScheduledLearningRate(2, schedule, {5, 6, 7, 8}), 2) << "patience 0: constant";
+  schedule.patience = 2;
+  schedule.factor = 0.5;
+  EXPECT_DOUBLE_EQ(ScheduledLearningRate(2, schedule, {}), 2);
+  EXPECT_DOUBLE_EQ(ScheduledLearningRate(2, schedule, {5, 4, 3}), 2) << "still falling";
+  EXPECT_DOUBLE_EQ(ScheduledLearningRate(2, schedule, {5, 6}), 2) << "one epoch without progress";
+  EXPECT_DOUBLE_EQ(ScheduledLearningRate(2, schedule, {5, 6, 5}), 1) << "equal is no progress";
+  EXPECT_DOUBLE_EQ(ScheduledLearningRate(2, schedule, {5, 6, 6, 4, 7}), 1) << "the count restarts at a new least";
+  EXPECT_DOUBLE_EQ(ScheduledLearningRate(2, schedule, {5, 6, 6, 7, 7}), 0.5) << "a second plateau";
+  schedule.min_learning_rate = 0.8;
+  EXPECT_DOUBLE_EQ(ScheduledLearningRate(2, schedule, {5, 6, 6, 7, 7, 8, 8}), 0.8);
+  EXPECT_DOUBLE_EQ(ScheduledLearningRate(0.5, schedule, {5, 6, 6}), 0.5) << "a base under the floor stays";
+  schedule.factor = 1;
+  EXPECT_THROW(schedule.Check(), Error);
+}
+
+TEST(TrainConvNet, LowersTheRateOnPlateausAndResumesOnTheSameSchedule) {
+  // As above: validation keypoints that do not match their crops, so plateaus come soon.
+  const std::vector<CropSample> training = BlobSamples(32, 5);
+  std::vector<CropSample> validation = BlobSamples(8, 6);
+  for (std::size_t i = 0; i < validation.size(); ++i) validation[i].keypoints = training[i].keypoints;
+  TrainConvNetOptions options = SmallOptions();
+  options.epochs = 10;
+  options.sgd.learning_rate = 0.5;
+  options.learning_rate_schedule.patience = 1;
+  options.learning_rate_schedule.factor = 0.25;
+  ConvNetModel full = SmallUntrainedModel();
+  const std::vector<EpochReport> all = TrainConvNet(full, training, validation, options);
+  ASSERT_EQ(all.size(), 10u);
+  std::vector<double> losses;
+  for (const EpochReport& r : all) {
+    EXPECT_DOUBLE_EQ(r.learning_rate, ScheduledLearningRate(0.5, options.learning_rate_schedule, losses));
+    losses.push_back(r.validation_loss);
+  }
+  EXPECT_LT(all.back().learning_rate, 0.5) << "the scenario must reach a plateau";
+
+  testing::TempDir dir;
+  options.checkpoint = dir / "checkpoint.bin";
+  options.epochs = 4;
+  ConvNetModel first = SmallUntrainedModel();
+  TrainConvNet(first, training, validation, options);
+  options.epochs = 10;
+  ConvNetModel resumed = SmallUntrainedModel();
+  const std::vector<EpochReport> after = TrainConvNet(resumed, training, validation, options);
+  ASSERT_EQ(after.size(), all.size());
+  for (std::size_t e = 0; e < all.size(); ++e) EXPECT_EQ(after[e].learning_rate, all[e].learning_rate);
+  EXPECT_EQ(resumed.parameters.tensors, full.parameters.tensors);
+}
+
 }  // namespace
 }  // namespace handpose

@@ -49,7 +49,7 @@ TEST_F(ConvNetToolTest, TrainsWritesTheCurveAndResumes) {
   ASSERT_EQ(report.at("validation").size(), 1u);
   EXPECT_GT(report.at("validation")[0].at("mean_uv_error_px").get<double>(), 0);
   const std::string csv = ReadFileText(Path("a.csv"));
-  EXPECT_EQ(csv.rfind("epoch,training_mse,validation_mse\n1,", 0), 0u) << csv;
+  EXPECT_EQ(csv.rfind("epoch,training_mse,validation_mse,learning_rate\n1,", 0), 0u) << csv;
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3);
   EXPECT_GT(std::filesystem::file_size(Path("a.png")), 1000u);
   EXPECT_TRUE(std::filesystem::exists(Path("a.bin.ckpt")));

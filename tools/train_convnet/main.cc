@@ -4,6 +4,7 @@
 // learning curve and a report with the validation set's heat-map accuracy.
 //   train-convnet --data DIR [--data DIR ...] --val DIR --out convnet.bin [--arch FILE|paper|small]
 //                 [--epochs N] [--batch 64] [--seed S] [--patience N] [--checkpoint FILE]
+//                 [--learning-rate L] [--lr-patience N] [--lr-factor F] [--min-learning-rate L]
 //                 [--report out.json] [--curve FILE.csv] [--curve-plot FILE.png]
 #include <chrono>
 #include <cstdio>
@@ -70,6 +71,14 @@ int main(int argc, char** argv) {
   app.add_option("--batch", options.batch, "Batch size")->capture_default_str();
   app.add_option("--seed", options.seed, "Seed of the weights, shuffles and augmentation")->capture_default_str();
   app.add_option("--learning-rate", options.sgd.learning_rate, "SGD step size")->capture_default_str();
+  app.add_option("--lr-patience", options.learning_rate_schedule.patience,
+                 "Lower the rate after this many epochs without a lower validation loss (0: constant rate)")
+      ->capture_default_str();
+  app.add_option("--lr-factor", options.learning_rate_schedule.factor, "Multiplier of the rate at each drop")
+      ->capture_default_str();
+  app.add_option("--min-learning-rate", options.learning_rate_schedule.min_learning_rate,
+                 "The rate never drops below this")
+      ->capture_default_str();
   app.add_option("--momentum", options.sgd.momentum, "SGD momentum")->capture_default_str();
   app.add_option("--weight-decay", options.sgd.weight_decay, "L2 factor on the weights")->capture_default_str();
   app.add_option("--patience", options.early_stopping_patience,

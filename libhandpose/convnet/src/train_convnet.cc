@@ -171,7 +171,10 @@ double ValidationLoss(const ConvNetModel& model, const std::vector<CropSample>& 
 nlohmann::json ReportsToJson(const std::vector<EpochReport>& reports) {
   nlohmann::json json = nlohmann::json::array();
   for (const EpochReport& r : reports) {
-    json.push_back({{"epoch", r.epoch}, {"training_loss", r.training_loss}, {"validation_loss", r.validation_loss}});
+    json.push_back({{"epoch", r.epoch},
+                    {"training_loss", r.training_loss},
+                    {"validation_loss", r.validation_loss},
+                    {"learning_rate", r.learning_rate}});
   }
   return json;
 }
@@ -203,8 +206,8 @@ void ReadCheckpoint(const std::filesystem::path& path, ConvNetModel& model, Netw
   }
   try {
     for (const nlohmann::json& r : file.metadata.at("reports")) {
-      reports.push_back(
-          {r.at("epoch").get<int>(), r.at("training_loss").get<double>(), r.at("validation_loss").get<double>()});
+      reports.push_back({r.at("epoch").get<int>(), r.at("training_loss").get<double>(),
+                         r.at("validation_loss").get<double>(), r.value("learning_rate", 0.0)});
     }
   } catch (const nlohmann::json::exception& e) {
     ThrowFileError(path, std::string("reports: ") + e.what());
@@ -233,6 +236,7 @@ void TrainConvNetOptions::Check() const {
   CheckInput(early_stopping_patience >= 0, "TrainConvNetOptions", "early_stopping_patience must be >= 0");
   CheckInput(prefetch_batches >= 1, "TrainConvNetOptions", "prefetch_batches must be >= 1");
   sgd.Check();
+  learning_rate_schedule.Check();
   augmentation.Check();
   parallel.Check();
 }
@@ -241,6 +245,7 @@ nlohmann::json TrainConvNetOptions::ToJson() const {
   return {{"epochs", epochs},
           {"batch", batch},
           {"sgd", sgd.ToJson()},
+          {"learning_rate_schedule", learning_rate_schedule.ToJson()},
           {"augment", augment},
           {"augmentation", augmentation.ToJson()},
           {"heatmap_sigma", heatmap_sigma},
@@ -313,6 +318,13 @@ std::vector<EpochReport> TrainConvNet(ConvNetModel& model, const std::vector<Cro
     std::iota(order.begin(), order.end(), 0);
     Rng shuffle(options.seed, kShuffleStream + static_cast<std::uint64_t>(epoch));
     for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[shuffle.UniformIndex(i)]);
+    std::vector<double> validation_losses;
+    for (const EpochReport& r : reports) validation_losses.push_back(r.validation_loss);
+    SgdOptions sgd = options.sgd;
+    sgd.learning_rate =
+        validation.empty() ? options.sgd.learning_rate
+                           : ScheduledLearningRate(options.sgd.learning_rate, options.learning_rate_schedule,
+                                                   validation_losses);
     double loss_sum = 0;
     {
       BatchProducer producer(
@@ -325,12 +337,12 @@ std::vector<EpochReport> TrainConvNet(ConvNetModel& model, const std::vector<Cro
         const float* y = pass.Forward(model.parameters, Pointers(batch), options.parallel);
         loss_sum += L2Loss<float>(outputs, y, batch.targets.data(), d_output.data());
         pass.Backward(model.parameters, d_output.data(), gradients, options.parallel);
-        SgdMomentumStep(options.sgd, infos, gradients, velocity, model.parameters, options.parallel);
+        SgdMomentumStep(sgd, infos, gradients, velocity, model.parameters, options.parallel);
         if (progress) progress((epoch - 1) * batches + b + 1, total);
       }
     }
-    reports.push_back(
-        {epoch, loss_sum / static_cast<double>(batches), ValidationLoss(model, validation, pass, options)});
+    reports.push_back({epoch, loss_sum / static_cast<double>(batches), ValidationLoss(model, validation, pass, options),
+                       sgd.learning_rate});
     if (keep_best && BestEpoch(reports) == epoch) best = model.parameters;
     if (!options.checkpoint.empty()) WriteCheckpoint(options.checkpoint, model, velocity, reports, best);
   }

@@ -23,8 +23,10 @@ constexpr int kMargin = 70;
 void WriteTrainingCurveCsv(const std::filesystem::path& path, const std::vector<EpochReport>& reports) {
   std::ostringstream out;
   out.precision(9);
-  out << "epoch,training_mse,validation_mse\n";
-  for (const EpochReport& r : reports) out << r.epoch << ',' << r.training_loss << ',' << r.validation_loss << '\n';
+  out << "epoch,training_mse,validation_mse,learning_rate\n";
+  for (const EpochReport& r : reports) {
+    out << r.epoch << ',' << r.training_loss << ',' << r.validation_loss << ',' << r.learning_rate << '\n';
+  }
   WriteFileAtomically(path, out.str());
 }
 

@@ -23,6 +23,7 @@
 
 #include "handpose/convnet/augment_crop.h"
 #include "handpose/convnet/convnet_model_file.h"
+#include "handpose/convnet/learning_rate_schedule.h"
 #include "handpose/convnet/sgd_momentum.h"
 #include "handpose/core/parallel_for.h"
 #include "handpose/core/progress.h"
@@ -34,7 +35,9 @@ struct TrainConvNetOptions {
   int epochs = 10;
   // Samples per SGD step (the paper: 64). The last partial batch of an epoch is dropped.
   int batch = 64;
+  // sgd.learning_rate is the first epoch's rate; the schedule lowers it on plateaus.
   SgdOptions sgd;
+  LearningRateSchedule learning_rate_schedule;
   // Random rotation/scale/shift of the training crops; off keeps them as they are.
   bool augment = true;
   AugmentationOptions augmentation;
@@ -60,6 +63,7 @@ struct EpochReport {
   int epoch = 0;               // 1-based
   double training_loss = 0;    // mean over the epoch's batches (L2Loss)
   double validation_loss = 0;  // L2Loss over the validation set, no augmentation; 0 without one
+  double learning_rate = 0;    // the SGD rate of the epoch (0 when read from a checkpoint without it)
 };
 
 // The epoch (1-based) of least validation loss, the earliest of ties; 0 for no reports.

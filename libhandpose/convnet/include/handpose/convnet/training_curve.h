@@ -11,7 +11,7 @@
 
 namespace handpose {
 
-// "epoch,training_mse,validation_mse", one line an epoch, atomically.
+// "epoch,training_mse,validation_mse,learning_rate", one line an epoch, atomically.
 void WriteTrainingCurveCsv(const std::filesystem::path& path, const std::vector<EpochReport>& reports);
 // Both losses against the epoch (log-scaled loss axis; validation drawn only if measured, the best
 // epoch marked), as PNG, atomically.

@@ -1,0 +1,33 @@
+// Learning rate of each epoch, lowered on a plateau of the validation loss: once `patience` epochs
+// have passed without a new least validation loss, the rate is multiplied by `factor` and the count
+// starts again, never below `min_learning_rate`. The paper trained with a constant rate; on the
+// synthetic data here the loss still falls after 90 epochs at the largest stable rate, and a lower
+// rate late in training takes it further (docs/results.md, section ConvNet).
+//
+// The rate is a function of the losses so far and nothing else, so a run resumed from a checkpoint
+// uses the rates an uninterrupted run would have used.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <vector>
+
+namespace handpose {
+
+struct LearningRateSchedule {
+  // Epochs without a new least validation loss before the rate drops; 0 keeps the rate constant.
+  int patience = 0;
+  // Multiplier at each drop, in (0, 1).
+  double factor = 0.5;
+  // The rate never drops below this (>= 0).
+  double min_learning_rate = 0;
+
+  void Check() const;
+  nlohmann::json ToJson() const;
+};
+
+// The rate for the epoch after those whose validation losses are given (in epoch order), starting
+// from base_learning_rate.
+double ScheduledLearningRate(double base_learning_rate, const LearningRateSchedule& schedule,
+                             const std::vector<double>& validation_losses);
+
+}  // namespace handpose

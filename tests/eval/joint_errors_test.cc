@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
 
 #include "handpose/core/camera_presets.h"
@@ -37,6 +38,12 @@ TEST(JointErrors, KnownOffsetsGiveKnownErrors) {
   EXPECT_NEAR(errors.mean_error_mm, (15.0 + 3 * 800 / 588.03) / 2, 1e-9);
   EXPECT_NEAR(errors.per_joint_px[0], 0, 1e-12);
   EXPECT_NEAR(errors.per_joint_px[1], 3, 1e-12);
+  EXPECT_NEAR(errors.mean_depth_error_mm, 60.0 / 8, 1e-9) << "only joint 0 is off in depth";
+  EXPECT_NEAR(errors.mean_depth_bias_mm, 60.0 / 8, 1e-9);
+  ASSERT_EQ(errors.per_frame_mm.size(), 4u);
+  ASSERT_EQ(errors.per_frame_px.size(), 4u);
+  EXPECT_NEAR(errors.per_frame_mm[2], (20.0 + 3 * 800 / 588.03) / 2, 1e-9);
+  EXPECT_NEAR(errors.per_frame_px[2], 1.5, 1e-12);
   // Worst joints per frame: 4.08, 10, 20, 30 mm.
   EXPECT_DOUBLE_EQ(errors.SuccessAt(0), 0.0);
   EXPECT_DOUBLE_EQ(errors.SuccessAt(5), 0.25);
@@ -75,6 +82,9 @@ TEST(JointErrors, FramesWithoutAPredictionFailEveryThresholdAndStayOutOfTheMeans
   EXPECT_NEAR(errors.per_joint_mm[0], 10.0 / 3, 1e-9) << "the mean over the three predicted frames";
   EXPECT_DOUBLE_EQ(errors.SuccessAt(0), 0.5);
   EXPECT_DOUBLE_EQ(errors.SuccessAt(80), 0.75) << "the missing frame never succeeds";
+  EXPECT_NEAR(errors.per_frame_mm[0], 5, 1e-9);
+  EXPECT_TRUE(std::isnan(errors.per_frame_mm[3]) && std::isnan(errors.per_frame_px[3])) << "missing: NaN";
+  EXPECT_NEAR(errors.mean_depth_error_mm, 10.0 / 6, 1e-9) << "over the 6 joints of the predicted frames";
   // A frame that is only partly NaN is an error, not a missing frame.
   predicted[3] = truth[3];
   predicted[3](1, 1) = std::numeric_limits<double>::quiet_NaN();

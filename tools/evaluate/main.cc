@@ -167,6 +167,12 @@ int main(int argc, char** argv) {
       }
     }
     for (const auto& method : methods) {
+      if (method.errors.has_depth) {
+        std::printf("%s: depth part of the error: mean |d error| %.3f mm, bias %+.3f mm (positive: too far)\n",
+                    method.name.c_str(), method.errors.mean_depth_error_mm, method.errors.mean_depth_bias_mm);
+      }
+    }
+    for (const auto& method : methods) {
       if (method.errors.missing_frames > 0) {
         std::printf("%s: %d of %d frames without a prediction (failures in the success rate, not in the means)\n",
                     method.name.c_str(), method.errors.missing_frames, method.errors.frames);

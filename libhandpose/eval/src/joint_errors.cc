@@ -37,6 +37,9 @@ JointErrors EvaluateJoints(const JointFrames& truth_uvd, const JointFrames& pred
   result.per_joint_mm.assign(static_cast<std::size_t>(joints), 0.0);
   result.per_joint_px.assign(static_cast<std::size_t>(joints), 0.0);
   std::vector<double> worst_per_frame(truth_uvd.size(), 0.0);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  result.per_frame_px.assign(truth_uvd.size(), nan);
+  if (predictions_have_depth) result.per_frame_mm.assign(truth_uvd.size(), nan);
 
   for (std::size_t f = 0; f < truth_uvd.size(); ++f) {
     const JointFrame& truth = truth_uvd[f];
@@ -54,9 +57,11 @@ JointErrors EvaluateJoints(const JointFrames& truth_uvd, const JointFrames& pred
     }
     CheckInput(predicted.allFinite(), "evaluation",
                "predicted frame " + std::to_string(f + 1) + " holds a non-finite value");
+    double frame_px = 0, frame_mm = 0;
     for (Eigen::Index j = 0; j < joints; ++j) {
       const double error_px = (truth.row(j).head<2>() - predicted.row(j).head<2>()).norm();
       result.per_joint_px[static_cast<std::size_t>(j)] += error_px;
+      frame_px += error_px;
       double frame_error = error_px;
       if (predictions_have_depth) {
         if (!(truth(j, 2) > 0)) {
@@ -67,9 +72,14 @@ JointErrors EvaluateJoints(const JointFrames& truth_uvd, const JointFrames& pred
         const Eigen::Vector3d predicted_xyz = UvdToXyz(camera, predicted.row(j).transpose());
         frame_error = (truth_xyz - predicted_xyz).norm();
         result.per_joint_mm[static_cast<std::size_t>(j)] += frame_error;
+        frame_mm += frame_error;
+        result.mean_depth_error_mm += std::abs(predicted(j, 2) - truth(j, 2));
+        result.mean_depth_bias_mm += predicted(j, 2) - truth(j, 2);
       }
       worst_per_frame[f] = std::max(worst_per_frame[f], frame_error);
     }
+    result.per_frame_px[f] = frame_px / static_cast<double>(joints);
+    if (predictions_have_depth) result.per_frame_mm[f] = frame_mm / static_cast<double>(joints);
   }
 
   const auto frames = static_cast<double>(truth_uvd.size());
@@ -86,6 +96,9 @@ JointErrors EvaluateJoints(const JointFrames& truth_uvd, const JointFrames& pred
   result.mean_error_px = mean(result.per_joint_px);
   if (predictions_have_depth) {
     result.mean_error_mm = mean(result.per_joint_mm);
+    const double joint_frames = predicted_frames * static_cast<double>(std::max<Eigen::Index>(joints, 1));
+    result.mean_depth_error_mm /= joint_frames;
+    result.mean_depth_bias_mm /= joint_frames;
   } else {
     result.per_joint_mm.clear();
   }

@@ -34,6 +34,14 @@ struct JointErrors {
   std::vector<double> per_joint_mm;
   double mean_error_px = 0;
   std::vector<double> per_joint_px;
+  // The depth part of the 3D error (when has_depth): mean |d_predicted - d_true| over the joints and
+  // frames, and its signed mean (positive: predictions too far). Splits a 3D error into what the
+  // image position and what the depth contribute.
+  double mean_depth_error_mm = 0;
+  double mean_depth_bias_mm = 0;
+  // Mean over the joints of each frame: mm (has_depth only) and px; NaN for a missing frame.
+  std::vector<double> per_frame_mm;
+  std::vector<double> per_frame_px;
   // (threshold, fraction of frames whose worst joint error is <= threshold), in mm when has_depth,
   // otherwise in px.
   std::vector<std::pair<double, double>> success_rate;

@@ -56,10 +56,15 @@ TEST(MakeIkTargets, SwitchesBetweenThreeAndTwoDimensionalTargets) {
       {{50, 60}, 0.5},     // no reading: 2D
       {{300, 200}, 0.7}};  // on the hand; its centre pixel (background) is ignored: 3D
   std::vector<IkTarget> targets;
-  MakeIkTargets(keypoints, observations, depth, NyuCameraIntrinsics(), 700, {}, targets);
+  DepthLookupOptions options;
+  options.surface_offset_mm = 0;
+  MakeIkTargets(keypoints, observations, depth, NyuCameraIntrinsics(), 700, options, targets);
   ASSERT_EQ(targets.size(), 3u);
   EXPECT_TRUE(targets[0].has_depth);
   EXPECT_DOUBLE_EQ(targets[0].uvd.z(), 700);
+  options.surface_offset_mm = 12;  // the joint lies behind the skin seen at its position
+  MakeIkTargets(keypoints, observations, depth, NyuCameraIntrinsics(), 700, options, targets);
+  EXPECT_DOUBLE_EQ(targets[0].uvd.z(), 712);
   EXPECT_EQ(targets[0].keypoint, 3);
   EXPECT_DOUBLE_EQ(targets[0].confidence, 0.9);
   EXPECT_FALSE(targets[1].has_depth);

@@ -2,12 +2,15 @@
 // -> ConvNet -> heat-map peaks -> IK -> pose, one line of poses.jsonl a frame.
 //   track --forest forest.bin --convnet convnet.bin --input DIR|FILE.oni|openni [--model FILE]
 //         [--camera nyu|FILE] --out poses.jsonl [--viz DIR] [--report out.json]
+//         [--keypoints FILE [--keypoint-view N]]
 // DIR is an NYU dataset directory (depth_<camera>_<frame>.png; --nyu-camera picks the camera) or any
 // folder of depth PNGs; FILE.oni an OpenNI2 recording and `openni` the first live sensor (builds with
 // OpenNI2). A frame that cannot be read or holds no hand gets a line with "hand_found": false and the
 // reason, and the run goes on; a missing model or forest stops it before anything is written. Lines are
 // appended to <out>.partial as frames are done (so an interrupted run keeps them) and the file is
-// renamed to <out> at the end.
+// renamed to <out> at the end. --keypoints replaces the ConvNet's keypoints by those of a file (joint
+// text, test_predictions.mat or joint_data.mat; entry n for frame n): IK from another detector, or
+// from the truth to see what the depth look-up and the IK alone achieve.
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -18,6 +21,7 @@
 #include "handpose/core/error.h"
 #include "handpose/core/file_io.h"
 #include "handpose/core/png_io.h"
+#include "handpose/eval/load_joint_file.h"
 #include "handpose/forest/decision_forest.h"
 #include "handpose/model/hand_model.h"
 #include "handpose/track/depth_directory_source.h"
@@ -45,6 +49,20 @@ std::unique_ptr<handpose::DepthFrameSource> OpenSource(const std::string& input,
   return std::make_unique<handpose::DepthDirectorySource>(path, camera.intrinsics, directory);
 }
 
+// The keypoints of frame `number` (1-based) from a joint file, confidence 1 (0 for a NaN row); nullopt
+// when the file has no such frame.
+std::optional<std::vector<handpose::KeypointObservation>> GivenKeypoints(const handpose::JointFile& file, int number) {
+  if (number < 1 || number > static_cast<int>(file.uvd.size())) return std::nullopt;
+  const handpose::JointFrame& uvd = file.uvd[static_cast<std::size_t>(number - 1)];
+  std::vector<handpose::KeypointObservation> keypoints(static_cast<std::size_t>(uvd.rows()));
+  for (Eigen::Index j = 0; j < uvd.rows(); ++j) {
+    const bool valid = uvd.row(j).head<2>().allFinite();
+    keypoints[static_cast<std::size_t>(j)].uv = valid ? Eigen::Vector2d(uvd.row(j).head<2>().transpose()) : Eigen::Vector2d::Zero();
+    keypoints[static_cast<std::size_t>(j)].confidence = valid ? 1.0 : 0.0;
+  }
+  return keypoints;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -55,6 +73,8 @@ int main(int argc, char** argv) {
   std::string method = handpose::ToString(options.ik.method);
   bool cold = false, fp32 = false, mask_centred = false;
   double fixed_scale = 0;
+  std::string keypoints_path;
+  int keypoint_view = 1;
   app.add_option("--forest", forest_path, "Forest file (train-forest)")->required()->check(CLI::ExistingFile);
   app.add_option("--convnet", convnet_path, "ConvNet file (train-convnet)")->required()->check(CLI::ExistingFile);
   app.add_option("--input", input, "Folder of depth PNGs or NYU dataset, an .oni recording, or 'openni'")->required();
@@ -71,10 +91,21 @@ int main(int argc, char** argv) {
   app.add_option("--particles", options.ik.swarm_size, "IK swarm size")->capture_default_str();
   app.add_option("--generations", options.ik.generations, "IK swarm generations")->capture_default_str();
   app.add_option("--scale", fixed_scale, "Fix the hand's scale instead of estimating it over the first frames");
+  app.add_option("--surface-offset", options.depth_lookup.surface_offset_mm,
+                 "Depth of a keypoint behind the skin seen at its position (mm)")
+      ->capture_default_str();
+  app.add_option("--occlusion-tolerance", options.ik.objective.occlusion_tolerance_mm,
+                 "IK: a keypoint behind its target pays at most about this (mm; 0: plain L2)")
+      ->capture_default_str();
   app.add_option("--seed", options.ik.seed, "Seed of the IK swarm")->capture_default_str();
   app.add_flag("--filter", options.filter, "Smooth the coefficients with a constant-velocity Kalman filter");
   app.add_flag("--cold", cold, "Solve every frame from scratch (no temporal start)");
   app.add_flag("--mask-centred", mask_centred, "Centre the crop on the mask's centroid (no recentring on the keypoints)");
+  app.add_option("--keypoints", keypoints_path,
+                 "Use these keypoints (joint text, test_predictions.mat, joint_data.mat) instead of the ConvNet's")
+      ->check(CLI::ExistingFile);
+  app.add_option("--keypoint-view", keypoint_view, "Camera of a joint_data.mat given to --keypoints (1-based)")
+      ->capture_default_str();
   app.add_flag("--fp32", fp32, "Fully connected weights in fp32 instead of bf16");
   return handpose::RunTool(app, argc, argv, [&] {
     options.ik.method = handpose::ParseIkMethod(method);
@@ -93,6 +124,8 @@ int main(int argc, char** argv) {
     const handpose::Camera camera = handpose::LoadCamera(camera_name);
     const std::unique_ptr<handpose::DepthFrameSource> source = OpenSource(input, camera, directory);
     handpose::HandTracker tracker(forest, convnet, model, camera.intrinsics, options);
+    const handpose::JointFile given =
+        keypoints_path.empty() ? handpose::JointFile() : handpose::LoadJointFile(keypoints_path, keypoint_view);
     if (!viz.empty()) std::filesystem::create_directories(viz);
 
     const std::filesystem::path partial = out + ".partial";
@@ -108,7 +141,20 @@ int main(int argc, char** argv) {
         tracker.ResetTemporalState();
         continue;
       }
-      const handpose::TrackedFrame& tracked = tracker.Track(frame->depth, frame->number);
+      std::optional<std::vector<handpose::KeypointObservation>> keypoints;
+      if (!keypoints_path.empty()) {
+        keypoints = GivenKeypoints(given, frame->number);
+        if (!keypoints) {
+          const std::string why = keypoints_path + " has no keypoints for frame " + std::to_string(frame->number);
+          std::fprintf(stderr, "track: frame %d skipped: %s\n", frame->number, why.c_str());
+          lines << handpose::PoseRecordToJsonLine(handpose::MissingPoseRecord(frame->number, why)) << '\n' << std::flush;
+          summary.AddMissing(frame->number, why);
+          tracker.ResetTemporalState();
+          continue;
+        }
+      }
+      const handpose::TrackedFrame& tracked = keypoints ? tracker.TrackWithKeypoints(frame->depth, frame->number, *keypoints)
+                                                        : tracker.Track(frame->depth, frame->number);
       if (tracked.hand_found) {
         lines << handpose::PoseRecordToJsonLine(tracked.record) << '\n' << std::flush;
         summary.AddTracked(tracked.record);

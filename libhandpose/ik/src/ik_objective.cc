@@ -17,6 +17,8 @@ void IkObjectiveOptions::Check() const {
   CheckInput(std::isfinite(depth_weight) && depth_weight >= 0, "IkObjectiveOptions", "depth_weight must be >= 0");
   CheckInput(std::isfinite(bound_weight) && bound_weight >= 0, "IkObjectiveOptions", "bound_weight must be >= 0");
   CheckInput(std::isfinite(min_depth_mm) && min_depth_mm > 0, "IkObjectiveOptions", "min_depth_mm must be > 0");
+  CheckInput(std::isfinite(occlusion_tolerance_mm) && occlusion_tolerance_mm >= 0, "IkObjectiveOptions",
+             "occlusion_tolerance_mm must be >= 0");
 }
 
 IkObjective::IkObjective(const HandModel& model, const CameraIntrinsics& camera, const IkObjectiveOptions& options)

@@ -19,6 +19,7 @@ void DepthLookupOptions::Check() const {
   CheckInput(window >= 1 && window % 2 == 1 && window <= kMaxWindow, "DepthLookupOptions",
              "window must be odd and in [1, " + std::to_string(kMaxWindow) + "]");
   CheckInput(std::isfinite(band_mm), "DepthLookupOptions", "band_mm must be finite");
+  CheckInput(std::isfinite(surface_offset_mm), "DepthLookupOptions", "surface_offset_mm must be finite");
   CheckInput(min_readings >= 1 && min_readings <= window * window, "DepthLookupOptions",
              "min_readings must be in [1, window^2]");
 }
@@ -71,7 +72,7 @@ void MakeIkTargets(const std::vector<int>& keypoints, const std::vector<Keypoint
     target.confidence = observation.confidence;
     const std::optional<double> d = LookUpDepth(depth, camera, observation.uv, hand_depth_mm, options);
     target.has_depth = d.has_value();
-    target.uvd = Eigen::Vector3d(observation.uv.x(), observation.uv.y(), d.value_or(0.0));
+    target.uvd = Eigen::Vector3d(observation.uv.x(), observation.uv.y(), d ? *d + options.surface_offset_mm : 0.0);
   }
 }
 

@@ -40,6 +40,9 @@ HandTrackerOptions::HandTrackerOptions() {
   ik.generations = 20;
   ik.lm.backend = IkLevenbergMarquardtBackend::kDense;
   ik.lm.max_iterations = 8;
+  // The targets' depth is the skin's (plus an offset), and a keypoint may be hidden behind a nearer
+  // finger: lying behind a target costs at most ~40 mm (docs/results.md, "Tracking").
+  ik.objective.occlusion_tolerance_mm = 40;
 }
 
 void HandTrackerOptions::Check() const {
@@ -87,7 +90,18 @@ void HandTracker::ResetTemporalState() {
   filter_.Reset();
 }
 
-const TrackedFrame& HandTracker::Track(const cv::Mat& depth, int frame) {
+const TrackedFrame& HandTracker::Track(const cv::Mat& depth, int frame) { return TrackFrame(depth, frame, nullptr); }
+
+const TrackedFrame& HandTracker::TrackWithKeypoints(const cv::Mat& depth, int frame,
+                                                    const std::vector<KeypointObservation>& keypoints) {
+  CheckInput(keypoints.size() == observations_.size(), "frame " + std::to_string(frame),
+             std::to_string(keypoints.size()) + " keypoints given, tracking needs " +
+                 std::to_string(observations_.size()));
+  return TrackFrame(depth, frame, &keypoints);
+}
+
+const TrackedFrame& HandTracker::TrackFrame(const cv::Mat& depth, int frame,
+                                            const std::vector<KeypointObservation>* given) {
   const Clock::time_point start = Clock::now();
   CheckDepthImage(depth, "frame " + std::to_string(frame));
   CheckInput(depth.cols == camera_.width && depth.rows == camera_.height, "frame " + std::to_string(frame),
@@ -126,8 +140,15 @@ const TrackedFrame& HandTracker::Track(const cv::Mat& depth, int frame) {
   const bool warm = options_.temporal_start && have_previous_;
   if (warm && options_.recenter_crop) crop_center = previous_keypoint_center_ + (*center - previous_mask_center_);
   double preprocess_ms = 0, convnet_ms = 0, peaks_ms = 0;
-  RunNetwork(depth, crop_center, out, preprocess_ms, convnet_ms, peaks_ms);
-  if (!warm && options_.recenter_crop) {
+  if (given) {
+    std::copy(given->begin(), given->end(), observations_.begin());
+    out.crop = MakeHandCrop(camera_, crop_center, convnet_->preprocessing);  // the cold start's depth
+    out.heatmaps.clear();
+    out.peaks.clear();
+  } else {
+    RunNetwork(depth, crop_center, out, preprocess_ms, convnet_ms, peaks_ms);
+  }
+  if (!given && !warm && options_.recenter_crop) {
     Eigen::Vector2d sum = Eigen::Vector2d::Zero();
     int valid = 0;
     for (const KeypointObservation& observation : observations_) {

@@ -2,8 +2,13 @@
 //   f(C) = sum_i c_i |r_i(C)|^2 + lambda Phi(C),
 // where, for target i of confidence c_i at (u_i, v_i, d_i) and the model keypoint projected to
 // (u, v, d) = project(x_k(C, s)) through the camera,
-//   r_i = (u - u_i, v - v_i, w_d (d - d_i))   for a 3D target (a depth was found),
-//   r_i = (u - u_i, v - v_i, 0)               for a 2D target.
+//   r_i = (u - u_i, v - v_i, w_d rho(d - d_i))   for a 3D target (a depth was found),
+//   r_i = (u - u_i, v - v_i, 0)                 for a 2D target,
+// with rho(x) = x (the paper's L2) unless occlusion_tolerance_mm tau > 0; then a keypoint further
+// from the camera than its target, which may be hidden behind something nearer (a finger in front of
+// another), pays a residual that saturates, rho(x) = tau x / sqrt(tau^2 + x^2) for x > 0, while one in
+// front of the surface seen there, which cannot be, keeps rho(x) = x (both meet with slope 1 at 0).
+// The tracker uses it for depth looked up in the image (make_ik_targets.h); 3D labels keep the L2.
 // Image differences are in pixels, depth differences in mm times depth_weight (1 px ~ 1 mm at 590 mm
 // from the NYU camera). The paper sums distances |r_i|; handpose sums their squares, so that the local
 // solver (Ceres Levenberg-Marquardt, ik_levenberg_marquardt.h) minimises the same function as the
@@ -31,6 +36,9 @@ struct IkObjectiveOptions {
   double bound_weight = 1.0;
   // Keypoints nearer than this (mm) are treated as invalid (behind the camera). > 0.
   double min_depth_mm = 50;
+  // tau of rho above (mm): how far behind its target a keypoint may lie before the depth stops
+  // pulling it forward; 0 for the symmetric L2. >= 0.
+  double occlusion_tolerance_mm = 0;
 
   void Check() const;
 };
@@ -83,7 +91,14 @@ void IkObjective::Residuals(const T* coefficients, const T& scale, const std::ve
     const T v = T(camera_.fy) * p.y() / p.z() + T(camera_.cy);
     r[0] = T(weight) * (u - T(target.uvd.x()));
     r[1] = T(weight) * (v - T(target.uvd.y()));
-    r[2] = target.has_depth ? T(weight * options_.depth_weight) * (p.z() - T(target.uvd.z())) : T(0);
+    if (!target.has_depth) {
+      r[2] = T(0);
+      continue;
+    }
+    const T behind = p.z() - T(target.uvd.z());
+    const double tau = options_.occlusion_tolerance_mm;
+    const T rho = tau > 0 && behind > T(0) ? T(tau) * behind / sqrt(T(tau * tau) + behind * behind) : behind;
+    r[2] = T(weight * options_.depth_weight) * rho;
   }
 }
 

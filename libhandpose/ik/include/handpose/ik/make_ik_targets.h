@@ -3,8 +3,9 @@
 // position is mapped into the full (e.g. 640 x 480) image through the crop the heat maps were made
 // from (HandCrop::GridToImage, convnet/hand_crop.h), and the depth there is looked up robustly: the median of the valid readings in a small window
 // (5 x 5 by default) that lie inside the hand's depth band (reading within band_mm of the hand's
-// depth), so that a keypoint on the silhouette does not take the background's depth. A keypoint with
-// too few such readings becomes a 2D target (u, v only).
+// depth), so that a keypoint on the silhouette does not take the background's depth. The keypoints
+// are joint centres, inside the finger or palm, so the target depth is that surface depth plus
+// surface_offset_mm. A keypoint with too few such readings becomes a 2D target (u, v only).
 #pragma once
 
 #include <optional>
@@ -31,6 +32,10 @@ struct DepthLookupOptions {
   double band_mm = 150;
   // Fewest valid readings in the window for a depth; fewer gives a 2D target. >= 1.
   int min_readings = 3;
+  // Added to the surface depth to make the keypoint's target depth (mm). On synthetic frames a joint
+  // lies a median 4-20 mm (fingertips to the wrist's base) behind the skin seen at its image position;
+  // 10 fitted best on a tuning sequence (docs/results.md, "Tracking").
+  double surface_offset_mm = 10;
 
   void Check() const;
 };
@@ -42,7 +47,7 @@ std::optional<double> LookUpDepth(const cv::Mat& depth, const CameraIntrinsics& 
                                   double hand_depth_mm, const DepthLookupOptions& options = {});
 
 // One target per observation (keypoints[i] is the model keypoint of observations[i]): 3D where
-// LookUpDepth finds a depth, 2D otherwise (always 2D when depth is empty). targets is resized to the
+// LookUpDepth finds a depth (plus surface_offset_mm), 2D otherwise (always 2D when depth is empty). targets is resized to the
 // observations' count and reused, so a caller that keeps it allocates nothing per frame. Throws Error on
 // mismatched sizes, a non-finite observation or a negative confidence.
 void MakeIkTargets(const std::vector<int>& keypoints, const std::vector<KeypointObservation>& observations,

@@ -100,6 +100,12 @@ class HandTracker {
 
   // One frame (CV_16UC1 millimetres of the camera's size); the result is valid until the next call.
   const TrackedFrame& Track(const cv::Mat& depth, int frame);
+  // The same pipeline with the 14 keypoints' image positions given instead of the ConvNet's (another
+  // detector's output, or the truth to measure what the depth look-up and the IK alone achieve): the
+  // forest still finds the hand (its depth bounds the look-up); no heat maps are made. keypoints are in
+  // the order of the network's maps (NYU evaluation order); a confidence of 0 drops one.
+  const TrackedFrame& TrackWithKeypoints(const cv::Mat& depth, int frame,
+                                         const std::vector<KeypointObservation>& keypoints);
   // Forgets the previous pose (the next frame starts cold); the estimated scale is kept.
   void ResetTemporalState();
 
@@ -109,6 +115,8 @@ class HandTracker {
   const CameraIntrinsics& camera() const { return camera_; }
 
  private:
+  // Both entries: the network runs when given is null.
+  const TrackedFrame& TrackFrame(const cv::Mat& depth, int frame, const std::vector<KeypointObservation>* given);
   // Preprocessing, network and peak fits for a crop centred at crop_center (u, v, d); the peaks'
   // image positions go to observations_; the stage times are added to the three totals.
   void RunNetwork(const cv::Mat& depth, const Eigen::Vector3d& crop_center, TrackedFrame& out, double& preprocess_ms,

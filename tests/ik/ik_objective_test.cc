@@ -1,0 +1,53 @@
+#include "handpose/ik/ik_objective.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "handpose/core/camera_presets.h"
+#include "handpose/core/error.h"
+#include "handpose/ik/make_pose_record.h"
+#include "testing/libhand_model.h"
+
+namespace handpose {
+namespace {
+
+// The depth residual of one 3D target at the keypoint's own (u, v), `offset_mm` nearer than it.
+double DepthResidual(const IkObjectiveOptions& options, double offset_mm) {
+  const HandModel& model = testing::DefaultHandModel();
+  const IkObjective objective(model, NyuCameraIntrinsics(), options);
+  PoseCoefficients pose = PoseCoefficients::Zero();
+  pose.head<3>() << 10, -5, 650;
+  const int keypoint = NyuEvaluationKeypoints(model)[0];
+  IkTarget target;
+  target.keypoint = keypoint;
+  target.uvd = XyzToUvd(objective.camera(), model.KeypointPositions(pose, 1.0)[static_cast<std::size_t>(keypoint)]);
+  target.uvd.z() -= offset_mm;
+  target.has_depth = true;
+  std::vector<RigidTransform<double>> joints;
+  double residuals[3];
+  objective.Residuals(pose.data(), 1.0, {target}, joints, residuals);
+  EXPECT_NEAR(residuals[0], 0, 1e-9);
+  EXPECT_NEAR(residuals[1], 0, 1e-9);
+  return residuals[2];
+}
+
+TEST(IkObjective, DepthResidualIsLinearWithoutOcclusionTolerance) {
+  IkObjectiveOptions options;
+  EXPECT_NEAR(DepthResidual(options, 30), 30, 1e-9) << "keypoint 30 mm behind its target";
+  EXPECT_NEAR(DepthResidual(options, -30), -30, 1e-9) << "30 mm in front";
+}
+
+TEST(IkObjective, KeypointsBehindTheirTargetPayASaturatingResidual) {
+  IkObjectiveOptions options;
+  options.occlusion_tolerance_mm = 20;
+  EXPECT_NEAR(DepthResidual(options, 30), 20 * 30 / std::sqrt(20.0 * 20 + 30 * 30), 1e-9);
+  EXPECT_LT(DepthResidual(options, 300), 20) << "never more than tau";
+  EXPECT_NEAR(DepthResidual(options, -30), -30, 1e-9) << "in front of the seen surface: linear";
+  EXPECT_NEAR(DepthResidual(options, 0.01), 0.01, 1e-6) << "slope 1 at 0 on both sides";
+  options.occlusion_tolerance_mm = -1;
+  EXPECT_THROW(options.Check(), Error);
+}
+
+}  // namespace
+}  // namespace handpose

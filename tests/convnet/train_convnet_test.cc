@@ -96,11 +96,20 @@ TEST(TrainConvNet, SameResultForAnyThreadCountAndAfterResuming) {
   EXPECT_THROW(TrainConvNet(other, training, {}, options), Error);
 }
 
-TEST(TrainConvNet, EarlyStoppingKeepsTheBestEpochAndResumesAlike) {
-  // Validation keypoints that do not match their crops: the validation loss soon stops falling.
-  const std::vector<CropSample> training = BlobSamples(32, 5);
+// Training crops, and validation crops whose keypoints do not match them: the validation loss soon
+// stops falling.
+struct PlateauScenario {
+  std::vector<CropSample> training = BlobSamples(32, 5);
   std::vector<CropSample> validation = BlobSamples(8, 6);
-  for (std::size_t i = 0; i < validation.size(); ++i) validation[i].keypoints = training[i].keypoints;
+  PlateauScenario() {
+    for (std::size_t i = 0; i < validation.size(); ++i) validation[i].keypoints = training[i].keypoints;
+  }
+};
+
+TEST(TrainConvNet, EarlyStoppingKeepsTheBestEpochAndResumesAlike) {
+  const PlateauScenario scenario;
+  const std::vector<CropSample>& training = scenario.training;
+  const std::vector<CropSample>& validation = scenario.validation;
   TrainConvNetOptions options = SmallOptions();
   options.epochs = 12;
   options.sgd.learning_rate = 0.5;
@@ -215,10 +224,9 @@ TEST(ScheduledLearningRate, DropsAfterEachPlateauAndNeverBelowTheFloor) {
 }
 
 TEST(TrainConvNet, LowersTheRateOnPlateausAndResumesOnTheSameSchedule) {
-  // As above: validation keypoints that do not match their crops, so plateaus come soon.
-  const std::vector<CropSample> training = BlobSamples(32, 5);
-  std::vector<CropSample> validation = BlobSamples(8, 6);
-  for (std::size_t i = 0; i < validation.size(); ++i) validation[i].keypoints = training[i].keypoints;
+  const PlateauScenario scenario;
+  const std::vector<CropSample>& training = scenario.training;
+  const std::vector<CropSample>& validation = scenario.validation;
   TrainConvNetOptions options = SmallOptions();
   options.epochs = 10;
   options.sgd.learning_rate = 0.5;

@@ -81,6 +81,38 @@ TEST_F(TrackToolTest, WritesALinePerFrameThePicturesAndAReportThatEvaluateReads)
   EXPECT_EQ(scores.at("predictions")[0].at("frames"), 4);
 }
 
+TEST_F(TrackToolTest, GivenKeypointsReplaceTheNetworksAndFramesBeyondThemGetTheirOwnLine) {
+  const auto result = RunTool("track", Models() + "--input " + Path("sequence") + " --out " + Path("given.jsonl") +
+                                           " --keypoints " + Path("sequence/joint_data.mat"));
+  ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
+  const auto evaluation = RunTool("evaluate", "joints --truth " + Path("sequence/joint_data.mat") + " --pred " +
+                                                  Path("given.jsonl") + " --report " + Path("given.json"));
+  ASSERT_EQ(evaluation.exit_code, 0) << evaluation.stderr_text;
+  const nlohmann::json scores = nlohmann::json::parse(ReadFileText(Path("given.json"))).at("predictions")[0];
+  EXPECT_EQ(scores.at("missing_frames"), 0);
+  EXPECT_LT(scores.at("mean_error_px").get<double>(), 8.0) << "the IK fitted to the true keypoints";
+
+  // A joint text file of two frames (14 x u v d a line): frames 3 and 4 have none.
+  std::string two_frames;
+  for (int f = 0; f < 2; ++f) {
+    for (int j = 0; j < 14; ++j) two_frames += "300 200 700 ";
+    two_frames += "\n";
+  }
+  WriteFileAtomically(Path("two_frames.txt"), two_frames);
+  const auto short_file = RunTool("track", Models() + "--input " + Path("sequence") + " --out " + Path("short.jsonl") +
+                                               " --keypoints " + Path("two_frames.txt"));
+  ASSERT_EQ(short_file.exit_code, 0) << short_file.stderr_text;
+  const std::vector<PoseRecord> records = ReadPoseRecords(Path("short.jsonl"));
+  ASSERT_EQ(records.size(), 4u);
+  EXPECT_FALSE(records[2].has_pose);
+  EXPECT_NE(records[2].note.find("two_frames.txt has no keypoints for frame 3"), std::string::npos) << records[2].note;
+
+  const auto missing = RunTool("track", Models() + "--input " + Path("sequence") + " --out " + Path("never.jsonl") +
+                                            " --keypoints " + Path("none.mat"));
+  EXPECT_NE(missing.exit_code, 0);
+  EXPECT_NE(missing.stderr_text.find("none.mat"), std::string::npos) << missing.stderr_text;
+}
+
 TEST_F(TrackToolTest, ABadFrameGetsItsOwnLineAndAMissingModelStopsTheRun) {
   std::filesystem::create_directories(*dir_ / "damaged");
   for (int f = 1; f <= 3; ++f) {

@@ -10,6 +10,7 @@
 
 #include "handpose/convnet/make_convnet_model.h"
 #include "handpose/core/error.h"
+#include "handpose/ik/make_pose_record.h"
 #include "handpose/render/depth_renderer.h"
 #include "handpose/render/egl_context.h"
 #include "testing/libhand_model.h"
@@ -122,6 +123,38 @@ TEST_F(HandTrackerTest, ReportsFramesWithoutAHandAndRejectsBadFrames) {
   ConvNetModel wrong_network = MakeUntrainedConvNetModel(three_maps, 3);
   wrong_network.parameters = InitializeParameters<float>(wrong_network.architecture, 1);
   EXPECT_THROW(HandTracker(forest_, wrong_network, testing::DefaultHandModel(), camera_, SmallOptions()), Error);
+}
+
+TEST_F(HandTrackerTest, FitsGivenKeypointsWithTheDepthLookedUpInTheFrame) {
+  HandTrackerOptions options = SmallOptions();
+  options.estimate_scale = false;  // the frames' hand is of scale 1
+  options.ik.swarm_size = 16;
+  options.ik.generations = 20;
+  HandTracker tracker(forest_, network_, testing::DefaultHandModel(), camera_, options);
+  const HandModel& model = testing::DefaultHandModel();
+  const std::vector<int> evaluation = NyuEvaluationKeypoints(model);
+  for (std::size_t f = 0; f < frames_.size(); ++f) {
+    const PoseCoefficients truth = HandPose(4.0 * static_cast<double>(f));
+    const std::vector<Eigen::Vector3d> positions = model.KeypointPositions(truth, 1.0);
+    std::vector<KeypointObservation> given(evaluation.size());
+    for (std::size_t k = 0; k < evaluation.size(); ++k) {
+      given[k].uv = XyzToUvd(camera_, positions[static_cast<std::size_t>(evaluation[k])]).head<2>();
+    }
+    const TrackedFrame& result = tracker.TrackWithKeypoints(frames_[f], static_cast<int>(f) + 1, given);
+    ASSERT_TRUE(result.hand_found) << result.note;
+    EXPECT_TRUE(result.heatmaps.empty()) << "the network does not run";
+    double error_px = 0, error_mm = 0;
+    for (std::size_t k = 0; k < evaluation.size(); ++k) {
+      const Eigen::Vector3d& fitted = result.record.keypoints[k].uvd;
+      const Eigen::Vector3d true_xyz = positions[static_cast<std::size_t>(evaluation[k])];
+      error_px += (fitted.head<2>() - given[k].uv).norm();
+      error_mm += (UvdToXyz(camera_, fitted) - true_xyz).norm();
+    }
+    // Measured: 1.2-1.3 px and 5-5.3 mm (the depth is the skin's plus the 10 mm offset).
+    EXPECT_LT(error_px / 14, 2.0) << "frame " << f + 1;
+    EXPECT_LT(error_mm / 14, 8.0) << "frame " << f + 1;
+  }
+  EXPECT_THROW(tracker.TrackWithKeypoints(frames_[0], 4, std::vector<KeypointObservation>(3)), Error);
 }
 
 TEST_F(HandTrackerTest, FixesTheScaleAfterItsFramesAndGivesTheSamePosesForAnyThreadCount) {

@@ -67,6 +67,20 @@ TEST(FitKeypointsTool, PredictionsWithPalmDepth) {
   }
 }
 
+TEST(FitKeypointsTool, ReadsTheKeypointsOfASynthDataset) {
+  testing::TempDir dir;
+  const auto synth = RunTool("synth", "--out " + (dir / "seq").string() + " --frames 3 --sequence --seed 4");
+  ASSERT_EQ(synth.exit_code, 0) << synth.stderr_text;
+  const auto result = RunTool("fit-keypoints", "--labels " + (dir / "seq" / "joint_data.mat").string() +
+                                                   " --dof 42 --out " + (dir / "poses.jsonl").string());
+  ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
+  const std::vector<PoseRecord> records = ReadPoseRecords(dir / "poses.jsonl");
+  ASSERT_EQ(records.size(), 3u);
+  // The default hand fitted to its own keypoints at 42 DOF: 4.2-4.4 mm here, where the user's finger
+  // lengths (synth varies them by up to 8 %) differ from the model's, 0.6 mm on seed 13's user.
+  for (const PoseRecord& record : records) EXPECT_LT(record.residual_mm, 8.0) << "frame " << record.frame;
+}
+
 TEST(FitKeypointsTool, BadLabelsAreOneLine) {
   testing::TempDir dir;
   testing::WriteBytes(dir / "labels.txt", "1 2 3\n");

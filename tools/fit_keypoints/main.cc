@@ -2,9 +2,10 @@
 //   fit-keypoints --labels FILE [--camera nyu|FILE] [--model FILE] --out poses.jsonl [--report out.json]
 //                 [--dof 23|42] [--targets 3d|2d] [--frames N] [--palm-depth-from LABELS]
 //                 [--method swarm|lm|swarm+lm|both] [--independent] [--filter] [--seed S]
-// FILE is a 14-joint uvd label text file (confidence 1) or the paper's test_predictions.mat (u, v and
-// confidence of the 14 evaluation joints, no depth: 2D targets). --palm-depth-from gives the palm
-// targets the depth of another file's palm joints (the labels), the only 3D cue of a 2D run.
+// FILE is a 14-joint uvd label text file or a joint_data.mat (--view picks its camera; confidence 1),
+// or the paper's test_predictions.mat (u, v and confidence of the 14 evaluation joints, no depth: 2D
+// targets). --palm-depth-from gives the palm targets the depth of another file's palm joints (the
+// labels), the only 3D cue of a 2D run.
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -19,15 +20,18 @@
 #include "handpose/core/nyu_joints.h"
 #include "handpose/core/nyu_mat_files.h"
 #include "handpose/core/progress.h"
+#include "handpose/eval/load_joint_file.h"
 #include "handpose/ik/make_pose_record.h"
 #include "handpose/ik/solve_ik_sequence.h"
 
 namespace {
 
-// 14 x (u, v, d or confidence) frames of a label text file or test_predictions.mat.
-handpose::JointFrames ReadKeypointFile(const std::string& path, bool& is_predictions) {
-  is_predictions = std::filesystem::path(path).extension() == ".mat";
-  if (!is_predictions) return handpose::ReadJointsText(path, handpose::kNyuEvaluationJointCount);
+// 14 x (u, v, d or confidence) frames of a label text file, a joint_data.mat (camera `view`) or
+// test_predictions.mat (whose third column is the confidence: is_predictions).
+handpose::JointFrames ReadKeypointFile(const std::string& path, int view, bool& is_predictions) {
+  const handpose::JointFile file = handpose::LoadJointFile(path, view);
+  is_predictions = !file.has_depth;
+  if (file.has_depth) return file.uvd;
   handpose::JointFrames frames;
   for (const handpose::JointFrame& all : handpose::ReadNyuPredictions(path).uvconf) {
     if (all.rows() != handpose::kNyuJointCount) throw handpose::Error(path + ": expected 36 joints a frame");
@@ -47,11 +51,12 @@ int main(int argc, char** argv) {
                "fit-keypoints"};
   std::string labels_path, camera_name = "nyu", model_path, out_path, report_path, palm_depth_path;
   std::string targets_kind = "3d", method = "swarm+lm";
-  int dof = 23, frame_count = 0, threads = 0;
+  int dof = 23, frame_count = 0, threads = 0, view = 1;
   bool independent = false, filter = false;
   handpose::IkSequenceOptions options;
-  app.add_option("--labels", labels_path, "14-joint uvd label text file or test_predictions.mat")
+  app.add_option("--labels", labels_path, "14-joint uvd label text file, joint_data.mat or test_predictions.mat")
       ->required()->check(CLI::ExistingFile);
+  app.add_option("--view", view, "Camera of a joint_data.mat (1-based)")->capture_default_str();
   app.add_option("--camera", camera_name, "Camera preset (nyu, sr305) or camera file")->capture_default_str();
   app.add_option("--model", model_path, "Hand model (default: the embedded default hand)")->check(CLI::ExistingFile);
   app.add_option("--out", out_path, "Poses, one JSON object a line (docs/formats.md)")->required();
@@ -62,7 +67,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"3d", "2d"}))->capture_default_str();
   app.add_option("--frames", frame_count, "Solve only the first N frames (0 = all)")->capture_default_str();
   app.add_option("--palm-depth-from", palm_depth_path,
-                 "14-joint uvd labels whose palm depths make the palm targets 3D")->check(CLI::ExistingFile);
+                 "Labels (text or joint_data.mat) whose palm depths make the palm targets 3D")->check(CLI::ExistingFile);
   app.add_option("--method", method, "swarm, lm, swarm+lm (LM polishes the swarm's best) or both (keep the lower)")
       ->check(CLI::IsMember({"swarm", "lm", "swarm+lm", "both"}))->capture_default_str();
   app.add_flag("--independent", independent, "Solve every frame from a rigid alignment, not from the previous pose");
@@ -84,13 +89,15 @@ int main(int argc, char** argv) {
     const handpose::HandModel model =
         handpose::LoadHandModel(model_path.empty() ? handpose::DefaultHandModelPath() : std::filesystem::path(model_path));
     bool is_predictions = false;
-    handpose::JointFrames keypoints = ReadKeypointFile(labels_path, is_predictions);
+    handpose::JointFrames keypoints = ReadKeypointFile(labels_path, view, is_predictions);
     if (frame_count > 0 && frame_count < static_cast<int>(keypoints.size())) {
       keypoints.resize(static_cast<std::size_t>(frame_count));
     }
     handpose::JointFrames palm;
     if (!palm_depth_path.empty()) {
-      palm = handpose::ReadJointsText(palm_depth_path, handpose::kNyuEvaluationJointCount);
+      const handpose::JointFile palm_file = handpose::LoadJointFile(palm_depth_path, view);
+      if (!palm_file.has_depth) throw handpose::Error(palm_depth_path + ": has no depth (u, v only)");
+      palm = palm_file.uvd;
       if (palm.size() < keypoints.size()) {
         throw handpose::Error(palm_depth_path + ": holds " + std::to_string(palm.size()) + " frames, " +
                               std::to_string(keypoints.size()) + " needed");

@@ -61,8 +61,10 @@ struct HandTrackerOptions {
   double scale = 1.0;
   // Start from the previous frame's pose (the paper); false solves every frame cold.
   bool temporal_start = true;
-  // A fit whose mean image distance to its targets exceeds this (px) is not used as the next start.
-  double restart_residual_px = 8;
+  // A fit whose mean image distance to its targets exceeds this (px) is not used as the next start
+  // (20 px: with keypoints 18 px off on average, a lower bar restarted good fits cold; 8 px cost 2.8 mm
+  // on a tuning sequence, docs/results.md).
+  double restart_residual_px = 20;
   // Smooth the coefficients with a constant-velocity Kalman filter (the paper's future work).
   bool filter = false;
   ConstantVelocityFilterOptions filter_options;

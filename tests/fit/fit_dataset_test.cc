@@ -87,6 +87,20 @@ TEST_F(FitDatasetTest, WritesTheLayoutAndAResumeRefitsOnlyWhatIsMissing) {
   EXPECT_EQ(ReadPoseFile(options.out / "coefficients.txt"), poses);
 }
 
+TEST_F(FitDatasetTest, FollowingTheHandResumesAlike) {
+  // Frame 4 (the second of user 2's sequence) refitted alone: its start moves by the hand's shift
+  // since frame 3, which the resumed run reads again for it.
+  FitDatasetOptions options = QuickOptions(*data_, *dir_ / "follow");
+  options.follow_hand = true;
+  ASSERT_TRUE(FitDataset(testing::DefaultHandModel(), options).complete);
+  EXPECT_LT(EvaluateFit(*data_, options.out).mean_error_mm, 8.0);
+  const std::vector<PoseCoefficients> poses = ReadPoseFile(options.out / "coefficients.txt");
+  std::filesystem::remove(options.out / "fit" / "frame_0000004.json");
+  std::filesystem::remove(options.out / "coefficients.txt");
+  EXPECT_EQ(FitDataset(testing::DefaultHandModel(), options).frames_fitted, 1);
+  EXPECT_EQ(ReadPoseFile(options.out / "coefficients.txt"), poses);
+}
+
 TEST_F(FitDatasetTest, ShardsTogetherGiveWhatOneRunGives) {
   const FitDatasetOptions whole = QuickOptions(*data_, *dir_ / "whole");
   FitDataset(testing::DefaultHandModel(), whole);

@@ -37,6 +37,8 @@ int main(int argc, char** argv) {
   app.add_option("--clamp-mm", options.objective.clamp_mm, "d_max of the data term (mm)")->capture_default_str();
   app.add_option("--interpenetration-weight", options.objective.interpenetration_weight, "Weight of P(C) per mm of overlap")
       ->capture_default_str();
+  app.add_flag("--follow-hand", options.follow_hand,
+               "Move each frame's start with the hand's observed points since the previous frame");
   app.add_flag("--predict-motion", options.predict_motion,
                "Start each frame from the previous pose moved on by its last step (default: the previous pose)");
   app.add_option("--seed", options.seed, "Seed")->capture_default_str();

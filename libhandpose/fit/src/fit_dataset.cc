@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -18,6 +19,7 @@
 #include "handpose/core/png_io.h"
 #include "handpose/core/point_cloud.h"
 #include "handpose/core/random.h"
+#include "handpose/fit/hand_points_center.h"
 #include "handpose/model/pose_file.h"
 #include "handpose/model/scale_finger_lengths.h"
 
@@ -138,6 +140,26 @@ cv::Mat RenderFittedDepth(DepthRenderer& renderer, const PoseCoefficients& pose,
   return depth;
 }
 
+// Frame f's depth and hand mask for every camera: the dataset's mask files, else the forest's.
+void LoadFrame(const FitDatasetOptions& options, const std::vector<Camera>& cameras, const DecisionForest* forest,
+               int f, std::vector<cv::Mat>& depth, std::vector<cv::Mat>& masks) {
+  std::error_code ec;
+  for (std::size_t k = 0; k < cameras.size(); ++k) {
+    const int camera_number = options.cameras[k];
+    depth[k] = ReadDepthPng(options.data / DatasetFrameFileName(FrameKind::kDepth, camera_number, f), cameras[k].intrinsics);
+    const std::filesystem::path mask_path = options.data / DatasetFrameFileName(FrameKind::kMask, camera_number, f);
+    if (std::filesystem::exists(mask_path, ec)) {
+      masks[k] = ReadPng(mask_path);
+      CheckInput(masks[k].type() == CV_8UC1 && masks[k].size() == depth[k].size(), mask_path.string(),
+                 "must be an 8-bit grey mask of the depth's size");
+    } else if (forest != nullptr) {
+      masks[k] = CleanHandMask(forest->HandProbability(depth[k], options.forest_inference), depth[k], options.mask);
+    } else {
+      ThrowFileError(mask_path, "is missing and no forest was given to find the hand");
+    }
+  }
+}
+
 }  // namespace
 
 void FitDatasetOptions::Check() const {
@@ -197,28 +219,29 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
     PoseCoefficients before_previous = previous;
     bool have_velocity = false;
     double previous_value = 0;
+    // The hand's observed centre in the previous frame (GCC 12 misreads std::optional of Eigen types
+    // as maybe-uninitialised, hence the flag).
+    Eigen::Vector3d previous_center = Eigen::Vector3d::Zero();
+    bool have_previous_center = false;
     for (int f = sequence.first; f <= sequence.last; ++f, ++visited) {
       const std::filesystem::path result_path = FrameResultPath(options.out, f);
       if (std::filesystem::exists(result_path, ec)) {  // resume
         before_previous = previous;
         have_velocity = f > sequence.first;
         previous = FramePose(ReadJsonFile(result_path), result_path, &previous_value);
+        have_previous_center = false;
         continue;
       }
-      for (std::size_t k = 0; k < cameras.size(); ++k) {
-        const int camera_number = options.cameras[k];
-        depth[k] = ReadDepthPng(options.data / DatasetFrameFileName(FrameKind::kDepth, camera_number, f), cameras[k].intrinsics);
-        const std::filesystem::path mask_path = options.data / DatasetFrameFileName(FrameKind::kMask, camera_number, f);
-        if (std::filesystem::exists(mask_path, ec)) {
-          masks[k] = ReadPng(mask_path);
-          CheckInput(masks[k].type() == CV_8UC1 && masks[k].size() == depth[k].size(), mask_path.string(),
-                     "must be an 8-bit grey mask of the depth's size");
-        } else if (forest != nullptr) {
-          masks[k] = CleanHandMask(forest->HandProbability(depth[k], options.forest_inference), depth[k], options.mask);
-        } else {
-          ThrowFileError(mask_path, "is missing and no forest was given to find the hand");
-        }
+      // The hand's observed centre of frame f - 1, when a resume skipped it.
+      if (options.follow_hand && f > sequence.first && !have_previous_center) {
+        LoadFrame(options, cameras, forest, f - 1, depth, masks);
+        const std::optional<Eigen::Vector3d> before = HandPointsCenter(depth, masks, cameras);
+        have_previous_center = before.has_value();
+        if (before) previous_center = *before;
       }
+      LoadFrame(options, cameras, forest, f, depth, masks);
+      const std::optional<Eigen::Vector3d> center =
+          options.follow_hand ? HandPointsCenter(depth, masks, cameras) : std::nullopt;
       const auto began = std::chrono::steady_clock::now();
       objective.SetFrame(depth, masks, sequence.scale);
       FitFrameOptions frame_options = options.frame;
@@ -226,6 +249,8 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
       // The start: the previous frame's pose, moved on by its last step (constant velocity).
       PoseCoefficients start = previous;
       if (options.predict_motion && have_velocity) start += previous - before_previous;
+      // ... and moved as the hand's observed points moved since then.
+      if (f > sequence.first && center && have_previous_center) start.head<3>() += *center - previous_center;
       FitFrameResult result = FitFrame(objective, start, frame_options);
       bool restarted = false;
       if (options.restart_ratio > 0 && f > sequence.first && result.terms.total > options.restart_ratio * previous_value) {
@@ -264,6 +289,8 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
       have_velocity = f > sequence.first;
       previous = result.pose;
       previous_value = result.terms.total;
+      have_previous_center = center.has_value();
+      if (center) previous_center = *center;
       objective_sum += result.terms.total;
       ++report.frames_fitted;
       if (progress) progress(visited + 1, total_to_fit);

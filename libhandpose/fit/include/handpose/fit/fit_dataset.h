@@ -51,6 +51,11 @@ struct FitDatasetOptions {
   // from frame t-1's pose (the paper). Off by default: on a synthetic sequence it compounded errors
   // (15 frames: 157 mm mean keypoint error with it, 10.8 mm without; docs/results.md).
   bool predict_motion = false;
+  // Move the start's position by the shift of the hand's observed points since the previous frame
+  // (hand_points_center.h), so the swarm searches around where the hand is, not where it was. Off by
+  // default: on two synthetic sequences it helped one and hurt the other with one camera (13.8 -> 10.8
+  // mm, 8.9 -> 11.1 mm) and changed little with three (docs/results.md).
+  bool follow_hand = false;
   // Refit a frame whose objective exceeds restart_ratio x the previous frame's (0: never), with the
   // search radii and generations scaled by restart_widening.
   double restart_ratio = 1.6;

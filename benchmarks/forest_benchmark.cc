@@ -1,5 +1,6 @@
 // Per-frame forest inference (paper section 3): P(hand) of a 640x480 NYU frame, evaluated at every
-// pixel and at stride 4 (160x120, the published code's quarter resolution, then upsampled), all cores.
+// pixel and at stride 4 (160x120, the published code's quarter resolution, then upsampled), all cores,
+// with and without the early exit on clear background.
 // The forest comes from HANDPOSE_FOREST_FILE (a train-forest output); the frame is NYU's test frame 1
 // from ../shared/data. Either missing: the benchmark reports the reason and is skipped.
 #include <benchmark/benchmark.h>
@@ -46,10 +47,27 @@ void BM_HandProbability(benchmark::State& state) {
   }
   handpose::ForestInferenceOptions options;
   options.stride = static_cast<int>(state.range(0));
-  for (auto _ : state) benchmark::DoNotOptimize(inputs.forest.HandProbability(inputs.depth, options));
+  options.early_exit_trees = static_cast<int>(state.range(1));
+  options.refine_boundaries = state.range(2) != 0;
+  if (options.refine_boundaries) options.refine_stride = static_cast<int>(state.range(2));
+  cv::Mat probability;
+  for (auto _ : state) {
+    inputs.forest.HandProbability(inputs.depth, options, probability);
+    benchmark::DoNotOptimize(probability.data);
+  }
   state.counters["trees"] = static_cast<double>(inputs.forest.trees().size());
 }
-BENCHMARK(BM_HandProbability)->Arg(4)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+// Arguments: stride, early-exit trees (0: every tree at every pixel), stride of the boundary
+// refinement (0: none).
+BENCHMARK(BM_HandProbability)
+    ->ArgNames({"stride", "early_exit", "refine"})
+    ->Args({4, 0, 0})
+    ->Args({4, 2, 0})
+    ->Args({4, 2, 2})
+    ->Args({4, 2, 1})
+    ->Args({1, 0, 0})
+    ->Args({1, 2, 0})
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

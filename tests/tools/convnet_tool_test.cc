@@ -1,6 +1,7 @@
 // train-convnet and evaluate heatmaps on tiny synthetic datasets (synth, the small architecture).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <memory>
 
 #include <nlohmann/json.hpp>
@@ -79,6 +80,30 @@ TEST_F(ConvNetToolTest, TrainsWritesTheCurveAndResumes) {
       << "train-convnet's validation figure is evaluate's";
   const auto bf16 = RunTool("evaluate", "heatmaps --precision bf16 --convnet " + Path("a.bin") + " --data " + Path("val"));
   EXPECT_EQ(bf16.exit_code, 0) << bf16.stderr_text;
+}
+
+TEST_F(ConvNetToolTest, InitStartsFromAnotherModelsWeights) {
+  const auto first = RunTool("train-convnet", Train("c.bin", 2, "--report " + Path("c.json")));
+  ASSERT_EQ(first.exit_code, 0) << first.stderr_text;
+  const double first_loss = nlohmann::json::parse(ReadFileText(Path("c.json"))).at("reports")[1].at("validation_loss");
+  // With a vanishing step, one more epoch from c.bin's weights leaves them (and the loss) as they were.
+  const auto next = RunTool("train-convnet", Train("d.bin", 1, "--learning-rate 1e-12 --init " + Path("c.bin") +
+                                                                   " --report " + Path("d.json")));
+  ASSERT_EQ(next.exit_code, 0) << next.stderr_text;
+  const double next_loss = nlohmann::json::parse(ReadFileText(Path("d.json"))).at("reports")[0].at("validation_loss");
+  EXPECT_NEAR(next_loss, first_loss, 1e-6 * first_loss);
+  EXPECT_EQ(ReadConvNetFile(Path("d.bin")).training.at("initialised_from"), Path("c.bin"));
+  const auto cold = RunTool("train-convnet", Train("e.bin", 1, "--learning-rate 1e-12 --report " + Path("e.json")));
+  ASSERT_EQ(cold.exit_code, 0) << cold.stderr_text;
+  const double cold_loss = nlohmann::json::parse(ReadFileText(Path("e.json"))).at("reports")[0].at("validation_loss");
+  EXPECT_GT(std::abs(cold_loss - first_loss), 100 * std::abs(next_loss - first_loss)) << "a cold start is elsewhere";
+
+  const auto other = RunTool("train-convnet", "--data " + Path("train") + " --val " + Path("val") + " --out " +
+                                                  Path("f.bin") + " --arch paper --init " + Path("c.bin"));
+  EXPECT_EQ(other.exit_code, 1);
+  EXPECT_NE(other.stderr_text.find("c.bin: its architecture is not the one asked for"), std::string::npos)
+      << other.stderr_text;
+  EXPECT_FALSE(std::filesystem::exists(Path("f.bin")));
 }
 
 TEST_F(ConvNetToolTest, BadInputsGetOneClearLine) {

@@ -54,6 +54,19 @@ TEST(EvaluateSegmentationTool, ReportsThePapersMeasure) {
   EXPECT_EQ(report["per_frame"].size(), 4u);
   for (const char* key : {"false_positive_share", "false_negative_share"}) EXPECT_TRUE(report.contains(key)) << key;
 
+  // Strided with the outline refined at full resolution: no worse than every pixel evaluated (block
+  // interiors take their sample's answer, which also smooths away isolated errors).
+  const auto refined = testing::RunTool("evaluate", "segmentation --raw --stride 4 --refine-boundaries --forest " +
+                                                        (dir / "forest.bin").string() + " --data " + (dir / "test").string() +
+                                                        " --report " + (dir / "refined.json").string());
+  ASSERT_EQ(refined.exit_code, 0) << refined.stderr_text;
+  EXPECT_LE(nlohmann::json::parse(ReadFileText(dir / "refined.json"))["error_ratio"].get<double>(),
+            report["error_ratio"].get<double>() + 0.02);
+  const auto bad_stride = testing::RunTool("evaluate", "segmentation --stride 2 --refine-stride 4 --forest " +
+                                                           (dir / "forest.bin").string() + " --data " + (dir / "test").string());
+  EXPECT_EQ(bad_stride.exit_code, 1);
+  EXPECT_NE(bad_stride.stderr_text.find("refine_stride must lie in [1, stride]"), std::string::npos) << bad_stride.stderr_text;
+
   const auto missing = testing::RunTool("evaluate", "segmentation --forest " + (dir / "test" / "mask_1_0000001.png").string() +
                                                         " --data " + (dir / "test").string());
   EXPECT_EQ(missing.exit_code, 1);

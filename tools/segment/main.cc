@@ -1,5 +1,6 @@
 // segment: hand masks of depth frames with a trained forest (and, on request, P(hand) maps).
 //   segment --forest forest.bin --input DIR|FILE --out DIR [--camera nyu|sr305|FILE] [--stride 1]
+//           [--early-exit-trees 2] [--refine-boundaries] [--refine-stride 1]
 //           [--probability]
 // Reads every *.png depth frame (16-bit grey or NYU packed) of DIR; writes <name>_mask.png (255 =
 // hand) and, with --probability, <name>_probability.png (16-bit, 65535 = 1).
@@ -27,6 +28,12 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "Output folder")->required();
   app.add_option("--camera", camera_name, "Camera preset or file (for the depth unit)")->capture_default_str();
   app.add_option("--stride", inference.stride, "Classify every n-th pixel and upsample")->capture_default_str();
+  app.add_option("--early-exit-trees", inference.early_exit_trees,
+                 "Stop at a pixel once this many trees all call it clear background (0: all trees)")
+      ->capture_default_str();
+  app.add_flag("--refine-boundaries", inference.refine_boundaries,
+               "At a stride, sample the blocks on the hand's boundary again at --refine-stride");
+  app.add_option("--refine-stride", inference.refine_stride, "Stride within refined blocks")->capture_default_str();
   app.add_flag("--probability", write_probability, "Also write the P(hand) maps");
   return handpose::RunTool(app, argc, argv, [&] {
     const handpose::DecisionForest forest = handpose::ReadForestFile(forest_path);

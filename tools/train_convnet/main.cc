@@ -5,7 +5,9 @@
 //   train-convnet --data DIR [--data DIR ...] --val DIR --out convnet.bin [--arch FILE|paper|small]
 //                 [--epochs N] [--batch 64] [--seed S] [--patience N] [--checkpoint FILE]
 //                 [--learning-rate L] [--lr-patience N] [--lr-factor F] [--min-learning-rate L]
-//                 [--report out.json] [--curve FILE.csv] [--curve-plot FILE.png]
+//                 [--report out.json] [--curve FILE.csv] [--curve-plot FILE.png] [--init MODEL]
+// --init starts from a trained model's weights (to go on with more data or other settings); its
+// architecture must be the one asked for.
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -59,7 +61,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Trains the heat-map ConvNet (checkpoints after every epoch; rerun the same command to resume).",
                "train-convnet"};
   std::vector<std::string> data, validation;
-  std::string out, arch_name = "paper", checkpoint, report_path, curve_path, plot_path, camera_name = "nyu";
+  std::string out, arch_name = "paper", init_path, checkpoint, report_path, curve_path, plot_path, camera_name = "nyu";
   handpose::TrainConvNetOptions options;
   handpose::CropDatasetOptions dataset_options;
   bool no_augment = false, fresh = false;
@@ -67,6 +69,8 @@ int main(int argc, char** argv) {
   app.add_option("--val", validation, "Validation dataset folder (repeatable)")->required();
   app.add_option("--out", out, "Model file to write")->required();
   app.add_option("--arch", arch_name, "Architecture: paper, small or a JSON file")->capture_default_str();
+  app.add_option("--init", init_path,
+                 "Start from this model's weights (same architecture); a checkpoint, if any, still wins");
   app.add_option("--epochs", options.epochs, "Epochs at most")->capture_default_str();
   app.add_option("--batch", options.batch, "Batch size")->capture_default_str();
   app.add_option("--seed", options.seed, "Seed of the weights, shuffles and augmentation")->capture_default_str();
@@ -105,6 +109,14 @@ int main(int argc, char** argv) {
     dataset_options.parallel = options.parallel;
     handpose::ConvNetModel model = handpose::MakeUntrainedConvNetModel(
         LoadArchitecture(arch_name), static_cast<int>(dataset_options.keypoints.size()));
+    if (!init_path.empty()) {
+      handpose::ConvNetModel initial = handpose::ReadConvNetFile(init_path);
+      if (initial.architecture.ToJson() != model.architecture.ToJson()) {
+        handpose::ThrowFileError(init_path, "its architecture is not the one asked for (--arch " + arch_name + ")");
+      }
+      model.preprocessing = initial.preprocessing;
+      model.parameters = std::move(initial.parameters);
+    }
     const std::vector<handpose::CropSample> training =
         LoadSamples(data, model.preprocessing, dataset_options, "training");
     std::vector<handpose::CropDataset> held_out;
@@ -123,6 +135,7 @@ int main(int argc, char** argv) {
       handpose::ProgressPrinter progress("training", std::cerr, handpose::StandardErrorIsTerminal());
       reports = handpose::TrainConvNet(model, training, validation_samples, options, progress.Callback());
     }
+    if (!init_path.empty()) model.training["initialised_from"] = init_path;
     handpose::WriteConvNetFile(out, model);
     for (const handpose::EpochReport& r : reports) {
       std::printf("epoch %3d: training MSE %.6f, validation MSE %.6f\n", r.epoch, r.training_loss, r.validation_loss);

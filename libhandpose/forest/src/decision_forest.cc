@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <limits>
 
-#include <opencv2/imgproc.hpp>
-
 #include "handpose/core/binary_file.h"
 #include "handpose/core/depth_image.h"
 #include "handpose/core/error.h"
@@ -38,40 +36,110 @@ int DecisionTree::Height() const {
 void ForestInferenceOptions::Check() const {
   CheckInput(stride >= 1 && stride <= 16, "ForestInferenceOptions", "stride must lie in [1, 16]");
   CheckInput(max_height >= 0, "ForestInferenceOptions", "max_height must be >= 0");
+  CheckInput(early_exit_trees >= 0, "ForestInferenceOptions", "early_exit_trees must be >= 0");
+  CheckInput(early_exit_probability >= 0 && early_exit_probability < 0.5f, "ForestInferenceOptions",
+             "early_exit_probability must lie in [0, 0.5)");
+  CheckInput(refine_stride >= 1 && refine_stride <= stride, "ForestInferenceOptions",
+             "refine_stride must lie in [1, stride]");
+  CheckInput(refine_threshold > 0 && refine_threshold < 1, "ForestInferenceOptions", "refine_threshold must lie in (0, 1)");
   parallel.Check();
 }
 
+float DecisionForest::PixelHandProbability(const cv::Mat& depth, int u, int v, float d,
+                                           const ForestInferenceOptions& options) const {
+  const int tree_count = static_cast<int>(trees_.size());
+  // Trees after which the pixel may stop early (tree_count: never).
+  const int exit_after =
+      options.early_exit_trees > 0 && options.early_exit_trees < tree_count ? options.early_exit_trees : tree_count;
+  float sum = 0;
+  bool clear_background = true;
+  int evaluated = 0;
+  while (evaluated < tree_count) {
+    const float p = trees_[static_cast<std::size_t>(evaluated)].Classify(depth, u, v, d, options.max_height);
+    sum += p;
+    clear_background = clear_background && p <= options.early_exit_probability;
+    if (++evaluated == exit_after && clear_background) break;
+  }
+  return sum / static_cast<float>(evaluated);
+}
+
 cv::Mat DecisionForest::HandProbability(const cv::Mat& depth, const ForestInferenceOptions& options) const {
+  cv::Mat probability;
+  HandProbability(depth, options, probability);
+  return probability;
+}
+
+void DecisionForest::HandProbability(const cv::Mat& depth, const ForestInferenceOptions& options,
+                                     cv::Mat& probability) const {
   options.Check();
   CheckDepthImage(depth, "forest");
   CheckInput(!trees_.empty(), "forest", "the forest has no trees");
+  probability.create(depth.size(), CV_32FC1);  // reuses the caller's buffer when it fits
   const int stride = options.stride;
-  const int rows = (depth.rows + stride - 1) / stride, cols = (depth.cols + stride - 1) / stride;
-  cv::Mat coarse(rows, cols, CV_32FC1, cv::Scalar(0));
-  const float inverse_trees = 1.0f / static_cast<float>(trees_.size());
+  const int block_rows = (depth.rows + stride - 1) / stride, block_cols = (depth.cols + stride - 1) / stride;
+  const auto at_sample = [&](int u, int v) {
+    const std::uint16_t d = depth.ptr<std::uint16_t>(v)[u];
+    return d == 0 ? 0.0f : PixelHandProbability(depth, u, v, static_cast<float>(d), options);
+  };
+  if (stride == 1) {
+    ParallelFor(
+        0, depth.rows,
+        [&](std::int64_t begin, std::int64_t end) {
+          for (auto v = static_cast<int>(begin); v < end; ++v) {
+            auto* out = probability.ptr<float>(v);
+            for (int u = 0; u < depth.cols; ++u) out[u] = at_sample(u, v);
+          }
+        },
+        options.parallel);
+    return;
+  }
+  // The answer at the top-left pixel of every stride x stride block ...
+  std::vector<float> coarse(static_cast<std::size_t>(block_rows) * static_cast<std::size_t>(block_cols));
   ParallelFor(
-      0, rows,
+      0, block_rows,
       [&](std::int64_t begin, std::int64_t end) {
         for (auto r = static_cast<int>(begin); r < end; ++r) {
-          const int v = r * stride;
-          const auto* depth_row = depth.ptr<std::uint16_t>(v);
-          auto* out = coarse.ptr<float>(r);
-          for (int c = 0; c < cols; ++c) {
-            const int u = c * stride;
-            if (depth_row[u] == 0) continue;
-            const auto d = static_cast<float>(depth_row[u]);
-            float sum = 0;
-            for (const DecisionTree& tree : trees_) sum += tree.Classify(depth, u, v, d, options.max_height);
-            out[c] = sum * inverse_trees;
+          for (int c = 0; c < block_cols; ++c) coarse[static_cast<std::size_t>(r * block_cols + c)] = at_sample(c * stride, r * stride);
+        }
+      },
+      options.parallel);
+  // ... fills its block (nearest-neighbour upsampling), except in blocks on the hand's boundary (one
+  // of the 8 neighbouring blocks falls on the other side of the threshold), whose every pixel is
+  // evaluated when refine_boundaries is set. Pixels without depth get 0.
+  const auto coarse_at = [&](int r, int c) { return coarse[static_cast<std::size_t>(r * block_cols + c)]; };
+  const auto on_boundary = [&](int r, int c) {
+    const bool hand = coarse_at(r, c) > options.refine_threshold;
+    for (int nr = std::max(r - 1, 0); nr <= std::min(r + 1, block_rows - 1); ++nr) {
+      for (int nc = std::max(c - 1, 0); nc <= std::min(c + 1, block_cols - 1); ++nc) {
+        if ((coarse_at(nr, nc) > options.refine_threshold) != hand) return true;
+      }
+    }
+    return false;
+  };
+  ParallelFor(
+      0, block_rows,
+      [&](std::int64_t begin, std::int64_t end) {
+        for (auto r = static_cast<int>(begin); r < end; ++r) {
+          const int v = r * stride, v_end = std::min(v + stride, depth.rows);
+          for (int c = 0; c < block_cols; ++c) {
+            const int u = c * stride, u_end = std::min(u + stride, depth.cols);
+            // Boundary blocks are sampled again at refine_stride, every sub-block filled from its own sample.
+            const bool refine = options.refine_boundaries && on_boundary(r, c);
+            const int step = refine ? options.refine_stride : stride;
+            for (int sy = v; sy < v_end; sy += step) {
+              for (int sx = u; sx < u_end; sx += step) {
+                const float answer = sx == u && sy == v ? coarse_at(r, c) : at_sample(sx, sy);
+                for (int y = sy; y < std::min(sy + step, v_end); ++y) {
+                  const auto* depth_row = depth.ptr<std::uint16_t>(y);
+                  auto* out = probability.ptr<float>(y);
+                  for (int x = sx; x < std::min(sx + step, u_end); ++x) out[x] = depth_row[x] == 0 ? 0.0f : answer;
+                }
+              }
+            }
           }
         }
       },
       options.parallel);
-  if (stride == 1) return coarse;
-  cv::Mat full;
-  cv::resize(coarse, full, depth.size(), 0, 0, cv::INTER_NEAREST);
-  full.setTo(0, depth == 0);
-  return full;
 }
 
 void WriteForestFile(const std::filesystem::path& path, const DecisionForest& forest, const nlohmann::json& settings) {

@@ -118,11 +118,11 @@ const TrackedFrame& HandTracker::TrackFrame(const cv::Mat& depth, int frame,
   auto& timings = out.record.timings_ms;
 
   Clock::time_point stage = Clock::now();
-  const cv::Mat probability = forest_->HandProbability(depth, options_.forest);
+  forest_->HandProbability(depth, options_.forest, probability_);
   timings.emplace_back("forest", MillisecondsSince(stage));
 
   stage = Clock::now();
-  out.mask = CleanHandMask(probability, depth, options_.mask);
+  out.mask = CleanHandMask(probability_, depth, options_.mask);
   const std::optional<Eigen::Vector3d> center = center_finder_.Find(out.mask, depth);
   timings.emplace_back("mask", MillisecondsSince(stage));
   if (!center) {

@@ -40,6 +40,18 @@ struct ForestInferenceOptions {
   int stride = 1;
   // Evaluate the trees as if cut at this height (0: whole), for learning curves over height.
   int max_height = 0;
+  // Early exit on clear background: once the first early_exit_trees trees all give P(hand) <=
+  // early_exit_probability, the pixel takes their mean and the remaining trees are skipped. Most
+  // pixels of a frame (room, body) are clear background, so this saves about a third of the work;
+  // docs/results.md has its measured accuracy cost (none seen). 0 evaluates every tree at every pixel.
+  int early_exit_trees = 2;
+  float early_exit_probability = 0.02f;
+  // At a stride above 1: sample the blocks on the hand's boundary (a neighbouring block's answer lies
+  // on the other side of refine_threshold) again at refine_stride, so that the mask's outline gets a
+  // finer resolution than the interior; docs/results.md has its cost and effect.
+  bool refine_boundaries = false;
+  int refine_stride = 1;
+  float refine_threshold = 0.5f;
   ParallelOptions parallel;
 
   void Check() const;
@@ -55,8 +67,14 @@ class DecisionForest {
 
   // CV_32FC1 P(hand) of every pixel of a CV_16UC1 depth image (0 where there is no depth).
   cv::Mat HandProbability(const cv::Mat& depth, const ForestInferenceOptions& options = {}) const;
+  // The same into `probability`, whose buffer is reused when it already has the size and type (the
+  // per-frame form: no allocation).
+  void HandProbability(const cv::Mat& depth, const ForestInferenceOptions& options, cv::Mat& probability) const;
 
  private:
+  // The mean P(hand) over the trees at pixel (u, v) of depth d > 0, with the early exit.
+  float PixelHandProbability(const cv::Mat& depth, int u, int v, float d, const ForestInferenceOptions& options) const;
+
   std::vector<DecisionTree> trees_;
 };
 

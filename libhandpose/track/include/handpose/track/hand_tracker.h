@@ -139,6 +139,7 @@ class HandTracker {
   std::vector<int> keypoints_;  // model keypoints of the 14 heat maps
   std::vector<KeypointObservation> observations_;
   std::vector<const float*> levels_;  // the pyramid's levels, the network's inputs
+  cv::Mat probability_;               // the forest's P(hand), reused frame to frame
   // Temporal state.
   bool have_previous_ = false;
   PoseCoefficients previous_ = PoseCoefficients::Zero();

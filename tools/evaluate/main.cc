@@ -78,6 +78,9 @@ int main(int argc, char** argv) {
   segmentation->add_option("--flood-step", mask_options.flood_depth_step_mm,
                            "Clean-up: largest depth step (mm) the flood fill crosses")
       ->capture_default_str();
+  segmentation->add_option("--flood-max-steps", mask_options.flood_max_steps,
+                           "Clean-up: farthest (pixels) the flood fill grows from the kept blob (-1: unbounded)")
+      ->capture_default_str();
 
   CLI::App* fit = app.add_subcommand("fit", "Fitted labels (fit-dataset) against a synthetic dataset's truth");
   std::string fit_truth, fit_prediction, fit_report;

@@ -15,6 +15,7 @@ void HandMaskOptions::Check() const {
   CheckInput(max_blobs >= 1 && min_blob_pixels >= 0, "HandMaskOptions", "max_blobs must be >= 1, min_blob_pixels >= 0");
   CheckInput(flood_depth_step_mm >= 0 && flood_threshold >= 0 && flood_threshold <= threshold, "HandMaskOptions",
              "the flood fill needs a step >= 0 and a threshold in [0, threshold]");
+  CheckInput(flood_max_steps >= -1, "HandMaskOptions", "flood_max_steps must be >= -1 (-1: unbounded)");
 }
 
 cv::Mat CleanHandMask(const cv::Mat& probability, const cv::Mat& depth, const HandMaskOptions& options) {
@@ -27,7 +28,8 @@ cv::Mat CleanHandMask(const cv::Mat& probability, const cv::Mat& depth, const Ha
 
   // The largest blobs, then the depth-sensitive flood fill from them into pixels of moderate P(hand).
   const cv::Mat kept = KeepLargestBlobs(mask, options.max_blobs, options.min_blob_pixels);
-  return FloodFillDepth(kept, depth, probability >= options.flood_threshold, options.flood_depth_step_mm);
+  return FloodFillDepth(kept, depth, probability >= options.flood_threshold, options.flood_depth_step_mm,
+                        options.flood_max_steps);
 }
 
 }  // namespace handpose

@@ -1,7 +1,8 @@
 // Turns the forest's per-pixel P(hand) into a clean hand mask, as the paper does: threshold, a median
 // filter against isolated false positives, connected components keeping the largest blob(s), and a
-// depth-sensitive flood fill that grows the kept blobs into neighbouring pixels of continuous depth
-// whose P(hand) is at least moderate (recovering the hand's borders that the threshold cut).
+// depth-sensitive flood fill that grows the kept blobs a few pixels into neighbouring pixels of
+// continuous depth whose P(hand) is at least moderate (recovering the hand's borders that the
+// threshold cut).
 #pragma once
 
 #include <opencv2/core/mat.hpp>
@@ -16,9 +17,13 @@ struct HandMaskOptions {
   int max_blobs = 1;
   int min_blob_pixels = 150;
   // Flood fill: neighbours join when their depth differs by less than this (mm) and their P(hand) is
-  // at least flood_threshold.
-  float flood_depth_step_mm = 15;
+  // at least flood_threshold, up to flood_max_steps pixels (4-neighbour steps over the surface) from
+  // the kept blobs (-1: unbounded). The bound lets the fill recover the hand's borders without running
+  // up the forearm, whose P(hand) is moderate too; values tuned on a synthetic tuning set
+  // (docs/results.md).
+  float flood_depth_step_mm = 10;
   float flood_threshold = 0.2f;
+  int flood_max_steps = 40;
 
   void Check() const;
 };

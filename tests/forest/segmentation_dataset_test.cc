@@ -69,5 +69,21 @@ TEST(CleanHandMask, DropsSpecksKeepsTheHandAndRecoversItsBorder) {
   EXPECT_THROW(CleanHandMask(probability, depth, {0.5f, 4, 1, 20, 15, 0.2f}), Error);
 }
 
+TEST(CleanHandMask, TheFloodFillStopsAFewPixelsUpTheForearm) {
+  // A hand (P 0.9) on a forearm of continuous depth and moderate P (0.3) running to the image's edge.
+  cv::Mat depth(40, 200, CV_16UC1, cv::Scalar(1500));
+  cv::Mat probability(40, 200, CV_32FC1, cv::Scalar(0.05));
+  cv::rectangle(depth, cv::Rect(0, 10, 200, 20), cv::Scalar(700), cv::FILLED);
+  cv::rectangle(probability, cv::Rect(0, 10, 200, 20), cv::Scalar(0.3), cv::FILLED);
+  cv::rectangle(probability, cv::Rect(0, 10, 30, 20), cv::Scalar(0.9), cv::FILLED);
+  HandMaskOptions options;
+  options.flood_max_steps = 40;
+  const cv::Mat bounded = CleanHandMask(probability, depth, options);
+  EXPECT_EQ(bounded.at<std::uint8_t>(20, 30 + 39), 255);
+  EXPECT_EQ(bounded.at<std::uint8_t>(20, 30 + 40), 0) << "40 steps from the hand, no farther";
+  options.flood_max_steps = -1;
+  EXPECT_EQ(cv::countNonZero(CleanHandMask(probability, depth, options)), 200 * 20) << "unbounded: the whole arm";
+}
+
 }  // namespace
 }  // namespace handpose

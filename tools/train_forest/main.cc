@@ -26,6 +26,16 @@ int main(int argc, char** argv) {
   app.add_option("--candidates", options.candidates, "Random features scored at every node")->capture_default_str();
   app.add_option("--pixels-per-image", pixels_per_image, "Training pixels drawn per image (half hand, half background)")
       ->capture_default_str();
+  app.add_option("--min-samples", options.min_samples, "A node with fewer training pixels becomes a leaf")
+      ->capture_default_str();
+  app.add_option("--near-background-share", options.near_background_share,
+                 "Share of the background pixels drawn near the hand")
+      ->capture_default_str();
+  app.add_option("--two-offset-share", options.features.two_offset_share,
+                 "Share of two-offset features (the rest: depth differences)")
+      ->capture_default_str();
+  app.add_option("--max-offset", options.features.max_offset, "Largest feature offset (pixel * mm)")
+      ->capture_default_str();
   app.add_option("--validation", validation, "Validation dataset folder (repeatable)")->check(CLI::ExistingDirectory);
   app.add_option("--seed", options.seed, "Seed")->capture_default_str();
   app.add_option("--report", report_path, "Write the validation error per tree count and height as JSON");

@@ -68,6 +68,18 @@ class HandTrackerTest : public ::testing::Test {
     return options;
   }
 
+  // The true image positions of the 14 evaluation keypoints in frame f (0-based).
+  std::vector<KeypointObservation> TrueKeypoints(std::size_t f) const {
+    const HandModel& model = testing::DefaultHandModel();
+    const std::vector<int> evaluation = NyuEvaluationKeypoints(model);
+    const std::vector<Eigen::Vector3d> positions = model.KeypointPositions(HandPose(4.0 * static_cast<double>(f)), 1.0);
+    std::vector<KeypointObservation> given(evaluation.size());
+    for (std::size_t k = 0; k < evaluation.size(); ++k) {
+      given[k].uv = XyzToUvd(camera_, positions[static_cast<std::size_t>(evaluation[k])]).head<2>();
+    }
+    return given;
+  }
+
   const CameraIntrinsics camera_ = testing::SmallNyuCamera(2);
   const EglContext context_;
   DepthRenderer renderer_;
@@ -136,10 +148,7 @@ TEST_F(HandTrackerTest, FitsGivenKeypointsWithTheDepthLookedUpInTheFrame) {
   for (std::size_t f = 0; f < frames_.size(); ++f) {
     const PoseCoefficients truth = HandPose(4.0 * static_cast<double>(f));
     const std::vector<Eigen::Vector3d> positions = model.KeypointPositions(truth, 1.0);
-    std::vector<KeypointObservation> given(evaluation.size());
-    for (std::size_t k = 0; k < evaluation.size(); ++k) {
-      given[k].uv = XyzToUvd(camera_, positions[static_cast<std::size_t>(evaluation[k])]).head<2>();
-    }
+    const std::vector<KeypointObservation> given = TrueKeypoints(f);
     const TrackedFrame& result = tracker.TrackWithKeypoints(frames_[f], static_cast<int>(f) + 1, given);
     ASSERT_TRUE(result.hand_found) << result.note;
     EXPECT_TRUE(result.heatmaps.empty()) << "the network does not run";
@@ -155,6 +164,26 @@ TEST_F(HandTrackerTest, FitsGivenKeypointsWithTheDepthLookedUpInTheFrame) {
     EXPECT_LT(error_mm / 14, 8.0) << "frame " << f + 1;
   }
   EXPECT_THROW(tracker.TrackWithKeypoints(frames_[0], 4, std::vector<KeypointObservation>(3)), Error);
+}
+
+TEST_F(HandTrackerTest, AFitFarFromItsDepthTargetsIsNotTheNextStart) {
+  HandTrackerOptions options = SmallOptions();
+  options.estimate_scale = false;
+  HandTracker cold(forest_, network_, testing::DefaultHandModel(), camera_, options);
+  const PoseCoefficients cold_second = cold.TrackWithKeypoints(frames_[1], 2, TrueKeypoints(1)).record.coefficients;
+  // With a 3D bar no fit can pass, frame 2 starts cold whatever frame 1 gave ...
+  options.restart_residual_mm = 1e-6;
+  HandTracker strict(forest_, network_, testing::DefaultHandModel(), camera_, options);
+  ASSERT_TRUE(strict.TrackWithKeypoints(frames_[0], 1, TrueKeypoints(0)).hand_found);
+  EXPECT_EQ(strict.TrackWithKeypoints(frames_[1], 2, TrueKeypoints(1)).record.coefficients, cold_second);
+  // ... while with the default bar frame 1's fit is frame 2's start.
+  options.restart_residual_mm = HandTrackerOptions().restart_residual_mm;
+  HandTracker warm(forest_, network_, testing::DefaultHandModel(), camera_, options);
+  const TrackedFrame& first = warm.TrackWithKeypoints(frames_[0], 1, TrueKeypoints(0));
+  ASSERT_LT(first.record.residual_mm, options.restart_residual_mm);
+  EXPECT_NE(warm.TrackWithKeypoints(frames_[1], 2, TrueKeypoints(1)).record.coefficients, cold_second);
+  options.restart_residual_mm = 0;
+  EXPECT_THROW(options.Check(), Error);
 }
 
 TEST_F(HandTrackerTest, FixesTheScaleAfterItsFramesAndGivesTheSamePosesForAnyThreadCount) {

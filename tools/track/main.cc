@@ -118,6 +118,9 @@ int main(int argc, char** argv) {
   app.add_option("--restart-residual", options.restart_residual_px,
                  "A fit further than this from its targets (mean px) is not the next frame's start")
       ->capture_default_str();
+  app.add_option("--restart-residual-mm", options.restart_residual_mm,
+                 "Nor is a fit further than this from its 3D targets (mean mm)")
+      ->capture_default_str();
   app.add_flag("--cold", cold, "Solve every frame from scratch (no temporal start)");
   app.add_flag("--mask-centred", mask_centred, "Centre the crop on the mask's centroid (no recentring on the keypoints)");
   app.add_option("--keypoints", keypoints_path,

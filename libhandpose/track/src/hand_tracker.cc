@@ -59,6 +59,8 @@ void HandTrackerOptions::Check() const {
   CheckInput(std::isfinite(scale) && scale > 0, "HandTrackerOptions", "scale must be positive");
   CheckInput(std::isfinite(restart_residual_px) && restart_residual_px > 0, "HandTrackerOptions",
              "restart_residual_px must be positive");
+  CheckInput(std::isfinite(restart_residual_mm) && restart_residual_mm > 0, "HandTrackerOptions",
+             "restart_residual_mm must be positive");
   filter_options.Check();
 }
 
@@ -235,7 +237,8 @@ void HandTracker::SolvePose(TrackedFrame& out) {
   out.hand_found = true;
 
   // A poor fit is not a start for the next frame: it would drag the swarm into the same basin.
-  have_previous_ = out.record.residual_px <= options_.restart_residual_px;
+  have_previous_ = out.record.residual_px <= options_.restart_residual_px &&
+                   !(out.record.residual_mm > options_.restart_residual_mm);  // NaN (no 3D targets) passes
   previous_ = out.ik.coefficients;
   previous_keypoint_center_.setZero();
   for (const PoseRecordKeypoint& keypoint : out.record.keypoints) previous_keypoint_center_ += keypoint.uvd;

@@ -7,7 +7,8 @@
 // Frames go in in order and each result comes out before the next frame is taken, so the latency is
 // the frame itself. A frame without a hand (or with fewer than 3 confident heat maps) gives a result
 // with hand_found = false and a reason, and the next frame starts cold; so does the frame after a fit
-// whose image residual exceeds restart_residual_px, although that fit is still reported.
+// whose image residual exceeds restart_residual_px or whose 3D residual exceeds restart_residual_mm,
+// although that fit is still reported.
 #pragma once
 
 #include <memory>
@@ -65,6 +66,10 @@ struct HandTrackerOptions {
   // (20 px: with keypoints 18 px off on average, a lower bar restarted good fits cold; 8 px cost 2.8 mm
   // on a tuning sequence, docs/results.md).
   double restart_residual_px = 20;
+  // Nor is a fit whose mean 3D distance to its 3D targets exceeds this (mm): hidden keypoints pay a
+  // residual that saturates (ik.objective.occlusion_tolerance_mm), so a hand fitted far behind the
+  // observed surface can match its targets in the image and stay there frame after frame.
+  double restart_residual_mm = 100;
   // Smooth the coefficients with a constant-velocity Kalman filter (the paper's future work).
   bool filter = false;
   ConstantVelocityFilterOptions filter_options;

@@ -1,6 +1,6 @@
 // segment: hand masks of depth frames with a trained forest (and, on request, P(hand) maps).
 //   segment --forest forest.bin --input DIR|FILE --out DIR [--camera nyu|sr305|FILE] [--stride 1]
-//           [--early-exit-trees 2] [--refine-boundaries] [--refine-stride 1]
+//           [--early-exit-trees 0] [--refine-boundaries] [--refine-stride 1]
 //           [--probability]
 // Reads every *.png depth frame (16-bit grey or NYU packed) of DIR; writes <name>_mask.png (255 =
 // hand) and, with --probability, <name>_probability.png (16-bit, 65535 = 1).

@@ -35,7 +35,7 @@ std::vector<LearningCurvePoint> MeasureLearningCurve(const DecisionForest& fores
     for (int height : heights) {
       ForestInferenceOptions options;
       options.max_height = height;
-      options.early_exit_trees = 0;  // the curve is of the forest itself
+      options.early_exit_trees = 0;  // the curve is of the forest itself, whatever the default
       SegmentationErrors errors;
       for (const ForestTrainingImage& image : images) {
         errors.Add(CompareMasks(first.HandProbability(image.depth, options) > 0.5, image.mask, image.depth));

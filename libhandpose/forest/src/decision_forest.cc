@@ -104,8 +104,8 @@ void DecisionForest::HandProbability(const cv::Mat& depth, const ForestInference
       },
       options.parallel);
   // ... fills its block (nearest-neighbour upsampling), except in blocks on the hand's boundary (one
-  // of the 8 neighbouring blocks falls on the other side of the threshold), whose every pixel is
-  // evaluated when refine_boundaries is set. Pixels without depth get 0.
+  // of the 8 neighbouring blocks falls on the other side of the threshold), which are sampled again
+  // at refine_stride when refine_boundaries is set. Pixels without depth get 0.
   const auto coarse_at = [&](int r, int c) { return coarse[static_cast<std::size_t>(r * block_cols + c)]; };
   const auto on_boundary = [&](int r, int c) {
     const bool hand = coarse_at(r, c) > options.refine_threshold;

@@ -70,7 +70,8 @@ class DecisionForest {
   // CV_32FC1 P(hand) of every pixel of a CV_16UC1 depth image (0 where there is no depth).
   cv::Mat HandProbability(const cv::Mat& depth, const ForestInferenceOptions& options = {}) const;
   // The same into `probability`, whose buffer is reused when it already has the size and type (the
-  // per-frame form: no allocation).
+  // per-frame form: the full-size output is not allocated again; a stride above 1 still takes a small
+  // grid of block answers, 77 KB at 640x480 and stride 4).
   void HandProbability(const cv::Mat& depth, const ForestInferenceOptions& options, cv::Mat& probability) const;
 
  private:

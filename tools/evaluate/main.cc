@@ -10,6 +10,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "common/forest_options.h"
 #include "common/run_tool.h"
 #include "handpose/convnet/evaluate_heatmaps.h"
 #include "handpose/core/camera_presets.h"
@@ -57,30 +58,8 @@ int main(int argc, char** argv) {
   segmentation->add_flag("--raw", raw, "Score the thresholded forest output without the mask clean-up");
   handpose::ForestInferenceOptions inference;
   handpose::HandMaskOptions mask_options;
-  segmentation->add_option("--stride", inference.stride, "Evaluate every N-th pixel and upsample")->capture_default_str();
-  segmentation->add_option("--early-exit-trees", inference.early_exit_trees,
-                           "Stop at a pixel once this many trees all call it clear background (0: all trees)")
-      ->capture_default_str();
-  segmentation->add_option("--early-exit-probability", inference.early_exit_probability,
-                           "P(hand) at or below which a tree calls a pixel clear background")
-      ->capture_default_str();
-  segmentation->add_flag("--refine-boundaries", inference.refine_boundaries,
-                         "At a stride, sample the blocks on the hand's boundary again at --refine-stride");
-  segmentation->add_option("--refine-stride", inference.refine_stride, "Stride within refined blocks")
-      ->capture_default_str();
-  segmentation->add_option("--threshold", mask_options.threshold, "P(hand) above which a pixel is hand")
-      ->capture_default_str();
-  segmentation->add_option("--median", mask_options.median_size, "Clean-up: median filter aperture (odd, 1: none)")
-      ->capture_default_str();
-  segmentation->add_option("--flood-threshold", mask_options.flood_threshold,
-                           "Clean-up: least P(hand) of a pixel the flood fill may join")
-      ->capture_default_str();
-  segmentation->add_option("--flood-step", mask_options.flood_depth_step_mm,
-                           "Clean-up: largest depth step (mm) the flood fill crosses")
-      ->capture_default_str();
-  segmentation->add_option("--flood-max-steps", mask_options.flood_max_steps,
-                           "Clean-up: farthest (pixels) the flood fill grows from the kept blob (-1: unbounded)")
-      ->capture_default_str();
+  handpose::AddForestInferenceOptions(*segmentation, inference);
+  handpose::AddHandMaskOptions(*segmentation, mask_options);
 
   CLI::App* fit = app.add_subcommand("fit", "Fitted labels (fit-dataset) against a synthetic dataset's truth");
   std::string fit_truth, fit_prediction, fit_report;

@@ -1,6 +1,7 @@
 // segment: hand masks of depth frames with a trained forest (and, on request, P(hand) maps).
 //   segment --forest forest.bin --input DIR|FILE --out DIR [--camera nyu|sr305|FILE] [--stride 1]
-//           [--early-exit-trees 0] [--refine-boundaries] [--refine-stride 1]
+//           [forest flags: --early-exit-trees --refine-boundaries --refine-stride ...]
+//           [clean-up flags: --threshold --median --flood-threshold --flood-step --flood-max-steps]
 //           [--probability]
 // Reads every *.png depth frame (16-bit grey or NYU packed) of DIR; writes <name>_mask.png (255 =
 // hand) and, with --probability, <name>_probability.png (16-bit, 65535 = 1).
@@ -10,6 +11,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "common/forest_options.h"
 #include "common/run_tool.h"
 #include "handpose/core/camera_presets.h"
 #include "handpose/core/depth_png.h"
@@ -27,13 +29,9 @@ int main(int argc, char** argv) {
   app.add_option("--input", input, "A depth PNG or a folder of them")->required()->check(CLI::ExistingPath);
   app.add_option("--out", out, "Output folder")->required();
   app.add_option("--camera", camera_name, "Camera preset or file (for the depth unit)")->capture_default_str();
-  app.add_option("--stride", inference.stride, "Classify every n-th pixel and upsample")->capture_default_str();
-  app.add_option("--early-exit-trees", inference.early_exit_trees,
-                 "Stop at a pixel once this many trees all call it clear background (0: all trees)")
-      ->capture_default_str();
-  app.add_flag("--refine-boundaries", inference.refine_boundaries,
-               "At a stride, sample the blocks on the hand's boundary again at --refine-stride");
-  app.add_option("--refine-stride", inference.refine_stride, "Stride within refined blocks")->capture_default_str();
+  handpose::HandMaskOptions mask_options;
+  handpose::AddForestInferenceOptions(app, inference);
+  handpose::AddHandMaskOptions(app, mask_options);
   app.add_flag("--probability", write_probability, "Also write the P(hand) maps");
   return handpose::RunTool(app, argc, argv, [&] {
     const handpose::DecisionForest forest = handpose::ReadForestFile(forest_path);
@@ -54,7 +52,7 @@ int main(int argc, char** argv) {
     for (const std::filesystem::path& frame : frames) {
       const cv::Mat depth = handpose::ReadDepthPng(frame, camera.intrinsics);
       const cv::Mat probability = forest.HandProbability(depth, inference);
-      const cv::Mat mask = handpose::CleanHandMask(probability, depth);
+      const cv::Mat mask = handpose::CleanHandMask(probability, depth, mask_options);
       const std::filesystem::path stem = std::filesystem::path(out) / frame.stem();
       handpose::WritePng(stem.string() + "_mask.png", mask);
       if (write_probability) {

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <memory>
 
+#include "common/forest_options.h"
 #include "common/run_tool.h"
 #include "handpose/convnet/convnet_model_file.h"
 #include "handpose/core/camera_presets.h"
@@ -86,21 +87,8 @@ int main(int argc, char** argv) {
   app.add_option("--nyu-camera", directory.nyu_camera, "Camera of an NYU dataset folder")->capture_default_str();
   app.add_option("--first", directory.first, "First frame (1-based position)")->capture_default_str();
   app.add_option("--frames", directory.count, "Frames to track (-1: all)")->capture_default_str();
-  app.add_option("--stride", options.forest.stride, "Forest: classify every n-th pixel")->capture_default_str();
-  app.add_flag("--refine-boundaries", options.forest.refine_boundaries,
-               "Forest: classify every pixel of the blocks on the hand's boundary");
-  app.add_option("--flood-threshold", options.mask.flood_threshold,
-                 "Mask clean-up: least P(hand) of a pixel the flood fill may join")
-      ->capture_default_str();
-  app.add_option("--flood-step", options.mask.flood_depth_step_mm,
-                 "Mask clean-up: largest depth step (mm) the flood fill crosses")
-      ->capture_default_str();
-  app.add_option("--early-exit-trees", options.forest.early_exit_trees,
-                 "Forest: stop at a pixel once this many trees call it clear background (0: all trees)")
-      ->capture_default_str();
-  app.add_option("--flood-max-steps", options.mask.flood_max_steps,
-                 "Mask clean-up: farthest (pixels) the flood fill grows from the hand's blob (-1: unbounded)")
-      ->capture_default_str();
+  handpose::AddForestInferenceOptions(app, options.forest);
+  handpose::AddHandMaskOptions(app, options.mask);
   app.add_option("--ik", method, "IK solver: swarm, lm, swarm+lm, both")->capture_default_str();
   app.add_option("--dof", dof, "IK degrees of freedom: 23 (the paper's reduction) or 42")
       ->check(CLI::IsMember({23, 42}))->capture_default_str();

@@ -1,0 +1,35 @@
+#include "common/forest_options.h"
+
+namespace handpose {
+
+void AddForestInferenceOptions(CLI::App& app, ForestInferenceOptions& options) {
+  app.add_option("--stride", options.stride, "Forest: classify every n-th pixel and upsample")->capture_default_str();
+  app.add_option("--early-exit-trees", options.early_exit_trees,
+                 "Forest: stop at a pixel once this many trees all call it clear background (0: all trees)")
+      ->capture_default_str();
+  app.add_option("--early-exit-probability", options.early_exit_probability,
+                 "Forest: P(hand) at or below which a tree calls a pixel clear background")
+      ->capture_default_str();
+  app.add_flag("--refine-boundaries", options.refine_boundaries,
+               "Forest: at a stride, sample the blocks on the hand's boundary again at --refine-stride");
+  app.add_option("--refine-stride", options.refine_stride, "Forest: stride within refined blocks")
+      ->capture_default_str();
+}
+
+void AddHandMaskOptions(CLI::App& app, HandMaskOptions& options) {
+  app.add_option("--threshold", options.threshold, "Mask clean-up: P(hand) above which a pixel is hand")
+      ->capture_default_str();
+  app.add_option("--median", options.median_size, "Mask clean-up: median filter aperture (odd, 1: none)")
+      ->capture_default_str();
+  app.add_option("--flood-threshold", options.flood_threshold,
+                 "Mask clean-up: least P(hand) of a pixel the flood fill may join")
+      ->capture_default_str();
+  app.add_option("--flood-step", options.flood_depth_step_mm,
+                 "Mask clean-up: largest depth step (mm) the flood fill crosses")
+      ->capture_default_str();
+  app.add_option("--flood-max-steps", options.flood_max_steps,
+                 "Mask clean-up: farthest (pixels) the flood fill grows from the kept blob (-1: unbounded)")
+      ->capture_default_str();
+}
+
+}  // namespace handpose

@@ -5,6 +5,7 @@ handpose_add_module(NAME forest
     src/depth_feature.cc
     src/learning_curve.cc
     src/flood_fill_depth.cc
+    src/forest_training_set.cc
     src/hand_color_distance.cc
     src/keep_largest_blobs.cc
     src/label_dataset_from_color.cc

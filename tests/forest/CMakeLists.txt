@@ -2,6 +2,7 @@ handpose_add_test(NAME forest_tests
   SOURCES
     depth_feature_test.cc
     forest_inference_test.cc
+    forest_training_set_test.cc
     segmentation_dataset_test.cc
     train_forest_test.cc
   DEPS handpose::forest

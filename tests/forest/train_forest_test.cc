@@ -88,6 +88,39 @@ TEST(LearningCurve, EveryTreeCountAtEveryHeightAndDeeperIsBetterOnTheToyScene) {
   EXPECT_EQ(header, "trees,height,error_ratio,false_positive_share,false_negative_share");
 }
 
+void ExpectSameTree(const DecisionTree& a, const DecisionTree& b) {
+  ASSERT_EQ(a.nodes.size(), b.nodes.size());
+  for (std::size_t n = 0; n < a.nodes.size(); ++n) {
+    EXPECT_EQ(a.nodes[n].feature.du1, b.nodes[n].feature.du1) << "node " << n;
+    EXPECT_EQ(a.nodes[n].feature.dv2, b.nodes[n].feature.dv2) << "node " << n;
+    EXPECT_EQ(a.nodes[n].feature.threshold, b.nodes[n].feature.threshold) << "node " << n;
+    EXPECT_EQ(a.nodes[n].left, b.nodes[n].left) << "node " << n;
+    EXPECT_EQ(a.nodes[n].hand_probability, b.nodes[n].hand_probability) << "node " << n;
+  }
+}
+
+TEST(TrainForest, ChunksOfImagesAndPassesOverThemDoNotChangeTheTree) {
+  // Labels that the depth explains only in part (random blocks of "hand"), so that the tree grows
+  // many nodes on several levels.
+  auto images = ToyImages(9, 5);
+  Rng rng(11);
+  for (ForestTrainingImage& image : images) {
+    for (int block = 0; block < 30; ++block) {
+      const cv::Rect box(static_cast<int>(rng.Uniform(0, 72)), static_cast<int>(rng.Uniform(3, 52)), 8, 8);
+      image.mask(box).setTo(rng.Uniform() < 0.5 ? 0 : 255);
+    }
+  }
+  const ForestTrainingOptions options = SmallOptions();
+  const DecisionTree reference = TrainDecisionTree(images, options, 0);
+  ASSERT_GT(reference.nodes.size(), 20u) << "a tree with several levels of several nodes";
+  ForestTrainingOptions chunked = options;
+  chunked.images_per_chunk = 2;  // pass over two images at a time
+  ExpectSameTree(reference, TrainDecisionTree(images, chunked, 0));
+  chunked.images_per_chunk = 1;
+  chunked.max_histogram_bytes = 1;  // one node a pass: a pass over the images for every node
+  ExpectSameTree(reference, TrainDecisionTree(images, chunked, 0));
+}
+
 TEST(TrainForest, TheSameForestForOneAndTwoThreads) {
   ForestTrainingOptions options = SmallOptions();
   options.parallel.num_threads = 1;

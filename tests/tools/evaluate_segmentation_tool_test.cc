@@ -73,5 +73,28 @@ TEST(EvaluateSegmentationTool, ReportsThePapersMeasure) {
   EXPECT_NE(missing.stderr_text.find("not a handpose file"), std::string::npos) << missing.stderr_text;
 }
 
+TEST(TrainForestTool, ASetPagedFromACacheFileGivesTheSameForestFile) {
+  testing::TempDir dir;
+  std::filesystem::create_directories(dir / "train");
+  std::filesystem::create_directories(dir / "cache");
+  WriteToyDataset(dir / "train", 12, 3);
+  const std::string common = "--data " + (dir / "train").string() + " --trees 2 --height 8 --candidates 490 --pixels-per-image 100 ";
+  const auto loaded = testing::RunTool("train-forest", common + "--out " + (dir / "loaded.bin").string());
+  ASSERT_EQ(loaded.exit_code, 0) << loaded.stderr_text;
+  EXPECT_NE(loaded.stdout_text.find("held in memory"), std::string::npos) << loaded.stdout_text;
+  // A budget of 0.05 MB (the set is 0.17 MB): paged, a few images a pass.
+  const auto paged = testing::RunTool("train-forest", common + "--out " + (dir / "paged.bin").string() +
+                                                          " --memory-budget-mb 0.05 --cache-dir " + (dir / "cache").string());
+  ASSERT_EQ(paged.exit_code, 0) << paged.stderr_text;
+  EXPECT_NE(paged.stdout_text.find("paged from a cache file"), std::string::npos) << paged.stdout_text;
+  EXPECT_EQ(ReadFileText(dir / "loaded.bin"), ReadFileText(dir / "paged.bin"));
+  EXPECT_TRUE(std::filesystem::is_empty(dir / "cache"));
+  const auto no_cache = testing::RunTool("train-forest", common + "--out " + (dir / "x.bin").string() +
+                                                             " --memory-budget-mb 0.05 --cache-dir " + (dir / "none").string());
+  EXPECT_EQ(no_cache.exit_code, 1);
+  EXPECT_NE(no_cache.stderr_text.find("none"), std::string::npos) << no_cache.stderr_text;
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.bin"));
+}
+
 }  // namespace
 }  // namespace handpose

@@ -3,6 +3,9 @@
 // validation error per tree count.
 //   train-forest --data DIR [--data DIR ...] --out forest.bin [--trees 4] [--height 25]
 //                [--candidates 10000] [--pixels-per-image N] [--validation DIR] [--seed S] [--report out.json]
+//                [--memory-budget-mb MB] [--cache-dir DIR]
+// A training set larger than the memory budget is paged from a cache file (forest_training_set.h).
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
@@ -10,8 +13,8 @@
 
 #include "common/run_tool.h"
 #include "handpose/core/file_io.h"
+#include "handpose/forest/forest_training_set.h"
 #include "handpose/forest/learning_curve.h"
-#include "handpose/forest/segmentation_dataset.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Trains the hand/background decision forest (checkpoints after every tree; rerun to resume).", "train-forest"};
@@ -39,27 +42,37 @@ int main(int argc, char** argv) {
   app.add_option("--validation", validation, "Validation dataset folder (repeatable)")->check(CLI::ExistingDirectory);
   app.add_option("--seed", options.seed, "Seed")->capture_default_str();
   app.add_option("--report", report_path, "Write the validation error per tree count and height as JSON");
+  double memory_budget_mb = 0;
+  std::string cache_dir;
+  app.add_option("--memory-budget-mb", memory_budget_mb,
+                 "Images larger than this (MB, 3 bytes a pixel) are paged from a cache file, not loaded (0: half the RAM)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--cache-dir", cache_dir, "Folder of that cache file, on a disk (default: the folder of --out)");
   std::string curve_path, plot_path;
   app.add_option("--curve", curve_path, "Write the learning curve (trees x height) as CSV (needs --validation)");
   app.add_option("--curve-plot", plot_path, "Write the learning curve as a PNG plot (needs --validation)");
   return handpose::RunTool(app, argc, argv, [&] {
     options.pixels_per_class = std::max(1, pixels_per_image / 2);
-    std::vector<handpose::ForestTrainingImage> images;
-    for (const std::string& dir : data) {
-      auto loaded = handpose::LoadSegmentationDataset(dir);
-      images.insert(images.end(), std::make_move_iterator(loaded.begin()), std::make_move_iterator(loaded.end()));
-    }
-    std::printf("training on %zu images\n", images.size());
+    handpose::ForestTrainingSetOptions set_options;
+    set_options.memory_budget_bytes =
+        memory_budget_mb == 0 ? 0 : std::max<std::int64_t>(1, std::llround(memory_budget_mb * 1e6));
+    const std::filesystem::path out_folder = std::filesystem::absolute(out).parent_path();
+    set_options.cache_directory = cache_dir.empty() ? out_folder : std::filesystem::path(cache_dir);
+    const std::vector<std::filesystem::path> folders(data.begin(), data.end());
+    const handpose::ForestTrainingSet training_set = handpose::ForestTrainingSet::Load(folders, set_options);
+    const std::vector<handpose::ForestTrainingImage>& images = training_set.images();
+    std::printf("training on %zu images (%.0f MB, %s)\n", images.size(), training_set.raw_bytes() / 1e6,
+                training_set.is_mapped() ? ("paged from a cache file in " + set_options.cache_directory.string()).c_str()
+                                         : "held in memory");
     handpose::ProgressPrinter progress("training trees", std::cerr, handpose::StandardErrorIsTerminal());
-    const handpose::DecisionForest forest = handpose::TrainDecisionForest(images, options, out, progress.Callback());
+    const handpose::DecisionForest forest = handpose::TrainDecisionForest(images, training_set.FitToMemoryBudget(options), out, progress.Callback());
     progress.Finish();
     nlohmann::json report = {{"trees", forest.trees().size()}, {"training_images", images.size()}};
     if (!validation.empty()) {
-      std::vector<handpose::ForestTrainingImage> held_out;
-      for (const std::string& dir : validation) {
-        auto loaded = handpose::LoadSegmentationDataset(dir);
-        held_out.insert(held_out.end(), std::make_move_iterator(loaded.begin()), std::make_move_iterator(loaded.end()));
-      }
+      const handpose::ForestTrainingSet validation_set =
+          handpose::ForestTrainingSet::Load({validation.begin(), validation.end()}, set_options);
+      const std::vector<handpose::ForestTrainingImage>& held_out = validation_set.images();
       // The learning report (the paper's Figure 10): every tree count at every height.
       const std::vector<handpose::LearningCurvePoint> curve =
           handpose::MeasureLearningCurve(forest, held_out, {5, 10, 15, 20, 25, 30});

@@ -13,7 +13,7 @@
 
 namespace handpose {
 
-std::vector<ForestTrainingImage> LoadSegmentationDataset(const std::filesystem::path& directory, double depth_unit_mm) {
+std::vector<SegmentationFrameFiles> ListSegmentationDataset(const std::filesystem::path& directory) {
   std::error_code ec;
   if (!std::filesystem::is_directory(directory, ec)) ThrowFileError(directory, "no such dataset folder");
   std::vector<std::pair<std::pair<int, int>, std::filesystem::path>> masks;
@@ -28,16 +28,27 @@ std::vector<ForestTrainingImage> LoadSegmentationDataset(const std::filesystem::
   }
   std::sort(masks.begin(), masks.end());
   if (masks.empty()) ThrowFileError(directory, "holds no mask_<camera>_<frame>.png files (a synth dataset is needed)");
-  std::vector<ForestTrainingImage> images;
+  std::vector<SegmentationFrameFiles> files;
   for (const auto& [key, mask_path] : masks) {
-    ForestTrainingImage image;
-    image.depth = ConvertDepthUnitsToMillimetres(
-        ReadDepthPng(directory / DatasetFrameFileName(FrameKind::kDepth, key.first, key.second)), depth_unit_mm);
-    image.mask = ReadPng(mask_path);
-    if (image.mask.type() != CV_8UC1 || image.mask.size() != image.depth.size()) {
-      ThrowFileError(mask_path, "must be an 8-bit grey PNG of the depth frame's size");
-    }
-    images.push_back(std::move(image));
+    files.push_back({directory / DatasetFrameFileName(FrameKind::kDepth, key.first, key.second), mask_path});
+  }
+  return files;
+}
+
+ForestTrainingImage LoadSegmentationFrame(const SegmentationFrameFiles& files, double depth_unit_mm) {
+  ForestTrainingImage image;
+  image.depth = ConvertDepthUnitsToMillimetres(ReadDepthPng(files.depth), depth_unit_mm);
+  image.mask = ReadPng(files.mask);
+  if (image.mask.type() != CV_8UC1 || image.mask.size() != image.depth.size()) {
+    ThrowFileError(files.mask, "must be an 8-bit grey PNG of the depth frame's size");
+  }
+  return image;
+}
+
+std::vector<ForestTrainingImage> LoadSegmentationDataset(const std::filesystem::path& directory, double depth_unit_mm) {
+  std::vector<ForestTrainingImage> images;
+  for (const SegmentationFrameFiles& files : ListSegmentationDataset(directory)) {
+    images.push_back(LoadSegmentationFrame(files, depth_unit_mm));
   }
   return images;
 }

@@ -118,6 +118,53 @@ std::vector<Sample> DrawSamples(const std::vector<ForestTrainingImage>& images, 
   return samples;
 }
 
+// The best threshold of one candidate from its response histogram (histogram[b] = class weights of
+// the pixels whose response lies in [thresholds[b-1], thresholds[b])), and its information gain (-1
+// when no threshold puts pixels on both sides). A pixel goes left when response < thresholds[j], i.e.
+// when its bin is <= j. Thresholds in one gap between responses split alike; of a run of equal best
+// gains the middle one is kept, for the widest margin on unseen pixels.
+double BestThreshold(const std::array<double, 2>* histogram, const std::vector<float>& thresholds,
+                     const std::array<double, 2>& counts, float* threshold) {
+  std::array<double, 2> left = {0, 0};
+  double best_gain = -1;
+  std::size_t first_best = 0, last_best = 0;
+  for (std::size_t j = 0; j < thresholds.size(); ++j) {
+    left[0] += histogram[j][0];
+    left[1] += histogram[j][1];
+    const std::array<double, 2> right = {counts[0] - left[0], counts[1] - left[1]};
+    if (left[0] + left[1] <= 0 || right[0] + right[1] <= 1e-9 * (counts[0] + counts[1])) continue;
+    const double gain = InformationGain(left, right);
+    if (gain > best_gain + 1e-12) {
+      best_gain = gain;
+      first_best = last_best = j;
+    } else if (gain >= best_gain - 1e-12 && last_best + 1 == j) {
+      last_best = j;
+    }
+  }
+  *threshold = thresholds[(first_best + last_best + 1) / 2];
+  return best_gain;
+}
+
+// A node of the level being grown: where it is in the tree, its pixels' class weights and, while it
+// is scored, its candidates and their histograms.
+// order[begin, end) are pixels of node number `node` of a pass.
+struct SampleGroup {
+  std::size_t node, begin, end;
+};
+
+// Pixels a block of a node is scored on by all its candidates before the next block: about two
+// images' worth, whose depth stays in the cache while the candidates read it.
+constexpr std::size_t kSamplesPerBlock = 4096;
+// Tasks a round is cut into (blocks x shares of their candidates), enough to keep the cores busy.
+constexpr std::size_t kTasksPerRound = 32;
+
+struct OpenNode {
+  std::size_t node;
+  int height;
+  std::array<double, 2> counts;
+  std::size_t pixels;
+};
+
 }  // namespace
 
 void ForestTrainingOptions::Check() const {
@@ -126,6 +173,7 @@ void ForestTrainingOptions::Check() const {
   CheckInput(candidates >= 1, "ForestTrainingOptions", "candidates must be >= 1");
   CheckInput(pixels_per_class >= 1, "ForestTrainingOptions", "pixels_per_class must be >= 1");
   CheckInput(min_samples >= 2, "ForestTrainingOptions", "min_samples must be >= 2");
+  CheckInput(max_histogram_bytes > 0, "ForestTrainingOptions", "max_histogram_bytes must be positive");
   CheckInput(near_background_share >= 0 && near_background_share <= 1, "ForestTrainingOptions",
              "near_background_share must lie in [0, 1]");
   CheckInput(near_background_radius_mm > 0, "ForestTrainingOptions", "near_background_radius_mm must be positive");
@@ -165,91 +213,181 @@ DecisionTree TrainDecisionTree(const std::vector<ForestTrainingImage>& images, c
   }
   std::vector<Sample> samples = DrawSamples(images, options, tree_index);
   CheckInput(!samples.empty(), "train-forest", "the training images hold no pixels with depth");
+  // In image order, so that every pass reads the images one after the other.
+  std::stable_sort(samples.begin(), samples.end(), [](const Sample& a, const Sample& b) { return a.image < b.image; });
+  // image_begin[k]..image_begin[k+1]: the samples of image k.
+  std::vector<std::size_t> image_begin(images.size() + 1, 0);
+  for (const Sample& s : samples) ++image_begin[static_cast<std::size_t>(s.image) + 1];
+  for (std::size_t k = 0; k < images.size(); ++k) image_begin[k + 1] += image_begin[k];
 
-  DecisionTree tree;
-  struct Pending {
-    std::size_t node;
-    std::size_t begin, end;
-    int height;
-  };
-  tree.nodes.emplace_back();
-  std::vector<Pending> stack = {{0, 0, samples.size(), 0}};
   // A node samples offset pairs and scores every threshold of the discrete set for each (one response
   // per pixel, binned): `candidates` weak learners = offset pairs x thresholds.
   const std::vector<float> thresholds = FeatureThresholds(options.features);
   const std::size_t bins = thresholds.size() + 1;
   const std::size_t offset_pairs = std::max<std::size_t>(1, static_cast<std::size_t>(options.candidates) / thresholds.size());
-  std::vector<DepthFeature> candidates(offset_pairs);
-  std::vector<double> gains(candidates.size());
-  while (!stack.empty()) {
-    const Pending pending = stack.back();
-    stack.pop_back();
-    const std::size_t n = pending.end - pending.begin;
+  const std::size_t node_bytes = offset_pairs * (bins * sizeof(std::array<double, 2>) + sizeof(DepthFeature));
+  const std::size_t nodes_per_pass = std::max<std::size_t>(1, options.max_histogram_bytes / node_bytes);
+
+  DecisionTree tree;
+  tree.nodes.emplace_back();
+  // The level being grown, and each sample's node in it (-1: the sample is in a leaf).
+  std::vector<OpenNode> level;
+  std::vector<std::int32_t> slot(samples.size(), 0);
+  {
     std::array<double, 2> counts = {0, 0};
-    for (std::size_t i = pending.begin; i < pending.end; ++i) counts[samples[i].hand] += samples[i].weight;
-    tree.nodes[pending.node].hand_probability = static_cast<float>(counts[1] / (counts[0] + counts[1]));
-    if (pending.height >= options.max_height || n < static_cast<std::size_t>(options.min_samples) || counts[0] == 0 ||
-        counts[1] == 0) {
-      continue;  // a leaf
+    for (const Sample& s : samples) counts[s.hand] += s.weight;
+    level.push_back({0, 0, counts, samples.size()});
+  }
+  std::vector<DepthFeature> candidates, chosen;
+  std::vector<std::array<double, 2>> histograms;
+  std::vector<double> gains;
+  std::vector<std::size_t> order;                    // a chunk's samples, by node
+  std::vector<SampleGroup> groups, round;            // runs of `order` of one node; one round's blocks
+  const std::size_t images_per_chunk = options.images_per_chunk == 0 ? images.size() : options.images_per_chunk;
+  while (!level.empty()) {
+    // Nodes become leaves at their height limit, when small or pure; the rest are scored.
+    std::vector<std::int32_t> scored_slot(level.size(), -1);
+    std::vector<std::size_t> scored;
+    for (std::size_t n = 0; n < level.size(); ++n) {
+      const OpenNode& open = level[n];
+      tree.nodes[open.node].hand_probability = static_cast<float>(open.counts[1] / (open.counts[0] + open.counts[1]));
+      if (open.height >= options.max_height || open.pixels < static_cast<std::size_t>(options.min_samples) ||
+          open.counts[0] == 0 || open.counts[1] == 0) {
+        continue;
+      }
+      scored_slot[n] = static_cast<std::int32_t>(scored.size());
+      scored.push_back(n);
     }
-    Rng rng(options.seed, NodeStream(tree_index, pending.node));
-    for (DepthFeature& feature : candidates) feature = SampleDepthFeature(options.features, rng);
+    chosen.assign(scored.size(), DepthFeature{});
+    std::vector<double> chosen_gain(scored.size(), -1);
+    // The scored nodes, as many at a time as their histograms fit in max_histogram_bytes; each group
+    // costs one pass over the images.
+    for (std::size_t pass_begin = 0; pass_begin < scored.size(); pass_begin += nodes_per_pass) {
+      const std::size_t pass_nodes = std::min(nodes_per_pass, scored.size() - pass_begin);
+      candidates.resize(pass_nodes * offset_pairs);
+      for (std::size_t p = 0; p < pass_nodes; ++p) {
+        Rng rng(options.seed, NodeStream(tree_index, level[scored[pass_begin + p]].node));
+        for (std::size_t c = 0; c < offset_pairs; ++c) candidates[p * offset_pairs + c] = SampleDepthFeature(options.features, rng);
+      }
+      histograms.assign(pass_nodes * offset_pairs * bins, {0, 0});
+      for (std::size_t chunk = 0; chunk < images.size(); chunk += images_per_chunk) {
+        // The chunk's samples of this pass's nodes, grouped by node (in sample order within a node,
+        // which is image order).
+        const std::size_t chunk_end = std::min(images.size(), chunk + images_per_chunk);
+        order.clear();
+        for (std::size_t i = image_begin[chunk]; i < image_begin[chunk_end]; ++i) {
+          if (slot[i] < 0) continue;
+          const std::int32_t q = scored_slot[static_cast<std::size_t>(slot[i])];
+          if (q >= 0 && static_cast<std::size_t>(q) >= pass_begin && static_cast<std::size_t>(q) < pass_begin + pass_nodes) {
+            order.push_back(i);
+          }
+        }
+        if (order.empty()) continue;
+        auto pass_node = [&](std::size_t i) {
+          return static_cast<std::size_t>(scored_slot[static_cast<std::size_t>(slot[i])]) - pass_begin;
+        };
+        std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return pass_node(a) < pass_node(b); });
+        groups.clear();
+        for (std::size_t j = 0; j < order.size(); ++j) {
+          if (j == 0 || pass_node(order[j]) != pass_node(order[j - 1])) groups.push_back({pass_node(order[j]), j, j});
+          groups.back().end = j + 1;
+        }
+        // Round r scores block r (kSamplesPerBlock samples) of every group that has one: a block's
+        // images stay in the cache while all candidates of its node read them, and blocks of one
+        // node follow each other, so every histogram has one writer at a time, adding its pixels in
+        // order — the sums are the same for any thread count, chunk or block size.
+        for (std::size_t round_begin = 0;; round_begin += kSamplesPerBlock) {
+          round.clear();
+          for (const SampleGroup& group : groups) {
+            if (group.begin + round_begin < group.end) {
+              round.push_back({group.node, group.begin + round_begin, std::min(group.end, group.begin + round_begin + kSamplesPerBlock)});
+            }
+          }
+          if (round.empty()) break;
+          const std::size_t shares = std::clamp<std::size_t>(kTasksPerRound / round.size(), 1, offset_pairs);
+          ParallelFor(
+              0, static_cast<std::int64_t>(round.size() * shares),
+              [&](std::int64_t first, std::int64_t last) {
+                for (std::int64_t task = first; task < last; ++task) {
+                  const SampleGroup& block = round[static_cast<std::size_t>(task) / shares];
+                  const std::size_t share = static_cast<std::size_t>(task) % shares;
+                  for (std::size_t c = offset_pairs * share / shares; c < offset_pairs * (share + 1) / shares; ++c) {
+                    const DepthFeature& feature = candidates[block.node * offset_pairs + c];
+                    std::array<double, 2>* histogram = histograms.data() + (block.node * offset_pairs + c) * bins;
+                    for (std::size_t j = block.begin; j < block.end; ++j) {
+                      const Sample& s = samples[order[j]];
+                      const float response = FeatureResponse(feature, images[static_cast<std::size_t>(s.image)].depth, s.u, s.v, s.depth);
+                      const auto bin = static_cast<std::size_t>(std::upper_bound(thresholds.begin(), thresholds.end(), response) -
+                                                                thresholds.begin());
+                      histogram[bin][s.hand] += s.weight;
+                    }
+                  }
+                }
+              },
+              options.parallel);
+        }
+      }
+      gains.assign(pass_nodes * offset_pairs, -1);
+      ParallelFor(
+          0, static_cast<std::int64_t>(pass_nodes * offset_pairs),
+          [&](std::int64_t first, std::int64_t last) {
+            for (std::int64_t t = first; t < last; ++t) {
+              const auto pc = static_cast<std::size_t>(t);
+              const std::array<double, 2>& counts = level[scored[pass_begin + pc / offset_pairs]].counts;
+              gains[pc] = BestThreshold(histograms.data() + pc * bins, thresholds, counts, &candidates[pc].threshold);
+            }
+          },
+          options.parallel);
+      for (std::size_t p = 0; p < pass_nodes; ++p) {
+        const auto first = gains.begin() + static_cast<std::ptrdiff_t>(p * offset_pairs);
+        const auto best = static_cast<std::size_t>(std::max_element(first, first + static_cast<std::ptrdiff_t>(offset_pairs)) - gains.begin());
+        chosen[pass_begin + p] = candidates[best];
+        chosen_gain[pass_begin + p] = gains[best];
+      }
+    }
+    // Split the nodes whose best candidate separates anything (the others are leaves), and send each
+    // of their pixels to a child: children are numbered in the order of their parents, left first.
+    std::vector<OpenNode> next;
+    std::vector<std::int32_t> left_slot(scored.size(), -1);
+    for (std::size_t q = 0; q < scored.size(); ++q) {
+      if (chosen_gain[q] <= 0) continue;
+      const OpenNode& open = level[scored[q]];
+      ForestNode& node = tree.nodes[open.node];
+      node.feature = chosen[q];
+      node.left = static_cast<std::int32_t>(tree.nodes.size());
+      node.right = node.left + 1;
+      left_slot[q] = static_cast<std::int32_t>(next.size());
+      next.push_back({static_cast<std::size_t>(node.left), open.height + 1, {0, 0}, 0});
+      next.push_back({static_cast<std::size_t>(node.right), open.height + 1, {0, 0}, 0});
+      tree.nodes.emplace_back();
+      tree.nodes.emplace_back();
+    }
     ParallelFor(
-        0, static_cast<std::int64_t>(candidates.size()),
+        0, static_cast<std::int64_t>(images.size()),
         [&](std::int64_t first, std::int64_t last) {
-          // histogram[b] = class weights of the pixels whose response lies in [thresholds[b-1], thresholds[b]).
-          std::vector<std::array<double, 2>> histogram(bins);
-          for (std::int64_t c = first; c < last; ++c) {
-            DepthFeature& feature = candidates[static_cast<std::size_t>(c)];
-            std::fill(histogram.begin(), histogram.end(), std::array<double, 2>{0, 0});
-            for (std::size_t i = pending.begin; i < pending.end; ++i) {
-              const Sample& s = samples[i];
-              const float response = FeatureResponse(feature, images[static_cast<std::size_t>(s.image)].depth, s.u, s.v, s.depth);
-              const auto bin = static_cast<std::size_t>(std::upper_bound(thresholds.begin(), thresholds.end(), response) - thresholds.begin());
-              histogram[bin][s.hand] += s.weight;
-            }
-            // A pixel goes left when response < thresholds[j], i.e. when its bin is <= j.
-            // Thresholds in one gap between responses split alike; of a run of equal best gains the
-            // middle one is kept, for the widest margin on unseen pixels.
-            std::array<double, 2> left = {0, 0};
-            double best_gain = -1;
-            std::size_t first_best = 0, last_best = 0;
-            for (std::size_t j = 0; j < thresholds.size(); ++j) {
-              left[0] += histogram[j][0];
-              left[1] += histogram[j][1];
-              const std::array<double, 2> right = {counts[0] - left[0], counts[1] - left[1]};
-              if (left[0] + left[1] <= 0 || right[0] + right[1] <= 1e-9 * (counts[0] + counts[1])) continue;
-              const double gain = InformationGain(left, right);
-              if (gain > best_gain + 1e-12) {
-                best_gain = gain;
-                first_best = last_best = j;
-              } else if (gain >= best_gain - 1e-12 && last_best + 1 == j) {
-                last_best = j;
+          for (std::int64_t k = first; k < last; ++k) {
+            for (std::size_t i = image_begin[static_cast<std::size_t>(k)]; i < image_begin[static_cast<std::size_t>(k) + 1]; ++i) {
+              if (slot[i] < 0) continue;
+              const std::int32_t q = scored_slot[static_cast<std::size_t>(slot[i])];
+              if (q < 0 || left_slot[static_cast<std::size_t>(q)] < 0) {
+                slot[i] = -1;  // in a leaf now
+                continue;
               }
+              const Sample& s = samples[i];
+              const DepthFeature& feature = chosen[static_cast<std::size_t>(q)];
+              const bool right = !(FeatureResponse(feature, images[static_cast<std::size_t>(k)].depth, s.u, s.v, s.depth) < feature.threshold);
+              slot[i] = left_slot[static_cast<std::size_t>(q)] + (right ? 1 : 0);
             }
-            feature.threshold = thresholds[(first_best + last_best + 1) / 2];
-            gains[static_cast<std::size_t>(c)] = best_gain;
           }
         },
         options.parallel);
-    const auto best = static_cast<std::size_t>(std::max_element(gains.begin(), gains.end()) - gains.begin());
-    if (gains[best] <= 0) continue;  // no candidate separates anything: a leaf
-    const DepthFeature feature = candidates[best];
-    const auto middle = std::stable_partition(samples.begin() + static_cast<std::ptrdiff_t>(pending.begin),
-                                              samples.begin() + static_cast<std::ptrdiff_t>(pending.end), [&](const Sample& s) {
-                                                return FeatureResponse(feature, images[static_cast<std::size_t>(s.image)].depth, s.u,
-                                                                       s.v, s.depth) < feature.threshold;
-                                              });
-    const auto split = static_cast<std::size_t>(middle - samples.begin());
-    ForestNode& node = tree.nodes[pending.node];
-    node.feature = feature;
-    node.left = static_cast<std::int32_t>(tree.nodes.size());
-    node.right = static_cast<std::int32_t>(tree.nodes.size() + 1);
-    tree.nodes.emplace_back();
-    tree.nodes.emplace_back();
-    // Right first on the stack, so the left subtree is built first (a fixed order).
-    stack.push_back({static_cast<std::size_t>(tree.nodes[pending.node].right), split, pending.end, pending.height + 1});
-    stack.push_back({static_cast<std::size_t>(tree.nodes[pending.node].left), pending.begin, split, pending.height + 1});
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      if (slot[i] < 0) continue;
+      OpenNode& child = next[static_cast<std::size_t>(slot[i])];
+      child.counts[samples[i].hand] += samples[i].weight;
+      ++child.pixels;
+    }
+    level = std::move(next);
   }
   return tree;
 }

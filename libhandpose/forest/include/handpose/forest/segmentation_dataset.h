@@ -10,8 +10,19 @@
 
 namespace handpose {
 
-// Every (depth, mask) pair in the folder, in camera then frame order; depth converted to mm with
-// depth_unit_mm. Throws Error naming the folder if it holds no pairs, or a file that is damaged.
+struct SegmentationFrameFiles {
+  std::filesystem::path depth, mask;
+};
+
+// The (depth, mask) pairs in the folder, in camera then frame order, without reading them. Throws
+// Error naming the folder if it is missing or holds no masks.
+std::vector<SegmentationFrameFiles> ListSegmentationDataset(const std::filesystem::path& directory);
+
+// One pair, depth converted to mm with depth_unit_mm. Throws Error naming a file that is missing or
+// damaged, or a mask that does not fit its depth frame.
+ForestTrainingImage LoadSegmentationFrame(const SegmentationFrameFiles& files, double depth_unit_mm = 1.0);
+
+// Every pair of the folder, loaded (ListSegmentationDataset, then LoadSegmentationFrame).
 std::vector<ForestTrainingImage> LoadSegmentationDataset(const std::filesystem::path& directory, double depth_unit_mm = 1.0);
 
 struct SegmentationErrors {

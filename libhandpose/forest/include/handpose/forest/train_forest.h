@@ -5,13 +5,20 @@
 // the two labels), until max_height or too few pixels. A weak learner is an offset pair and a
 // threshold; a node draws candidates / |thresholds| offset pairs and scores each against the whole
 // discrete threshold set from one histogram of its responses (as Shotton et al. do), so 10,000
-// learners cost about 200 response evaluations per pixel. The candidates of a node are scored in parallel;
-// every random draw comes from a stream of (seed, tree, node), so a tree is the same for any thread
-// count, and tree k does not depend on trees before it — which makes resuming after an interruption
-// exact.
+// learners cost about 200 response evaluations per pixel.
+//
+// Trees grow breadth first, a level at a time, with histogram accumulation: one pass over the images,
+// in order and images_per_chunk at a time, adds every pixel's responses to the histograms of its
+// node's candidates, so an image is read once a level whatever the number of nodes (and a set paged
+// from disk, forest_training_set.h, is read sequentially); a level whose histograms exceed
+// max_histogram_bytes takes several passes. Within a chunk the (node, candidate) pairs are scored in
+// parallel, each histogram by one thread in pixel order, and every random draw comes from a stream of (seed, tree, node), so a tree is the same
+// for any thread count and memory limit, and tree k does not depend on trees before it — which makes
+// resuming after an interruption exact.
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <vector>
@@ -46,10 +53,17 @@ struct ForestTrainingOptions {
   int min_samples = 10;
   std::uint64_t seed = 1;
   FeatureSamplingOptions features;
+  // Memory for the candidates' histograms of one pass over the images (about 160 KB a node with the
+  // defaults); a level with more open nodes takes more passes. Does not change the forest.
+  std::size_t max_histogram_bytes = std::size_t{1} << 30;
+  // Images a pass reads together, scoring their pixels node by node (0: all). Only a set paged from
+  // disk needs a limit (what fits its memory budget). Does not change the forest.
+  std::size_t images_per_chunk = 0;
   ParallelOptions parallel;
 
   void Check() const;
-  // The settings as JSON (stored in the forest file; a checkpoint resumes only with equal settings).
+  // The settings that shape the forest, as JSON (stored in the forest file; a checkpoint resumes only
+  // with equal settings).
   nlohmann::json ToJson() const;
 };
 

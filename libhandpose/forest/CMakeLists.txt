@@ -4,6 +4,7 @@ handpose_add_module(NAME forest
     src/decision_forest.cc
     src/depth_feature.cc
     src/learning_curve.cc
+    src/median_filter_mask.cc
     src/flood_fill_depth.cc
     src/forest_training_set.cc
     src/hand_color_distance.cc

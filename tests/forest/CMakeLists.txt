@@ -3,6 +3,7 @@ handpose_add_test(NAME forest_tests
     depth_feature_test.cc
     forest_inference_test.cc
     forest_training_set_test.cc
+    median_filter_mask_test.cc
     segmentation_dataset_test.cc
     train_forest_test.cc
   DEPS handpose::forest

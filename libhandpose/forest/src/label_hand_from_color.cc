@@ -11,6 +11,7 @@
 #include "handpose/core/error.h"
 #include "handpose/forest/flood_fill_depth.h"
 #include "handpose/forest/keep_largest_blobs.h"
+#include "handpose/forest/median_filter_mask.h"
 
 namespace handpose {
 namespace {
@@ -102,7 +103,8 @@ cv::Mat GrabCutImage(const cv::Mat& rgb, const cv::Mat& depth, float hand_depth,
 
 void HandLabelOptions::Check() const {
   color.Check();
-  CheckInput(median_size >= 1 && median_size % 2 == 1, "HandLabelOptions", "median_size must be odd and positive");
+  CheckInput(median_size >= 1 && median_size <= 255 && median_size % 2 == 1, "HandLabelOptions",
+             "median_size must be odd and in [1, 255]");
   CheckInput(std::isfinite(definite_distance) && definite_distance > 0 && definite_distance <= 1, "HandLabelOptions",
              "definite_distance must lie in (0, 1]");
   CheckInput(std::isfinite(depth_band_mm) && depth_band_mm > 0, "HandLabelOptions", "depth_band_mm must be positive");
@@ -126,7 +128,7 @@ cv::Mat LabelHandFromColor(const cv::Mat& rgb, const cv::Mat& depth, const HandL
   // 1. Colour.
   const cv::Mat distance = HandColorDistance(rgb, options.color);
   cv::Mat color = distance <= 1.0f;
-  if (options.median_size > 1) cv::medianBlur(color, color, options.median_size);
+  if (options.median_size > 1) color = MedianFilterMask(color, options.median_size);
   if (cv::countNonZero(color) == 0) return none;
 
   // 2. The hand's depth (of the nearest red blob, not of every red thing in view), and the band around it.

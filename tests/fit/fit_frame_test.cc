@@ -54,6 +54,50 @@ TEST(FitFrame, RecoversARenderedPoseFromAPerturbedStart) {
   EXPECT_EQ(FitFrame(objective, start, options).pose, FitFrame(objective, start, options).pose);
 }
 
+TEST(FitFrame, FingerRestartsBringBackAFingerFarFromItsStart) {
+  const HandModel& model = testing::DefaultHandModel();
+  const EglContext context;
+  DepthRenderer renderer(context, model, testing::HandOnlyRendererOptions());
+  const CameraIntrinsics intrinsics = testing::HalfNyuCamera();
+  const PoseCoefficients truth = testing::TestHandPose();
+  const testing::RenderedFrame frame = testing::RenderFrame(renderer, truth, intrinsics);
+  // The index finger bent far down at its root: beyond the full swarm's radii (a tenth of the range).
+  PoseCoefficients start = truth;
+  start[coeff::FingerRootTheta(3)] += 0.9;
+  start[coeff::FingerTheta(3)] += 0.6;
+  Camera camera;
+  camera.intrinsics = intrinsics;
+  FitObjective objective(context, model, {camera});
+  objective.SetFrame({frame.depth}, {frame.mask}, 1.0);
+  FitFrameOptions options;
+  options.global_generations = 0;
+  options.swarm.max_generations = 8;
+  options.simplex.max_evaluations = 0;
+  const FitFrameResult without = FitFrame(objective, start, options);
+  options.finger_generations = 8;
+  const FitFrameResult with = FitFrame(objective, start, options);
+  EXPECT_GE(with.fingers_moved, 1);
+  EXPECT_LT(with.terms.total, without.terms.total);
+  const auto index_error = [&](const PoseCoefficients& pose) {
+    return std::abs(pose[coeff::FingerRootTheta(3)] - truth[coeff::FingerRootTheta(3)]);
+  };
+  EXPECT_LT(index_error(with.pose), 0.5 * index_error(without.pose))
+      << "index root angle error " << index_error(with.pose) << " against " << index_error(without.pose);
+  EXPECT_LT(MeanKeypointError(model, with.pose, truth), MeanKeypointError(model, without.pose, truth));
+}
+
+TEST(FitFrame, FingerGroupsHoldEveryFingerCoefficientOnce) {
+  std::vector<int> seen(kPoseCoefficientCount, 0);
+  const std::vector<std::vector<int>> groups = FingerCoefficientGroups();
+  ASSERT_EQ(groups.size(), 5u);
+  for (const std::vector<int>& group : groups) {
+    for (int i : group) ++seen[static_cast<std::size_t>(i)];
+  }
+  for (int i = 0; i < kPoseCoefficientCount; ++i) {
+    EXPECT_EQ(seen[static_cast<std::size_t>(i)], i >= coeff::kThumbTheta ? 1 : 0) << "coefficient " << i;
+  }
+}
+
 TEST(FitFrame, SearchBoxHoldsTheStartAndBadOptionsAreErrors) {
   PoseCoefficients start = testing::TestHandPose();
   start[coeff::FingerKnuckleMid(1)] = -5;  // outside its bound
@@ -65,6 +109,10 @@ TEST(FitFrame, SearchBoxHoldsTheStartAndBadOptionsAreErrors) {
   FitFrameOptions bad;
   bad.position_radius_mm = 0;
   EXPECT_THROW(bad.Check(), Error);
+  FitFrameOptions bad_fingers;
+  bad_fingers.finger_generations = 3;
+  bad_fingers.finger_swarm_size = 1;
+  EXPECT_THROW(bad_fingers.Check(), Error);
 }
 
 }  // namespace

@@ -33,6 +33,14 @@ int main(int argc, char** argv) {
                  "Generations of the first swarm over the global pose only (0: none)")->capture_default_str();
   app.add_option("--simplex-evaluations", options.frame.simplex.max_evaluations, "Nelder-Mead budget a frame (0: none)")
       ->capture_default_str();
+  app.add_option("--finger-generations", options.frame.finger_generations,
+                 "Generations of each finger's own restart swarm after the polish (0: none)")
+      ->capture_default_str();
+  app.add_option("--finger-swarm", options.frame.finger_swarm_size, "Particles of a finger's restart swarm")
+      ->capture_default_str();
+  app.add_option("--finger-radius", options.frame.finger_radius_fraction,
+                 "Radius of a finger's restart swarm, as a fraction of each angle's range")
+      ->capture_default_str();
   app.add_option("--tile-size", options.objective.tile_size, "Tile edge (pixels) poses are scored at")->capture_default_str();
   app.add_option("--clamp-mm", options.objective.clamp_mm, "d_max of the data term (mm)")->capture_default_str();
   app.add_option("--interpenetration-weight", options.objective.interpenetration_weight, "Weight of P(C) per mm of overlap")

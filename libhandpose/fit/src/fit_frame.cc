@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <vector>
 
 #include "handpose/core/error.h"
 #include "handpose/model/pose_coefficients.h"
@@ -27,6 +28,19 @@ void FitFrameOptions::Check() const {
   CheckInput(simplex_step_fraction > 0, "FitFrameOptions", "simplex_step_fraction must be positive");
   CheckInput(global_generations >= 0 && global_radius_scale > 0, "FitFrameOptions",
              "global_generations must be >= 0 and global_radius_scale positive");
+  CheckInput(finger_generations >= 0 && finger_swarm_size >= 2 && finger_radius_fraction > 0, "FitFrameOptions",
+             "finger_generations must be >= 0, finger_swarm_size >= 2 and finger_radius_fraction positive");
+}
+
+std::vector<std::vector<int>> FingerCoefficientGroups() {
+  std::vector<std::vector<int>> groups;
+  groups.push_back({coeff::kThumbTheta, coeff::kThumbPhi, coeff::kThumbK1Theta, coeff::kThumbK1Phi, coeff::kThumbK2Phi,
+                    coeff::kThumbTwist});
+  for (int f = 0; f < coeff::kFingerCount; ++f) {
+    groups.push_back({coeff::FingerRootTheta(f), coeff::FingerRootPhi(f), coeff::FingerTheta(f), coeff::FingerPhi(f),
+                      coeff::FingerKnuckleMid(f), coeff::FingerKnuckleEnd(f), coeff::FingerTwist(f)});
+  }
+  return groups;
 }
 
 Eigen::VectorXd FitSearchRadii(const FitFrameOptions& options) {
@@ -99,6 +113,35 @@ FitFrameResult FitFrame(FitObjective& objective, const PoseCoefficients& start, 
     simplex.initial_steps = options.simplex_step_fraction * radii;
     const NelderMeadResult polished = MinimizeNelderMeadBatch(batch, bounds, best, simplex);
     if (polished.value < swarm_result.value) best = polished.x;
+  }
+  if (options.finger_generations > 0) {
+    double best_value = objective.EvaluateTerms(best).total;
+    const std::vector<std::vector<int>> groups = FingerCoefficientGroups();
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+      ParticleSwarmOptions finger = options.swarm;
+      finger.swarm_size = options.finger_swarm_size;
+      finger.max_generations = options.finger_generations;
+      finger.seed = options.swarm.seed ^ (0x5bd1e995ull + g);
+      finger.search_radius = Eigen::VectorXd::Zero(kPoseCoefficientCount);
+      for (int i : groups[g]) {
+        const CoefficientInfo& info = PoseCoefficientTable()[static_cast<std::size_t>(i)];
+        finger.search_radius[i] = options.finger_radius_fraction * (info.upper - info.lower);
+      }
+      const ParticleSwarmResult restarted = MinimizeParticleSwarm(batch, bounds, best, finger);
+      result.generations += restarted.generations;
+      if (restarted.value < best_value) {
+        best = restarted.x;
+        best_value = restarted.value;
+        ++result.fingers_moved;
+      }
+    }
+    if (result.fingers_moved > 0 && options.simplex.max_evaluations > 0) {
+      NelderMeadOptions simplex = options.simplex;
+      simplex.max_evaluations = std::max<std::int64_t>(1, options.simplex.max_evaluations / 4);
+      simplex.initial_steps = options.simplex_step_fraction * radii;
+      const NelderMeadResult polished = MinimizeNelderMeadBatch(batch, bounds, best, simplex);
+      if (polished.value < best_value) best = polished.x;
+    }
   }
   result.pose = best;
   result.terms = objective.EvaluateTerms(result.pose);

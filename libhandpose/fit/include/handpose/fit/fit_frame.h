@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "handpose/fit/fit_objective.h"
 #include "handpose/optim/box_bounds.h"
@@ -37,6 +38,14 @@ struct FitFrameOptions {
   // global radii scaled by global_radius_scale; then the full swarm from there. 0: one stage.
   int global_generations = 40;
   double global_radius_scale = 2.0;
+  // Finger restarts: after the polish, the thumb and each finger in turn get a small swarm of their
+  // own over their coefficients alone (the rest held), with radii of finger_radius_fraction of each
+  // angle's range — wide enough to leave a wrong basin (a finger bent the wrong way or lying on its
+  // neighbour's place) that the full swarm's small radii do not reach; a finger's result is kept
+  // where it lowers F, and a short polish follows any change. 0 generations: none.
+  int finger_generations = 0;
+  int finger_swarm_size = 32;
+  double finger_radius_fraction = 0.4;
 
   FitFrameOptions();
   void Check() const;
@@ -46,10 +55,15 @@ struct FitFrameResult {
   PoseCoefficients pose = PoseCoefficients::Zero();
   FitObjectiveTerms terms;           // F at pose
   double swarm_value = 0;            // F after the swarm, before Nelder-Mead
-  int generations = 0;               // both swarm stages
+  int generations = 0;               // all swarm stages
+  int fingers_moved = 0;             // fingers whose restart lowered F
   std::int64_t evaluations = 0;      // poses scored (swarms + simplex)
   double seconds = 0;
 };
+
+// The coefficients of the thumb, then of each finger (little to index): the groups of the finger
+// restarts.
+std::vector<std::vector<int>> FingerCoefficientGroups();
 
 // The search box and radii around a start pose.
 BoxBounds FitSearchBounds(const PoseCoefficients& start, const FitFrameOptions& options);

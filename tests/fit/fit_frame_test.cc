@@ -16,13 +16,35 @@ double MeanKeypointError(const HandModel& model, const PoseCoefficients& a, cons
   return sum / static_cast<double>(ka.size());
 }
 
-TEST(FitFrame, RecoversARenderedPoseFromAPerturbedStart) {
+Camera CameraWith(const CameraIntrinsics& intrinsics) {
+  Camera camera;
+  camera.intrinsics = intrinsics;
+  return camera;
+}
+
+// The test hand rendered by one camera at half NYU resolution, and the objective of fitting the
+// model to that frame.
+struct RenderedFitScene {
+  RenderedFitScene()
+      : renderer(context, model, testing::HandOnlyRendererOptions()),
+        frame(testing::RenderFrame(renderer, truth, intrinsics)),
+        objective(context, model, {CameraWith(intrinsics)}) {
+    objective.SetFrame({frame.depth}, {frame.mask}, 1.0);
+  }
   const HandModel& model = testing::DefaultHandModel();
   const EglContext context;
-  DepthRenderer renderer(context, model, testing::HandOnlyRendererOptions());
+  DepthRenderer renderer;
   const CameraIntrinsics intrinsics = testing::HalfNyuCamera();
   const PoseCoefficients truth = testing::TestHandPose();
-  const testing::RenderedFrame frame = testing::RenderFrame(renderer, truth, intrinsics);
+  const testing::RenderedFrame frame;
+  FitObjective objective;
+};
+
+TEST(FitFrame, RecoversARenderedPoseFromAPerturbedStart) {
+  RenderedFitScene scene;
+  const HandModel& model = scene.model;
+  const PoseCoefficients& truth = scene.truth;
+  FitObjective& objective = scene.objective;
 
   PoseCoefficients start = truth;
   start[coeff::kPositionX] += 12;
@@ -34,10 +56,6 @@ TEST(FitFrame, RecoversARenderedPoseFromAPerturbedStart) {
   const double start_error = MeanKeypointError(model, start, truth);
   ASSERT_GT(start_error, 10);
 
-  Camera camera;
-  camera.intrinsics = intrinsics;
-  FitObjective objective(context, model, {camera});
-  objective.SetFrame({frame.depth}, {frame.mask}, 1.0);
   FitFrameOptions options;
   options.swarm.max_generations = 50;
   options.simplex.max_evaluations = 600;
@@ -55,20 +73,14 @@ TEST(FitFrame, RecoversARenderedPoseFromAPerturbedStart) {
 }
 
 TEST(FitFrame, FingerRestartsBringBackAFingerFarFromItsStart) {
-  const HandModel& model = testing::DefaultHandModel();
-  const EglContext context;
-  DepthRenderer renderer(context, model, testing::HandOnlyRendererOptions());
-  const CameraIntrinsics intrinsics = testing::HalfNyuCamera();
-  const PoseCoefficients truth = testing::TestHandPose();
-  const testing::RenderedFrame frame = testing::RenderFrame(renderer, truth, intrinsics);
+  RenderedFitScene scene;
+  const HandModel& model = scene.model;
+  const PoseCoefficients& truth = scene.truth;
+  FitObjective& objective = scene.objective;
   // The index finger bent far down at its root: beyond the full swarm's radii (a tenth of the range).
   PoseCoefficients start = truth;
   start[coeff::FingerRootTheta(3)] += 0.9;
   start[coeff::FingerTheta(3)] += 0.6;
-  Camera camera;
-  camera.intrinsics = intrinsics;
-  FitObjective objective(context, model, {camera});
-  objective.SetFrame({frame.depth}, {frame.mask}, 1.0);
   FitFrameOptions options;
   options.global_generations = 0;
   options.swarm.max_generations = 8;

@@ -121,6 +121,34 @@ TEST(TrainForest, ChunksOfImagesAndPassesOverThemDoNotChangeTheTree) {
   ExpectSameTree(reference, TrainDecisionTree(images, chunked, 0));
 }
 
+TEST(TrainForest, TreesAreLaidOutDepthFirstWithSiblingsSideBySide) {
+  auto images = ToyImages(9, 6);
+  Rng rng(12);
+  for (ForestTrainingImage& image : images) {
+    for (int block = 0; block < 30; ++block) {
+      image.mask(cv::Rect(static_cast<int>(rng.Uniform(0, 72)), static_cast<int>(rng.Uniform(3, 52)), 8, 8))
+          .setTo(rng.Uniform() < 0.5 ? 0 : 255);
+    }
+  }
+  const DecisionTree tree = TrainDecisionTree(images, SmallOptions(), 0);
+  ASSERT_GT(tree.nodes.size(), 20u);
+  // Walking depth first, left first, and giving each split's children the next two places
+  // reproduces the numbering exactly.
+  std::size_t next = 1;
+  std::vector<std::size_t> stack = {0};
+  while (!stack.empty()) {
+    const ForestNode& node = tree.nodes[stack.back()];
+    stack.pop_back();
+    if (node.is_leaf()) continue;
+    EXPECT_EQ(node.left, static_cast<std::int32_t>(next));
+    EXPECT_EQ(node.right, static_cast<std::int32_t>(next + 1));
+    next += 2;
+    stack.push_back(static_cast<std::size_t>(node.right));
+    stack.push_back(static_cast<std::size_t>(node.left));
+  }
+  EXPECT_EQ(next, tree.nodes.size()) << "every node reached once";
+}
+
 TEST(TrainForest, TheSameForestForOneAndTwoThreads) {
   ForestTrainingOptions options = SmallOptions();
   options.parallel.num_threads = 1;

@@ -165,6 +165,31 @@ struct OpenNode {
   std::size_t pixels;
 };
 
+// The tree renumbered as the depth-first trainer numbered it: nodes taken in depth-first order, left
+// subtree first, each split's two children placed side by side when their parent is taken. A walk
+// from the root then reads nearby memory on its first steps whichever way it goes, and the layout
+// does not depend on the order training grew the nodes in.
+DecisionTree InDepthFirstLayout(const DecisionTree& grown) {
+  DecisionTree tree;
+  tree.nodes.reserve(grown.nodes.size());
+  tree.nodes.push_back(grown.nodes[0]);
+  std::vector<std::pair<std::size_t, std::size_t>> stack = {{0, 0}};  // (grown index, new index)
+  while (!stack.empty()) {
+    const auto [from, to] = stack.back();
+    stack.pop_back();
+    const ForestNode& node = grown.nodes[from];
+    if (node.left < 0) continue;
+    const auto left = static_cast<std::int32_t>(tree.nodes.size());
+    tree.nodes.push_back(grown.nodes[static_cast<std::size_t>(node.left)]);
+    tree.nodes.push_back(grown.nodes[static_cast<std::size_t>(node.right)]);
+    tree.nodes[to].left = left;
+    tree.nodes[to].right = left + 1;
+    stack.push_back({static_cast<std::size_t>(node.right), static_cast<std::size_t>(left + 1)});
+    stack.push_back({static_cast<std::size_t>(node.left), static_cast<std::size_t>(left)});
+  }
+  return tree;
+}
+
 }  // namespace
 
 void ForestTrainingOptions::Check() const {
@@ -389,7 +414,7 @@ DecisionTree TrainDecisionTree(const std::vector<ForestTrainingImage>& images, c
     }
     level = std::move(next);
   }
-  return tree;
+  return InDepthFirstLayout(tree);
 }
 
 DecisionForest TrainDecisionForest(const std::vector<ForestTrainingImage>& images, const ForestTrainingOptions& options,

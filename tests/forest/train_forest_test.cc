@@ -88,6 +88,20 @@ TEST(LearningCurve, EveryTreeCountAtEveryHeightAndDeeperIsBetterOnTheToyScene) {
   EXPECT_EQ(header, "trees,height,error_ratio,false_positive_share,false_negative_share");
 }
 
+// Toy images whose labels the depth explains only in part (random blocks of "hand"), so that a tree
+// grows many nodes on several levels.
+std::vector<ForestTrainingImage> PartlyRandomToyImages(int count, std::uint64_t seed) {
+  std::vector<ForestTrainingImage> images = ToyImages(count, seed);
+  Rng rng(seed + 100);
+  for (ForestTrainingImage& image : images) {
+    for (int block = 0; block < 30; ++block) {
+      const cv::Rect box(static_cast<int>(rng.Uniform(0, 72)), static_cast<int>(rng.Uniform(3, 52)), 8, 8);
+      image.mask(box).setTo(rng.Uniform() < 0.5 ? 0 : 255);
+    }
+  }
+  return images;
+}
+
 void ExpectSameTree(const DecisionTree& a, const DecisionTree& b) {
   ASSERT_EQ(a.nodes.size(), b.nodes.size());
   for (std::size_t n = 0; n < a.nodes.size(); ++n) {
@@ -100,16 +114,7 @@ void ExpectSameTree(const DecisionTree& a, const DecisionTree& b) {
 }
 
 TEST(TrainForest, ChunksOfImagesAndPassesOverThemDoNotChangeTheTree) {
-  // Labels that the depth explains only in part (random blocks of "hand"), so that the tree grows
-  // many nodes on several levels.
-  auto images = ToyImages(9, 5);
-  Rng rng(11);
-  for (ForestTrainingImage& image : images) {
-    for (int block = 0; block < 30; ++block) {
-      const cv::Rect box(static_cast<int>(rng.Uniform(0, 72)), static_cast<int>(rng.Uniform(3, 52)), 8, 8);
-      image.mask(box).setTo(rng.Uniform() < 0.5 ? 0 : 255);
-    }
-  }
+  const auto images = PartlyRandomToyImages(9, 5);
   const ForestTrainingOptions options = SmallOptions();
   const DecisionTree reference = TrainDecisionTree(images, options, 0);
   ASSERT_GT(reference.nodes.size(), 20u) << "a tree with several levels of several nodes";
@@ -122,14 +127,7 @@ TEST(TrainForest, ChunksOfImagesAndPassesOverThemDoNotChangeTheTree) {
 }
 
 TEST(TrainForest, TreesAreLaidOutDepthFirstWithSiblingsSideBySide) {
-  auto images = ToyImages(9, 6);
-  Rng rng(12);
-  for (ForestTrainingImage& image : images) {
-    for (int block = 0; block < 30; ++block) {
-      image.mask(cv::Rect(static_cast<int>(rng.Uniform(0, 72)), static_cast<int>(rng.Uniform(3, 52)), 8, 8))
-          .setTo(rng.Uniform() < 0.5 ? 0 : 255);
-    }
-  }
+  const auto images = PartlyRandomToyImages(9, 6);
   const DecisionTree tree = TrainDecisionTree(images, SmallOptions(), 0);
   ASSERT_GT(tree.nodes.size(), 20u);
   // Walking depth first, left first, and giving each split's children the next two places

@@ -72,6 +72,13 @@ TEST(ForestTrainingSet, APagedSetHoldsTheSameImagesLeavesNoFileAndTrainsTheSameF
   for (const ForestTrainingImage& image : loaded.images()) {
     EXPECT_EQ(cv::norm(from_memory.HandProbability(image.depth), from_pages.HandProbability(image.depth), cv::NORM_INF), 0);
   }
+  // A negative budget always pages, with half the physical memory to work in (not one frame a pass).
+  ForestTrainingSetOptions always = paged;
+  always.memory_budget_bytes = -1;
+  const ForestTrainingSet always_paged = ForestTrainingSet::Load({dir / "a"}, always);
+  EXPECT_TRUE(always_paged.is_mapped());
+  EXPECT_GT(always_paged.memory_budget_bytes(), std::int64_t{1} << 20);
+  EXPECT_GT(always_paged.FitToMemoryBudget(SmallOptions()).images_per_chunk, 5u);
   // Moved, the images stay valid; the mapping goes with them.
   ForestTrainingSet moved = ForestTrainingSet::Load({dir / "a"}, paged);
   const cv::Mat first = moved.images()[0].depth.clone();

@@ -60,15 +60,20 @@ int main(int argc, char** argv) {
     const std::filesystem::path out_folder = std::filesystem::absolute(out).parent_path();
     set_options.cache_directory = cache_dir.empty() ? out_folder : std::filesystem::path(cache_dir);
     const std::vector<std::filesystem::path> folders(data.begin(), data.end());
-    const handpose::ForestTrainingSet training_set = handpose::ForestTrainingSet::Load(folders, set_options);
-    const std::vector<handpose::ForestTrainingImage>& images = training_set.images();
-    std::printf("training on %zu images (%.0f MB, %s)\n", images.size(), training_set.raw_bytes() / 1e6,
-                training_set.is_mapped() ? ("paged from a cache file in " + set_options.cache_directory.string()).c_str()
-                                         : "held in memory");
-    handpose::ProgressPrinter progress("training trees", std::cerr, handpose::StandardErrorIsTerminal());
-    const handpose::DecisionForest forest = handpose::TrainDecisionForest(images, training_set.FitToMemoryBudget(options), out, progress.Callback());
-    progress.Finish();
-    nlohmann::json report = {{"trees", forest.trees().size()}, {"training_images", images.size()}};
+    handpose::DecisionForest forest;
+    std::size_t training_images = 0;
+    {  // the training images are let go before the validation images are loaded
+      const handpose::ForestTrainingSet training_set = handpose::ForestTrainingSet::Load(folders, set_options);
+      training_images = training_set.images().size();
+      std::printf("training on %zu images (%.0f MB, %s)\n", training_images, training_set.raw_bytes() / 1e6,
+                  training_set.is_mapped() ? ("paged from a cache file in " + set_options.cache_directory.string()).c_str()
+                                           : "held in memory");
+      handpose::ProgressPrinter progress("training trees", std::cerr, handpose::StandardErrorIsTerminal());
+      forest = handpose::TrainDecisionForest(training_set.images(), training_set.FitToMemoryBudget(options), out,
+                                             progress.Callback());
+      progress.Finish();
+    }
+    nlohmann::json report = {{"trees", forest.trees().size()}, {"training_images", training_images}};
     if (!validation.empty()) {
       const handpose::ForestTrainingSet validation_set =
           handpose::ForestTrainingSet::Load({validation.begin(), validation.end()}, set_options);

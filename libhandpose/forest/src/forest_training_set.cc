@@ -96,8 +96,9 @@ ForestTrainingSet ForestTrainingSet::Load(const std::vector<std::filesystem::pat
   // The set's size, from its first frame (frames of other sizes are handled, only the choice is by it).
   ForestTrainingImage first = LoadSegmentationFrame(files.front(), options.depth_unit_mm);
   const std::int64_t estimated_bytes = static_cast<std::int64_t>(files.size()) * 3 * first.depth.rows * first.depth.cols;
-  const std::int64_t budget = options.memory_budget_bytes == 0 ? HalfThePhysicalMemory() : options.memory_budget_bytes;
-  if (estimated_bytes <= budget) {
+  const bool always_page = options.memory_budget_bytes < 0;
+  const std::int64_t budget = options.memory_budget_bytes > 0 ? options.memory_budget_bytes : HalfThePhysicalMemory();
+  if (!always_page && estimated_bytes <= budget) {
     set.images_.push_back(std::move(first));
     for (std::size_t i = 1; i < files.size(); ++i) set.images_.push_back(LoadSegmentationFrame(files[i], options.depth_unit_mm));
   } else {
@@ -126,7 +127,7 @@ ForestTrainingSet ForestTrainingSet::Load(const std::vector<std::filesystem::pat
     }
   }
   for (const ForestTrainingImage& image : set.images_) set.raw_bytes_ += 3 * static_cast<std::int64_t>(image.depth.total());
-  set.memory_budget_bytes_ = std::max<std::int64_t>(1, budget);
+  set.memory_budget_bytes_ = budget;
   return set;
 }
 

@@ -145,8 +145,6 @@ double BestThreshold(const std::array<double, 2>* histogram, const std::vector<f
   return best_gain;
 }
 
-// A node of the level being grown: where it is in the tree, its pixels' class weights and, while it
-// is scored, its candidates and their histograms.
 // order[begin, end) are pixels of node number `node` of a pass.
 struct SampleGroup {
   std::size_t node, begin, end;
@@ -158,6 +156,8 @@ constexpr std::size_t kSamplesPerBlock = 4096;
 // Tasks a round is cut into (blocks x shares of their candidates), enough to keep the cores busy.
 constexpr std::size_t kTasksPerRound = 32;
 
+// A node of the level being grown: where it is in the tree, its height, and its pixels' class
+// weights and count.
 struct OpenNode {
   std::size_t node;
   int height;

@@ -20,7 +20,8 @@ namespace handpose {
 
 struct ForestTrainingSetOptions {
   // Raw bytes (3 per pixel: depth and mask) up to which the images are loaded into memory; a larger
-  // set is paged from a cache file. 0: half the physical memory. A negative value always pages.
+  // set is paged from a cache file, and the training's working memory is fitted to it. 0: half the
+  // physical memory. A negative value always pages, with half the physical memory as the budget.
   std::int64_t memory_budget_bytes = 0;
   // Folder of the cache file; it needs the set's raw size free, on a disk (a tmpfs folder would hold
   // the cache in memory after all). Empty: the system's temporary folder.
@@ -48,7 +49,7 @@ class ForestTrainingSet {
   bool is_mapped() const { return mapping_ != nullptr; }
   // Raw size of the images: 3 bytes a pixel.
   std::int64_t raw_bytes() const { return raw_bytes_; }
-  // The memory budget the set was loaded with (0 resolved to half the physical memory).
+  // The memory budget the set was loaded with (0 or negative resolved to half the physical memory).
   std::int64_t memory_budget_bytes() const { return memory_budget_bytes_; }
 
   // options, with the training's working memory fitted to the budget when the set is paged: half of

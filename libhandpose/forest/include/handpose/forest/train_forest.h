@@ -9,8 +9,9 @@
 //
 // Trees grow breadth first, a level at a time, with histogram accumulation: one pass over the images,
 // in order and images_per_chunk at a time, adds every pixel's responses to the histograms of its
-// node's candidates, so an image is read once a level whatever the number of nodes (and a set paged
-// from disk, forest_training_set.h, is read sequentially); a level whose histograms exceed
+// node's candidates, and a second sends the pixels of the split nodes to their children, so an image
+// is read twice a level whatever the number of nodes (and a set paged from disk,
+// forest_training_set.h, is read sequentially); a level whose histograms exceed
 // max_histogram_bytes takes several passes. Within a chunk the (node, candidate) pairs are scored in
 // parallel, each histogram by one thread in pixel order, and every random draw comes from a stream of (seed, tree, node), so a tree is the same
 // for any thread count and memory limit, and tree k does not depend on trees before it — which makes

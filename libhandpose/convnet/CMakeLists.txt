@@ -21,6 +21,7 @@ handpose_add_module(NAME convnet
     src/preprocess_hand.cc
     src/preprocess_options.cc
     src/sgd_momentum.cc
+    src/adam.cc
     src/train_convnet.cc
     src/training_curve.cc
   PUBLIC_DEPS handpose::core Eigen3::Eigen

@@ -1,6 +1,7 @@
 handpose_add_test(NAME convnet_tests
   SOURCES
     convnet_model_file_test.cc
+    adam_test.cc
     crop_dataset_test.cc
     fit_heatmap_peak_test.cc
     gemm_test.cc

@@ -96,6 +96,34 @@ TEST(TrainConvNet, SameResultForAnyThreadCountAndAfterResuming) {
   EXPECT_THROW(TrainConvNet(other, training, {}, options), Error);
 }
 
+TEST(TrainConvNet, AdamLowersTheLossAndResumesToTheSameWeights) {
+  const std::vector<CropSample> training = BlobSamples(40, 4), validation = BlobSamples(12, 2);
+  TrainConvNetOptions options = SmallOptions();
+  options.optimizer = ConvNetOptimizer::kAdam;
+  options.adam.learning_rate = 0.002;
+  options.epochs = 6;
+  ConvNetModel whole = SmallUntrainedModel();
+  const std::vector<EpochReport> reports = TrainConvNet(whole, training, validation, options);
+  EXPECT_LT(reports.back().training_loss, 0.8 * reports.front().training_loss);
+  EXPECT_EQ(whole.training.at("optimizer"), "adam");
+  EXPECT_EQ(whole.training.at("adam").at("learning_rate"), 0.002);
+
+  testing::TempDir dir;
+  options.checkpoint = dir / "checkpoint.bin";
+  options.epochs = 3;
+  ConvNetModel first = SmallUntrainedModel();
+  TrainConvNet(first, training, validation, options);
+  options.epochs = 6;
+  ConvNetModel resumed = SmallUntrainedModel();
+  ASSERT_EQ(TrainConvNet(resumed, training, validation, options).size(), 6u);
+  EXPECT_EQ(resumed.parameters.tensors, whole.parameters.tensors) << "the moments and the step count are resumed";
+  // An Adam checkpoint does not resume an SGD run.
+  options.optimizer = ConvNetOptimizer::kSgdMomentum;
+  options.epochs = 7;
+  ConvNetModel sgd = SmallUntrainedModel();
+  EXPECT_THROW(TrainConvNet(sgd, training, validation, options), Error);
+}
+
 // Training crops, and validation crops whose keypoints do not match them: the validation loss soon
 // stops falling.
 struct PlateauScenario {

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "handpose/core/error.h"
+#include "handpose/core/nyu_joints.h"
 #include "handpose/core/nyu_mat_files.h"
 #include "handpose/fit/evaluate_fit.h"
 #include "handpose/model/pose_file.h"
@@ -85,6 +86,25 @@ TEST_F(FitDatasetTest, WritesTheLayoutAndAResumeRefitsOnlyWhatIsMissing) {
   EXPECT_EQ(resumed.frames_fitted, 1);
   EXPECT_TRUE(resumed.complete);
   EXPECT_EQ(ReadPoseFile(options.out / "coefficients.txt"), poses);
+}
+
+TEST_F(FitDatasetTest, TheEvaluationSaysWhichPartOfTheHandIsOff) {
+  // The truth against itself with the index finger's keypoints (NYU's F4) moved 6 mm in camera 1.
+  const std::filesystem::path moved = *dir_ / "moved_index";
+  std::filesystem::create_directories(moved);
+  std::filesystem::copy_file(*data_ / "coefficients.txt", moved / "coefficients.txt");
+  NyuJointData joints = ReadNyuJointData(*data_ / "joint_data.mat");
+  for (JointFrame& frame : joints.joint_xyz[0]) {
+    for (int j = 0; j < kNyuJointCount; ++j) {
+      if (NyuJointNames()[static_cast<std::size_t>(j)].rfind("F4_", 0) == 0) frame(j, 2) += 6.0;
+    }
+  }
+  WriteNyuJointData(moved / "joint_data.mat", joints);
+  const FitEvaluation evaluation = EvaluateFit(*data_, moved);
+  ASSERT_EQ(evaluation.part_errors_mm.size(), 6u);
+  for (const auto& [part, error] : evaluation.part_errors_mm) EXPECT_NEAR(error, part == "index" ? 6.0 : 0.0, 1e-9) << part;
+  EXPECT_NEAR(evaluation.mean_error_mm, 6.0 * 6 / kNyuJointCount, 1e-9);
+  EXPECT_NEAR(evaluation.ToJson().at("part_errors_mm").at("index").get<double>(), 6.0, 1e-9);
 }
 
 TEST_F(FitDatasetTest, FollowingTheHandResumesAlike) {

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "fit_test_scene.h"
 #include "handpose/core/error.h"
 #include "handpose/fit/mask_observed_depth.h"
@@ -83,6 +85,38 @@ TEST_F(FitObjectiveTest, PriorAndInterpenetrationTermsAreTheModelsWeighted) {
   EXPECT_GT(terms.prior, 0);
   EXPECT_NEAR(terms.interpenetration, 0.5 * testing::DefaultHandModel().InterpenetrationPenalty(bent), 1e-9);
   EXPECT_NEAR(terms.total, terms.data + terms.prior + terms.interpenetration, 1e-9);
+}
+
+TEST_F(FitObjectiveTest, TheTemporalTermCountsAngleStepsInTenthsOfTheirRange) {
+  const PoseCoefficients truth = testing::TestHandPose();
+  const testing::RenderedFrame frame = testing::RenderFrame(renderer_, truth, camera_);
+  Camera camera;
+  camera.intrinsics = camera_;
+  FitObjectiveOptions options;
+  options.temporal_weight = 0.5;
+  FitObjective objective(context_, testing::DefaultHandModel(), {camera}, options);
+  objective.SetFrame({frame.depth}, {frame.mask}, 1.0);
+  PoseCoefficients stepped = truth;
+  stepped[coeff::kPositionX] += 20;       // the global pose is free
+  stepped[coeff::kOrientationY] += 0.3;
+  const int finger = coeff::FingerPhi(1);
+  const CoefficientInfo& info = PoseCoefficientTable()[static_cast<std::size_t>(finger)];
+  stepped[finger] += 0.2 * (info.upper - info.lower);  // two tenths: 2^2
+  EXPECT_EQ(objective.TemporalPenalty(stepped), 0) << "no anchor, no term";
+  objective.SetTemporalAnchor(truth);
+  EXPECT_EQ(objective.TemporalPenalty(truth), 0);
+  EXPECT_NEAR(objective.TemporalPenalty(stepped), 4.0, 1e-9);
+  const FitObjectiveTerms terms = objective.EvaluateTerms(stepped);
+  EXPECT_NEAR(terms.temporal, 2.0, 1e-9);
+  EXPECT_NEAR(terms.total, terms.data + terms.prior + terms.interpenetration + terms.temporal, 1e-9);
+  Eigen::VectorXd values;
+  objective.Evaluate(Eigen::MatrixXd(stepped), values);
+  EXPECT_NEAR(values[0], terms.total, 1e-4);
+  objective.ClearTemporalAnchor();
+  EXPECT_EQ(objective.EvaluateTerms(stepped).temporal, 0);
+  PoseCoefficients broken = truth;
+  broken[finger] = std::nan("");
+  EXPECT_THROW(objective.SetTemporalAnchor(broken), Error);
 }
 
 TEST_F(FitObjectiveTest, BadFramesAreErrors) {

@@ -36,5 +36,21 @@ TEST(RandomHandPose, ForearmsDoNotPointAtTheCameraWhenAsked) {
   }
 }
 
+TEST(RandomHandPose, PositionsStayWhereAllowed) {
+  PoseGeneratorOptions options;
+  const CameraIntrinsics camera = NyuCameraIntrinsics();
+  const auto right_half = [](const Eigen::Vector3d& position) { return position.x() > 0; };
+  Rng free_rng(5);
+  int left = 0;
+  for (int i = 0; i < 200; ++i) left += right_half(RandomHandPose(options, camera, free_rng).head<3>()) ? 0 : 1;
+  EXPECT_GT(left, 50) << "unconstrained, about half the positions lie left of the axis";
+  options.position_allowed = right_half;
+  Rng rng(5);
+  for (int i = 0; i < 200; ++i) EXPECT_GT(RandomHandPose(options, camera, rng).x(), 0) << "pose " << i;
+  // A sequence eases between allowed keyframes, so a convex region holds every frame.
+  Rng motion_rng(6);
+  for (const PoseCoefficients& pose : RandomHandMotion(options, camera, 100, motion_rng)) EXPECT_GT(pose.x(), 0);
+}
+
 }  // namespace
 }  // namespace handpose

@@ -104,6 +104,48 @@ TEST(SynthesizeDataset, TheSameSeedGivesIdenticalFilesAndAResumeFillsTheGap) {
   EXPECT_NE(ReadFileText(other.out / "coefficients.txt"), ReadFileText(a.out / "coefficients.txt"));
 }
 
+// How many frames' hand root (the position coefficients) falls outside the inner 70 % of some
+// camera's image.
+int FramesWithTheHandOutOfSomeView(const SynthOptions& options) {
+  int out_of_view = 0;
+  for (const PoseCoefficients& pose : ReadPoseFile(options.out / "coefficients.txt")) {
+    bool seen_by_all = true;
+    for (int k = 1; k <= options.cameras; ++k) {
+      const Camera camera = SynthCamera(options.camera, k);
+      const Eigen::Vector3d uvd =
+          XyzToUvd(camera.intrinsics, camera.camera_to_reference.inverse() * Eigen::Vector3d(pose.head<3>()));
+      seen_by_all = seen_by_all && uvd.x() >= 0.15 * camera.intrinsics.width && uvd.x() <= 0.85 * camera.intrinsics.width &&
+                    uvd.y() >= 0.15 * camera.intrinsics.height && uvd.y() <= 0.85 * camera.intrinsics.height;
+    }
+    out_of_view += seen_by_all ? 0 : 1;
+  }
+  return out_of_view;
+}
+
+TEST(SynthesizeDataset, AMultiCameraSequenceKeepsTheHandInEveryView) {
+  testing::TempDir dir;
+  SynthOptions options = TinyOptions(dir / "every");
+  options.cameras = 3;
+  options.frames = 16;
+  options.sequence = true;
+  options.poses.keyframe_interval = 2;
+  options.poses.min_depth_mm = 300;
+  options.poses.max_depth_mm = 1500;
+  SynthesizeDataset(testing::DefaultHandModel(), options);
+  EXPECT_EQ(FramesWithTheHandOutOfSomeView(options), 0);
+  for (int f = 1; f <= options.frames; ++f) {
+    for (int k = 1; k <= 3; ++k) {
+      EXPECT_GT(cv::countNonZero(ReadPng(options.out / DatasetFrameFileName(FrameKind::kMask, k, f))), 0)
+          << "camera " << k << ", frame " << f;
+    }
+  }
+  // Placed for camera 1 alone, the same motion leaves the side cameras' views.
+  options.out = dir / "first";
+  options.hand_in_every_view = false;
+  SynthesizeDataset(testing::DefaultHandModel(), options);
+  EXPECT_GT(FramesWithTheHandOutOfSomeView(options), 0);
+}
+
 TEST(SynthesizeDataset, BadOptionsAndUnwritableOutputAreErrors) {
   testing::TempDir dir;
   SynthOptions options = TinyOptions(dir / "x");

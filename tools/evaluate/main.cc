@@ -117,6 +117,9 @@ int main(int argc, char** argv) {
                   evaluation.frames, evaluation.mean_error_mm, evaluation.mean_evaluation_error_mm,
                   100 * evaluation.share_over_10mm, evaluation.max_frame_error_mm, evaluation.mean_position_error_mm,
                   evaluation.mean_angle_error);
+      std::printf("by part:");
+      for (const auto& [part, error] : evaluation.part_errors_mm) std::printf(" %s %.2f mm", part.c_str(), error);
+      std::printf("\n");
       if (!fit_report.empty()) handpose::WriteFileAtomically(fit_report, evaluation.ToJson().dump(2) + "\n");
       return;
     }

@@ -42,7 +42,13 @@ int main(int argc, char** argv) {
                  "Radius of a finger's restart swarm, as a fraction of each angle's range")
       ->capture_default_str();
   app.add_option("--tile-size", options.objective.tile_size, "Tile edge (pixels) poses are scored at")->capture_default_str();
+  app.add_option("--triangles", options.objective.triangles,
+                 "Triangles of the mesh drawn into the tiles (0: the model's own)")
+      ->capture_default_str();
   app.add_option("--clamp-mm", options.objective.clamp_mm, "d_max of the data term (mm)")->capture_default_str();
+  app.add_option("--temporal-weight", options.objective.temporal_weight,
+                 "Weight of T(C): joint angles tied to the previous frame's, per squared tenth of a range (0: off)")
+      ->capture_default_str();
   app.add_option("--interpenetration-weight", options.objective.interpenetration_weight, "Weight of P(C) per mm of overlap")
       ->capture_default_str();
   app.add_flag("--follow-hand", options.follow_hand,

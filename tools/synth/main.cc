@@ -34,6 +34,9 @@ int main(int argc, char** argv) {
   app.add_option("--named-poses", poses_dir, "Folder of LibHand pose files (*.yml) to pass through");
   app.add_option("--users", options.users, "Users (hand and arm shapes), each a contiguous block of frames")
       ->check(CLI::PositiveNumber)->capture_default_str();
+  bool camera_1_view_only = false;
+  app.add_flag("--hand-in-camera-1-view-only", camera_1_view_only,
+               "With 2-3 cameras, place the hand in camera 1's view only (default: where every camera sees it)");
   app.add_flag("--sequence", options.sequence, "Smooth motion (for fitting) instead of independent poses (for training)");
   app.add_flag("--zero-background", options.sensor.zero_background, "Zero every non-hand pixel");
   app.add_flag("--color", options.color, "Also write rgb_<k>_<f>.png with the hand painted red (for label-hands)");
@@ -42,6 +45,7 @@ int main(int argc, char** argv) {
   app.add_option("--preview", preview_path, "Also write a PNG of frame 1 (every camera side by side) with its keypoints");
   return handpose::RunTool(app, argc, argv, [&] {
     options.out = out;
+    options.hand_in_every_view = !camera_1_view_only;
     if (!poses_dir.empty()) {
       for (const auto& entry : std::filesystem::directory_iterator(poses_dir)) {
         if (entry.path().extension() != ".yml") continue;

@@ -4,7 +4,7 @@
 // learning curve and a report with the validation set's heat-map accuracy.
 //   train-convnet --data DIR [--data DIR ...] --val DIR --out convnet.bin [--arch FILE|paper|small]
 //                 [--epochs N] [--batch 64] [--seed S] [--patience N] [--checkpoint FILE]
-//                 [--learning-rate L] [--lr-patience N] [--lr-factor F] [--min-learning-rate L]
+//                 [--optimizer sgd|adam] [--learning-rate L] [--lr-patience N] [--lr-factor F] [--min-learning-rate L]
 //                 [--report out.json] [--curve FILE.csv] [--curve-plot FILE.png] [--init MODEL]
 // --init starts from a trained model's weights (to go on with more data or other settings); its
 // architecture must be the one asked for.
@@ -74,7 +74,13 @@ int main(int argc, char** argv) {
   app.add_option("--epochs", options.epochs, "Epochs at most")->capture_default_str();
   app.add_option("--batch", options.batch, "Batch size")->capture_default_str();
   app.add_option("--seed", options.seed, "Seed of the weights, shuffles and augmentation")->capture_default_str();
-  app.add_option("--learning-rate", options.sgd.learning_rate, "SGD step size")->capture_default_str();
+  std::string optimizer_name = "sgd";
+  app.add_option("--optimizer", optimizer_name, "sgd (the paper's SGD with momentum) or adam")
+      ->check(CLI::IsMember({"sgd", "adam"}))
+      ->capture_default_str();
+  double learning_rate = 0;
+  app.add_option("--learning-rate", learning_rate, "First epoch's step size (0: the optimiser's default, SGD 0.2, Adam 0.0001)")
+      ->capture_default_str();
   app.add_option("--lr-patience", options.learning_rate_schedule.patience,
                  "Lower the rate after this many epochs without a lower validation loss (0: constant rate)")
       ->capture_default_str();
@@ -84,7 +90,7 @@ int main(int argc, char** argv) {
                  "The rate never drops below this")
       ->capture_default_str();
   app.add_option("--momentum", options.sgd.momentum, "SGD momentum")->capture_default_str();
-  app.add_option("--weight-decay", options.sgd.weight_decay, "L2 factor on the weights")->capture_default_str();
+  app.add_option("--weight-decay", options.sgd.weight_decay, "L2 factor on the weights (SGD and Adam)")->capture_default_str();
   app.add_option("--patience", options.early_stopping_patience,
                  "Stop after this many epochs without a lower validation loss (0: never)")
       ->capture_default_str();
@@ -103,6 +109,9 @@ int main(int argc, char** argv) {
   return handpose::RunTool(app, argc, argv, [&] {
     const auto start = std::chrono::steady_clock::now();
     options.augment = !no_augment;
+    options.optimizer = optimizer_name == "adam" ? handpose::ConvNetOptimizer::kAdam : handpose::ConvNetOptimizer::kSgdMomentum;
+    options.adam.weight_decay = options.sgd.weight_decay;
+    if (learning_rate > 0) options.sgd.learning_rate = options.adam.learning_rate = learning_rate;
     options.checkpoint = checkpoint.empty() ? out + ".ckpt" : checkpoint;
     if (fresh) std::filesystem::remove(options.checkpoint);
     dataset_options.camera = handpose::LoadCamera(camera_name).intrinsics;

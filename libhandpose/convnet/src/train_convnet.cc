@@ -179,30 +179,52 @@ nlohmann::json ReportsToJson(const std::vector<EpochReport>& reports) {
   return json;
 }
 
-void WriteCheckpoint(const std::filesystem::path& path, const ConvNetModel& model,
-                     const NetworkParameters<float>& velocity, const std::vector<EpochReport>& reports,
+// The optimiser's state between steps: SGD's velocity, or Adam's moments and step count.
+struct OptimizerState {
+  NetworkParameters<float> velocity;
+  AdamState<float> adam;
+};
+
+std::string_view OptimizerName(ConvNetOptimizer optimizer) {
+  return optimizer == ConvNetOptimizer::kAdam ? "adam" : "sgd_momentum";
+}
+
+void WriteCheckpoint(const std::filesystem::path& path, const ConvNetModel& model, ConvNetOptimizer optimizer,
+                     const OptimizerState& state, const std::vector<EpochReport>& reports,
                      const NetworkParameters<float>& best) {
   VersionedFile file;
   file.kind = kCheckpointKind;
   file.version = kCheckpointVersion;
   file.metadata = {{"architecture", model.architecture.ToJson()},
                    {"reports", ReportsToJson(reports)},
+                   {"optimizer", OptimizerName(optimizer)},
+                   {"adam_steps", state.adam.steps},
                    {"best_weights", !best.tensors.empty()}};
   BinaryWriter writer;
   for (const std::vector<float>& tensor : model.parameters.tensors) writer.WriteArray<float>(tensor);
-  for (const std::vector<float>& tensor : velocity.tensors) writer.WriteArray<float>(tensor);
+  if (optimizer == ConvNetOptimizer::kAdam) {
+    for (const std::vector<float>& tensor : state.adam.first_moment.tensors) writer.WriteArray<float>(tensor);
+    for (const std::vector<float>& tensor : state.adam.second_moment.tensors) writer.WriteArray<float>(tensor);
+  } else {
+    for (const std::vector<float>& tensor : state.velocity.tensors) writer.WriteArray<float>(tensor);
+  }
   for (const std::vector<float>& tensor : best.tensors) writer.WriteArray<float>(tensor);
   file.payload = writer.bytes();
   WriteVersionedFile(path, file);
 }
 
-// Loads weights, momentum, reports and the best weights (if kept) from a checkpoint of the same
-// architecture.
-void ReadCheckpoint(const std::filesystem::path& path, ConvNetModel& model, NetworkParameters<float>& velocity,
-                    std::vector<EpochReport>& reports, NetworkParameters<float>& best) {
+// Loads weights, the optimiser's state, reports and the best weights (if kept) from a checkpoint of
+// the same architecture and optimiser (checkpoints written before Adam existed hold SGD's).
+void ReadCheckpoint(const std::filesystem::path& path, ConvNetModel& model, ConvNetOptimizer optimizer,
+                    OptimizerState& state, std::vector<EpochReport>& reports, NetworkParameters<float>& best) {
   const VersionedFile file = ReadVersionedFile(path, kCheckpointKind, kCheckpointVersion);
   if (file.metadata.value("architecture", nlohmann::json()) != model.architecture.ToJson()) {
     ThrowFileError(path, "the checkpoint is of another architecture");
+  }
+  const std::string saved_optimizer = file.metadata.value("optimizer", std::string(OptimizerName(ConvNetOptimizer::kSgdMomentum)));
+  if (saved_optimizer != OptimizerName(optimizer)) {
+    ThrowFileError(path, "the checkpoint was trained with " + saved_optimizer + ", this run uses " +
+                             std::string(OptimizerName(optimizer)));
   }
   try {
     for (const nlohmann::json& r : file.metadata.at("reports")) {
@@ -213,12 +235,22 @@ void ReadCheckpoint(const std::filesystem::path& path, ConvNetModel& model, Netw
     ThrowFileError(path, std::string("reports: ") + e.what());
   }
   model.parameters = ZeroParameters<float>(model.architecture);
-  velocity = ZeroParameters<float>(model.architecture);
   const std::vector<ParameterInfo> infos = DescribeParameters(model.architecture);
   BinaryReader reader(file.payload, path.string());
   for (std::size_t t = 0; t < infos.size(); ++t) reader.ReadArray<float>(infos[t].name, model.parameters.tensors[t]);
-  for (std::size_t t = 0; t < infos.size(); ++t)
-    reader.ReadArray<float>(infos[t].name + " momentum", velocity.tensors[t]);
+  if (optimizer == ConvNetOptimizer::kAdam) {
+    state.adam.first_moment = ZeroParameters<float>(model.architecture);
+    state.adam.second_moment = ZeroParameters<float>(model.architecture);
+    for (std::size_t t = 0; t < infos.size(); ++t)
+      reader.ReadArray<float>(infos[t].name + " first moment", state.adam.first_moment.tensors[t]);
+    for (std::size_t t = 0; t < infos.size(); ++t)
+      reader.ReadArray<float>(infos[t].name + " second moment", state.adam.second_moment.tensors[t]);
+    state.adam.steps = file.metadata.value("adam_steps", std::int64_t{0});
+  } else {
+    state.velocity = ZeroParameters<float>(model.architecture);
+    for (std::size_t t = 0; t < infos.size(); ++t)
+      reader.ReadArray<float>(infos[t].name + " momentum", state.velocity.tensors[t]);
+  }
   best = NetworkParameters<float>();
   if (file.metadata.value("best_weights", false)) {
     best = ZeroParameters<float>(model.architecture);
@@ -235,7 +267,11 @@ void TrainConvNetOptions::Check() const {
   CheckInput(std::isfinite(heatmap_sigma) && heatmap_sigma > 0, "TrainConvNetOptions", "heatmap_sigma must be > 0");
   CheckInput(early_stopping_patience >= 0, "TrainConvNetOptions", "early_stopping_patience must be >= 0");
   CheckInput(prefetch_batches >= 1, "TrainConvNetOptions", "prefetch_batches must be >= 1");
-  sgd.Check();
+  if (optimizer == ConvNetOptimizer::kAdam) {
+    adam.Check();
+  } else {
+    sgd.Check();
+  }
   learning_rate_schedule.Check();
   augmentation.Check();
   parallel.Check();
@@ -244,7 +280,8 @@ void TrainConvNetOptions::Check() const {
 nlohmann::json TrainConvNetOptions::ToJson() const {
   return {{"epochs", epochs},
           {"batch", batch},
-          {"sgd", sgd.ToJson()},
+          {"optimizer", OptimizerName(optimizer)},
+          {optimizer == ConvNetOptimizer::kAdam ? "adam" : "sgd", optimizer == ConvNetOptimizer::kAdam ? adam.ToJson() : sgd.ToJson()},
           {"learning_rate_schedule", learning_rate_schedule.ToJson()},
           {"augment", augment},
           {"augmentation", augmentation.ToJson()},
@@ -287,13 +324,15 @@ std::vector<EpochReport> TrainConvNet(ConvNetModel& model, const std::vector<Cro
   CheckSamples(validation, model, "validation");
 
   const std::vector<ParameterInfo> infos = DescribeParameters(arch);
-  NetworkParameters<float> velocity = ZeroParameters<float>(arch), gradients = ZeroParameters<float>(arch);
+  OptimizerState state;
+  if (options.optimizer == ConvNetOptimizer::kSgdMomentum) state.velocity = ZeroParameters<float>(arch);
+  NetworkParameters<float> gradients = ZeroParameters<float>(arch);
   std::vector<EpochReport> reports;
   // The weights of the epoch of least validation loss, kept when asked for and there is validation.
   const bool keep_best = options.keep_best_weights && !validation.empty();
   NetworkParameters<float> best;
   if (!options.checkpoint.empty() && std::filesystem::exists(options.checkpoint)) {
-    ReadCheckpoint(options.checkpoint, model, velocity, reports, best);
+    ReadCheckpoint(options.checkpoint, model, options.optimizer, state, reports, best);
     CheckInput(!keep_best || reports.empty() || !best.tensors.empty(), options.checkpoint.string(),
                "the checkpoint holds no best weights but this run keeps them (run it again without the checkpoint)");
   } else if (model.parameters.tensors.empty()) {
@@ -320,11 +359,15 @@ std::vector<EpochReport> TrainConvNet(ConvNetModel& model, const std::vector<Cro
     for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[shuffle.UniformIndex(i)]);
     std::vector<double> validation_losses;
     for (const EpochReport& r : reports) validation_losses.push_back(r.validation_loss);
+    const bool adam = options.optimizer == ConvNetOptimizer::kAdam;
+    const double first_rate = adam ? options.adam.learning_rate : options.sgd.learning_rate;
+    const double rate = validation.empty()
+                            ? first_rate
+                            : ScheduledLearningRate(first_rate, options.learning_rate_schedule, validation_losses);
     SgdOptions sgd = options.sgd;
-    sgd.learning_rate =
-        validation.empty() ? options.sgd.learning_rate
-                           : ScheduledLearningRate(options.sgd.learning_rate, options.learning_rate_schedule,
-                                                   validation_losses);
+    sgd.learning_rate = rate;
+    AdamOptions adam_options = options.adam;
+    adam_options.learning_rate = rate;
     double loss_sum = 0;
     {
       BatchProducer producer(
@@ -337,14 +380,18 @@ std::vector<EpochReport> TrainConvNet(ConvNetModel& model, const std::vector<Cro
         const float* y = pass.Forward(model.parameters, Pointers(batch), options.parallel);
         loss_sum += L2Loss<float>(outputs, y, batch.targets.data(), d_output.data());
         pass.Backward(model.parameters, d_output.data(), gradients, options.parallel);
-        SgdMomentumStep(sgd, infos, gradients, velocity, model.parameters, options.parallel);
+        if (adam) {
+          AdamStep(adam_options, infos, gradients, state.adam, model.parameters, options.parallel);
+        } else {
+          SgdMomentumStep(sgd, infos, gradients, state.velocity, model.parameters, options.parallel);
+        }
         if (progress) progress((epoch - 1) * batches + b + 1, total);
       }
     }
     reports.push_back({epoch, loss_sum / static_cast<double>(batches), ValidationLoss(model, validation, pass, options),
-                       sgd.learning_rate});
+                       rate});
     if (keep_best && BestEpoch(reports) == epoch) best = model.parameters;
-    if (!options.checkpoint.empty()) WriteCheckpoint(options.checkpoint, model, velocity, reports, best);
+    if (!options.checkpoint.empty()) WriteCheckpoint(options.checkpoint, model, options.optimizer, state, reports, best);
   }
   if (keep_best && !best.tensors.empty()) model.parameters = best;
   model.training = options.ToJson();

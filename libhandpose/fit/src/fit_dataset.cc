@@ -125,7 +125,8 @@ std::vector<Sequence> LoadSequences(const FitDatasetOptions& options, int frames
 }
 
 nlohmann::json TermsToJson(const FitObjectiveTerms& terms) {
-  return {{"data", terms.data}, {"prior", terms.prior}, {"interpenetration", terms.interpenetration}, {"total", terms.total}};
+  return {{"data", terms.data}, {"prior", terms.prior}, {"interpenetration", terms.interpenetration},
+          {"temporal", terms.temporal}, {"total", terms.total}};
 }
 
 // The fitted model's depth in camera k, at the camera's full resolution.
@@ -244,6 +245,11 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
           options.follow_hand ? HandPointsCenter(depth, masks, cameras) : std::nullopt;
       const auto began = std::chrono::steady_clock::now();
       objective.SetFrame(depth, masks, sequence.scale);
+      if (f > sequence.first) {
+        objective.SetTemporalAnchor(previous);
+      } else {
+        objective.ClearTemporalAnchor();
+      }
       FitFrameOptions frame_options = options.frame;
       frame_options.swarm.seed = options.seed ^ (static_cast<std::uint64_t>(f) * 0x9E3779B97F4A7C15ull);
       // The start: the previous frame's pose, moved on by its last step (constant velocity).

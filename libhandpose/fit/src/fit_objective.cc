@@ -29,7 +29,7 @@ void FitObjectiveOptions::Check() const {
   CheckInput(tile_size >= 8 && tile_size <= 512, "FitObjectiveOptions", "tile_size must lie in [8, 512]");
   CheckInput(triangles >= 0, "FitObjectiveOptions", "triangles must be >= 0");
   CheckInput(region_margin >= 0 && mask_margin_mm >= 0, "FitObjectiveOptions", "margins must be >= 0");
-  CheckInput(data_weight > 0 && prior_weight >= 0 && interpenetration_weight >= 0, "FitObjectiveOptions",
+  CheckInput(data_weight > 0 && prior_weight >= 0 && interpenetration_weight >= 0 && temporal_weight >= 0, "FitObjectiveOptions",
              "data_weight must be positive, the other weights >= 0");
 }
 
@@ -83,6 +83,25 @@ void FitObjective::SetFrame(const std::vector<cv::Mat>& depth, const std::vector
   for (CameraState& state : states_) state.normaliser /= active;
 }
 
+void FitObjective::SetTemporalAnchor(const PoseCoefficients& anchor) {
+  CheckPoseCoefficients(anchor, "fit: temporal anchor");
+  anchor_ = anchor;
+  have_anchor_ = true;
+}
+
+void FitObjective::ClearTemporalAnchor() { have_anchor_ = false; }
+
+double FitObjective::TemporalPenalty(const PoseCoefficients& pose) const {
+  if (!have_anchor_) return 0;
+  double sum = 0;
+  for (int i = coeff::kWristTheta; i < kPoseCoefficientCount; ++i) {
+    const CoefficientInfo& info = PoseCoefficientTable()[static_cast<std::size_t>(i)];
+    const double step = (pose[i] - anchor_[i]) / (0.1 * (info.upper - info.lower));
+    sum += step * step;
+  }
+  return sum;
+}
+
 int FitObjective::active_cameras() const {
   return static_cast<int>(std::count_if(states_.begin(), states_.end(), [](const CameraState& s) { return s.active; }));
 }
@@ -92,10 +111,15 @@ void FitObjective::ScoreData(const Eigen::MatrixXd& particles, Eigen::VectorXd& 
   for (int first = 0; first < count; first += kPosesPerPass) {
     const int n = std::min(kPosesPerPass, count - first);
     for (int i = 0; i < n; ++i) batch_[static_cast<std::size_t>(i)] = particles.col(first + i);
+    // Every camera's tiles are drawn before any is scored: on a software renderer the next camera's
+    // vertex work on this thread then overlaps the previous camera's rasterisation on the others.
     for (CameraState& state : states_) {
       if (!state.active) continue;
       state.renderer->RenderTiles(std::span<const PoseCoefficients>(batch_.data(), static_cast<std::size_t>(n)), scale_,
                                   state.layout);
+    }
+    for (CameraState& state : states_) {
+      if (!state.active) continue;
       const std::vector<float> sums = state.renderer->ScoreTiles(options_.clamp_mm);
       for (int i = 0; i < n; ++i) values[first + i] += options_.data_weight * state.normaliser * sums[static_cast<std::size_t>(i)];
     }
@@ -111,6 +135,7 @@ void FitObjective::Evaluate(const Eigen::MatrixXd& particles, Eigen::VectorXd& v
     const PoseCoefficients pose = particles.col(i);
     values[i] += options_.prior_weight * BoundPenalty(pose) +
                  options_.interpenetration_weight * model_.InterpenetrationPenalty(pose, scale_);
+    if (options_.temporal_weight > 0) values[i] += options_.temporal_weight * TemporalPenalty(pose);
   }
   evaluations_ += particles.cols();
 }
@@ -124,7 +149,8 @@ FitObjectiveTerms FitObjective::EvaluateTerms(const PoseCoefficients& pose) {
   terms.data = data[0];
   terms.prior = options_.prior_weight * BoundPenalty(pose);
   terms.interpenetration = options_.interpenetration_weight * model_.InterpenetrationPenalty(pose, scale_);
-  terms.total = terms.data + terms.prior + terms.interpenetration;
+  terms.temporal = options_.temporal_weight * TemporalPenalty(pose);
+  terms.total = terms.data + terms.prior + terms.interpenetration + terms.temporal;
   return terms;
 }
 

@@ -18,6 +18,31 @@ void PoseGeneratorOptions::Check() const {
   CheckInput(keyframe_interval >= 1, "PoseGeneratorOptions", "keyframe_interval must be >= 1");
 }
 
+namespace {
+
+// A depth, then a pixel well inside the image (or, now and then, on its border), back-projected.
+Eigen::Vector3d RandomHandPosition(const PoseGeneratorOptions& options, const CameraIntrinsics& camera, Rng& rng) {
+  const double z = rng.Uniform(options.min_depth_mm, options.max_depth_mm);
+  const double margin = 0.15;
+  double u = rng.Uniform(margin * camera.width, (1 - margin) * camera.width);
+  double v = rng.Uniform(margin * camera.height, (1 - margin) * camera.height);
+  if (rng.Uniform() < options.partly_out_of_view_probability) {
+    // On one of the four borders, the hand's centre at most 5 % of the image beyond it.
+    const bool horizontal = rng.Uniform() < 0.5;
+    const bool low_side = rng.Uniform() < 0.5;
+    const double across = rng.Uniform(-0.05, 0.05);
+    const double at = low_side ? across : 1 + across;
+    if (horizontal) {
+      u = at * camera.width;
+    } else {
+      v = at * camera.height;
+    }
+  }
+  return UvdToXyz(camera, Eigen::Vector3d(u, v, z));
+}
+
+}  // namespace
+
 PoseCoefficients RandomHandPose(const PoseGeneratorOptions& options, const CameraIntrinsics& camera, Rng& rng) {
   options.Check();
   PoseCoefficients pose = PoseCoefficients::Zero();
@@ -38,24 +63,13 @@ PoseCoefficients RandomHandPose(const PoseGeneratorOptions& options, const Camer
     if (!options.forearm_direction) break;
     if (-options.forearm_direction(pose).normalized().z() <= options.max_forearm_towards_camera) break;
   }
-  // Position: a depth, then a pixel well inside the image, back-projected.
-  const double z = rng.Uniform(options.min_depth_mm, options.max_depth_mm);
-  const double margin = 0.15;
-  double u = rng.Uniform(margin * camera.width, (1 - margin) * camera.width);
-  double v = rng.Uniform(margin * camera.height, (1 - margin) * camera.height);
-  if (rng.Uniform() < options.partly_out_of_view_probability) {
-    // On one of the four borders, the hand's centre at most 5 % of the image beyond it.
-    const bool horizontal = rng.Uniform() < 0.5;
-    const bool low_side = rng.Uniform() < 0.5;
-    const double across = rng.Uniform(-0.05, 0.05);
-    const double at = low_side ? across : 1 + across;
-    if (horizontal) {
-      u = at * camera.width;
-    } else {
-      v = at * camera.height;
-    }
+  // Position: a depth, then a pixel well inside the image, back-projected (drawn again while
+  // position_allowed rejects it; bounded tries as above).
+  constexpr int kPositionTries = 200;
+  for (int attempt = 0; attempt < kPositionTries; ++attempt) {
+    pose.segment<3>(coeff::kPositionX) = RandomHandPosition(options, camera, rng);
+    if (!options.position_allowed || options.position_allowed(pose.segment<3>(coeff::kPositionX))) break;
   }
-  pose.segment<3>(coeff::kPositionX) = UvdToXyz(camera, Eigen::Vector3d(u, v, z));
   return pose;
 }
 

@@ -126,6 +126,21 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
       return Eigen::Vector3d(joints[static_cast<std::size_t>(forearm_joint)].linear.col(1));
     };
   }
+  std::vector<Camera> cameras;
+  for (int k = 1; k <= options.cameras; ++k) cameras.push_back(SynthCamera(options.camera, k));
+  if (options.cameras > 1 && options.hand_in_every_view && !pose_options.position_allowed) {
+    pose_options.position_allowed = [&cameras, &pose_options](const Eigen::Vector3d& position) {
+      constexpr double kMargin = 0.15;  // of the image, as camera 1's positions are drawn
+      for (const Camera& camera : cameras) {
+        const Eigen::Vector3d uvd = XyzToUvd(camera.intrinsics, camera.camera_to_reference.inverse() * position);
+        const CameraIntrinsics& image = camera.intrinsics;
+        if (uvd.z() < pose_options.min_depth_mm || uvd.z() > pose_options.max_depth_mm) return false;
+        if (uvd.x() < kMargin * image.width || uvd.x() > (1 - kMargin) * image.width) return false;
+        if (uvd.y() < kMargin * image.height || uvd.y() > (1 - kMargin) * image.height) return false;
+      }
+      return true;
+    };
+  }
   std::vector<PoseCoefficients> poses;
   for (int u = 0; u < options.users; ++u) {
     int count = 0;
@@ -138,8 +153,6 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
     }
   }
 
-  std::vector<Camera> cameras;
-  for (int k = 1; k <= options.cameras; ++k) cameras.push_back(SynthCamera(options.camera, k));
   const int carpals = base_model.mesh().skeleton.Require("carpals", "synth");
 
   // The model and its renderer follow the user (frames of a user are contiguous).

@@ -1,5 +1,6 @@
 // Trains a ConvNet on crops with keypoints (paper section 5.1): epochs of shuffled mini-batches, each
-// a forward pass, the L2 loss on heat-map targets, a backward pass and an SGD-with-momentum step;
+// a forward pass, the L2 loss on heat-map targets, a backward pass and an SGD-with-momentum step (the
+// paper's; or an Adam step, adam.h);
 // validation loss after every epoch. A background thread prepares the next batches (augmentation,
 // pyramid, targets) while the current one trains, and is stopped and joined on every exit path,
 // errors included.
@@ -21,6 +22,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "handpose/convnet/adam.h"
 #include "handpose/convnet/augment_crop.h"
 #include "handpose/convnet/convnet_model_file.h"
 #include "handpose/convnet/learning_rate_schedule.h"
@@ -30,13 +32,20 @@
 
 namespace handpose {
 
+enum class ConvNetOptimizer {
+  kSgdMomentum,  // the paper's (sgd_momentum.h)
+  kAdam,         // adam.h
+};
+
 struct TrainConvNetOptions {
   // Passes over the training set.
   int epochs = 10;
   // Samples per SGD step (the paper: 64). The last partial batch of an epoch is dropped.
   int batch = 64;
-  // sgd.learning_rate is the first epoch's rate; the schedule lowers it on plateaus.
+  ConvNetOptimizer optimizer = ConvNetOptimizer::kSgdMomentum;
+  // The chosen optimiser's learning_rate is the first epoch's rate; the schedule lowers it on plateaus.
   SgdOptions sgd;
+  AdamOptions adam;
   LearningRateSchedule learning_rate_schedule;
   // Random rotation/scale/shift of the training crops; off keeps them as they are.
   bool augment = true;

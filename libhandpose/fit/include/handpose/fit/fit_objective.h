@@ -1,11 +1,17 @@
 // The objective of model fitting (paper section 4): how badly a pose of the hand model explains the
 // depth that 1-3 cameras observed,
-//   F(C) = data_weight * sum_cameras Delta_k(C) / n_k  +  prior_weight * Phi(C)  +  interpenetration_weight * P(C),
+//   F(C) = data_weight * sum_cameras Delta_k(C) / n_k  +  prior_weight * Phi(C)  +  interpenetration_weight * P(C)
+//          + temporal_weight * T(C),
 // with Delta_k = sum over the camera's region of interest of min(|observed - rendered|, clamp_mm) (the
 // paper's clamped L1, computed on the GPU by DepthRenderer::ScoreTiles, every tile pixel standing for
 // the image pixels it covers) and n_k the camera's observed hand pixels, so that the data term reads
 // as a mean error in mm per hand pixel whatever the distance and the number of cameras. Phi is the
-// soft bound term and P the sphere-overlap term of the hand model.
+// soft bound term and P the sphere-overlap term of the hand model. T, not in the paper and off by
+// default, ties the joint angles to an anchor (in a sequence, the previous frame's fit):
+//   T(C) = sum over the angles i >= wrist theta of ((C_i - A_i) / (0.1 * range_i))^2,
+// so a step of a tenth of an angle's range costs temporal_weight. Where the depth cannot tell (a
+// finger curled behind the palm), it keeps the angle where it was instead of letting the swarm walk
+// it to a bound; where the depth can tell, the data term outweighs it.
 //
 // The observed depth is compared as depth only near the hand: within mask_margin_mm of the frame's
 // hand mask (the forest's or a given one) in the image and in depth. Elsewhere the camera saw
@@ -47,6 +53,8 @@ struct FitObjectiveOptions {
   double prior_weight = 1;
   // P(C): per mm of sphere overlap.
   double interpenetration_weight = 0.02;
+  // T(C): per squared tenth of each angle's range away from the anchor (0: off).
+  double temporal_weight = 0;
 
   void Check() const;
 };
@@ -56,6 +64,7 @@ struct FitObjectiveTerms {
   double data = 0;  // weighted
   double prior = 0;
   double interpenetration = 0;
+  double temporal = 0;
   double total = 0;
 };
 
@@ -72,6 +81,11 @@ class FitObjective {
   // A frame to fit: per camera a CV_16UC1 depth image (mm, 0 = no reading) and a CV_8UC1 hand mask
   // of its size; scale is the user's hand scale. A camera whose mask is empty is left out.
   void SetFrame(const std::vector<cv::Mat>& depth, const std::vector<cv::Mat>& hand_masks, double scale);
+  // The anchor A of T(C) (the previous frame's pose), or none: T = 0.
+  void SetTemporalAnchor(const PoseCoefficients& anchor);
+  void ClearTemporalAnchor();
+  // T(C) unweighted; 0 without an anchor.
+  double TemporalPenalty(const PoseCoefficients& pose) const;
 
   // F of every column (42 coefficients) of particles, in one tiled render per camera and 64 poses.
   void Evaluate(const Eigen::MatrixXd& particles, Eigen::VectorXd& values);
@@ -93,6 +107,8 @@ class FitObjective {
   FitObjectiveOptions options_;
   std::vector<CameraState> states_;
   double scale_ = 1;
+  PoseCoefficients anchor_ = PoseCoefficients::Zero();
+  bool have_anchor_ = false;
   std::vector<PoseCoefficients> batch_;
   std::int64_t evaluations_ = 0;
 };

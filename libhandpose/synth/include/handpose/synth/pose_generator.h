@@ -36,6 +36,11 @@ struct PoseGeneratorOptions {
   // hide the hand from the camera.
   std::function<Eigen::Vector3d(const PoseCoefficients&)> forearm_direction;
   double max_forearm_towards_camera = 0.4;
+  // Where set, a hand position (camera 1's frame, mm) it rejects is drawn again: a multi-camera
+  // capture keeps the hand where every camera sees it, as the paper's rig of three sensors around
+  // the user did. Poses of a sequence are eased between keyframes, so a convex volume (an
+  // intersection of view frusta) holds the whole motion.
+  std::function<bool(const Eigen::Vector3d&)> position_allowed;
 
   void Check() const;
 };

@@ -108,6 +108,15 @@ TEST(FitFrame, FingerGroupsHoldEveryFingerCoefficientOnce) {
   for (int i = 0; i < kPoseCoefficientCount; ++i) {
     EXPECT_EQ(seen[static_cast<std::size_t>(i)], i >= coeff::kThumbTheta ? 1 : 0) << "coefficient " << i;
   }
+  // Pairs: the thumb alone, then each two neighbours; the middle fingers are in two pairs.
+  const std::vector<std::vector<int>> pairs = FingerCoefficientGroups(true);
+  ASSERT_EQ(pairs.size(), 4u);
+  EXPECT_EQ(pairs[0], groups[0]);
+  for (std::size_t p = 1; p < pairs.size(); ++p) {
+    std::vector<int> both = groups[p];
+    both.insert(both.end(), groups[p + 1].begin(), groups[p + 1].end());
+    EXPECT_EQ(pairs[p], both) << "pair " << p;
+  }
 }
 
 TEST(FitFrame, SearchBoxHoldsTheStartAndBadOptionsAreErrors) {

@@ -38,6 +38,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--finger-swarm", options.frame.finger_swarm_size, "Particles of a finger's restart swarm")
       ->capture_default_str();
+  app.add_flag("--finger-pairs", options.frame.finger_pairs,
+               "Restart neighbouring fingers two at a time (little + ring, ring + middle, middle + index)");
   app.add_option("--finger-radius", options.frame.finger_radius_fraction,
                  "Radius of a finger's restart swarm, as a fraction of each angle's range")
       ->capture_default_str();

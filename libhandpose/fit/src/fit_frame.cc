@@ -32,13 +32,23 @@ void FitFrameOptions::Check() const {
              "finger_generations must be >= 0, finger_swarm_size >= 2 and finger_radius_fraction positive");
 }
 
-std::vector<std::vector<int>> FingerCoefficientGroups() {
+std::vector<std::vector<int>> FingerCoefficientGroups(bool pairs) {
+  std::vector<std::vector<int>> fingers;
+  for (int f = 0; f < coeff::kFingerCount; ++f) {
+    fingers.push_back({coeff::FingerRootTheta(f), coeff::FingerRootPhi(f), coeff::FingerTheta(f), coeff::FingerPhi(f),
+                       coeff::FingerKnuckleMid(f), coeff::FingerKnuckleEnd(f), coeff::FingerTwist(f)});
+  }
   std::vector<std::vector<int>> groups;
   groups.push_back({coeff::kThumbTheta, coeff::kThumbPhi, coeff::kThumbK1Theta, coeff::kThumbK1Phi, coeff::kThumbK2Phi,
                     coeff::kThumbTwist});
-  for (int f = 0; f < coeff::kFingerCount; ++f) {
-    groups.push_back({coeff::FingerRootTheta(f), coeff::FingerRootPhi(f), coeff::FingerTheta(f), coeff::FingerPhi(f),
-                      coeff::FingerKnuckleMid(f), coeff::FingerKnuckleEnd(f), coeff::FingerTwist(f)});
+  if (!pairs) {
+    groups.insert(groups.end(), fingers.begin(), fingers.end());
+    return groups;
+  }
+  for (int f = 0; f + 1 < coeff::kFingerCount; ++f) {
+    std::vector<int> pair = fingers[static_cast<std::size_t>(f)];
+    pair.insert(pair.end(), fingers[static_cast<std::size_t>(f + 1)].begin(), fingers[static_cast<std::size_t>(f + 1)].end());
+    groups.push_back(pair);
   }
   return groups;
 }
@@ -116,7 +126,7 @@ FitFrameResult FitFrame(FitObjective& objective, const PoseCoefficients& start, 
   }
   if (options.finger_generations > 0) {
     double best_value = objective.EvaluateTerms(best).total;
-    const std::vector<std::vector<int>> groups = FingerCoefficientGroups();
+    const std::vector<std::vector<int>> groups = FingerCoefficientGroups(options.finger_pairs);
     for (std::size_t g = 0; g < groups.size(); ++g) {
       ParticleSwarmOptions finger = options.swarm;
       finger.swarm_size = options.finger_swarm_size;

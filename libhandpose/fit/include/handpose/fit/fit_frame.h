@@ -46,6 +46,10 @@ struct FitFrameOptions {
   int finger_generations = 0;
   int finger_swarm_size = 32;
   double finger_radius_fraction = 0.4;
+  // Restart neighbouring fingers together (the thumb alone, then little + ring, ring + middle,
+  // middle + index) instead of each finger alone: a finger lying in its neighbour's place can only
+  // leave it if the neighbour moves too.
+  bool finger_pairs = false;
 
   FitFrameOptions();
   void Check() const;
@@ -61,9 +65,9 @@ struct FitFrameResult {
   double seconds = 0;
 };
 
-// The coefficients of the thumb, then of each finger (little to index): the groups of the finger
-// restarts.
-std::vector<std::vector<int>> FingerCoefficientGroups();
+// The coefficients of the thumb, then of each finger (little to index), or with pairs of each two
+// neighbouring fingers: the groups of the finger restarts.
+std::vector<std::vector<int>> FingerCoefficientGroups(bool pairs = false);
 
 // The search box and radii around a start pose.
 BoxBounds FitSearchBounds(const PoseCoefficients& start, const FitFrameOptions& options);

@@ -32,8 +32,8 @@ struct SynthOptions {
   // Cameras: 1-3; camera 2 and 3 look at the working volume from 45 degrees left and right.
   int cameras = 1;
   // With 2-3 cameras, keep the hand's position where every camera sees it (its root projects well
-  // inside each image, in front of each camera), as a capture rig is set up; false: camera 1's view
-  // only, the others see the hand when they happen to.
+  // inside each image, in front of each camera), as a capture rig is set up (so no pose is placed
+  // partly out of view then); false: camera 1's view only, the others see the hand when they happen to.
   bool hand_in_every_view = true;
   std::uint64_t seed = 1;
   // Smooth motion (for fitting) instead of independent poses (for training).

@@ -98,6 +98,36 @@ TEST(FitFrame, FingerRestartsBringBackAFingerFarFromItsStart) {
   EXPECT_LT(MeanKeypointError(model, with.pose, truth), MeanKeypointError(model, without.pose, truth));
 }
 
+TEST(FitFrame, BestFirstFingerRestartsBringBackTwoLostFingersOneAfterTheOther) {
+  RenderedFitScene scene;
+  const HandModel& model = scene.model;
+  const PoseCoefficients& truth = scene.truth;
+  FitObjective& objective = scene.objective;
+  // The index and the little finger both bent far down at their roots.
+  PoseCoefficients start = truth;
+  for (int finger : {0, 3}) {
+    start[coeff::FingerRootTheta(finger)] += 0.9;
+    start[coeff::FingerTheta(finger)] += 0.6;
+  }
+  FitFrameOptions options;
+  options.global_generations = 0;
+  options.swarm.max_generations = 8;
+  options.simplex.max_evaluations = 0;
+  const FitFrameResult without = FitFrame(objective, start, options);
+  options.finger_generations = 8;
+  options.finger_best_first = true;
+  const FitFrameResult with = FitFrame(objective, start, options);
+  // One finger a round: the second comes back in the round after the first.
+  EXPECT_GE(with.fingers_moved, 2);
+  EXPECT_LT(with.terms.total, without.terms.total);
+  for (int finger : {0, 3}) {
+    const int root = coeff::FingerRootTheta(finger);
+    EXPECT_LT(std::abs(with.pose[root] - truth[root]), 0.5 * std::abs(without.pose[root] - truth[root])) << "finger " << finger;
+  }
+  EXPECT_LT(MeanKeypointError(model, with.pose, truth), MeanKeypointError(model, without.pose, truth));
+  EXPECT_EQ(FitFrame(objective, start, options).pose, with.pose);
+}
+
 TEST(FitFrame, FingerGroupsHoldEveryFingerCoefficientOnce) {
   std::vector<int> seen(kPoseCoefficientCount, 0);
   const std::vector<std::vector<int>> groups = FingerCoefficientGroups();

@@ -169,6 +169,28 @@ TEST(ParticleSwarm, StopsAtTheTargetValue) {
   EXPECT_STREQ(ToString(result.stop), "target_value");
 }
 
+TEST(ParticleSwarm, TheInitialSwarmLiesWithinTheInitialScatterOfTheStart) {
+  const OptimTestFunction f = testing::SphereFunction();
+  const BoxBounds bounds = f.Bounds(6);
+  const Eigen::VectorXd start = Eigen::VectorXd::Constant(6, 0.5);
+  // The largest distance of a first-call particle from the start, per coordinate, in radii.
+  const auto initial_reach = [&](double scatter) {
+    double reach = -1;
+    const BatchObjective first_call = [&](const Eigen::MatrixXd& particles, Eigen::VectorXd& values) {
+      if (reach < 0) reach = (particles.colwise() - start).cwiseAbs().maxCoeff();
+      values = particles.colwise().squaredNorm().transpose();
+    };
+    ParticleSwarmOptions options;
+    options.search_radius = Eigen::VectorXd::Ones(6);
+    options.max_generations = 2;
+    options.initial_scatter = scatter;
+    MinimizeParticleSwarm(first_call, bounds, start, options);
+    return reach;
+  };
+  EXPECT_LE(initial_reach(0.2), 0.2);
+  EXPECT_GT(initial_reach(1.0), 0.5);
+}
+
 TEST(ParticleSwarm, BadOptionsAndInputsAreErrors) {
   const OptimTestFunction f = testing::SphereFunction();
   const BatchObjective objective = SerialBatchObjective(f.value);
@@ -191,6 +213,11 @@ TEST(ParticleSwarm, BadOptionsAndInputsAreErrors) {
   fails(options);
   options = {};
   options.randomization_final_scale = 0;
+  fails(options);
+  options = {};
+  options.initial_scatter = 0;
+  fails(options);
+  options.initial_scatter = 1.5;
   fails(options);
   options = {};
   options.search_radius = Eigen::VectorXd::Ones(3);

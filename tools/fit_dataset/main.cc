@@ -29,6 +29,9 @@ int main(int argc, char** argv) {
   app.add_option("--shard", shard, "Part k of N of the sequences, as k/N")->capture_default_str();
   app.add_option("--frames", options.max_frames, "Fit only the first N frames (0: all)")->capture_default_str();
   app.add_option("--generations", options.frame.swarm.max_generations, "PrPSO generations a frame")->capture_default_str();
+  app.add_option("--initial-scatter", options.frame.swarm.initial_scatter,
+                 "Initial scatter of every swarm around its start, as a fraction of the search radii")
+      ->capture_default_str();
   app.add_option("--global-generations", options.frame.global_generations,
                  "Generations of the first swarm over the global pose only (0: none)")->capture_default_str();
   app.add_option("--simplex-evaluations", options.frame.simplex.max_evaluations, "Nelder-Mead budget a frame (0: none)")
@@ -40,6 +43,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--finger-pairs", options.frame.finger_pairs,
                "Restart neighbouring fingers two at a time (little + ring, ring + middle, middle + index)");
+  app.add_flag("--finger-best-first", options.frame.finger_best_first,
+               "Restart every finger from the same pose and keep the one that lowers the objective most, repeatedly");
   app.add_option("--finger-radius", options.frame.finger_radius_fraction,
                  "Radius of a finger's restart swarm, as a fraction of each angle's range")
       ->capture_default_str();

@@ -9,6 +9,80 @@
 
 namespace handpose {
 
+namespace {
+
+// A swarm over one finger group's coefficients alone, from `from` (finger restarts); `attempt`
+// varies the seed between rounds of the best-first order.
+ParticleSwarmResult RestartFingerGroup(const BatchObjective& batch, const BoxBounds& bounds, const Eigen::VectorXd& from,
+                                       const std::vector<int>& group, std::uint64_t attempt, const FitFrameOptions& options) {
+  ParticleSwarmOptions finger = options.swarm;
+  finger.swarm_size = options.finger_swarm_size;
+  finger.max_generations = options.finger_generations;
+  finger.seed = options.swarm.seed ^ (0x5bd1e995ull + attempt);
+  finger.search_radius = Eigen::VectorXd::Zero(kPoseCoefficientCount);
+  for (int i : group) {
+    const CoefficientInfo& info = PoseCoefficientTable()[static_cast<std::size_t>(i)];
+    finger.search_radius[i] = options.finger_radius_fraction * (info.upper - info.lower);
+  }
+  return MinimizeParticleSwarm(batch, bounds, from, finger);
+}
+
+// The finger restarts after the polish (FitFrameOptions::finger_generations): moves best (of F
+// best_value) where a restart lowers F, then polishes once more.
+void RestartFingers(const BatchObjective& batch, const BoxBounds& bounds, const Eigen::VectorXd& radii,
+                    const FitFrameOptions& options, double best_value, Eigen::VectorXd& best, FitFrameResult& result) {
+  const std::vector<std::vector<int>> groups = FingerCoefficientGroups(options.finger_pairs);
+  if (!options.finger_best_first) {
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+      const ParticleSwarmResult restarted = RestartFingerGroup(batch, bounds, best, groups[g], g, options);
+      result.generations += restarted.generations;
+      if (restarted.value < best_value) {
+        best = restarted.x;
+        best_value = restarted.value;
+        ++result.fingers_moved;
+      }
+    }
+  } else {
+    std::vector<std::size_t> candidates(groups.size());
+    for (std::size_t g = 0; g < groups.size(); ++g) candidates[g] = g;
+    for (std::uint64_t round = 0; !candidates.empty(); ++round) {
+      std::vector<std::size_t> improved;
+      double round_value = best_value;
+      Eigen::VectorXd round_best;
+      std::size_t round_group = groups.size();
+      for (std::size_t g : candidates) {
+        const ParticleSwarmResult restarted =
+            RestartFingerGroup(batch, bounds, best, groups[g], g + groups.size() * round, options);
+        result.generations += restarted.generations;
+        if (restarted.value >= best_value) continue;
+        improved.push_back(g);
+        if (restarted.value < round_value) {
+          round_value = restarted.value;
+          round_best = restarted.x;
+          round_group = g;
+        }
+      }
+      if (round_group == groups.size()) break;
+      best = round_best;
+      best_value = round_value;
+      ++result.fingers_moved;
+      candidates.clear();
+      for (std::size_t g : improved) {
+        if (g != round_group) candidates.push_back(g);
+      }
+    }
+  }
+  if (result.fingers_moved > 0 && options.simplex.max_evaluations > 0) {
+    NelderMeadOptions simplex = options.simplex;
+    simplex.max_evaluations = std::max<std::int64_t>(1, options.simplex.max_evaluations / 4);
+    simplex.initial_steps = options.simplex_step_fraction * radii;
+    const NelderMeadResult polished = MinimizeNelderMeadBatch(batch, bounds, best, simplex);
+    if (polished.value < best_value) best = polished.x;
+  }
+}
+
+}  // namespace
+
 FitFrameOptions::FitFrameOptions() {
   swarm.swarm_size = 64;
   swarm.max_generations = 80;
@@ -125,33 +199,7 @@ FitFrameResult FitFrame(FitObjective& objective, const PoseCoefficients& start, 
     if (polished.value < swarm_result.value) best = polished.x;
   }
   if (options.finger_generations > 0) {
-    double best_value = objective.EvaluateTerms(best).total;
-    const std::vector<std::vector<int>> groups = FingerCoefficientGroups(options.finger_pairs);
-    for (std::size_t g = 0; g < groups.size(); ++g) {
-      ParticleSwarmOptions finger = options.swarm;
-      finger.swarm_size = options.finger_swarm_size;
-      finger.max_generations = options.finger_generations;
-      finger.seed = options.swarm.seed ^ (0x5bd1e995ull + g);
-      finger.search_radius = Eigen::VectorXd::Zero(kPoseCoefficientCount);
-      for (int i : groups[g]) {
-        const CoefficientInfo& info = PoseCoefficientTable()[static_cast<std::size_t>(i)];
-        finger.search_radius[i] = options.finger_radius_fraction * (info.upper - info.lower);
-      }
-      const ParticleSwarmResult restarted = MinimizeParticleSwarm(batch, bounds, best, finger);
-      result.generations += restarted.generations;
-      if (restarted.value < best_value) {
-        best = restarted.x;
-        best_value = restarted.value;
-        ++result.fingers_moved;
-      }
-    }
-    if (result.fingers_moved > 0 && options.simplex.max_evaluations > 0) {
-      NelderMeadOptions simplex = options.simplex;
-      simplex.max_evaluations = std::max<std::int64_t>(1, options.simplex.max_evaluations / 4);
-      simplex.initial_steps = options.simplex_step_fraction * radii;
-      const NelderMeadResult polished = MinimizeNelderMeadBatch(batch, bounds, best, simplex);
-      if (polished.value < best_value) best = polished.x;
-    }
+    RestartFingers(batch, bounds, radii, options, objective.EvaluateTerms(best).total, best, result);
   }
   result.pose = best;
   result.terms = objective.EvaluateTerms(result.pose);

@@ -70,6 +70,7 @@ void ParticleSwarmOptions::Check() const {
              "spread_tolerance must be finite and >= 0");
   CheckInput(!std::isnan(target_value), context, "target_value is NaN");
   CheckInput(radius_fraction > 0 && std::isfinite(radius_fraction), context, "radius_fraction must be finite and > 0");
+  CheckInput(initial_scatter > 0 && initial_scatter <= 1, context, "initial_scatter must be in (0, 1]");
   CheckInput(cognitive >= 0 && std::isfinite(cognitive), context, "cognitive must be finite and >= 0");
   CheckInput(social >= 0 && std::isfinite(social), context, "social must be finite and >= 0");
   CheckInput(constriction >= 0 && constriction < 1, context, "constriction must lie in [0, 1) (0 = from phi)");
@@ -139,8 +140,9 @@ ParticleSwarmResult MinimizeParticleSwarm(const BatchObjective& objective, const
   for (int i = 0; i < swarm; ++i) {
     Rng& rng = rngs[static_cast<std::size_t>(i)];
     for (int d = 0; d < n; ++d) {
-      if (i > 0) positions(d, i) = bounds.Project(d, positions(d, 0) + rng.Uniform(-radius[d], radius[d]));
-      velocities(d, i) = rng.Uniform(-radius[d], radius[d]);
+      const double scatter = options.initial_scatter * radius[d];
+      if (i > 0) positions(d, i) = bounds.Project(d, positions(d, 0) + rng.Uniform(-scatter, scatter));
+      velocities(d, i) = rng.Uniform(-scatter, scatter);
     }
   }
   Score(objective, positions, values);

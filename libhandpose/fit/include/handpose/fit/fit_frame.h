@@ -50,6 +50,12 @@ struct FitFrameOptions {
   // middle + index) instead of each finger alone: a finger lying in its neighbour's place can only
   // leave it if the neighbour moves too.
   bool finger_pairs = false;
+  // Best first: every group is restarted from the same pose and only the one that lowers F most is
+  // kept; the other groups whose restart also lowered F are then restarted again from the new pose,
+  // until none lowers it. In the fixed order (thumb, little, ..., index) a finger restarted before
+  // the lost one can take the lost finger's place in the depth, which lowers F too and leaves both
+  // wrong; the lost finger's own restart usually lowers F more.
+  bool finger_best_first = false;
 
   FitFrameOptions();
   void Check() const;

@@ -7,8 +7,9 @@
 // of 64 poses in model fitting).
 //
 // The swarm (constriction PSO, Clerc & Kennedy 2002, with the constants of the paper's published code):
-//   - particle 0 starts at `start`; particle i > 0 at start + Uniform(-r, r) per coordinate, projected
-//     into the bounds; velocities start Uniform(-r, r), r = search_radius (per coordinate);
+//   - particle 0 starts at `start`; particle i > 0 at start + Uniform(-s r, s r) per coordinate,
+//     projected into the bounds; velocities start Uniform(-s r, s r), r = search_radius (per
+//     coordinate), s = initial_scatter (default 1);
 //   - every generation, for each particle and coordinate d (r_p, r_g fresh Uniform(0, 1) draws):
 //       v_d <- kappa (v_d + c_p r_p (p_best_d - x_d) + c_g r_g (g_best_d - x_d)),  |v_d| <= r_d,
 //       x_d <- x_d + v_d, projected into the bounds,
@@ -73,6 +74,10 @@ struct ParticleSwarmOptions {
   Eigen::VectorXd search_radius;
   // The radius, as a fraction of the bounds' width, when search_radius is empty (the paper: 0.4). > 0.
   double radius_fraction = 0.4;
+  // The initial scatter of positions and velocities as a fraction of the radius, in (0, 1]: from a
+  // good start (the previous frame's pose) a swarm scattered over the whole radius in every
+  // coordinate at once spends its first generations on poses worse than the start.
+  double initial_scatter = 1;
   // Acceleration towards the particle's own best (c_p). >= 0.
   double cognitive = 2.8;
   // Acceleration towards the swarm's best (c_g). >= 0.

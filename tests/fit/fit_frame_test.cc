@@ -128,6 +128,34 @@ TEST(FitFrame, BestFirstFingerRestartsBringBackTwoLostFingersOneAfterTheOther) {
   EXPECT_EQ(FitFrame(objective, start, options).pose, with.pose);
 }
 
+TEST(FitFrame, AGoodGuessOfTheFingersIsTakenAndABadOneCostsNothing) {
+  RenderedFitScene scene;
+  const HandModel& model = scene.model;
+  const PoseCoefficients& truth = scene.truth;
+  FitObjective& objective = scene.objective;
+  // The start lags behind the hand: the index finger far from its place, the hand shifted.
+  PoseCoefficients start = truth;
+  start[coeff::FingerRootTheta(3)] += 0.9;
+  start[coeff::FingerTheta(3)] += 0.6;
+  start[coeff::kPositionX] += 10;
+  // The guess has the fingers right but the position as far off as the start's.
+  PoseCoefficients guess = truth;
+  guess[coeff::kPositionX] += 10;
+  PoseCoefficients bad_guess = start;
+  bad_guess[coeff::FingerRootTheta(2)] += 0.9;
+  FitFrameOptions options;
+  options.global_generations = 8;
+  options.swarm.max_generations = 8;
+  options.simplex.max_evaluations = 0;
+  const FitFrameResult without = FitFrame(objective, start, options);
+  const FitFrameResult with = FitFrame(objective, start, options, std::vector<PoseCoefficients>{guess});
+  const FitFrameResult with_bad = FitFrame(objective, start, options, std::vector<PoseCoefficients>{bad_guess});
+  EXPECT_LT(MeanKeypointError(model, with.pose, truth), 0.5 * MeanKeypointError(model, without.pose, truth));
+  EXPECT_LT(with.terms.total, without.terms.total);
+  EXPECT_LT(std::abs(with_bad.terms.total - without.terms.total), 0.1 * without.terms.total);
+  EXPECT_THROW(FitFrame(objective, start, options, std::vector<PoseCoefficients>(16, truth)), Error);
+}
+
 TEST(FitFrame, FingerGroupsHoldEveryFingerCoefficientOnce) {
   std::vector<int> seen(kPoseCoefficientCount, 0);
   const std::vector<std::vector<int>> groups = FingerCoefficientGroups();

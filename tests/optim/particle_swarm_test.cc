@@ -191,6 +191,35 @@ TEST(ParticleSwarm, TheInitialSwarmLiesWithinTheInitialScatterOfTheStart) {
   EXPECT_GT(initial_reach(1.0), 0.5);
 }
 
+TEST(ParticleSwarm, OtherStartsAreParticlesOfTheFirstSwarm) {
+  const OptimTestFunction f = testing::SphereFunction();
+  const BoxBounds bounds = f.Bounds(6);
+  const Eigen::VectorXd start = Eigen::VectorXd::Constant(6, 3.0);
+  Eigen::MatrixXd guesses(6, 2);
+  guesses.col(0) = Eigen::VectorXd::Zero(6);           // the optimum
+  guesses.col(1) = Eigen::VectorXd::Constant(6, 99.0);  // outside the bounds: projected
+  Eigen::MatrixXd first;
+  const BatchObjective recording = [&](const Eigen::MatrixXd& particles, Eigen::VectorXd& values) {
+    if (first.size() == 0) first = particles;
+    values.resize(particles.cols());
+    for (Eigen::Index i = 0; i < particles.cols(); ++i) values[i] = f.value(particles.col(i));
+  };
+  ParticleSwarmOptions options;
+  options.search_radius = Eigen::VectorXd::Constant(6, 0.5);
+  options.max_generations = 1;
+  const ParticleSwarmResult result = MinimizeParticleSwarm(recording, bounds, start, guesses, options);
+  EXPECT_EQ(first.col(0), start);
+  EXPECT_EQ(first.col(1), guesses.col(0));
+  EXPECT_EQ(first.col(2), bounds.upper);
+  EXPECT_EQ(result.best_values[0], 0.0);  // the guess at the optimum is the best of the first swarm
+  // Without the guesses, a swarm scattered 0.5 around (3, ..., 3) sees nothing below 6 x 2.5^2.
+  first.resize(0, 0);
+  EXPECT_GT(MinimizeParticleSwarm(recording, bounds, start, options).best_values[0], 37.0);
+  // As many guesses as particles leaves no room for the start.
+  EXPECT_THROW(MinimizeParticleSwarm(recording, bounds, start, Eigen::MatrixXd::Zero(6, 64), options), Error);
+  EXPECT_THROW(MinimizeParticleSwarm(recording, bounds, start, Eigen::MatrixXd::Zero(5, 1), options), Error);
+}
+
 TEST(ParticleSwarm, BadOptionsAndInputsAreErrors) {
   const OptimTestFunction f = testing::SphereFunction();
   const BatchObjective objective = SerialBatchObjective(f.value);

@@ -257,7 +257,10 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
       if (options.predict_motion && have_velocity) start += previous - before_previous;
       // ... and moved as the hand's observed points moved since then.
       if (f > sequence.first && center && have_previous_center) start.head<3>() += *center - previous_center;
-      FitFrameResult result = FitFrame(objective, start, frame_options);
+      std::vector<PoseCoefficients> guesses;
+      // (With predict_motion the start is that guess already.)
+      if (options.motion_guess && have_velocity && !options.predict_motion) guesses.push_back(start + (previous - before_previous));
+      FitFrameResult result = FitFrame(objective, start, frame_options, guesses);
       bool restarted = false;
       if (options.restart_ratio > 0 && f > sequence.first && result.terms.total > options.restart_ratio * previous_value) {
         FitFrameOptions wide = frame_options;
@@ -266,7 +269,7 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
         wide.angle_radius_fraction *= options.restart_widening;
         wide.swarm.max_generations = static_cast<int>(wide.swarm.max_generations * options.restart_widening);
         wide.swarm.seed ^= 0x5bd1e995ull;
-        const FitFrameResult retry = FitFrame(objective, start, wide);
+        const FitFrameResult retry = FitFrame(objective, start, wide, guesses);
         restarted = true;
         ++report.restarts;
         if (retry.terms.total < result.terms.total) result = retry;

@@ -163,9 +163,14 @@ BoxBounds FitSearchBounds(const PoseCoefficients& start, const FitFrameOptions& 
   return bounds;
 }
 
-FitFrameResult FitFrame(FitObjective& objective, const PoseCoefficients& start, const FitFrameOptions& options) {
+FitFrameResult FitFrame(FitObjective& objective, const PoseCoefficients& start, const FitFrameOptions& options,
+                        std::span<const PoseCoefficients> other_guesses) {
   options.Check();
   CheckPoseCoefficients(start, "fit: start pose");
+  CheckInput(other_guesses.size() <= 15, "fit", "at most 15 other guesses of the pose");
+  for (const PoseCoefficients& guess : other_guesses) CheckPoseCoefficients(guess, "fit: a guess of the pose");
+  const auto guesses = static_cast<Eigen::Index>(other_guesses.size());
+  constexpr int kGlobal = coeff::kWristPhi + 1;  // position, orientation, wrist
   const auto began = std::chrono::steady_clock::now();
   const std::int64_t evaluations_before = objective.evaluations();
   const BoxBounds bounds = FitSearchBounds(start, options);
@@ -182,13 +187,24 @@ FitFrameResult FitFrame(FitObjective& objective, const PoseCoefficients& start, 
     global.seed = options.swarm.seed ^ 0x9e3779b9ull;
     global.search_radius = Eigen::VectorXd::Zero(kPoseCoefficientCount);
     global.search_radius.head<coeff::kWristPhi + 1>() = options.global_radius_scale * radii.head<coeff::kWristPhi + 1>();
-    const ParticleSwarmResult global_result = MinimizeParticleSwarm(batch, bounds, start, global);
+    Eigen::MatrixXd global_guesses(kPoseCoefficientCount, guesses);
+    for (Eigen::Index g = 0; g < guesses; ++g) {
+      global_guesses.col(g) = start;
+      global_guesses.col(g).head<kGlobal>() = other_guesses[static_cast<std::size_t>(g)].head<kGlobal>();
+    }
+    const ParticleSwarmResult global_result = MinimizeParticleSwarm(batch, bounds, start, global_guesses, global);
     swarm_start = global_result.x;
     result.generations += global_result.generations;
   }
   ParticleSwarmOptions swarm = options.swarm;
   swarm.search_radius = radii;
-  const ParticleSwarmResult swarm_result = MinimizeParticleSwarm(batch, bounds, swarm_start, swarm);
+  Eigen::MatrixXd full_guesses(kPoseCoefficientCount, 2 * guesses);
+  for (Eigen::Index g = 0; g < guesses; ++g) {
+    full_guesses.col(2 * g) = other_guesses[static_cast<std::size_t>(g)];
+    full_guesses.col(2 * g + 1) = other_guesses[static_cast<std::size_t>(g)];
+    full_guesses.col(2 * g + 1).head<kGlobal>() = swarm_start.head<kGlobal>();
+  }
+  const ParticleSwarmResult swarm_result = MinimizeParticleSwarm(batch, bounds, swarm_start, full_guesses, swarm);
   result.generations += swarm_result.generations;
   result.swarm_value = swarm_result.value;
   Eigen::VectorXd best = swarm_result.x;

@@ -101,12 +101,21 @@ const char* ToString(ParticleSwarmStop stop) {
 
 ParticleSwarmResult MinimizeParticleSwarm(const BatchObjective& objective, const BoxBounds& bounds,
                                           const Eigen::VectorXd& start, const ParticleSwarmOptions& options) {
+  return MinimizeParticleSwarm(objective, bounds, start, Eigen::MatrixXd(start.size(), 0), options);
+}
+
+ParticleSwarmResult MinimizeParticleSwarm(const BatchObjective& objective, const BoxBounds& bounds,
+                                          const Eigen::VectorXd& start, const Eigen::MatrixXd& other_starts,
+                                          const ParticleSwarmOptions& options) {
   options.Check();
   bounds.Check();
   bounds.CheckPoint(start, kContext);
   CheckInput(static_cast<bool>(objective), kContext, "the objective is empty");
   const int n = bounds.Dimension();
   const int swarm = options.swarm_size;
+  CheckInput(other_starts.rows() == n && other_starts.cols() < swarm, kContext,
+             "other_starts must have one row a coordinate and fewer columns than the swarm has particles");
+  for (Eigen::Index j = 0; j < other_starts.cols(); ++j) bounds.CheckPoint(other_starts.col(j), kContext);
   const int generations = options.max_generations;
   const Eigen::VectorXd radius = SearchRadius(bounds, options);
   const double randomization = options.partial_randomization == ParticleSwarmOptions::kOneOverDimension
@@ -144,6 +153,10 @@ ParticleSwarmResult MinimizeParticleSwarm(const BatchObjective& objective, const
       if (i > 0) positions(d, i) = bounds.Project(d, positions(d, 0) + rng.Uniform(-scatter, scatter));
       velocities(d, i) = rng.Uniform(-scatter, scatter);
     }
+  }
+  for (Eigen::Index j = 0; j < other_starts.cols(); ++j) {
+    positions.col(j + 1) = other_starts.col(j);
+    bounds.Project(positions.col(j + 1));
   }
   Score(objective, positions, values);
   result.evaluations = swarm;

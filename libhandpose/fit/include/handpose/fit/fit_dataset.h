@@ -51,6 +51,10 @@ struct FitDatasetOptions {
   // from frame t-1's pose (the paper). Off by default: on a synthetic sequence it compounded errors
   // (15 frames: 157 mm mean keypoint error with it, 10.8 mm without; docs/results.md).
   bool predict_motion = false;
+  // Seed particles of every swarm with that constant-velocity guess (FitFrame's other_guesses) while
+  // the swarms stay centred on frame t-1's pose: a finger moving steadily is searched where it is
+  // going, and a wrong guess costs a few particles instead of compounding as predict_motion did.
+  bool motion_guess = false;
   // Move the start's position by the shift of the hand's observed points since the previous frame
   // (hand_points_center.h), so the swarm searches around where the hand is, not where it was. Off by
   // default: on two synthetic sequences it helped one and hurt the other with one camera (13.8 -> 10.8

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "handpose/fit/fit_objective.h"
@@ -79,7 +80,12 @@ std::vector<std::vector<int>> FingerCoefficientGroups(bool pairs = false);
 BoxBounds FitSearchBounds(const PoseCoefficients& start, const FitFrameOptions& options);
 Eigen::VectorXd FitSearchRadii(const FitFrameOptions& options);
 
-// objective must hold the frame (FitObjective::SetFrame).
-FitFrameResult FitFrame(FitObjective& objective, const PoseCoefficients& start, const FitFrameOptions& options);
+// objective must hold the frame (FitObjective::SetFrame). other_guesses (at most 15; in a sequence
+// the previous pose moved on at its last velocity) each seed particles: in the global swarm their
+// global pose with the start's fingers; in the full swarm the guess itself, and the global swarm's
+// result with the guess's fingers. The swarms stay centred on start, so a wrong guess costs a
+// particle or two and compounds nothing.
+FitFrameResult FitFrame(FitObjective& objective, const PoseCoefficients& start, const FitFrameOptions& options,
+                        std::span<const PoseCoefficients> other_guesses = {});
 
 }  // namespace handpose

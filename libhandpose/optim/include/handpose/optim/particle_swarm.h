@@ -124,6 +124,12 @@ struct ParticleSwarmResult {
 // Minimises objective over bounds from start (projected into the bounds first).
 ParticleSwarmResult MinimizeParticleSwarm(const BatchObjective& objective, const BoxBounds& bounds,
                                           const Eigen::VectorXd& start, const ParticleSwarmOptions& options = {});
+// The same with particles 1..k started at the k columns of other_starts, projected into the bounds
+// (other guesses, such as a motion prediction; k < swarm_size; their velocities are drawn as for
+// every particle), the others scattered around start as above.
+ParticleSwarmResult MinimizeParticleSwarm(const BatchObjective& objective, const BoxBounds& bounds,
+                                          const Eigen::VectorXd& start, const Eigen::MatrixXd& other_starts,
+                                          const ParticleSwarmOptions& options);
 
 const char* ToString(ParticleSwarmStop stop);
 

@@ -40,6 +40,25 @@ struct RenderedFitScene {
   FitObjective objective;
 };
 
+// pose with each of fingers bent far down at its root: beyond the full swarm's radii (a tenth of
+// the range), where only a restart or a guess brings it back.
+PoseCoefficients WithFingersBentDown(PoseCoefficients pose, std::initializer_list<int> fingers) {
+  for (int finger : fingers) {
+    pose[coeff::FingerRootTheta(finger)] += 0.9;
+    pose[coeff::FingerTheta(finger)] += 0.6;
+  }
+  return pose;
+}
+
+// A short fit (no global stage, no polish) that leaves a far finger where it is.
+FitFrameOptions ShortFingerFitOptions() {
+  FitFrameOptions options;
+  options.global_generations = 0;
+  options.swarm.max_generations = 8;
+  options.simplex.max_evaluations = 0;
+  return options;
+}
+
 TEST(FitFrame, RecoversARenderedPoseFromAPerturbedStart) {
   RenderedFitScene scene;
   const HandModel& model = scene.model;
@@ -77,14 +96,8 @@ TEST(FitFrame, FingerRestartsBringBackAFingerFarFromItsStart) {
   const HandModel& model = scene.model;
   const PoseCoefficients& truth = scene.truth;
   FitObjective& objective = scene.objective;
-  // The index finger bent far down at its root: beyond the full swarm's radii (a tenth of the range).
-  PoseCoefficients start = truth;
-  start[coeff::FingerRootTheta(3)] += 0.9;
-  start[coeff::FingerTheta(3)] += 0.6;
-  FitFrameOptions options;
-  options.global_generations = 0;
-  options.swarm.max_generations = 8;
-  options.simplex.max_evaluations = 0;
+  const PoseCoefficients start = WithFingersBentDown(truth, {3});  // the index finger
+  FitFrameOptions options = ShortFingerFitOptions();
   const FitFrameResult without = FitFrame(objective, start, options);
   options.finger_generations = 8;
   const FitFrameResult with = FitFrame(objective, start, options);
@@ -103,16 +116,8 @@ TEST(FitFrame, BestFirstFingerRestartsBringBackTwoLostFingersOneAfterTheOther) {
   const HandModel& model = scene.model;
   const PoseCoefficients& truth = scene.truth;
   FitObjective& objective = scene.objective;
-  // The index and the little finger both bent far down at their roots.
-  PoseCoefficients start = truth;
-  for (int finger : {0, 3}) {
-    start[coeff::FingerRootTheta(finger)] += 0.9;
-    start[coeff::FingerTheta(finger)] += 0.6;
-  }
-  FitFrameOptions options;
-  options.global_generations = 0;
-  options.swarm.max_generations = 8;
-  options.simplex.max_evaluations = 0;
+  const PoseCoefficients start = WithFingersBentDown(truth, {0, 3});  // the little and the index finger
+  FitFrameOptions options = ShortFingerFitOptions();
   const FitFrameResult without = FitFrame(objective, start, options);
   options.finger_generations = 8;
   options.finger_best_first = true;
@@ -134,19 +139,14 @@ TEST(FitFrame, AGoodGuessOfTheFingersIsTakenAndABadOneCostsNothing) {
   const PoseCoefficients& truth = scene.truth;
   FitObjective& objective = scene.objective;
   // The start lags behind the hand: the index finger far from its place, the hand shifted.
-  PoseCoefficients start = truth;
-  start[coeff::FingerRootTheta(3)] += 0.9;
-  start[coeff::FingerTheta(3)] += 0.6;
+  PoseCoefficients start = WithFingersBentDown(truth, {3});
   start[coeff::kPositionX] += 10;
   // The guess has the fingers right but the position as far off as the start's.
   PoseCoefficients guess = truth;
   guess[coeff::kPositionX] += 10;
-  PoseCoefficients bad_guess = start;
-  bad_guess[coeff::FingerRootTheta(2)] += 0.9;
-  FitFrameOptions options;
+  const PoseCoefficients bad_guess = WithFingersBentDown(start, {2});
+  FitFrameOptions options = ShortFingerFitOptions();
   options.global_generations = 8;
-  options.swarm.max_generations = 8;
-  options.simplex.max_evaluations = 0;
   const FitFrameResult without = FitFrame(objective, start, options);
   const FitFrameResult with = FitFrame(objective, start, options, std::vector<PoseCoefficients>{guess});
   const FitFrameResult with_bad = FitFrame(objective, start, options, std::vector<PoseCoefficients>{bad_guess});

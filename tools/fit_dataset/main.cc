@@ -62,8 +62,8 @@ int main(int argc, char** argv) {
                "Move each frame's start with the hand's observed points since the previous frame");
   app.add_flag("--predict-motion", options.predict_motion,
                "Start each frame from the previous pose moved on by its last step (default: the previous pose)");
-  app.add_flag("--motion-guess", options.motion_guess,
-               "Seed particles with the previous pose moved on by its last step, the swarms centred on the previous pose");
+  app.add_flag("!--no-motion-guess", options.motion_guess,
+               "Do not seed particles with the previous pose moved on by its last step (the swarms stay centred on the previous pose)");
   app.add_option("--seed", options.seed, "Seed")->capture_default_str();
   app.add_option("--report", report_path, "Write a JSON summary of this run");
   return handpose::RunTool(app, argc, argv, [&] {

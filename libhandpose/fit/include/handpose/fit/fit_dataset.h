@@ -53,8 +53,10 @@ struct FitDatasetOptions {
   bool predict_motion = false;
   // Seed particles of every swarm with that constant-velocity guess (FitFrame's other_guesses) while
   // the swarms stay centred on frame t-1's pose: a finger moving steadily is searched where it is
-  // going, and a wrong guess costs a few particles instead of compounding as predict_motion did.
-  bool motion_guess = false;
+  // going, and a wrong guess costs a few particles instead of compounding as predict_motion did. On
+  // by default: it lowered the error in all four paired runs on the tuning sequences (2 sequences x
+  // 2 seeds, 0.3-0.6 mm; docs/results.md).
+  bool motion_guess = true;
   // Move the start's position by the shift of the hand's observed points since the previous frame
   // (hand_points_center.h), so the swarm searches around where the hand is, not where it was. Off by
   // default: on two synthetic sequences it helped one and hurt the other with one camera (13.8 -> 10.8

@@ -55,7 +55,8 @@ struct FitDatasetOptions {
   // the swarms stay centred on frame t-1's pose: a finger moving steadily is searched where it is
   // going, and a wrong guess costs a few particles instead of compounding as predict_motion did. On
   // by default: it lowered the error in all four paired runs on the tuning sequences (2 sequences x
-  // 2 seeds, 0.3-0.6 mm; docs/results.md).
+  // 2 seeds, 0.3-0.6 mm) and the held-out mean (3.96 -> 3.66 mm), though not every held-out pair
+  // (docs/results.md).
   bool motion_guess = true;
   // Move the start's position by the shift of the hand's observed points since the previous frame
   // (hand_points_center.h), so the swarm searches around where the hand is, not where it was. Off by

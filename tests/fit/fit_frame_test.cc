@@ -153,7 +153,8 @@ TEST(FitFrame, AGoodGuessOfTheFingersIsTakenAndABadOneCostsNothing) {
   EXPECT_LT(MeanKeypointError(model, with.pose, truth), 0.5 * MeanKeypointError(model, without.pose, truth));
   EXPECT_LT(with.terms.total, without.terms.total);
   EXPECT_LT(std::abs(with_bad.terms.total - without.terms.total), 0.1 * without.terms.total);
-  EXPECT_THROW(FitFrame(objective, start, options, std::vector<PoseCoefficients>(16, truth)), Error);
+  EXPECT_NO_THROW(FitFrame(objective, start, options, std::vector<PoseCoefficients>(31, truth)));
+  EXPECT_THROW(FitFrame(objective, start, options, std::vector<PoseCoefficients>(32, truth)), Error);
 }
 
 TEST(FitFrame, FingerGroupsHoldEveryFingerCoefficientOnce) {

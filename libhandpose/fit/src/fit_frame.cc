@@ -167,7 +167,8 @@ FitFrameResult FitFrame(FitObjective& objective, const PoseCoefficients& start, 
                         std::span<const PoseCoefficients> other_guesses) {
   options.Check();
   CheckPoseCoefficients(start, "fit: start pose");
-  CheckInput(other_guesses.size() <= 15, "fit", "at most 15 other guesses of the pose");
+  CheckInput(2 * other_guesses.size() < static_cast<std::size_t>(options.swarm.swarm_size), "fit",
+             "each guess of the pose takes two particles: give fewer guesses than half the swarm");
   for (const PoseCoefficients& guess : other_guesses) CheckPoseCoefficients(guess, "fit: a guess of the pose");
   const auto guesses = static_cast<Eigen::Index>(other_guesses.size());
   constexpr int kGlobal = coeff::kWristPhi + 1;  // position, orientation, wrist

@@ -80,8 +80,8 @@ std::vector<std::vector<int>> FingerCoefficientGroups(bool pairs = false);
 BoxBounds FitSearchBounds(const PoseCoefficients& start, const FitFrameOptions& options);
 Eigen::VectorXd FitSearchRadii(const FitFrameOptions& options);
 
-// objective must hold the frame (FitObjective::SetFrame). other_guesses (at most 15; in a sequence
-// the previous pose moved on at its last velocity) each seed particles: in the global swarm their
+// objective must hold the frame (FitObjective::SetFrame). other_guesses (fewer than half the swarm;
+// in a sequence the previous pose moved on at its last velocity) each seed particles: in the global swarm their
 // global pose with the start's fingers; in the full swarm the guess itself, and the global swarm's
 // result with the guess's fingers. The swarms stay centred on start, so a wrong guess costs a
 // particle or two and compounds nothing.

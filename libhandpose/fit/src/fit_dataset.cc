@@ -210,6 +210,8 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
   double objective_sum = 0;
   int visited = 0;
   std::vector<cv::Mat> depth(cameras.size()), masks(cameras.size());
+  std::vector<PoseCoefficients> guesses;
+  guesses.reserve(1);
   for (std::size_t s = 0; s < sequences.size(); ++s) {
     if (static_cast<int>(s) % options.shards != options.shard - 1) continue;
     const Sequence& sequence = sequences[s];
@@ -257,9 +259,11 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
       if (options.predict_motion && have_velocity) start += previous - before_previous;
       // ... and moved as the hand's observed points moved since then.
       if (f > sequence.first && center && have_previous_center) start.head<3>() += *center - previous_center;
-      std::vector<PoseCoefficients> guesses;
-      // (With predict_motion the start is that guess already.)
-      if (options.motion_guess && have_velocity && !options.predict_motion) guesses.push_back(start + (previous - before_previous));
+      // The constant-velocity guess (with predict_motion the start is that guess already).
+      guesses.clear();
+      if (options.motion_guess && have_velocity && !options.predict_motion) {
+        guesses.push_back(start + (previous - before_previous));
+      }
       FitFrameResult result = FitFrame(objective, start, frame_options, guesses);
       bool restarted = false;
       if (options.restart_ratio > 0 && f > sequence.first && result.terms.total > options.restart_ratio * previous_value) {

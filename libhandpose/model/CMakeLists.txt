@@ -20,6 +20,7 @@ handpose_add_module(NAME model
     src/skeleton.cc
     src/skinned_mesh.cc
     src/surface_nets.cc
+    src/thicken_hand_mesh.cc
     src/write_ply.cc
   PUBLIC_DEPS handpose::core OpenMeshCore OpenMeshTools
   # opencv_core for LibHand pose files (cv::FileStorage)

@@ -66,6 +66,17 @@ TEST(TrainForest, ATinyForestLearnsASeparableToyScene) {
   EXPECT_EQ(strided.size(), cv::Size(80, 60));
 }
 
+TEST(TrainForest, MoreBackgroundPixelsPerHandPixelAlsoLearnTheToyScene) {
+  ForestTrainingOptions options = SmallOptions();
+  options.background_per_hand = 4;
+  const DecisionForest forest = TrainDecisionForest(ToyImages(60, 1), options);
+  EXPECT_LT(ErrorRatio(forest, ToyImages(10, 99)), 0.01) << "held-out toy images";
+  // The draw differs (more background pixels reach the nodes), and the setting is recorded.
+  const DecisionForest balanced = TrainDecisionForest(ToyImages(60, 1), SmallOptions());
+  EXPECT_NE(forest.trees()[0].nodes.size(), balanced.trees()[0].nodes.size());
+  EXPECT_EQ(options.ToJson().at("background_per_hand"), 4.0);
+}
+
 TEST(LearningCurve, EveryTreeCountAtEveryHeightAndDeeperIsBetterOnTheToyScene) {
   const DecisionForest forest = TrainDecisionForest(ToyImages(60, 1), SmallOptions());
   const std::vector<LearningCurvePoint> curve = MeasureLearningCurve(forest, ToyImages(10, 99), {1, 3, 100});
@@ -206,6 +217,9 @@ TEST(TrainForest, RejectsBadInput) {
   EXPECT_THROW(TrainDecisionTree(empty, SmallOptions(), 0), Error);
   ForestTrainingOptions options = SmallOptions();
   options.trees = 0;
+  EXPECT_THROW(options.Check(), Error);
+  options = SmallOptions();
+  options.background_per_hand = 0;
   EXPECT_THROW(options.Check(), Error);
 }
 

@@ -11,5 +11,6 @@ handpose_add_test(NAME model_tests
     pose_file_test.cc
     reduced_pose_test.cc
     skinned_mesh_test.cc
+    thicken_hand_mesh_test.cc
   DEPS handpose::model handpose::testing_model
   LABELS model)

@@ -14,6 +14,7 @@
 #include "handpose/core/nyu_mat_files.h"
 #include "handpose/core/png_io.h"
 #include "handpose/model/pose_file.h"
+#include "handpose/model/scale_finger_lengths.h"
 #include "testing/libhand_model.h"
 #include "testing/small_camera.h"
 #include "testing/temp_dir.h"
@@ -102,6 +103,51 @@ TEST(SynthesizeDataset, TheSameSeedGivesIdenticalFilesAndAResumeFillsTheGap) {
   other.seed = 12;
   SynthesizeDataset(testing::DefaultHandModel(), other);
   EXPECT_NE(ReadFileText(other.out / "coefficients.txt"), ReadFileText(a.out / "coefficients.txt"));
+}
+
+TEST(SynthesizeDataset, AResumeIntoAFolderOfOtherSettingsIsRefusedAndLeavesItsFrames) {
+  testing::TempDir dir;
+  SynthOptions options = TinyOptions(dir / "a");
+  options.frames = 2;
+  SynthesizeDataset(testing::DefaultHandModel(), options);
+  const std::filesystem::path frame = options.out / DatasetFrameFileName(FrameKind::kDepth, 1, 1);
+  const std::string original = ReadFileText(frame);
+
+  SynthOptions other_seed = options;
+  other_seed.seed = 12;
+  EXPECT_THROW(SynthesizeDataset(testing::DefaultHandModel(), other_seed), Error);
+  FingerLengths longer_fingers;
+  longer_fingers.factor.fill(1.1);
+  EXPECT_THROW(SynthesizeDataset(ScaleFingerLengths(testing::DefaultHandModel(), longer_fingers), options), Error);
+  SynthOptions without_background = options;
+  without_background.sensor.zero_background = true;
+  EXPECT_THROW(SynthesizeDataset(testing::DefaultHandModel(), without_background), Error);
+  EXPECT_EQ(ReadFileText(frame), original);
+  // The same settings resume.
+  EXPECT_EQ(SynthesizeDataset(testing::DefaultHandModel(), options).frames_written, 0);
+
+  // Frames of unknown settings (no recipe) are not resumed into either.
+  std::filesystem::remove(options.out / "synth_recipe.json");
+  EXPECT_THROW(SynthesizeDataset(testing::DefaultHandModel(), options), Error);
+  EXPECT_EQ(ReadFileText(frame), original);
+}
+
+TEST(SynthesizeDataset, ThickerUsersShowMoreHandPixelsInTheSamePoses) {
+  testing::TempDir dir;
+  SynthOptions slim = TinyOptions(dir / "slim");
+  slim.cameras = 1;
+  SynthOptions thick = slim;
+  thick.out = dir / "thick";
+  thick.user_shape.min_thickness_offset_mm = 4;
+  thick.user_shape.max_thickness_offset_mm = 6;
+  const SynthReport slim_report = SynthesizeDataset(testing::DefaultHandModel(), slim);
+  const SynthReport thick_report = SynthesizeDataset(testing::DefaultHandModel(), thick);
+  EXPECT_EQ(ReadFileText(slim.out / "coefficients.txt"), ReadFileText(thick.out / "coefficients.txt"));
+  EXPECT_EQ(slim_report.users[0].thickness_offset_mm, 0);
+  EXPECT_GE(thick_report.users[0].thickness_offset_mm, 4);
+  EXPECT_LE(thick_report.users[0].thickness_offset_mm, 6);
+  EXPECT_GT(thick_report.mean_hand_pixels, 1.1 * slim_report.mean_hand_pixels);
+  EXPECT_GT(thick_report.users[0].arm.wrist_radius_mm, slim_report.users[0].arm.wrist_radius_mm);
 }
 
 // How many frames' hand root (the position coefficients) falls outside the inner 70 % of some

@@ -34,6 +34,12 @@ int main(int argc, char** argv) {
   app.add_option("--named-poses", poses_dir, "Folder of LibHand pose files (*.yml) to pass through");
   app.add_option("--users", options.users, "Users (hand and arm shapes), each a contiguous block of frames")
       ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--min-thickness-mm", options.user_shape.min_thickness_offset_mm,
+                 "Users' hand thickness offset, least (mm along the surface normals; 0 = the model's own)")
+      ->capture_default_str();
+  app.add_option("--max-thickness-mm", options.user_shape.max_thickness_offset_mm,
+                 "Users' hand thickness offset, most (drawn uniformly per user between the two)")
+      ->capture_default_str();
   bool camera_1_view_only = false;
   app.add_flag("--hand-in-camera-1-view-only", camera_1_view_only,
                "With 2-3 cameras, place the hand in camera 1's view only (default: where every camera sees it)");

@@ -27,7 +27,10 @@ int main(int argc, char** argv) {
   app.add_option("--trees", options.trees, "Trees")->capture_default_str();
   app.add_option("--height", options.max_height, "Largest tree height")->capture_default_str();
   app.add_option("--candidates", options.candidates, "Random features scored at every node")->capture_default_str();
-  app.add_option("--pixels-per-image", pixels_per_image, "Training pixels drawn per image (half hand, half background)")
+  app.add_option("--pixels-per-image", pixels_per_image,
+                 "Training pixels drawn per image at --background-per-hand 1 (half hand, half background)")
+      ->capture_default_str();
+  app.add_option("--background-per-hand", options.background_per_hand, "Background pixels drawn per hand pixel")
       ->capture_default_str();
   app.add_option("--min-samples", options.min_samples, "A node with fewer training pixels becomes a leaf")
       ->capture_default_str();
@@ -37,7 +40,13 @@ int main(int argc, char** argv) {
   app.add_option("--two-offset-share", options.features.two_offset_share,
                  "Share of two-offset features (the rest: depth differences)")
       ->capture_default_str();
+  app.add_option("--min-offset", options.features.min_offset, "Smallest feature offset (pixel * mm)")
+      ->capture_default_str();
   app.add_option("--max-offset", options.features.max_offset, "Largest feature offset (pixel * mm)")
+      ->capture_default_str();
+  app.add_option("--min-threshold", options.features.min_threshold, "Smallest non-zero feature threshold (mm)")
+      ->capture_default_str();
+  app.add_option("--max-threshold", options.features.max_threshold, "Largest feature threshold (mm)")
       ->capture_default_str();
   app.add_option("--validation", validation, "Validation dataset folder (repeatable)")->check(CLI::ExistingDirectory);
   app.add_option("--seed", options.seed, "Seed")->capture_default_str();

@@ -66,7 +66,7 @@ HandExtent FindHand(const ForestTrainingImage& image, std::vector<std::uint16_t>
   return hand;
 }
 
-// Per image: pixels_per_class hand pixels and as many background pixels, a near_background_share of
+// Per image: pixels_per_class hand pixels and background_per_hand times as many background pixels, a near_background_share of
 // those from the background near the hand (the forearm, the body behind it: the hard cases) and the
 // rest from anywhere; each stratum weighted back to its real size.
 std::vector<Sample> DrawSamples(const std::vector<ForestTrainingImage>& images, const ForestTrainingOptions& options, int tree) {
@@ -75,7 +75,9 @@ std::vector<Sample> DrawSamples(const std::vector<ForestTrainingImage>& images, 
   enum Stratum { kBackground = 0, kHand = 1, kNearBackground = 2 };
   std::vector<std::pair<int, int>> pixels[3];
   std::vector<std::uint16_t> depths;
-  const auto near_count = static_cast<std::size_t>(std::lround(options.near_background_share * options.pixels_per_class));
+  const auto background_count =
+      static_cast<std::size_t>(std::lround(options.background_per_hand * options.pixels_per_class));
+  const auto near_count = static_cast<std::size_t>(std::lround(options.near_background_share * static_cast<double>(background_count)));
   for (std::size_t draw = 0; draw < images.size(); ++draw) {
     const auto index = static_cast<std::int32_t>(rng.UniformIndex(images.size()));
     const ForestTrainingImage& image = images[static_cast<std::size_t>(index)];
@@ -99,7 +101,7 @@ std::vector<Sample> DrawSamples(const std::vector<ForestTrainingImage>& images, 
       }
     }
     const std::size_t wanted[3] = {
-        static_cast<std::size_t>(options.pixels_per_class) - std::min(near_count, pixels[kNearBackground].size()),
+        background_count - std::min(near_count, pixels[kNearBackground].size()),
         static_cast<std::size_t>(options.pixels_per_class), near_count};
     for (int stratum = 0; stratum < 3; ++stratum) {
       auto& candidates = pixels[stratum];
@@ -199,6 +201,8 @@ void ForestTrainingOptions::Check() const {
   CheckInput(pixels_per_class >= 1, "ForestTrainingOptions", "pixels_per_class must be >= 1");
   CheckInput(min_samples >= 2, "ForestTrainingOptions", "min_samples must be >= 2");
   CheckInput(max_histogram_bytes > 0, "ForestTrainingOptions", "max_histogram_bytes must be positive");
+  CheckInput(background_per_hand > 0 && std::isfinite(background_per_hand), "ForestTrainingOptions",
+             "background_per_hand must be positive");
   CheckInput(near_background_share >= 0 && near_background_share <= 1, "ForestTrainingOptions",
              "near_background_share must lie in [0, 1]");
   CheckInput(near_background_radius_mm > 0, "ForestTrainingOptions", "near_background_radius_mm must be positive");
@@ -211,6 +215,7 @@ nlohmann::json ForestTrainingOptions::ToJson() const {
           {"max_height", max_height},
           {"candidates", candidates},
           {"pixels_per_class", pixels_per_class},
+          {"background_per_hand", background_per_hand},
           {"min_samples", min_samples},
           {"near_background_share", near_background_share},
           {"near_background_radius_mm", near_background_radius_mm},

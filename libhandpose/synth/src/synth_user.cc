@@ -11,6 +11,8 @@ void UserShapeOptions::Check() const {
   CheckInput(min_wrist_radius_mm > 0 && max_wrist_radius_mm >= min_wrist_radius_mm && min_forearm_radius_mm > 0 &&
                  max_forearm_radius_mm >= min_forearm_radius_mm,
              "synth", "arm radii must be positive and ordered");
+  CheckInput(min_thickness_offset_mm > -10 && max_thickness_offset_mm < 10 && max_thickness_offset_mm >= min_thickness_offset_mm,
+             "synth", "thickness offsets must be ordered and lie in (-10, 10) mm");
   CheckInput(sleeve_probability >= 0 && sleeve_probability <= 1, "synth", "sleeve_probability must lie in [0, 1]");
 }
 
@@ -33,6 +35,12 @@ SynthUser DrawSynthUser(const UserShapeOptions& options, Rng& rng) {
     user.arm.sleeve_start_mm = sleeve_start;
     user.arm.sleeve_radius_mm = user.arm.forearm_radius_mm + sleeve_extra;
   }
+  if (options.max_thickness_offset_mm > options.min_thickness_offset_mm) {
+    user.thickness_offset_mm = rng.Uniform(options.min_thickness_offset_mm, options.max_thickness_offset_mm);
+    user.arm.wrist_radius_mm += user.scale * user.thickness_offset_mm;
+    user.arm.forearm_radius_mm += user.scale * user.thickness_offset_mm;
+    user.arm.sleeve_radius_mm += user.scale * user.thickness_offset_mm;
+  }
   return user;
 }
 
@@ -41,6 +49,7 @@ nlohmann::json SynthUserToJson(const SynthUser& user) {
   for (double factor : user.finger_lengths.factor) lengths.push_back(factor);
   return {{"scale", user.scale},
           {"finger_lengths", lengths},
+          {"thickness_offset_mm", user.thickness_offset_mm},
           {"wrist_radius_mm", user.arm.wrist_radius_mm},
           {"forearm_radius_mm", user.arm.forearm_radius_mm},
           {"forearm_length_mm", user.arm.forearm_length_mm},

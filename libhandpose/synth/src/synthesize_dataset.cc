@@ -1,6 +1,7 @@
 #include "handpose/synth/synthesize_dataset.h"
 
 #include <cmath>
+#include <cstdio>
 #include <memory>
 
 #include <nlohmann/json.hpp>
@@ -17,6 +18,7 @@
 #include "handpose/core/png_io.h"
 #include "handpose/model/pose_file.h"
 #include "handpose/model/scale_finger_lengths.h"
+#include "handpose/model/thicken_hand_mesh.h"
 #include "handpose/render/depth_renderer.h"
 
 namespace handpose {
@@ -29,6 +31,94 @@ constexpr std::uint64_t kSceneStream = 1;
 constexpr std::uint64_t kUserStream = 2;
 constexpr std::uint64_t kFirstSensorStream = 1000;
 constexpr std::uint64_t kColorSubstream = 1;
+
+// FNV-1a over raw bytes: a fingerprint of what a dataset's frames are made from, not a security hash.
+class Fingerprint {
+ public:
+  void Add(const void* data, std::size_t bytes) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < bytes; ++i) hash_ = (hash_ ^ p[i]) * 1099511628211ull;
+  }
+  template <typename T>
+  void Add(const T& value) {
+    Add(&value, sizeof(T));
+  }
+  std::string Hex() const {
+    char text[17];
+    std::snprintf(text, sizeof(text), "%016llx", static_cast<unsigned long long>(hash_));
+    return text;
+  }
+
+ private:
+  std::uint64_t hash_ = 14695981039346656037ull;
+};
+
+// What a folder's frames are made from: the model's rest mesh and skin, every pose, the users, and
+// the switches of the command line. A resumed run must match it, or it would mix two datasets.
+nlohmann::json SynthRecipe(const HandModel& model, const SynthOptions& options, const std::vector<PoseCoefficients>& poses,
+                           const std::vector<SynthUser>& users) {
+  Fingerprint fingerprint;
+  const SkinnedMesh& mesh = model.mesh();
+  const Eigen::Matrix3Xf rest = RestPositions(mesh);
+  fingerprint.Add(rest.data(), sizeof(float) * static_cast<std::size_t>(rest.size()));
+  const Eigen::Matrix3Xi triangles = Triangles(mesh);
+  fingerprint.Add(triangles.data(), sizeof(int) * static_cast<std::size_t>(triangles.size()));
+  for (const auto& influences : mesh.influences) {
+    for (const BoneInfluence& influence : influences) {
+      fingerprint.Add(influence.joint);
+      fingerprint.Add(influence.weight);
+    }
+  }
+  for (const Joint& joint : mesh.skeleton.joints()) {
+    fingerprint.Add(joint.parent);
+    fingerprint.Add(joint.rest_local.matrix().data(), sizeof(double) * 16);
+    fingerprint.Add(joint.inverse_bind.matrix().data(), sizeof(double) * 16);
+  }
+  for (const PoseCoefficients& pose : poses) fingerprint.Add(pose.data(), sizeof(double) * pose.size());
+  nlohmann::json users_json = nlohmann::json::array();
+  for (const SynthUser& user : users) users_json.push_back(SynthUserToJson(user));
+  const std::string users_text = users_json.dump();
+  fingerprint.Add(users_text.data(), users_text.size());
+  const std::string switches = nlohmann::json{{"cameras", options.cameras},
+                                              {"hand_in_every_view", options.hand_in_every_view},
+                                              {"seed", options.seed},
+                                              {"zero_background", options.sensor.zero_background},
+                                              {"body", options.scene.body},
+                                              {"color", options.color}}
+                                   .dump();
+  fingerprint.Add(switches.data(), switches.size());
+  return {{"frames", options.frames}, {"cameras", options.cameras}, {"seed", options.seed},
+          {"users", options.users},   {"sequence", options.sequence}, {"model_vertices", mesh.vertex_count()},
+          {"fingerprint", fingerprint.Hex()}};
+}
+
+// Refuses to resume into a folder whose frames were made from another recipe, and records the recipe
+// of this run before its first frame.
+void ClaimOutputFolder(const std::filesystem::path& folder, const nlohmann::json& recipe) {
+  const std::filesystem::path recipe_path = folder / "synth_recipe.json";
+  std::error_code ec;
+  if (std::filesystem::exists(recipe_path, ec)) {
+    nlohmann::json existing;
+    try {
+      existing = nlohmann::json::parse(ReadFileText(recipe_path));
+    } catch (const nlohmann::json::exception& e) {
+      ThrowFileError(recipe_path, std::string("is not valid JSON: ") + e.what());
+    }
+    if (existing != recipe) {
+      ThrowFileError(recipe_path, "the folder holds frames of other settings (model, seed, frames, users or switches): "
+                                  "use another folder, or empty this one");
+    }
+    return;
+  }
+  for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("depth_", 0) == 0 || name.rfind("mask_", 0) == 0) {
+      ThrowFileError(folder, "holds frames without a synth_recipe.json (their settings are unknown): "
+                             "use another folder, or empty this one");
+    }
+  }
+  WriteFileAtomically(recipe_path, recipe.dump(2) + "\n");
+}
 
 cv::Mat RenderHand(DepthRenderer& renderer, const PoseCoefficients& pose, double scale, const Camera& camera,
                    const Eigen::Isometry3d& camera_from_world) {
@@ -153,6 +243,7 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
     }
   }
 
+  ClaimOutputFolder(options.out, SynthRecipe(base_model, options, poses, report.users));
   const int carpals = base_model.mesh().skeleton.Require("carpals", "synth");
 
   // The model and its renderer follow the user (frames of a user are contiguous).
@@ -178,6 +269,7 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
       current_user = user_index;
       renderer.reset();
       model = ScaleFingerLengths(base_model, user.finger_lengths);
+      if (user.thickness_offset_mm != 0) model = ThickenHandMesh(model, user.thickness_offset_mm);
       renderer = std::make_unique<DepthRenderer>(context, model, FullFrameRendererOptions());
     }
     const double scale = user.scale;

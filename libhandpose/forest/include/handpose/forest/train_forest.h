@@ -43,8 +43,12 @@ struct ForestTrainingOptions {
   int max_height = 25;
   // Random weak learners (offset pair x threshold) scored at every node (the paper: 10,000).
   int candidates = 10000;
-  // Pixels drawn per image and class (hand, background), fewer where an image has fewer.
+  // Hand pixels drawn per image, fewer where an image has fewer.
   int pixels_per_class = 500;
+  // Background pixels drawn per image, as a multiple of pixels_per_class. A background sample stands
+  // for far more pixels than a hand sample (an image has ~50x more background), so one stray sample
+  // can outweigh a leaf's hand pixels; drawing more of them makes each weigh less.
+  double background_per_hand = 1;
   // Share of the background pixels drawn near the hand (within near_background_radius_mm of the
   // hand's centre, in the image and in depth): the forearm and what lies just behind the hand are
   // what the forest must learn to reject, and uniform sampling rarely picks them.

@@ -23,6 +23,8 @@ struct ArmShape {
 struct SynthUser {
   double scale = 1;
   FingerLengths finger_lengths;
+  // The hand's surface moved along its normals by this much (mm at scale 1; thicken_hand_mesh.h).
+  double thickness_offset_mm = 0;
   ArmShape arm;
 };
 
@@ -32,6 +34,10 @@ struct UserShapeOptions {
   double max_scale = 1.15;
   // Each finger's length factor, uniform in 1 +- finger_length_variation.
   double finger_length_variation = 0.08;
+  // The hand's thickness offset (mm at scale 1), uniform in the range; the wrist and the forearm
+  // thicken with it. Drawn only when the range is not empty, so datasets without it stay the same.
+  double min_thickness_offset_mm = 0;
+  double max_thickness_offset_mm = 0;
   // Forearm radii (mm at scale 1, scaled with the hand), uniform in their ranges.
   double min_wrist_radius_mm = 23;
   double max_wrist_radius_mm = 30;

@@ -150,6 +150,31 @@ TEST(SynthesizeDataset, ThickerUsersShowMoreHandPixelsInTheSamePoses) {
   EXPECT_GT(thick_report.users[0].arm.wrist_radius_mm, slim_report.users[0].arm.wrist_radius_mm);
 }
 
+TEST(SynthesizeDataset, AWristMarginExtendsTheMasksPastTheCreaseOnly) {
+  testing::TempDir dir;
+  SynthOptions cut = TinyOptions(dir / "cut");
+  cut.cameras = 1;
+  SynthOptions margin = cut;
+  margin.out = dir / "margin";
+  margin.wrist_margin_mm = 15;
+  SynthesizeDataset(testing::DefaultHandModel(), cut);
+  SynthesizeDataset(testing::DefaultHandModel(), margin);
+  long cut_pixels = 0, margin_pixels = 0;
+  for (int f = 1; f <= cut.frames; ++f) {
+    const cv::Mat a = ReadPng(cut.out / DatasetFrameFileName(FrameKind::kMask, 1, f));
+    const cv::Mat b = ReadPng(margin.out / DatasetFrameFileName(FrameKind::kMask, 1, f));
+    EXPECT_EQ(cv::countNonZero(a & ~b), 0) << "frame " << f << ": the margin only adds";
+    EXPECT_EQ(ReadFileText(cut.out / DatasetFrameFileName(FrameKind::kDepth, 1, f)),
+              ReadFileText(margin.out / DatasetFrameFileName(FrameKind::kDepth, 1, f)))
+        << "frame " << f << ": the depth is the same";
+    cut_pixels += cv::countNonZero(a);
+    margin_pixels += cv::countNonZero(b);
+  }
+  EXPECT_GT(margin_pixels, cut_pixels);
+  margin.wrist_margin_mm = -1;
+  EXPECT_THROW(margin.Check(), Error);
+}
+
 // How many frames' hand root (the position coefficients) falls outside the inner 70 % of some
 // camera's image.
 int FramesWithTheHandOutOfSomeView(const SynthOptions& options) {

@@ -34,6 +34,9 @@ int main(int argc, char** argv) {
   app.add_option("--named-poses", poses_dir, "Folder of LibHand pose files (*.yml) to pass through");
   app.add_option("--users", options.users, "Users (hand and arm shapes), each a contiguous block of frames")
       ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--wrist-margin-mm", options.wrist_margin_mm,
+                 "Hand masks end this far past the wrist crease, towards the elbow (mm)")
+      ->capture_default_str();
   app.add_option("--min-thickness-mm", options.user_shape.min_thickness_offset_mm,
                  "Users' hand thickness offset, least (mm along the surface normals; 0 = the model's own)")
       ->capture_default_str();

@@ -84,7 +84,8 @@ nlohmann::json SynthRecipe(const HandModel& model, const SynthOptions& options, 
                                               {"seed", options.seed},
                                               {"zero_background", options.sensor.zero_background},
                                               {"body", options.scene.body},
-                                              {"color", options.color}}
+                                              {"color", options.color},
+                                              {"wrist_margin_mm", options.wrist_margin_mm}}
                                    .dump();
   fingerprint.Add(switches.data(), switches.size());
   return {{"frames", options.frames}, {"cameras", options.cameras}, {"seed", options.seed},
@@ -130,16 +131,16 @@ cv::Mat RenderHand(DepthRenderer& renderer, const PoseCoefficients& pose, double
   return renderer.ReadTiles();
 }
 
-// Removes from the hand mask the pixels past the wrist: the model's forearm stub is the arm's, not
-// the hand's (the NYU labels and the paper's masks end at the wrist). wrist and forearm (the normal of
-// the wrist crease, pointing away from the hand) are in this camera's frame.
+// Removes from the hand mask the pixels more than margin_mm past the wrist crease: the model's forearm
+// stub is the arm's, not the hand's (the NYU labels and the paper's masks end at the wrist). wrist and
+// forearm (the normal of the wrist crease, pointing away from the hand) are in this camera's frame.
 void CutMaskAtWrist(cv::Mat& hand_mask, const cv::Mat& depth, const CameraIntrinsics& camera, const Eigen::Vector3d& wrist,
-                    const Eigen::Vector3d& forearm) {
+                    const Eigen::Vector3d& forearm, double margin_mm) {
   for (int v = 0; v < depth.rows; ++v) {
     for (int u = 0; u < depth.cols; ++u) {
       if (!hand_mask.at<std::uint8_t>(v, u)) continue;
       const Eigen::Vector3d p = UvdToXyz(camera, Eigen::Vector3d(u, v, depth.at<float>(v, u)));
-      if ((p - wrist).dot(forearm) > 0) hand_mask.at<std::uint8_t>(v, u) = 0;
+      if ((p - wrist).dot(forearm) > margin_mm) hand_mask.at<std::uint8_t>(v, u) = 0;
     }
   }
 }
@@ -168,6 +169,7 @@ void SynthOptions::Check() const {
   CheckInput(!out.empty(), "synth", "an output folder is needed");
   CheckInput(frames >= 1, "synth", "frames must be >= 1");
   CheckInput(cameras >= 1 && cameras <= 3, "synth", "cameras must be 1, 2 or 3");
+  CheckInput(wrist_margin_mm >= 0 && wrist_margin_mm <= 100, "synth", "wrist_margin_mm must lie in [0, 100]");
   CheckInput(users >= 1 && users <= frames, "synth", "users must lie in [1, frames]");
   user_shape.Check();
   camera.Check();
@@ -314,7 +316,8 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
       cv::Mat hand_mask;
       const cv::Mat truth = Composite(RenderHand(*renderer, pose, scale, camera, camera_from_world),
                                       RaycastScene(scene, camera.intrinsics, camera_from_world), hand_mask);
-      CutMaskAtWrist(hand_mask, truth, camera.intrinsics, camera_from_world * wrist, camera_from_world.linear() * wrist_crease);
+      CutMaskAtWrist(hand_mask, truth, camera.intrinsics, camera_from_world * wrist, camera_from_world.linear() * wrist_crease,
+                     options.wrist_margin_mm);
       const Eigen::Isometry3d projector_from_world = projector_offset * camera_from_world;
       cv::Mat unused_mask;
       const cv::Mat projector = Composite(RenderHand(*renderer, pose, scale, camera, projector_from_world),

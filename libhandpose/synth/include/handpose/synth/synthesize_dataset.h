@@ -38,6 +38,10 @@ struct SynthOptions {
   std::uint64_t seed = 1;
   // Smooth motion (for fitting) instead of independent poses (for training).
   bool sequence = false;
+  // The hand mask ends this far (mm) past the wrist crease, towards the elbow. NYU's wrist keypoints
+  // (PALM_1, PALM_2) lie only 1-10 mm on the hand's side of the crease, so a forest trained on masks
+  // that end exactly there is unsure at them; the paper's painted masks include part of the wrist.
+  double wrist_margin_mm = 0;
   // Intrinsics of every camera (NYU/PrimeSense by default).
   CameraIntrinsics camera;
   // Users shown: frame f (0-based) belongs to user f * users / frames. Training sets want many (the

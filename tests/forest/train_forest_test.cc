@@ -209,6 +209,20 @@ TEST(TrainForest, AResumedTrainingGivesTheSameForest) {
   EXPECT_THROW(TrainDecisionForest(images, other, dir / "checkpoint.bin"), Error);
 }
 
+TEST(TrainForest, AFinishedForestGrowsByMoreTreesAsIfTrainedWithThemAtOnce) {
+  testing::TempDir dir;
+  const auto images = ToyImages(8, 4);
+  ForestTrainingOptions options = SmallOptions();
+  options.trees = 1;
+  TrainDecisionForest(images, options, dir / "forest.bin");
+  options.trees = 3;
+  const DecisionForest grown = TrainDecisionForest(images, options, dir / "forest.bin");
+  const DecisionForest at_once = TrainDecisionForest(images, options);
+  ASSERT_EQ(grown.trees().size(), 3u);
+  const cv::Mat depth = ToyImages(1, 6)[0].depth;
+  EXPECT_EQ(cv::norm(grown.HandProbability(depth), at_once.HandProbability(depth), cv::NORM_INF), 0.0);
+}
+
 TEST(TrainForest, RejectsBadInput) {
   EXPECT_THROW(TrainDecisionTree({}, SmallOptions(), 0), Error);
   std::vector<ForestTrainingImage> wrong = {{cv::Mat(4, 4, CV_32FC1), cv::Mat(4, 4, CV_8UC1)}};

@@ -17,7 +17,7 @@
 #include "handpose/forest/learning_curve.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"Trains the hand/background decision forest (checkpoints after every tree; rerun to resume).", "train-forest"};
+  CLI::App app{"Trains the hand/background decision forest (checkpoints after every tree; rerun to resume, or with more --trees to add trees).", "train-forest"};
   std::vector<std::string> data, validation;
   std::string out, report_path;
   handpose::ForestTrainingOptions options;

@@ -66,9 +66,9 @@ HandExtent FindHand(const ForestTrainingImage& image, std::vector<std::uint16_t>
   return hand;
 }
 
-// Per image: pixels_per_class hand pixels and background_per_hand times as many background pixels, a near_background_share of
-// those from the background near the hand (the forearm, the body behind it: the hard cases) and the
-// rest from anywhere; each stratum weighted back to its real size.
+// Per image: pixels_per_class hand pixels and background_per_hand times as many background pixels,
+// a near_background_share of those from the background near the hand (the forearm, the body behind
+// it: the hard cases) and the rest from anywhere; each stratum weighted back to its real size.
 std::vector<Sample> DrawSamples(const std::vector<ForestTrainingImage>& images, const ForestTrainingOptions& options, int tree) {
   Rng rng(options.seed, BootstrapStream(tree));
   std::vector<Sample> samples;

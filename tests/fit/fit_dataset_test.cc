@@ -4,7 +4,12 @@
 
 #include <fstream>
 
+#include <opencv2/core.hpp>
+
+#include "handpose/core/dataset_layout.h"
+#include "handpose/core/depth_png.h"
 #include "handpose/core/error.h"
+#include "handpose/core/png_io.h"
 #include "handpose/core/nyu_joints.h"
 #include "handpose/core/nyu_mat_files.h"
 #include "handpose/fit/evaluate_fit.h"
@@ -133,6 +138,38 @@ TEST_F(FitDatasetTest, ShardsTogetherGiveWhatOneRunGives) {
   shard.shard = 1;
   EXPECT_TRUE(FitDataset(testing::DefaultHandModel(), shard).complete);
   EXPECT_EQ(ReadPoseFile(shard.out / "coefficients.txt"), ReadPoseFile(whole.out / "coefficients.txt"));
+}
+
+// Rendered pixels of the fitted model over the data's hand pixels, frame 1 of camera 1, for a user
+// of this thickness fitted from the truth.
+double FittedOverDataHandPixels(const std::filesystem::path& dir, double thickness_mm) {
+  SynthOptions synth;
+  synth.out = dir / "data";
+  synth.frames = 1;
+  synth.seed = 9;
+  synth.camera = testing::SmallNyuCamera(4);
+  synth.sensor.thin_width_px /= 4;
+  synth.poses.min_depth_mm = 350;
+  synth.poses.max_depth_mm = 450;
+  synth.user_shape.min_thickness_offset_mm = thickness_mm;
+  synth.user_shape.max_thickness_offset_mm = thickness_mm + 1e-6;
+  SynthesizeDataset(testing::DefaultHandModel(), synth);
+  FitDatasetOptions options = QuickOptions(synth.out, dir / "fit");
+  options.cameras = {1};
+  options.frame.swarm.max_generations = 1;
+  options.frame.simplex.max_evaluations = 60;
+  FitDataset(testing::DefaultHandModel(), options);
+  const cv::Mat fitted = ReadDepthPng(options.out / DatasetFrameFileName(FrameKind::kSynthDepth, 1, 1));
+  const cv::Mat mask = ReadPng(synth.out / DatasetFrameFileName(FrameKind::kMask, 1, 1));
+  return static_cast<double>(cv::countNonZero(fitted)) / cv::countNonZero(mask);
+}
+
+TEST(FitDataset, FitsEachUserWithTheThicknessOfTheManifest) {
+  testing::TempDir dir;
+  const double slim = FittedOverDataHandPixels(dir / "slim", 0);
+  const double thick = FittedOverDataHandPixels(dir / "thick", 6);
+  // A model of the default thickness would cover ~25 % fewer of the thick hand's pixels.
+  EXPECT_NEAR(thick / slim, 1.0, 0.08) << "slim " << slim << ", thick " << thick;
 }
 
 TEST_F(FitDatasetTest, BadInputsAreClearErrors) {

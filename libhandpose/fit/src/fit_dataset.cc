@@ -22,6 +22,7 @@
 #include "handpose/fit/hand_points_center.h"
 #include "handpose/model/pose_file.h"
 #include "handpose/model/scale_finger_lengths.h"
+#include "handpose/model/thicken_hand_mesh.h"
 
 namespace handpose {
 namespace {
@@ -31,7 +32,15 @@ struct Sequence {
   int first = 1, last = 1;  // 1-based, inclusive
   double scale = 1;
   FingerLengths finger_lengths;
+  double thickness_offset_mm = 0;  // thicken_hand_mesh.h
 };
+
+// The model of a sequence's user: the base model with the user's finger lengths and thickness.
+HandModel UserModel(const HandModel& base_model, const Sequence& sequence) {
+  HandModel model = ScaleFingerLengths(base_model, sequence.finger_lengths);
+  if (sequence.thickness_offset_mm != 0) model = ThickenHandMesh(model, sequence.thickness_offset_mm);
+  return model;
+}
 
 std::filesystem::path FrameResultPath(const std::filesystem::path& out, int frame) {
   char name[32];
@@ -107,6 +116,7 @@ std::vector<Sequence> LoadSequences(const FitDatasetOptions& options, int frames
         if (options.scale <= 0) {
           const auto& lengths = user.at("finger_lengths");
           for (std::size_t i = 0; i < sequence.finger_lengths.factor.size(); ++i) sequence.finger_lengths.factor[i] = lengths.at(i).get<double>();
+          sequence.thickness_offset_mm = user.value("thickness_offset_mm", 0.0);
         }
         if (sequence.first <= sequence.last) sequences.push_back(sequence);
       }
@@ -215,7 +225,7 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
   for (std::size_t s = 0; s < sequences.size(); ++s) {
     if (static_cast<int>(s) % options.shards != options.shard - 1) continue;
     const Sequence& sequence = sequences[s];
-    const HandModel model = ScaleFingerLengths(base_model, sequence.finger_lengths);
+    const HandModel model = UserModel(base_model, sequence);
     FitObjective objective(context, model, cameras, options.objective);
     DepthRenderer full_renderer(context, model, FullFrameRendererOptions());
     PoseCoefficients previous = init[init.size() == 1 ? 0 : static_cast<std::size_t>(sequence.first - 1)];
@@ -337,7 +347,7 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
   joints.joint_xyz.assign(cameras.size(), JointFrames());
   std::size_t index = 0;
   for (const Sequence& sequence : sequences) {
-    const HandModel model = ScaleFingerLengths(base_model, sequence.finger_lengths);
+    const HandModel model = UserModel(base_model, sequence);
     for (int f = sequence.first; f <= sequence.last; ++f, ++index) {
       const std::vector<Eigen::Vector3d> keypoints = model.KeypointPositions(poses[index], scales[index]);
       for (std::size_t k = 0; k < cameras.size(); ++k) {

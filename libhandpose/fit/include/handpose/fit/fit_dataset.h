@@ -39,7 +39,7 @@ struct FitDatasetOptions {
   // The camera (intrinsics) when the dataset has no cameras.json: a preset name or a camera file.
   std::string camera = "nyu";
   // Hand scale of the user; 0: the users of the dataset's manifest.json (synth's; their finger
-  // lengths too: the per-user model the paper calibrated by hand), else 1.
+  // lengths and hand thickness too: the per-user model the paper calibrated by hand), else 1.
   double scale = 0;
   // Shard k of n (1-based): sequences k, k + n, ...
   int shard = 1;

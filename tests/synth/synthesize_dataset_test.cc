@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -171,6 +172,7 @@ TEST(SynthesizeDataset, AWristMarginExtendsTheMasksPastTheCreaseOnly) {
     margin_pixels += cv::countNonZero(b);
   }
   EXPECT_GT(margin_pixels, cut_pixels);
+  EXPECT_EQ(nlohmann::json::parse(ReadFileText(margin.out / "manifest.json")).at("wrist_margin_mm"), 15.0);
   margin.wrist_margin_mm = -1;
   EXPECT_THROW(margin.Check(), Error);
 }

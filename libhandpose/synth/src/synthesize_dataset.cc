@@ -358,6 +358,7 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
   nlohmann::json manifest = {
       {"format", "handpose-synth"}, {"version", 2},          {"frames", options.frames},
       {"cameras", options.cameras}, {"seed", options.seed},  {"sequence", options.sequence},
+      {"wrist_margin_mm", options.wrist_margin_mm},
       {"users", users_json},        {"camera_file", "cameras.json"},
       {"depth", "depth_<camera>_<frame:07d>.png (NYU packed RGB, mm)"},
       {"mask", "mask_<camera>_<frame:07d>.png (8-bit, 255 = hand)"},

@@ -119,6 +119,61 @@ TEST_F(FitObjectiveTest, TheTemporalTermCountsAngleStepsInTenthsOfTheirRange) {
   EXPECT_THROW(objective.SetTemporalAnchor(broken), Error);
 }
 
+// A swarm's batch is drawn by 1-3 threads (the caller's and render threads, each its share of the
+// poses): F is the same to the bit whatever the number, for two cameras and batches of 64 and fewer.
+TEST_F(FitObjectiveTest, TheValuesDoNotDependOnTheNumberOfRenderThreads) {
+  const PoseCoefficients truth = testing::TestHandPose();
+  Camera front;
+  front.intrinsics = camera_;
+  Camera side = front;
+  side.camera_to_reference = Eigen::Translation3d(-180, 0, 80) * Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitY());
+  const testing::RenderedFrame front_frame = testing::RenderFrame(renderer_, truth, camera_);
+  {
+    // The side camera's view of the same pose.
+    DepthRenderer side_renderer(context_, testing::DefaultHandModel(), testing::HandOnlyRendererOptions());
+    TileLayout layout;
+    layout.camera = camera_;
+    layout.camera_from_model = side.camera_to_reference.inverse();
+    layout.tiles_per_row = 1;
+    side_renderer.RenderTiles(std::span<const PoseCoefficients>(&truth, 1), 1.0, layout);
+    const cv::Mat side_depth = side_renderer.ReadTiles();
+    testing::RenderedFrame side_frame;
+    side_depth.convertTo(side_frame.depth, CV_16UC1);
+    side_frame.mask = side_depth > 0;
+    ASSERT_GT(cv::countNonZero(side_frame.mask), 200) << "the side camera sees the hand";
+    Eigen::MatrixXd particles(kPoseCoefficientCount, 70);
+    for (int i = 0; i < 70; ++i) {
+      PoseCoefficients pose = truth;
+      pose[coeff::kPositionX] += 0.4 * (i % 9) - 1.6;
+      pose[coeff::FingerPhi(i % 4)] += 0.02 * i;
+      particles.col(i) = pose;
+    }
+    std::vector<Eigen::VectorXd> values;
+    for (int threads = 1; threads <= 3; ++threads) {
+      FitObjectiveOptions options;
+      options.render_threads = threads;
+      FitObjective objective(context_, testing::DefaultHandModel(), {front, side}, options);
+      EXPECT_EQ(objective.render_threads(), threads);
+      objective.SetFrame({front_frame.depth, side_frame.depth}, {front_frame.mask, side_frame.mask}, 1.0);
+      ASSERT_EQ(objective.active_cameras(), 2);
+      values.emplace_back();
+      objective.Evaluate(particles, values.back());
+      values.emplace_back();
+      objective.Evaluate(particles.leftCols(12), values.back());  // 12 poses: two shares of 6 or one
+    }
+    for (int threads = 2; threads <= 3; ++threads) {
+      EXPECT_EQ(values[0], values[static_cast<std::size_t>(2 * threads - 2)]) << threads << " threads, 70 poses";
+      EXPECT_EQ(values[1], values[static_cast<std::size_t>(2 * threads - 1)]) << threads << " threads, 12 poses";
+    }
+    EXPECT_GT(values[0].maxCoeff(), values[0][40] + 0.5) << "the poses differ in F";
+  }
+  FitObjectiveOptions bad;
+  bad.render_threads = -1;
+  EXPECT_THROW(bad.Check(), Error);
+  bad.render_threads = 9;
+  EXPECT_THROW(bad.Check(), Error);
+}
+
 TEST_F(FitObjectiveTest, BadFramesAreErrors) {
   Camera camera;
   camera.intrinsics = camera_;

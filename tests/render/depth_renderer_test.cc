@@ -124,9 +124,14 @@ double CpuTileScore(const cv::Mat& tile, const cv::Mat& observed, const cv::Rect
   return sum;
 }
 
-TEST(DepthRenderer, GpuScoresEqualTheCpuDataTermAndPeakAtTheTruePose) {
+class DepthRendererScoring : public ::testing::TestWithParam<ScoringPath> {};
+
+TEST_P(DepthRendererScoring, ScoresEqualTheReferenceDataTermAndPeakAtTheTruePose) {
   const EglContext context;
-  DepthRenderer renderer(context, testing::DefaultHandModel());
+  DepthRendererOptions options;
+  options.scoring = GetParam();
+  DepthRenderer renderer(context, testing::DefaultHandModel(), options);
+  ASSERT_EQ(renderer.scoring(), GetParam());
   const CameraIntrinsics camera = NyuCameraIntrinsics();
   const PoseCoefficients truth = SomePose(550, 1);
   cv::Mat observed = renderer.Render(truth, 1.0, camera);
@@ -162,6 +167,62 @@ TEST(DepthRenderer, GpuScoresEqualTheCpuDataTermAndPeakAtTheTruePose) {
   }
   // The truth still pays for the hand pixels under the far occluder, a constant.
   EXPECT_LT(gpu[0], 0.6 * gpu[15]) << "the true pose scores best";
+}
+
+INSTANTIATE_TEST_SUITE_P(BothPaths, DepthRendererScoring, ::testing::Values(ScoringPath::kGpu, ScoringPath::kCpu),
+                         [](const ::testing::TestParamInfo<ScoringPath>& info) {
+                           return info.param == ScoringPath::kGpu ? std::string("Gpu") : std::string("Cpu");
+                         });
+
+// A batch split between render threads: each share drawn into its own tiles of the whole batch's
+// grid gives the same depth and scores, to the bit, as the batch drawn in one call.
+TEST(DepthRenderer, SharesOfABatchDrawnIntoTheirOwnTilesMatchTheWholeBatch) {
+  const EglContext context;
+  for (const ScoringPath path : {ScoringPath::kGpu, ScoringPath::kCpu}) {
+    DepthRendererOptions options;
+    options.scoring = path;
+    options.triangles = 1000;
+    DepthRenderer renderer(context, testing::DefaultHandModel(), options);
+    const CameraIntrinsics camera = NyuCameraIntrinsics();
+    renderer.SetObservedDepth(renderer.Render(SomePose(560, 2), 1.0, camera));
+    std::vector<PoseCoefficients> poses;
+    for (int k = 0; k < 21; ++k) poses.push_back(SomePose(520 + 5 * k, k % 3));
+    TileLayout layout;
+    layout.camera = camera;
+    layout.region = cv::Rect(150, 70, 340, 340);
+    layout.tile_width = layout.tile_height = 48;
+    layout.tiles_per_row = 8;
+    renderer.RenderTiles(poses, 1.0, layout);
+    const std::vector<float> whole_scores = renderer.ScoreTiles(40);
+    const cv::Mat whole = renderer.ReadTiles();
+    std::vector<cv::Mat> whole_tiles;
+    for (int k = 0; k < 21; ++k) whole_tiles.push_back(renderer.Tile(whole, k).clone());
+    const int shares[][2] = {{0, 11}, {11, 10}, {5, 3}};
+    for (const auto& share : shares) {
+      TileLayout part = layout;
+      part.first_tile = share[0];
+      part.tile_count = 21;
+      renderer.RenderTiles(std::span<const PoseCoefficients>(poses.data() + share[0], static_cast<std::size_t>(share[1])), 1.0, part);
+      const std::vector<float> scores = renderer.ScoreTiles(40);
+      const cv::Mat tiles = renderer.ReadTiles();
+      ASSERT_EQ(tiles.size(), whole.size());
+      ASSERT_EQ(scores.size(), static_cast<std::size_t>(share[1]));
+      for (int i = 0; i < share[1]; ++i) {
+        const int k = share[0] + i;
+        EXPECT_EQ(scores[static_cast<std::size_t>(i)], whole_scores[static_cast<std::size_t>(k)]) << "pose " << k;
+        EXPECT_EQ(cv::norm(renderer.Tile(tiles, i), whole_tiles[static_cast<std::size_t>(k)], cv::NORM_INF), 0.0) << "pose " << k;
+      }
+    }
+    TileLayout overflowing = layout;
+    overflowing.first_tile = 15;
+    overflowing.tile_count = 21;
+    EXPECT_THROW(renderer.RenderTiles(std::span<const PoseCoefficients>(poses.data(), 7), 1.0, overflowing), Error)
+        << "tiles 15-21 do not fit a grid of 21";
+    overflowing.tile_count = 65;
+    overflowing.first_tile = 0;
+    EXPECT_THROW(renderer.RenderTiles(std::span<const PoseCoefficients>(poses.data(), 7), 1.0, overflowing), Error)
+        << "a grid larger than max_poses";
+  }
 }
 
 TEST(DepthRenderer, ACoarserMeshForTilesRendersNearlyTheSameDepth) {

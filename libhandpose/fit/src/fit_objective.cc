@@ -5,8 +5,10 @@
 #include <span>
 
 #include "handpose/core/error.h"
+#include "handpose/core/parallel_for.h"
 #include "handpose/fit/mask_observed_depth.h"
 #include "handpose/model/pose_coefficients.h"
+#include "handpose/render/render_thread.h"
 
 namespace handpose {
 
@@ -14,14 +16,25 @@ namespace handpose {
 constexpr int kPosesPerPass = 64;
 // The rig's joint of the forearm stub (LibHand's name, kept by the default hand).
 constexpr const char* kForearmJoint = "carpals";
+// Fewest poses a render thread is given: a share's fixed cost (a pass, a read-back, a wake-up)
+// outweighs a second core below this. Nelder-Mead's few poses a step stay on the caller's thread.
+constexpr int kMinPosesPerThread = 8;
 
 struct FitObjective::CameraState {
-  std::unique_ptr<DepthRenderer> renderer;
   TileLayout layout;
   bool active = false;
   // Image pixels a tile pixel stands for, divided by the hand pixels: turns a tile's sum into a
   // mean error per hand pixel.
   double normaliser = 0;
+};
+
+struct FitObjective::RenderWorker {
+  std::unique_ptr<RenderThread> thread;                   // null: the caller's thread
+  std::vector<std::unique_ptr<DepthRenderer>> renderers;  // one a camera, in this thread's context
+  std::vector<std::vector<float>> sums;                   // per camera, per pose of the share
+  int first = 0;                                          // the share: batch_[first, first + count)
+  int count = 0;
+  std::function<void(const EglContext&)> job;             // RenderShare(*this), posted once a pass
 };
 
 void FitObjectiveOptions::Check() const {
@@ -31,6 +44,8 @@ void FitObjectiveOptions::Check() const {
   CheckInput(region_margin >= 0 && mask_margin_mm >= 0, "FitObjectiveOptions", "margins must be >= 0");
   CheckInput(data_weight > 0 && prior_weight >= 0 && interpenetration_weight >= 0 && temporal_weight >= 0, "FitObjectiveOptions",
              "data_weight must be positive, the other weights >= 0");
+  CheckInput(render_threads >= 0 && render_threads <= kPosesPerPass / kMinPosesPerThread, "FitObjectiveOptions",
+             "render_threads must lie in [0, " + std::to_string(kPosesPerPass / kMinPosesPerThread) + "]");
 }
 
 FitObjective::FitObjective(const EglContext& context, const HandModel& model, std::vector<Camera> cameras,
@@ -45,16 +60,48 @@ FitObjective::FitObjective(const EglContext& context, const HandModel& model, st
   for (const Camera& camera : cameras_) {
     camera.intrinsics.Check();
     CameraState state;
-    state.renderer = std::make_unique<DepthRenderer>(context, model_, render_options);
     state.layout.camera = camera.intrinsics;
     state.layout.camera_from_model = camera.camera_to_reference.inverse();
     state.layout.tile_width = state.layout.tile_height = options_.tile_size;
     state.layout.tiles_per_row = 8;
-    states_.push_back(std::move(state));
+    states_.push_back(state);
+  }
+  // On a GPU one thread keeps the GPU busy; a software rasteriser draws on as many as it is given.
+  const std::string& renderer_name = context.renderer();
+  const bool software = renderer_name.find("llvmpipe") != std::string::npos || renderer_name.find("softpipe") != std::string::npos;
+  const int threads = options_.render_threads > 0 ? options_.render_threads
+                      : software ? std::min(ResolveThreadCount(0), kPosesPerPass / kMinPosesPerThread) : 1;
+  for (int w = 0; w < threads; ++w) {
+    auto worker = std::make_unique<RenderWorker>();
+    RenderWorker* raw = worker.get();
+    raw->sums.resize(cameras_.size());
+    const std::function<void(const EglContext&)> make_renderers = [&](const EglContext& worker_context) {
+      for (std::size_t k = 0; k < cameras_.size(); ++k) {
+        raw->renderers.push_back(std::make_unique<DepthRenderer>(worker_context, model_, render_options));
+      }
+    };
+    if (w == 0) {
+      make_renderers(context);
+    } else {
+      raw->thread = std::make_unique<RenderThread>(context);
+      raw->thread->Run(make_renderers);
+    }
+    raw->job = [this, raw](const EglContext&) { RenderShare(*raw); };
+    workers_.push_back(std::move(worker));
   }
 }
 
-FitObjective::~FitObjective() = default;
+FitObjective::~FitObjective() {
+  // A worker's GL objects belong to its thread's context: they go on that thread.
+  for (std::unique_ptr<RenderWorker>& worker : workers_) {
+    if (worker->thread == nullptr) continue;
+    try {
+      worker->thread->Run([&worker](const EglContext&) { worker->renderers.clear(); });
+    } catch (...) {
+      // Nothing to be done in a destructor: the context goes with the thread.
+    }
+  }
+}
 
 void FitObjective::SetFrame(const std::vector<cv::Mat>& depth, const std::vector<cv::Mat>& hand_masks, double scale) {
   CheckInput(depth.size() == cameras_.size() && hand_masks.size() == cameras_.size(), "fit",
@@ -75,7 +122,11 @@ void FitObjective::SetFrame(const std::vector<cv::Mat>& depth, const std::vector
     if (!state.active) continue;
     ++active;
     state.layout.region = observed.region;
-    state.renderer->SetObservedDepth(observed.depth);
+    for (const std::unique_ptr<RenderWorker>& worker : workers_) {
+      if (worker->thread == nullptr) continue;
+      worker->thread->Run([&](const EglContext&) { worker->renderers[k]->SetObservedDepth(observed.depth); });
+    }
+    workers_.front()->renderers[k]->SetObservedDepth(observed.depth);
     const double pixel_area = static_cast<double>(observed.region.area()) / (options_.tile_size * options_.tile_size);
     state.normaliser = pixel_area / observed.hand_pixels;
   }
@@ -106,22 +157,58 @@ int FitObjective::active_cameras() const {
   return static_cast<int>(std::count_if(states_.begin(), states_.end(), [](const CameraState& s) { return s.active; }));
 }
 
+void FitObjective::RenderShare(RenderWorker& worker) {
+  if (worker.count <= 0) return;
+  const std::span<const PoseCoefficients> share(batch_.data() + worker.first, static_cast<std::size_t>(worker.count));
+  // Every camera's tiles are drawn before any is scored: on a software renderer the next camera's
+  // vertex work on this thread then overlaps the previous camera's rasterisation on the others.
+  for (std::size_t k = 0; k < states_.size(); ++k) {
+    if (!states_[k].active) continue;
+    TileLayout layout = states_[k].layout;
+    layout.first_tile = worker.first;
+    layout.tile_count = batch_size_;
+    worker.renderers[k]->RenderTiles(share, scale_, layout);
+  }
+  for (std::size_t k = 0; k < states_.size(); ++k) {
+    if (states_[k].active) worker.renderers[k]->ScoreTiles(options_.clamp_mm, worker.sums[k]);
+  }
+}
+
 void FitObjective::ScoreData(const Eigen::MatrixXd& particles, Eigen::VectorXd& values) {
   const auto count = static_cast<int>(particles.cols());
   for (int first = 0; first < count; first += kPosesPerPass) {
     const int n = std::min(kPosesPerPass, count - first);
     for (int i = 0; i < n; ++i) batch_[static_cast<std::size_t>(i)] = particles.col(first + i);
-    // Every camera's tiles are drawn before any is scored: on a software renderer the next camera's
-    // vertex work on this thread then overlaps the previous camera's rasterisation on the others.
-    for (CameraState& state : states_) {
-      if (!state.active) continue;
-      state.renderer->RenderTiles(std::span<const PoseCoefficients>(batch_.data(), static_cast<std::size_t>(n)), scale_,
-                                  state.layout);
+    batch_size_ = n;
+    const int used = std::clamp(n / kMinPosesPerThread, 1, static_cast<int>(workers_.size()));
+    const int share = (n + used - 1) / used;
+    for (int w = 0; w < used; ++w) {
+      workers_[static_cast<std::size_t>(w)]->first = w * share;
+      workers_[static_cast<std::size_t>(w)]->count = std::min(share, n - w * share);
     }
-    for (CameraState& state : states_) {
-      if (!state.active) continue;
-      const std::vector<float> sums = state.renderer->ScoreTiles(options_.clamp_mm);
-      for (int i = 0; i < n; ++i) values[first + i] += options_.data_weight * state.normaliser * sums[static_cast<std::size_t>(i)];
+    for (int w = 1; w < used; ++w) workers_[static_cast<std::size_t>(w)]->thread->Post(workers_[static_cast<std::size_t>(w)]->job);
+    std::exception_ptr failure;
+    try {
+      RenderShare(*workers_.front());
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    // Every posted share is waited for, even after a failure: batch_ must outlive them.
+    for (int w = 1; w < used; ++w) {
+      try {
+        workers_[static_cast<std::size_t>(w)]->thread->Wait();
+      } catch (...) {
+        if (!failure) failure = std::current_exception();
+      }
+    }
+    if (failure) std::rethrow_exception(failure);
+    for (std::size_t k = 0; k < states_.size(); ++k) {
+      if (!states_[k].active) continue;
+      const double weight = options_.data_weight * states_[k].normaliser;
+      for (int w = 0; w < used; ++w) {
+        const RenderWorker& worker = *workers_[static_cast<std::size_t>(w)];
+        for (int i = 0; i < worker.count; ++i) values[first + worker.first + i] += weight * worker.sums[k][static_cast<std::size_t>(i)];
+      }
     }
   }
 }

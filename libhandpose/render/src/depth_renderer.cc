@@ -34,6 +34,7 @@ uniform vec4 region;                // x, y, width, height (pixels of the camera
 uniform vec2 tile_size;             // pixels
 uniform vec2 framebuffer_size;      // pixels
 uniform int tiles_per_row;
+uniform int first_tile;
 uniform vec2 near_far;              // mm
 out float depth_mm;
 flat out vec4 tile_rectangle;       // window x0, y0, x1, y1 of this pose's tile
@@ -60,7 +61,8 @@ void main() {
 #endif
   float z = p.z;
   vec2 scale = tile_size / region.zw;
-  vec2 tile = vec2(float(pose % tiles_per_row), float(pose / tiles_per_row)) * tile_size;
+  int tile_index = first_tile + pose;
+  vec2 tile = vec2(float(tile_index % tiles_per_row), float(tile_index / tiles_per_row)) * tile_size;
   vec2 window_times_z = (vec2(intrinsics.x * p.x, intrinsics.y * p.y) + (intrinsics.zw + 0.5 - region.xy) * z) * scale + tile * z;
   float n = near_far.x, f = near_far.y;
   gl_Position = vec4(2.0 * window_times_z / framebuffer_size - z, ((f + n) * z - 2.0 * f * n) / (f - n), z);
@@ -84,26 +86,27 @@ void main() {
 
 // One work group a tile: each invocation sums a strided share of the tile's pixels, then the group
 // reduces in shared memory (a fixed order, so a GPU gives the same sum every time).
-const char* kScoreShader = R"(#version 320 es
+const char* kScoreShader = R"(
 precision highp float;
 precision highp int;
-layout(local_size_x = 256) in;
+layout(local_size_x = GROUP_SIZE) in;
 uniform highp sampler2D rendered;   // the tile framebuffer (window rows = image rows)
 uniform highp sampler2D observed;   // the camera image, mm
 uniform vec4 region;
 uniform vec2 tile_size;
 uniform int tiles_per_row;
+uniform int first_tile;
 uniform float clamp_mm;
 layout(std430, binding = 0) writeonly buffer Scores { float score[]; };
-shared float partial[256];
+shared float partial[GROUP_SIZE];
 void main() {
-  int tile = int(gl_WorkGroupID.x);
+  int tile = first_tile + int(gl_WorkGroupID.x);
   ivec2 origin = ivec2(tile % tiles_per_row, tile / tiles_per_row) * ivec2(tile_size);
   int width = int(tile_size.x), pixels = int(tile_size.x * tile_size.y);
   vec2 to_image = region.zw / tile_size;
   ivec2 image_size = textureSize(observed, 0);
   float sum = 0.0;
-  for (int i = int(gl_LocalInvocationID.x); i < pixels; i += 256) {
+  for (int i = int(gl_LocalInvocationID.x); i < pixels; i += GROUP_SIZE) {
     ivec2 p = ivec2(i % width, i / width);
     float r = texelFetch(rendered, origin + p, 0).r;
     ivec2 q = ivec2(floor(region.xy + (vec2(p) + 0.5) * to_image));
@@ -114,13 +117,31 @@ void main() {
   }
   partial[gl_LocalInvocationID.x] = sum;
   barrier();
-  for (uint stride = 128u; stride > 0u; stride >>= 1u) {
+  for (uint stride = uint(GROUP_SIZE / 2); stride > 0u; stride >>= 1u) {
     if (gl_LocalInvocationID.x < stride) partial[gl_LocalInvocationID.x] += partial[gl_LocalInvocationID.x + stride];
     barrier();
   }
-  if (gl_LocalInvocationID.x == 0u) score[tile] = partial[0];
+  if (gl_LocalInvocationID.x == 0u) score[gl_WorkGroupID.x] = partial[0];
 }
 )";
+
+// The observed value of every tile pixel: the observed image's pixel nearest to the pixel's centre
+// (the score shader's mapping, in the same float arithmetic), 0 outside the image.
+void ResampleObservedTile(const cv::Mat& observed, const cv::Rect& region, int tile_width, int tile_height,
+                          std::vector<float>& tile) {
+  tile.assign(static_cast<std::size_t>(tile_width) * tile_height, 0.0f);
+  const float to_image_x = static_cast<float>(region.width) / static_cast<float>(tile_width);
+  const float to_image_y = static_cast<float>(region.height) / static_cast<float>(tile_height);
+  for (int y = 0; y < tile_height; ++y) {
+    const int v = static_cast<int>(std::floor(static_cast<float>(region.y) + (static_cast<float>(y) + 0.5f) * to_image_y));
+    if (v < 0 || v >= observed.rows) continue;
+    const float* row = observed.ptr<float>(v);
+    for (int x = 0; x < tile_width; ++x) {
+      const int u = static_cast<int>(std::floor(static_cast<float>(region.x) + (static_cast<float>(x) + 0.5f) * to_image_x));
+      if (u >= 0 && u < observed.cols) tile[static_cast<std::size_t>(y) * tile_width + x] = row[u];
+    }
+  }
+}
 
 }  // namespace
 
@@ -143,6 +164,7 @@ void TileLayout::Check() const {
   CheckInput(tiles_per_row >= 1, "TileLayout", "tiles_per_row must be >= 1");
   CheckInput(tile_width >= 0 && tile_height >= 0, "TileLayout", "tile sizes must be >= 0");
   CheckInput(region.width >= 0 && region.height >= 0, "TileLayout", "the region must have a non-negative size");
+  CheckInput(first_tile >= 0 && tile_count >= 0, "TileLayout", "first_tile and tile_count must be >= 0");
 }
 
 struct DepthRenderer::State {
@@ -170,7 +192,8 @@ struct DepthRenderer::State {
   int tile_width = 0;
   int tile_height = 0;
   int tiles_per_row = 1;
-  int tiles_used = 0;
+  int first_tile = 0;
+  int tiles_used = 0;  // poses of the last RenderTiles
   std::vector<float> bone_data;
   std::vector<RigidTransform<double>> joints;
   std::vector<SkinningMatrix> skinning;
@@ -180,6 +203,54 @@ struct DepthRenderer::State {
   int vertex_count = 0;
   std::vector<float> skinned;
   GLuint skinned_buffer = 0;
+  // The CPU scoring path: the observed depth, its tile-resolution resampling for the current
+  // region and tile size, and the read-back rows of the tile grid.
+  bool cpu_scoring = false;
+  cv::Mat observed_image;
+  std::vector<float> observed_tile;
+  cv::Rect observed_tile_region;
+  cv::Size observed_tile_size;
+  std::vector<float> readback;
+  bool read_red = false;  // the GL reads float targets back as GL_RED (else RGBA)
+
+  // ScoreTiles on the CPU (ScoringPath::kCpu): the rows of the grid holding the last RenderTiles'
+  // tiles read back at once, each tile summed in row order against the resampled observed depth.
+  void ScoreOnCpu(float clamp_mm, std::vector<float>& scores) {
+    if (observed_tile_size != cv::Size(tile_width, tile_height) || observed_tile_region != region) {
+      ResampleObservedTile(observed_image, region, tile_width, tile_height, observed_tile);
+      observed_tile_size = cv::Size(tile_width, tile_height);
+      observed_tile_region = region;
+  }
+  // The rows of the grid that hold this call's tiles, read back at once.
+  const int first_row = first_tile / tiles_per_row;
+  const int last_row = (first_tile + tiles_used - 1) / tiles_per_row;
+  const int y0 = first_row * tile_height;
+  const int rows = (last_row - first_row + 1) * tile_height;
+  const int channels = read_red ? 1 : 4;
+  readback.resize(static_cast<std::size_t>(framebuffer_width) * rows * channels);
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  glReadPixels(0, y0, framebuffer_width, rows, read_red ? GL_RED : GL_RGBA, GL_FLOAT, readback.data());
+  gl::CheckGl("reading the tiles back");
+  scores.resize(static_cast<std::size_t>(tiles_used));
+  const float* observed = observed_tile.data();
+  for (int k = 0; k < tiles_used; ++k) {
+    const int tile = first_tile + k;
+    const int x0 = (tile % tiles_per_row) * tile_width;
+    const int ty = (tile / tiles_per_row - first_row) * tile_height;
+    float sum = 0;
+    for (int y = 0; y < tile_height; ++y) {
+      const float* rendered = readback.data() + (static_cast<std::size_t>(ty + y) * framebuffer_width + x0) * channels;
+      const float* o_row = observed + static_cast<std::size_t>(y) * tile_width;
+      for (int x = 0; x < tile_width; ++x) {
+        const float r = rendered[x * channels];
+        const float o = o_row[x];
+        sum += o < 0.0f ? ((r > 0.0f && r < -o) ? clamp_mm : 0.0f) : (o > 0.0f ? std::min(std::abs(o - r), clamp_mm) : 0.0f);
+      }
+    }
+    scores[static_cast<std::size_t>(k)] = sum;
+  }
+  }
 
   void EnsureFramebuffer(int width, int height) {
     if (width == framebuffer_width && height == framebuffer_height) return;
@@ -205,6 +276,10 @@ struct DepthRenderer::State {
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
       throw Error("render: the GL cannot render to a 32-bit float framebuffer (EXT_color_buffer_float missing?)");
     }
+    GLint format = 0, type = 0;
+    glGetIntegerv(GL_IMPLEMENTATION_COLOR_READ_FORMAT, &format);
+    glGetIntegerv(GL_IMPLEMENTATION_COLOR_READ_TYPE, &type);
+    read_red = format == GL_RED && type == GL_FLOAT;
     gl::CheckGl("creating the tile framebuffer");
     framebuffer_width = width;
     framebuffer_height = height;
@@ -223,10 +298,12 @@ DepthRenderer::DepthRenderer(const EglContext& context, const HandModel& model, 
   const bool software = renderer_name.find("llvmpipe") != std::string::npos ||
                         renderer_name.find("softpipe") != std::string::npos;
   state_->cpu_skinning = options.skinning == SkinningPath::kCpu || (options.skinning == SkinningPath::kAuto && software);
+  state_->cpu_scoring = options.scoring == ScoringPath::kCpu || (options.scoring == ScoringPath::kAuto && software);
   const std::string version = "#version 320 es\n";
   state_->program = gl::LinkProgram(version + (state_->cpu_skinning ? "#define CPU_SKINNED\n" : "") + kVertexShader,
                                     kFragmentShader, "skinned depth");
-  state_->score_program = gl::LinkComputeProgram(kScoreShader, "tile scores");
+  // 256 invocations a tile: on llvmpipe 8-64 were no faster, and a GPU wants the larger group.
+  state_->score_program = gl::LinkComputeProgram(version + "#define GROUP_SIZE 256\n" + kScoreShader, "tile scores");
   glGenBuffers(1, &state_->scores);
   glBindBuffer(GL_SHADER_STORAGE_BUFFER, state_->scores);
   glBufferData(GL_SHADER_STORAGE_BUFFER, static_cast<GLsizeiptr>(options.max_poses * sizeof(float)), nullptr, GL_DYNAMIC_READ);
@@ -319,17 +396,29 @@ DepthRenderer::~DepthRenderer() {
 void DepthRenderer::RenderTiles(std::span<const PoseCoefficients> poses, double scale, const TileLayout& layout) {
   layout.Check();
   State& s = *state_;
-  CheckInput(!poses.empty() && static_cast<int>(poses.size()) <= s.options.max_poses, "DepthRenderer",
-             "RenderTiles takes 1 to " + std::to_string(s.options.max_poses) + " poses, got " + std::to_string(poses.size()));
+  // The messages are built only on failure: this runs once a camera and generation of a swarm.
+  if (poses.empty() || static_cast<int>(poses.size()) > s.options.max_poses) {
+    throw Error("DepthRenderer: RenderTiles takes 1 to " + std::to_string(s.options.max_poses) + " poses, got " +
+                std::to_string(poses.size()));
+  }
   CheckInput(std::isfinite(scale) && scale > 0, "DepthRenderer", "the scale must be positive");
-  for (std::size_t p = 0; p < poses.size(); ++p) CheckPoseCoefficients(poses[p], "DepthRenderer pose " + std::to_string(p));
+  for (std::size_t p = 0; p < poses.size(); ++p) {
+    if (!poses[p].allFinite()) CheckPoseCoefficients(poses[p], "DepthRenderer pose " + std::to_string(p));
+  }
   const cv::Rect region = layout.region.area() > 0 ? layout.region : cv::Rect(0, 0, layout.camera.width, layout.camera.height);
   s.tile_width = layout.tile_width > 0 ? layout.tile_width : region.width;
   s.tile_height = layout.tile_height > 0 ? layout.tile_height : region.height;
-  s.tiles_per_row = std::min<int>(layout.tiles_per_row, static_cast<int>(poses.size()));
+  const int tile_count = layout.tile_count > 0 ? layout.tile_count : layout.first_tile + static_cast<int>(poses.size());
+  if (layout.first_tile + static_cast<int>(poses.size()) > tile_count || tile_count > s.options.max_poses) {
+    throw Error("DepthRenderer: tiles " + std::to_string(layout.first_tile) + " to " +
+                std::to_string(layout.first_tile + static_cast<int>(poses.size()) - 1) + " do not fit a grid of " +
+                std::to_string(tile_count) + " tiles (at most " + std::to_string(s.options.max_poses) + ")");
+  }
+  s.tiles_per_row = std::min<int>(layout.tiles_per_row, tile_count);
+  s.first_tile = layout.first_tile;
   s.tiles_used = static_cast<int>(poses.size());
   s.region = region;
-  const int rows = (s.tiles_used + s.tiles_per_row - 1) / s.tiles_per_row;
+  const int rows = (tile_count + s.tiles_per_row - 1) / s.tiles_per_row;
   s.context->MakeCurrent();
   s.EnsureFramebuffer(s.tiles_per_row * s.tile_width, rows * s.tile_height);
 
@@ -392,6 +481,7 @@ void DepthRenderer::RenderTiles(std::span<const PoseCoefficients> poses, double 
   glUniform2f(glGetUniformLocation(s.program, "framebuffer_size"), static_cast<float>(s.framebuffer_width),
               static_cast<float>(s.framebuffer_height));
   glUniform1i(glGetUniformLocation(s.program, "tiles_per_row"), s.tiles_per_row);
+  glUniform1i(glGetUniformLocation(s.program, "first_tile"), s.first_tile);
   glUniform2f(glGetUniformLocation(s.program, "near_far"), s.options.near_mm, s.options.far_mm);
   if (s.cpu_skinning) glUniform1i(glGetUniformLocation(s.program, "vertex_count"), s.vertex_count);
   glBindVertexArray(s.vertex_array);
@@ -422,14 +512,30 @@ void DepthRenderer::SetObservedDepth(const cv::Mat& depth) {
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
   glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, depth.cols, depth.rows, GL_RED, GL_FLOAT, millimetres.ptr<float>());
   gl::CheckGl("uploading the observed depth");
+  if (s.cpu_scoring) {
+    s.observed_image = millimetres;
+    s.observed_tile_size = cv::Size();  // resampled again at the next ScoreTiles
+  }
 }
 
+
+
 std::vector<float> DepthRenderer::ScoreTiles(float clamp_mm) {
+  std::vector<float> scores;
+  ScoreTiles(clamp_mm, scores);
+  return scores;
+}
+
+void DepthRenderer::ScoreTiles(float clamp_mm, std::vector<float>& scores) {
   State& s = *state_;
   CheckInput(s.tiles_used > 0, "DepthRenderer", "ScoreTiles needs a RenderTiles first");
   CheckInput(s.observed != 0, "DepthRenderer", "ScoreTiles needs SetObservedDepth first");
   CheckInput(std::isfinite(clamp_mm) && clamp_mm > 0, "DepthRenderer", "clamp_mm must be positive");
   s.context->MakeCurrent();
+  if (s.cpu_scoring) {
+    s.ScoreOnCpu(clamp_mm, scores);
+    return;
+  }
   glUseProgram(s.score_program);
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, s.color);
@@ -441,6 +547,7 @@ std::vector<float> DepthRenderer::ScoreTiles(float clamp_mm) {
               static_cast<float>(s.region.width), static_cast<float>(s.region.height));
   glUniform2f(glGetUniformLocation(s.score_program, "tile_size"), static_cast<float>(s.tile_width), static_cast<float>(s.tile_height));
   glUniform1i(glGetUniformLocation(s.score_program, "tiles_per_row"), s.tiles_per_row);
+  glUniform1i(glGetUniformLocation(s.score_program, "first_tile"), s.first_tile);
   glUniform1f(glGetUniformLocation(s.score_program, "clamp_mm"), clamp_mm);
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, s.scores);
   // The rendering's writes must be visible to the compute shader's texture reads.
@@ -451,14 +558,15 @@ std::vector<float> DepthRenderer::ScoreTiles(float clamp_mm) {
   const auto* mapped = static_cast<const float*>(
       glMapBufferRange(GL_SHADER_STORAGE_BUFFER, 0, static_cast<GLsizeiptr>(s.tiles_used * sizeof(float)), GL_MAP_READ_BIT));
   if (mapped == nullptr) gl::CheckGl("reading the tile scores");
-  std::vector<float> scores(mapped, mapped + s.tiles_used);
+  scores.assign(mapped, mapped + s.tiles_used);
   glUnmapBuffer(GL_SHADER_STORAGE_BUFFER);
   glActiveTexture(GL_TEXTURE0);
   gl::CheckGl("scoring the tiles");
-  return scores;
 }
 
 SkinningPath DepthRenderer::skinning() const { return state_->cpu_skinning ? SkinningPath::kCpu : SkinningPath::kGpu; }
+
+ScoringPath DepthRenderer::scoring() const { return state_->cpu_scoring ? ScoringPath::kCpu : ScoringPath::kGpu; }
 
 void DepthRenderer::Finish() const {
   state_->context->MakeCurrent();
@@ -489,7 +597,8 @@ cv::Mat DepthRenderer::ReadTiles() const {
 cv::Mat DepthRenderer::Tile(const cv::Mat& tiles, int k) const {
   const State& s = *state_;
   CheckInput(k >= 0 && k < s.tiles_used, "DepthRenderer", "tile " + std::to_string(k) + " was not rendered");
-  return tiles(cv::Rect((k % s.tiles_per_row) * s.tile_width, (k / s.tiles_per_row) * s.tile_height, s.tile_width, s.tile_height));
+  const int tile = s.first_tile + k;
+  return tiles(cv::Rect((tile % s.tiles_per_row) * s.tile_width, (tile / s.tiles_per_row) * s.tile_height, s.tile_width, s.tile_height));
 }
 
 cv::Mat DepthRenderer::Render(const PoseCoefficients& pose, double scale, const CameraIntrinsics& camera) {

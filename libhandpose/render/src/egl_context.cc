@@ -37,11 +37,16 @@ EglPlatform PlatformFromEnvironment() {
   throw Error(std::string("HANDPOSE_EGL_PLATFORM='") + text + "' is not 'surfaceless' or 'device'");
 }
 
+const EGLint kContextAttributes[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 2, EGL_NONE};
+
 }  // namespace
 
 struct EglContext::State {
   EGLDisplay display = EGL_NO_DISPLAY;
   EGLContext context = EGL_NO_CONTEXT;
+  EGLConfig config = EGL_NO_CONFIG_KHR;
+  // A sibling context leaves the display to the context it was made from.
+  bool owns_display = true;
   std::string platform;
   std::string renderer;
   std::string version;
@@ -104,9 +109,8 @@ EglContext::EglContext(const EglContextOptions& options) : state_(std::make_uniq
   eglChooseConfig(state_->display, config_attributes, &config, 1, &configs);
   const bool no_config = HasExtension(eglQueryString(state_->display, EGL_EXTENSIONS), "EGL_KHR_no_config_context");
   if (configs == 0 && !no_config) throw Error("EGL: no OpenGL ES 3 configuration on the " + state_->platform + " display");
-  const EGLint context_attributes[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 2, EGL_NONE};
-  state_->context = eglCreateContext(state_->display, configs > 0 ? config : EGL_NO_CONFIG_KHR, EGL_NO_CONTEXT,
-                                     context_attributes);
+  state_->config = configs > 0 ? config : EGL_NO_CONFIG_KHR;
+  state_->context = eglCreateContext(state_->display, state_->config, EGL_NO_CONTEXT, kContextAttributes);
   if (state_->context == EGL_NO_CONTEXT) {
     const EGLint error = eglGetError();
     eglTerminate(state_->display);
@@ -117,12 +121,29 @@ EglContext::EglContext(const EglContextOptions& options) : state_(std::make_uniq
   state_->version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
 }
 
-EglContext::~EglContext() {
-  if (state_->display != EGL_NO_DISPLAY) {
-    eglMakeCurrent(state_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-    if (state_->context != EGL_NO_CONTEXT) eglDestroyContext(state_->display, state_->context);
-    eglTerminate(state_->display);
+EglContext::EglContext(std::unique_ptr<State> state) : state_(std::move(state)) {}
+
+std::unique_ptr<EglContext> EglContext::NewSibling() const {
+  auto sibling = std::make_unique<State>(*state_);
+  sibling->owns_display = false;
+  // The client API is per thread: the calling thread may never have bound one.
+  if (!eglBindAPI(EGL_OPENGL_ES_API)) throw Error("EGL: OpenGL ES is not supported (" + EglErrorText(eglGetError()) + ")");
+  sibling->context = eglCreateContext(state_->display, state_->config, EGL_NO_CONTEXT, kContextAttributes);
+  if (sibling->context == EGL_NO_CONTEXT) {
+    throw Error("EGL: cannot create a second OpenGL ES 3.2 context (" + EglErrorText(eglGetError()) + ")");
   }
+  std::unique_ptr<EglContext> context(new EglContext(std::move(sibling)));
+  context->MakeCurrent();
+  return context;
+}
+
+EglContext::~EglContext() {
+  if (state_->display == EGL_NO_DISPLAY) return;
+  // Releases the context from this thread only if it is current here; a context current on another
+  // thread is destroyed once that thread releases it.
+  if (eglGetCurrentContext() == state_->context) eglMakeCurrent(state_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+  if (state_->context != EGL_NO_CONTEXT) eglDestroyContext(state_->display, state_->context);
+  if (state_->owns_display) eglTerminate(state_->display);
 }
 
 void EglContext::MakeCurrent() const {

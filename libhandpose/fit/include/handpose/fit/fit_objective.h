@@ -19,8 +19,15 @@
 // it (hidden by the arm, the other hand) nothing. The model's forearm stub is not drawn, since the
 // observed hand ends at the wrist. The region of interest of each camera is the mask's bounding box grown
 // by region_margin; tiles of tile_size x tile_size pixels show it, 64 poses a render pass.
+//
+// A render pass is split between the caller's thread and render_threads - 1 RenderThreads, each with
+// its own context and renderers drawing a contiguous share of the poses for every camera (llvmpipe
+// draws on the thread that calls it). Each pose is drawn in the tile it has in the whole pass and the
+// cameras' sums are added in camera order, so F does not depend on the number of threads.
 #pragma once
 
+#include <functional>
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
@@ -55,6 +62,8 @@ struct FitObjectiveOptions {
   double interpenetration_weight = 0.02;
   // T(C): per squared tenth of each angle's range away from the anchor (0: off).
   double temporal_weight = 0;
+  // Threads drawing a render pass, the caller's included; 0: one a core (HANDPOSE_NUM_THREADS caps it).
+  int render_threads = 0;
 
   void Check() const;
 };
@@ -93,6 +102,8 @@ class FitObjective {
 
   // Cameras that see the hand in the current frame.
   int active_cameras() const;
+  // Threads that draw a render pass (the caller's included).
+  int render_threads() const { return static_cast<int>(workers_.size()); }
   // Poses scored since construction.
   std::int64_t evaluations() const { return evaluations_; }
   const HandModel& model() const { return model_; }
@@ -100,16 +111,22 @@ class FitObjective {
 
  private:
   struct CameraState;
+  struct RenderWorker;
   void ScoreData(const Eigen::MatrixXd& particles, Eigen::VectorXd& values);
+  // Draws and scores the worker's share of batch_ for every active camera (on the worker's thread).
+  void RenderShare(RenderWorker& worker);
 
   const HandModel& model_;
   std::vector<Camera> cameras_;
   FitObjectiveOptions options_;
   std::vector<CameraState> states_;
+  // workers_[0] draws on the caller's thread with the caller's context; the others on their own.
+  std::vector<std::unique_ptr<RenderWorker>> workers_;
   double scale_ = 1;
   PoseCoefficients anchor_ = PoseCoefficients::Zero();
   bool have_anchor_ = false;
   std::vector<PoseCoefficients> batch_;
+  int batch_size_ = 0;  // poses of batch_ in the current pass
   std::int64_t evaluations_ = 0;
 };
 

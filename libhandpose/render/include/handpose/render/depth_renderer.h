@@ -28,6 +28,13 @@ namespace handpose {
 // software renderers. Both draw the same 4-influence mesh, so they give the same depth.
 enum class SkinningPath { kAuto, kGpu, kCpu };
 
+// Where ScoreTiles sums the data term. On a real GPU a compute shader reduces every tile and one
+// float a tile is read back (kGpu). On llvmpipe that shader runs on the CPU through emulated texel
+// fetches and took ~40 % of a fit's CPU time; reading the tiles back and summing them in C++ against
+// the observed depth resampled once to tile resolution is several times cheaper (kCpu); kAuto picks
+// kCpu for software renderers. Both score the same pixels, equal up to float rounding of the sums.
+enum class ScoringPath { kAuto, kGpu, kCpu };
+
 struct DepthRendererOptions {
   // Most poses one RenderTiles call takes.
   int max_poses = 64;
@@ -36,6 +43,7 @@ struct DepthRendererOptions {
   float near_mm = 50;
   float far_mm = 5000;
   SkinningPath skinning = SkinningPath::kAuto;
+  ScoringPath scoring = ScoringPath::kAuto;
   // Triangles of the mesh drawn; 0 draws the model's own. A swarm's 64x64 tiles see a hand at ~4 mm
   // a pixel, where a 1,000-triangle decimation (0.3 mm mean surface error for the default hand)
   // looks the same and renders ~2.7x faster on llvmpipe (docs/results.md).
@@ -52,7 +60,10 @@ struct DepthRendererOptions {
 DepthRendererOptions FullFrameRendererOptions();
 
 // What every tile shows: a region of the camera image (pixels of the full image, x, y, width,
-// height), scaled to tile_width x tile_height. Tiles are laid out tiles_per_row to a row.
+// height), scaled to tile_width x tile_height. Tiles are laid out tiles_per_row to a row. Pose k of a
+// RenderTiles call fills tile first_tile + k of a grid of tile_count tiles: a batch split between
+// render threads draws each pose in the tile (and so with the arithmetic) it would have had in one
+// call for the whole batch, which keeps the scores independent of the number of threads.
 struct TileLayout {
   CameraIntrinsics camera;
   // Pose of the model frame's camera relative to this camera: x_this = camera_from_model * x.
@@ -61,6 +72,8 @@ struct TileLayout {
   int tile_width = 0;   // 0: region width
   int tile_height = 0;  // 0: region height
   int tiles_per_row = 8;
+  int first_tile = 0;
+  int tile_count = 0;  // 0: first_tile + the number of poses
 
   void Check() const;
 };
@@ -90,15 +103,20 @@ class DepthRenderer {
   // skip pixels rather than average them: depth averages across edges are not depths).
   std::vector<float> ScoreTiles(float clamp_mm);
 
-  // The skinning path in use (kGpu or kCpu).
+  // The skinning and scoring paths in use (kGpu or kCpu).
   SkinningPath skinning() const;
+  ScoringPath scoring() const;
 
   // Waits until the GPU has finished the last RenderTiles (for timing; reading back waits anyway).
   void Finish() const;
+  // The same, into scores (resized to the poses of the last RenderTiles): no allocation once it
+  // has the size.
+  void ScoreTiles(float clamp_mm, std::vector<float>& scores);
+
   // The framebuffer of the last RenderTiles: CV_32FC1, tiles_per_row * tile_width wide; image rows
   // top-down. For tests and pictures; the fitting stage reduces on the GPU instead.
   cv::Mat ReadTiles() const;
-  // Tile k of a ReadTiles result.
+  // The tile of pose k of the last RenderTiles in a ReadTiles result.
   cv::Mat Tile(const cv::Mat& tiles, int k) const;
 
  private:

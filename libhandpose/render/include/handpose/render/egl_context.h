@@ -5,7 +5,8 @@
 // goes to framebuffer objects; the context has no default surface.
 //
 // A context is current on one thread at a time: create it, call MakeCurrent() on the thread that
-// renders, and keep all GL objects' lifetimes inside the context's.
+// renders, and keep all GL objects' lifetimes inside the context's. A second thread renders with a
+// sibling: another context on the same display (NewSibling), made on and used by that thread.
 #pragma once
 
 #include <memory>
@@ -34,6 +35,10 @@ class EglContext {
   EglContext& operator=(const EglContext&) = delete;
 
   void MakeCurrent() const;
+  // Another context on this context's display (the same GPU or llvmpipe), current on the calling
+  // thread: for rendering on a second thread beside this one (render_thread.h). It shares no GL
+  // objects with this one and does not own the display, so it must be destroyed before this context.
+  std::unique_ptr<EglContext> NewSibling() const;
   // "surfaceless" or "device".
   const std::string& platform() const;
   // GL_RENDERER and GL_VERSION, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)", "OpenGL ES 3.2 Mesa 22.3.6".
@@ -42,6 +47,7 @@ class EglContext {
 
  private:
   struct State;
+  explicit EglContext(std::unique_ptr<State> state);
   std::unique_ptr<State> state_;
 };
 

@@ -17,6 +17,7 @@ void BM_RenderTiles(benchmark::State& state) {
   DepthRendererOptions options;
   options.max_poses = poses;
   options.triangles = static_cast<int>(state.range(3));
+  options.scoring = state.range(2) == 2 ? ScoringPath::kCpu : ScoringPath::kGpu;
   DepthRenderer renderer(context, model, options);
   std::vector<PoseCoefficients> swarm(static_cast<std::size_t>(poses), PoseCoefficients::Zero());
   for (int k = 0; k < poses; ++k) {
@@ -29,7 +30,7 @@ void BM_RenderTiles(benchmark::State& state) {
   layout.tile_width = size;
   layout.tile_height = size;
   layout.tiles_per_row = 8;
-  const bool score = state.range(2) != 0;
+  const bool score = state.range(2) != 0;  // 1: the compute shader sums the tiles, 2: the CPU
   if (score) renderer.SetObservedDepth(renderer.Render(swarm[0], 1.0, layout.camera));
   for (auto _ : state) {
     renderer.RenderTiles(swarm, 1.0, layout);
@@ -42,11 +43,12 @@ void BM_RenderTiles(benchmark::State& state) {
   state.counters["poses_per_s"] = benchmark::Counter(static_cast<double>(poses), benchmark::Counter::kIsIterationInvariantRate);
   state.SetLabel(context.renderer());
 }
-// Arguments: poses, tile size, whether the data term is computed and read back, triangles drawn
-// (0 = the model's 3,380).
+// Arguments: poses, tile size, the data term (0: none, 1: summed by the compute shader, 2: read back
+// and summed on the CPU), triangles drawn (0 = the model's 3,380).
 BENCHMARK(BM_RenderTiles)
     ->Args({64, 64, 0, 0})->Args({64, 128, 0, 0})->Args({64, 64, 1, 0})->Args({64, 128, 1, 0})
     ->Args({64, 64, 0, 1000})->Args({64, 128, 0, 1000})->Args({64, 64, 1, 1000})->Args({64, 128, 1, 1000})
+    ->Args({64, 64, 2, 1000})->Args({64, 128, 2, 1000})
     ->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

@@ -25,8 +25,9 @@ Camera CameraWith(const CameraIntrinsics& intrinsics) {
 // The test hand rendered by one camera at half NYU resolution, and the objective of fitting the
 // model to that frame.
 struct RenderedFitScene {
-  RenderedFitScene()
+  explicit RenderedFitScene(const PoseCoefficients& pose = testing::TestHandPose())
       : renderer(context, model, testing::HandOnlyRendererOptions()),
+        truth(pose),
         frame(testing::RenderFrame(renderer, truth, intrinsics)),
         objective(context, model, {CameraWith(intrinsics)}) {
     objective.SetFrame({frame.depth}, {frame.mask}, 1.0);
@@ -35,7 +36,7 @@ struct RenderedFitScene {
   const EglContext context;
   DepthRenderer renderer;
   const CameraIntrinsics intrinsics = testing::HalfNyuCamera();
-  const PoseCoefficients truth = testing::TestHandPose();
+  const PoseCoefficients truth;
   const testing::RenderedFrame frame;
   FitObjective objective;
 };
@@ -155,6 +156,37 @@ TEST(FitFrame, AGoodGuessOfTheFingersIsTakenAndABadOneCostsNothing) {
   EXPECT_LT(std::abs(with_bad.terms.total - without.terms.total), 0.1 * without.terms.total);
   EXPECT_NO_THROW(FitFrame(objective, start, options, std::vector<PoseCoefficients>(31, truth)));
   EXPECT_THROW(FitFrame(objective, start, options, std::vector<PoseCoefficients>(32, truth)), Error);
+}
+
+// A curled finger that the start has bent backwards to the bounds of its knuckles (which shortens it
+// in the depth much as the curl does) is brought back by the curl candidates; the swarm alone,
+// centred on the start with a tenth of each range as radius, leaves it there.
+TEST(FitFrame, CurlCandidatesBringBackACurledFingerTheStartBentBackwards) {
+  PoseCoefficients curled = testing::TestHandPose();
+  curled[coeff::FingerPhi(2)] = -1.0;
+  curled[coeff::FingerKnuckleMid(2)] = -1.0;
+  curled[coeff::FingerKnuckleEnd(2)] = -0.7;
+  RenderedFitScene scene(curled);
+  PoseCoefficients start = curled;
+  start[coeff::FingerPhi(2)] = 0.3;
+  start[coeff::FingerKnuckleMid(2)] = 0.56;
+  start[coeff::FingerKnuckleEnd(2)] = 0.56;
+  FitFrameOptions options = ShortFingerFitOptions();
+  const FitFrameResult without = FitFrame(scene.objective, start, options);
+  options.curl_candidates = true;
+  const FitFrameResult with = FitFrame(scene.objective, start, options);
+  EXPECT_EQ(without.fingers_recurled, 0);
+  EXPECT_GE(with.fingers_recurled, 1);
+  EXPECT_LT(with.terms.total, without.terms.total);
+  const auto middle_knuckle_error = [&](const PoseCoefficients& pose) {
+    return std::abs(pose[coeff::FingerKnuckleMid(2)] - curled[coeff::FingerKnuckleMid(2)]);
+  };
+  EXPECT_LT(middle_knuckle_error(with.pose), 0.3) << "rad";
+  EXPECT_GT(middle_knuckle_error(without.pose), 1.0) << "rad";
+  EXPECT_LT(MeanKeypointError(scene.model, with.pose, curled), 0.5 * MeanKeypointError(scene.model, without.pose, curled));
+  // On a start already right the candidates change nothing they should not.
+  const FitFrameResult from_truth = FitFrame(scene.objective, curled, options);
+  EXPECT_LT(middle_knuckle_error(from_truth.pose), 0.15);
 }
 
 TEST(FitFrame, FingerGroupsHoldEveryFingerCoefficientOnce) {

@@ -45,12 +45,14 @@ int main(int argc, char** argv) {
                "Restart neighbouring fingers two at a time (little + ring, ring + middle, middle + index)");
   app.add_flag("--finger-best-first", options.frame.finger_best_first,
                "Restart every finger from the same pose and keep the one that lowers the objective most, repeatedly");
+  app.add_flag("--curl-candidates", options.frame.curl_candidates,
+               "Try each finger straight, half curled, curled and in a fist before the full swarm; keep what lowers the objective");
   app.add_option("--finger-radius", options.frame.finger_radius_fraction,
                  "Radius of a finger's restart swarm, as a fraction of each angle's range")
       ->capture_default_str();
   app.add_option("--tile-size", options.objective.tile_size, "Tile edge (pixels) poses are scored at")->capture_default_str();
   app.add_option("--render-threads", options.objective.render_threads,
-                 "Threads drawing the poses (0: one a core on a software renderer, one on a GPU)")
+                 "Threads drawing the poses (0: one a core on a software renderer, one on a GPU; more than 1 is experimental)")
       ->capture_default_str();
   app.add_option("--triangles", options.objective.triangles,
                  "Triangles of the mesh drawn into the tiles (0: the model's own)")

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <iterator>
 #include <vector>
 
 #include "handpose/core/error.h"
@@ -79,6 +80,67 @@ void RestartFingers(const BatchObjective& batch, const BoxBounds& bounds, const 
     const NelderMeadResult polished = MinimizeNelderMeadBatch(batch, bounds, best, simplex);
     if (polished.value < best_value) best = polished.x;
   }
+}
+
+// Finger configurations of the curl candidates (flexion at the base, middle and end knuckles, rad).
+struct FingerCurl {
+  double base, middle, end;
+};
+constexpr FingerCurl kFingerCurls[] = {{0.0, 0.0, 0.0}, {-0.6, -0.6, -0.4}, {-1.1, -1.0, -0.7}, {-1.4, -1.3, -1.1}};
+
+// Tries each finger at the curl candidates (FitFrameOptions::curl_candidates) from `from` (of F
+// from_value) and returns from with the candidates that lowered F: all winners together if that
+// lowers F further, else the best single one.
+Eigen::VectorXd TryFingerCurls(const BatchObjective& batch, const BoxBounds& bounds, const Eigen::VectorXd& from,
+                               double from_value, FitFrameResult& result) {
+  constexpr int kCurls = static_cast<int>(std::size(kFingerCurls));
+  constexpr int kPerFinger = 2 * kCurls + 1;  // each curl with the spread kept or zeroed, and the unbent own
+  Eigen::MatrixXd candidates(kPoseCoefficientCount, coeff::kFingerCount * kPerFinger);
+  for (int f = 0; f < coeff::kFingerCount; ++f) {
+    for (int c = 0; c < kPerFinger; ++c) {
+      Eigen::VectorXd pose = from;
+      if (c < 2 * kCurls) {
+        const FingerCurl& curl = kFingerCurls[c / 2];
+        pose[coeff::FingerPhi(f)] = curl.base;
+        pose[coeff::FingerKnuckleMid(f)] = curl.middle;
+        pose[coeff::FingerKnuckleEnd(f)] = curl.end;
+        if (c % 2 == 1) pose[coeff::FingerTheta(f)] = 0;
+      } else {
+        pose[coeff::FingerKnuckleMid(f)] = std::min(0.0, pose[coeff::FingerKnuckleMid(f)]);
+        pose[coeff::FingerKnuckleEnd(f)] = std::min(0.0, pose[coeff::FingerKnuckleEnd(f)]);
+      }
+      candidates.col(f * kPerFinger + c) = pose.cwiseMax(bounds.lower).cwiseMin(bounds.upper);
+    }
+  }
+  Eigen::VectorXd values;
+  batch(candidates, values);
+  Eigen::VectorXd combined = from;
+  int winners = 0;
+  Eigen::Index best_single = -1;
+  for (int f = 0; f < coeff::kFingerCount; ++f) {
+    Eigen::Index best = -1;
+    const double finger_best = values.segment(f * kPerFinger, kPerFinger).minCoeff(&best);
+    if (finger_best >= from_value) continue;
+    best += f * kPerFinger;
+    for (int i : {coeff::FingerTheta(f), coeff::FingerPhi(f), coeff::FingerKnuckleMid(f), coeff::FingerKnuckleEnd(f)}) {
+      combined[i] = candidates(i, best);
+    }
+    ++winners;
+    if (best_single < 0 || values[best] < values[best_single]) best_single = best;
+  }
+  if (winners == 0) return from;
+  if (winners == 1) {
+    result.fingers_recurled = 1;
+    return candidates.col(best_single);
+  }
+  Eigen::VectorXd combined_value;
+  batch(combined, combined_value);
+  if (combined_value[0] < values[best_single]) {
+    result.fingers_recurled = winners;
+    return combined;
+  }
+  result.fingers_recurled = 1;
+  return candidates.col(best_single);
 }
 
 }  // namespace
@@ -196,6 +258,9 @@ FitFrameResult FitFrame(FitObjective& objective, const PoseCoefficients& start, 
     const ParticleSwarmResult global_result = MinimizeParticleSwarm(batch, bounds, start, global_guesses, global);
     swarm_start = global_result.x;
     result.generations += global_result.generations;
+    if (options.curl_candidates) swarm_start = TryFingerCurls(batch, bounds, swarm_start, global_result.value, result);
+  } else if (options.curl_candidates) {
+    swarm_start = TryFingerCurls(batch, bounds, swarm_start, objective.EvaluateTerms(start).total, result);
   }
   ParticleSwarmOptions swarm = options.swarm;
   swarm.search_radius = radii;

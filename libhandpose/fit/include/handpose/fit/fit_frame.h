@@ -57,6 +57,13 @@ struct FitFrameOptions {
   // the lost one can take the lost finger's place in the depth, which lowers F too and leaves both
   // wrong; the lost finger's own restart usually lowers F more.
   bool finger_best_first = false;
+  // Curl candidates: after the global swarm, each finger (not the thumb) is tried in a few
+  // anatomical configurations (straight, half curled, curled, a fist's, and its own with the middle
+  // and end knuckles not bent backwards), its spread as it was or none, the rest of the hand held;
+  // the configurations that lower F are taken before the full swarm starts. A finger curling behind
+  // the others is otherwise often explained by one bent backwards to the bounds (both shorten it
+  // in the depth), a basin the swarm's small radii never leave. Costs 37 poses a frame.
+  bool curl_candidates = false;
 
   FitFrameOptions();
   void Check() const;
@@ -68,6 +75,7 @@ struct FitFrameResult {
   double swarm_value = 0;            // F after the swarm, before Nelder-Mead
   int generations = 0;               // all swarm stages
   int fingers_moved = 0;             // fingers whose restart lowered F
+  int fingers_recurled = 0;          // fingers whose curl candidate was taken
   std::int64_t evaluations = 0;      // poses scored (swarms + simplex)
   double seconds = 0;
 };

@@ -65,7 +65,8 @@ void RenderThread::Loop(const EglContext& display_owner) {
 void RenderThread::Post(const std::function<void(const EglContext&)>& job) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (job_ != nullptr) throw Error("RenderThread: a job was posted before the last one was waited for");
+    if (posted_) throw Error("RenderThread: a job was posted before the last one was waited for");
+    posted_ = true;
     job_ = &job;
     failure_ = nullptr;
   }
@@ -75,6 +76,7 @@ void RenderThread::Post(const std::function<void(const EglContext&)>& job) {
 void RenderThread::Wait() {
   std::unique_lock<std::mutex> lock(mutex_);
   changed_.wait(lock, [this] { return job_ == nullptr; });
+  posted_ = false;
   if (failure_) {
     const std::exception_ptr failure = failure_;
     failure_ = nullptr;

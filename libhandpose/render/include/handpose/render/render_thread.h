@@ -45,6 +45,7 @@ class RenderThread {
   std::mutex mutex_;
   std::condition_variable changed_;
   const std::function<void(const EglContext&)>* job_ = nullptr;  // posted, not yet finished
+  bool posted_ = false;                                            // posted, not yet waited for
   bool stopping_ = false;
   bool started_ = false;
   std::exception_ptr failure_;

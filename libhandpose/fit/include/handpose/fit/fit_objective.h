@@ -64,7 +64,7 @@ struct FitObjectiveOptions {
   double temporal_weight = 0;
   // Threads drawing a render pass, the caller's included; 0: one a core on a software renderer
   // (HANDPOSE_NUM_THREADS caps it), one on a GPU. Default 1: two threads were 1.15-1.2x faster on a
-  // 2-core machine, but one of 18 sequence fits with two crashed inside libc's allocator (heap
+  // 2-core machine, but one of 21 sequence fits with two crashed inside libc's allocator (heap
   // corruption not reproduced in 12,000 stress passes), so more threads are for trying, not yet the
   // default (docs/results.md).
   int render_threads = 1;

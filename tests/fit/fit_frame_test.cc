@@ -187,6 +187,17 @@ TEST(FitFrame, CurlCandidatesBringBackACurledFingerTheStartBentBackwards) {
   // On a start already right the candidates change nothing they should not.
   const FitFrameResult from_truth = FitFrame(scene.objective, curled, options);
   EXPECT_LT(middle_knuckle_error(from_truth.pose), 0.15);
+
+  // The same finger brought back after the fit instead: the refined candidate replaces the fit.
+  FitFrameOptions refit_options = ShortFingerFitOptions();
+  refit_options.curl_refit_generations = 8;
+  const FitFrameResult refit = FitFrame(scene.objective, start, refit_options);
+  EXPECT_GE(refit.fingers_recurled, 1);
+  EXPECT_LT(refit.terms.total, without.terms.total);
+  EXPECT_LT(middle_knuckle_error(refit.pose), 0.3) << "rad";
+  FitFrameOptions bad = refit_options;
+  bad.curl_refit_generations = -1;
+  EXPECT_THROW(bad.Check(), Error);
 }
 
 TEST(FitFrame, FingerGroupsHoldEveryFingerCoefficientOnce) {

@@ -47,6 +47,12 @@ int main(int argc, char** argv) {
                "Restart every finger from the same pose and keep the one that lowers the objective most, repeatedly");
   app.add_flag("--curl-candidates", options.frame.curl_candidates,
                "Try each finger straight, half curled, curled and in a fist before the full swarm; keep what lowers the objective");
+  app.add_option("--curl-refit-generations", options.frame.curl_refit_generations,
+                 "After the polish, refine the best curl candidate with a swarm of this many generations and keep it if it ends lower (0: none)")
+      ->capture_default_str();
+  app.add_option("--curl-refit-margin", options.frame.curl_refit_margin,
+                 "Refine the candidate only if its objective is within this fraction of the fit's")
+      ->capture_default_str();
   app.add_option("--finger-radius", options.frame.finger_radius_fraction,
                  "Radius of a finger's restart swarm, as a fraction of each angle's range")
       ->capture_default_str();

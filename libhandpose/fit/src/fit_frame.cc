@@ -88,11 +88,18 @@ struct FingerCurl {
 };
 constexpr FingerCurl kFingerCurls[] = {{0.0, 0.0, 0.0}, {-0.6, -0.6, -0.4}, {-1.1, -1.0, -0.7}, {-1.4, -1.3, -1.1}};
 
-// Tries each finger at the curl candidates (FitFrameOptions::curl_candidates) from `from` (of F
-// from_value) and returns from with the candidates that lowered F: all winners together if that
-// lowers F further, else the best single one.
-Eigen::VectorXd TryFingerCurls(const BatchObjective& batch, const BoxBounds& bounds, const Eigen::VectorXd& from,
-                               double from_value, FitFrameResult& result) {
+// The best of the curl candidates from `from` (of F from_value): each finger tried at kFingerCurls
+// (its spread kept or zeroed) and with its knuckles unbent, the rest held; the fingers whose best
+// candidate lowers F are also tried all together. Returns the lowest candidate (pose, F, fingers
+// changed), which the caller takes or refines.
+struct CurlCandidate {
+  Eigen::VectorXd pose;
+  double value = 0;
+  int fingers = 0;
+};
+
+CurlCandidate BestFingerCurls(const BatchObjective& batch, const BoxBounds& bounds, const Eigen::VectorXd& from,
+                              double from_value) {
   constexpr int kCurls = static_cast<int>(std::size(kFingerCurls));
   constexpr int kPerFinger = 2 * kCurls + 1;  // each curl with the spread kept or zeroed, and the unbent own
   Eigen::MatrixXd candidates(kPoseCoefficientCount, coeff::kFingerCount * kPerFinger);
@@ -114,33 +121,28 @@ Eigen::VectorXd TryFingerCurls(const BatchObjective& batch, const BoxBounds& bou
   }
   Eigen::VectorXd values;
   batch(candidates, values);
+  CurlCandidate best;
+  Eigen::Index best_index = 0;
+  best.value = values.minCoeff(&best_index);
+  best.pose = candidates.col(best_index);
+  best.fingers = 1;
   Eigen::VectorXd combined = from;
   int winners = 0;
-  Eigen::Index best_single = -1;
   for (int f = 0; f < coeff::kFingerCount; ++f) {
-    Eigen::Index best = -1;
-    const double finger_best = values.segment(f * kPerFinger, kPerFinger).minCoeff(&best);
-    if (finger_best >= from_value) continue;
-    best += f * kPerFinger;
+    Eigen::Index finger_best = -1;
+    if (values.segment(f * kPerFinger, kPerFinger).minCoeff(&finger_best) >= from_value) continue;
+    finger_best += f * kPerFinger;
     for (int i : {coeff::FingerTheta(f), coeff::FingerPhi(f), coeff::FingerKnuckleMid(f), coeff::FingerKnuckleEnd(f)}) {
-      combined[i] = candidates(i, best);
+      combined[i] = candidates(i, finger_best);
     }
     ++winners;
-    if (best_single < 0 || values[best] < values[best_single]) best_single = best;
   }
-  if (winners == 0) return from;
-  if (winners == 1) {
-    result.fingers_recurled = 1;
-    return candidates.col(best_single);
+  if (winners >= 2) {
+    Eigen::VectorXd combined_value;
+    batch(combined, combined_value);
+    if (combined_value[0] < best.value) best = {combined, combined_value[0], winners};
   }
-  Eigen::VectorXd combined_value;
-  batch(combined, combined_value);
-  if (combined_value[0] < values[best_single]) {
-    result.fingers_recurled = winners;
-    return combined;
-  }
-  result.fingers_recurled = 1;
-  return candidates.col(best_single);
+  return best;
 }
 
 }  // namespace
@@ -164,6 +166,8 @@ void FitFrameOptions::Check() const {
   CheckInput(simplex_step_fraction > 0, "FitFrameOptions", "simplex_step_fraction must be positive");
   CheckInput(global_generations >= 0 && global_radius_scale > 0, "FitFrameOptions",
              "global_generations must be >= 0 and global_radius_scale positive");
+  CheckInput(curl_refit_generations >= 0 && curl_refit_margin >= 0, "FitFrameOptions",
+             "curl_refit_generations and curl_refit_margin must be >= 0");
   CheckInput(finger_generations >= 0 && finger_swarm_size >= 2 && finger_radius_fraction > 0, "FitFrameOptions",
              "finger_generations must be >= 0, finger_swarm_size >= 2 and finger_radius_fraction positive");
 }
@@ -258,9 +262,20 @@ FitFrameResult FitFrame(FitObjective& objective, const PoseCoefficients& start, 
     const ParticleSwarmResult global_result = MinimizeParticleSwarm(batch, bounds, start, global_guesses, global);
     swarm_start = global_result.x;
     result.generations += global_result.generations;
-    if (options.curl_candidates) swarm_start = TryFingerCurls(batch, bounds, swarm_start, global_result.value, result);
+    if (options.curl_candidates) {
+      const CurlCandidate curl = BestFingerCurls(batch, bounds, swarm_start, global_result.value);
+      if (curl.value < global_result.value) {
+        swarm_start = curl.pose;
+        result.fingers_recurled = curl.fingers;
+      }
+    }
   } else if (options.curl_candidates) {
-    swarm_start = TryFingerCurls(batch, bounds, swarm_start, objective.EvaluateTerms(start).total, result);
+    const double start_value = objective.EvaluateTerms(start).total;
+    const CurlCandidate curl = BestFingerCurls(batch, bounds, swarm_start, start_value);
+    if (curl.value < start_value) {
+      swarm_start = curl.pose;
+      result.fingers_recurled = curl.fingers;
+    }
   }
   ParticleSwarmOptions swarm = options.swarm;
   swarm.search_radius = radii;
@@ -279,6 +294,36 @@ FitFrameResult FitFrame(FitObjective& objective, const PoseCoefficients& start, 
     simplex.initial_steps = options.simplex_step_fraction * radii;
     const NelderMeadResult polished = MinimizeNelderMeadBatch(batch, bounds, best, simplex);
     if (polished.value < swarm_result.value) best = polished.x;
+  }
+  if (options.curl_refit_generations > 0) {
+    // A second hypothesis: the best curl candidate of the fitted pose, refined by a short swarm and
+    // polish of its own, replaces the fit only if it ends lower. Both are compared refined, so a
+    // candidate is not taken for lowering F against a start that refining would have lowered more.
+    const double fit_value = objective.EvaluateTerms(best).total;
+    const CurlCandidate curl = BestFingerCurls(batch, bounds, best, fit_value);
+    if (curl.value < fit_value * (1 + options.curl_refit_margin)) {
+      ParticleSwarmOptions refit = swarm;
+      refit.max_generations = options.curl_refit_generations;
+      refit.seed = options.swarm.seed ^ 0x7f4a7c15ull;
+      const ParticleSwarmResult refit_result = MinimizeParticleSwarm(batch, bounds, curl.pose, refit);
+      result.generations += refit_result.generations;
+      Eigen::VectorXd candidate = refit_result.x;
+      double candidate_value = refit_result.value;
+      if (options.simplex.max_evaluations > 0) {
+        NelderMeadOptions simplex = options.simplex;
+        simplex.max_evaluations = std::max<std::int64_t>(1, options.simplex.max_evaluations / 4);
+        simplex.initial_steps = options.simplex_step_fraction * radii;
+        const NelderMeadResult polished = MinimizeNelderMeadBatch(batch, bounds, candidate, simplex);
+        if (polished.value < candidate_value) {
+          candidate = polished.x;
+          candidate_value = polished.value;
+        }
+      }
+      if (candidate_value < fit_value) {
+        best = candidate;
+        result.fingers_recurled = curl.fingers;
+      }
+    }
   }
   if (options.finger_generations > 0) {
     RestartFingers(batch, bounds, radii, options, objective.EvaluateTerms(best).total, best, result);

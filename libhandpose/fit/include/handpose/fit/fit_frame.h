@@ -64,6 +64,13 @@ struct FitFrameOptions {
   // the others is otherwise often explained by one bent backwards to the bounds (both shorten it
   // in the depth), a basin the swarm's small radii never leave. Costs 37 poses a frame.
   bool curl_candidates = false;
+  // Curl refits: after the polish, the best curl candidate of the fitted pose, if its F is within
+  // curl_refit_margin (a fraction) of the fit's, gets a swarm of curl_refit_generations generations
+  // (the full swarm's size and radii) and a quarter-budget polish of its own, and replaces the fit
+  // only if it ends lower: a second hypothesis compared with the first after both are refined.
+  // 0 generations: none.
+  int curl_refit_generations = 0;
+  double curl_refit_margin = 0.15;
 
   FitFrameOptions();
   void Check() const;

@@ -58,8 +58,11 @@ struct FitObjectiveOptions {
   double data_weight = 1;
   // Phi(C): per radian outside the bounds, times the coefficient's penalty weight (docs/model.md).
   double prior_weight = 1;
-  // P(C): per mm of sphere overlap.
-  double interpenetration_weight = 0.02;
+  // P(C): per mm of sphere overlap. The model's spheres overlap in many poses a hand can take (and
+  // in synth's, which are not checked for it): at 0.02 the truth of a synthetic sequence paid 0.09-0.62
+  // of F on average (sv31: 31 mm of overlap a frame), the fits less, and fingers were pushed off the
+  // truth; 0.005 halved the error of the sequences that lost a finger (docs/results.md, session 10).
+  double interpenetration_weight = 0.005;
   // T(C): per squared tenth of each angle's range away from the anchor (0: off).
   double temporal_weight = 0;
   // Threads drawing a render pass, the caller's included; 0: one a core on a software renderer

@@ -35,6 +35,7 @@ TEST_F(FitObjectiveTest, DataTermIsTheMeanClampedErrorPerHandPixel) {
   options.mask_margin_mm = 0;
   options.prior_weight = 0;
   options.interpenetration_weight = 0;
+  options.single_view_interpenetration_weight = 0;
   FitObjective objective(context_, testing::DefaultHandModel(), {camera}, options);
   objective.SetFrame({shifted}, {frame.mask}, 1.0);
   EXPECT_NEAR(objective.EvaluateTerms(truth).data, 8.0, 0.8);
@@ -74,7 +75,8 @@ TEST_F(FitObjectiveTest, PriorAndInterpenetrationTermsAreTheModelsWeighted) {
   camera.intrinsics = camera_;
   FitObjectiveOptions options;
   options.prior_weight = 2;
-  options.interpenetration_weight = 0.5;
+  options.single_view_interpenetration_weight = 0.5;  // one camera sees the hand
+  options.interpenetration_weight = 0.1;
   FitObjective objective(context_, testing::DefaultHandModel(), {camera}, options);
   objective.SetFrame({frame.depth}, {frame.mask}, 1.0);
   PoseCoefficients bent = truth;
@@ -85,6 +87,14 @@ TEST_F(FitObjectiveTest, PriorAndInterpenetrationTermsAreTheModelsWeighted) {
   EXPECT_GT(terms.prior, 0);
   EXPECT_NEAR(terms.interpenetration, 0.5 * testing::DefaultHandModel().InterpenetrationPenalty(bent), 1e-9);
   EXPECT_NEAR(terms.total, terms.data + terms.prior + terms.interpenetration, 1e-9);
+  // Two cameras that see the hand: P(C) takes the weight for several views.
+  FitObjective two_views(context_, testing::DefaultHandModel(), {camera, camera}, options);
+  two_views.SetFrame({frame.depth, frame.depth}, {frame.mask, frame.mask}, 1.0);
+  EXPECT_EQ(two_views.interpenetration_weight(), 0.1);
+  EXPECT_NEAR(two_views.EvaluateTerms(bent).interpenetration, 0.1 * testing::DefaultHandModel().InterpenetrationPenalty(bent), 1e-9);
+  // ... and one of them with an empty mask leaves a single view.
+  two_views.SetFrame({frame.depth, frame.depth}, {frame.mask, cv::Mat::zeros(frame.mask.size(), CV_8UC1)}, 1.0);
+  EXPECT_EQ(two_views.interpenetration_weight(), 0.5);
 }
 
 TEST_F(FitObjectiveTest, TheTemporalTermCountsAngleStepsInTenthsOfTheirRange) {

@@ -67,7 +67,11 @@ int main(int argc, char** argv) {
   app.add_option("--temporal-weight", options.objective.temporal_weight,
                  "Weight of T(C): joint angles tied to the previous frame's, per squared tenth of a range (0: off)")
       ->capture_default_str();
-  app.add_option("--interpenetration-weight", options.objective.interpenetration_weight, "Weight of P(C) per mm of overlap")
+  app.add_option("--single-view-interpenetration-weight", options.objective.single_view_interpenetration_weight,
+                 "Weight of P(C) per mm of overlap when one camera sees the hand")
+      ->capture_default_str();
+  app.add_option("--interpenetration-weight", options.objective.interpenetration_weight,
+                 "Weight of P(C) per mm of overlap when two or three cameras see the hand")
       ->capture_default_str();
   app.add_flag("--follow-hand", options.follow_hand,
                "Move each frame's start with the hand's observed points since the previous frame");

@@ -42,7 +42,8 @@ void FitObjectiveOptions::Check() const {
   CheckInput(tile_size >= 8 && tile_size <= 512, "FitObjectiveOptions", "tile_size must lie in [8, 512]");
   CheckInput(triangles >= 0, "FitObjectiveOptions", "triangles must be >= 0");
   CheckInput(region_margin >= 0 && mask_margin_mm >= 0, "FitObjectiveOptions", "margins must be >= 0");
-  CheckInput(data_weight > 0 && prior_weight >= 0 && interpenetration_weight >= 0 && temporal_weight >= 0, "FitObjectiveOptions",
+  CheckInput(data_weight > 0 && prior_weight >= 0 && interpenetration_weight >= 0 &&
+                 single_view_interpenetration_weight >= 0 && temporal_weight >= 0, "FitObjectiveOptions",
              "data_weight must be positive, the other weights >= 0");
   CheckInput(render_threads >= 0 && render_threads <= kPosesPerPass / kMinPosesPerThread, "FitObjectiveOptions",
              "render_threads must lie in [0, " + std::to_string(kPosesPerPass / kMinPosesPerThread) + "]");
@@ -213,15 +214,20 @@ void FitObjective::ScoreData(const Eigen::MatrixXd& particles, Eigen::VectorXd& 
   }
 }
 
+double FitObjective::interpenetration_weight() const {
+  return active_cameras() == 1 ? options_.single_view_interpenetration_weight : options_.interpenetration_weight;
+}
+
 void FitObjective::Evaluate(const Eigen::MatrixXd& particles, Eigen::VectorXd& values) {
   CheckInput(particles.rows() == kPoseCoefficientCount, "fit", "particles must have 42 rows");
   CheckInput(active_cameras() > 0, "fit", "Evaluate needs SetFrame first");
   values.setZero(particles.cols());
   ScoreData(particles, values);
+  const double interpenetration = interpenetration_weight();
   for (Eigen::Index i = 0; i < particles.cols(); ++i) {
     const PoseCoefficients pose = particles.col(i);
     values[i] += options_.prior_weight * BoundPenalty(pose) +
-                 options_.interpenetration_weight * model_.InterpenetrationPenalty(pose, scale_);
+                 interpenetration * model_.InterpenetrationPenalty(pose, scale_);
     if (options_.temporal_weight > 0) values[i] += options_.temporal_weight * TemporalPenalty(pose);
   }
   evaluations_ += particles.cols();
@@ -235,7 +241,7 @@ FitObjectiveTerms FitObjective::EvaluateTerms(const PoseCoefficients& pose) {
   FitObjectiveTerms terms;
   terms.data = data[0];
   terms.prior = options_.prior_weight * BoundPenalty(pose);
-  terms.interpenetration = options_.interpenetration_weight * model_.InterpenetrationPenalty(pose, scale_);
+  terms.interpenetration = interpenetration_weight() * model_.InterpenetrationPenalty(pose, scale_);
   terms.temporal = options_.temporal_weight * TemporalPenalty(pose);
   terms.total = terms.data + terms.prior + terms.interpenetration + terms.temporal;
   return terms;

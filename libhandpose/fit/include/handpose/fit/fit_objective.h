@@ -58,11 +58,15 @@ struct FitObjectiveOptions {
   double data_weight = 1;
   // Phi(C): per radian outside the bounds, times the coefficient's penalty weight (docs/model.md).
   double prior_weight = 1;
-  // P(C): per mm of sphere overlap. The model's spheres overlap in many poses a hand can take (and
-  // in synth's, which are not checked for it): at 0.02 the truth of a synthetic sequence paid 0.09-0.62
-  // of F on average (sv31: 31 mm of overlap a frame), the fits less, and fingers were pushed off the
-  // truth; 0.005 halved the error of the sequences that lost a finger (docs/results.md, session 10).
+  // P(C): per mm of sphere overlap, when two or three cameras see the hand. The model's spheres
+  // overlap in many poses a hand can take (and in synth's, which are not checked for it): at 0.02 the
+  // truth of a synthetic sequence paid 0.09-0.62 of F on average (sv31: 31 mm of overlap a frame),
+  // the fits less, and fingers were pushed off the truth; 0.005 halved the error of the sequences
+  // that lost a finger (docs/results.md, session 10).
   double interpenetration_weight = 0.005;
+  // P(C)'s weight when one camera sees the hand: from one view the hidden fingers are held mostly
+  // by P, and 0.005 was worse there (sv42: 11.1 mm against 7.5 mm at 0.02).
+  double single_view_interpenetration_weight = 0.02;
   // T(C): per squared tenth of each angle's range away from the anchor (0: off).
   double temporal_weight = 0;
   // Threads drawing a render pass, the caller's included; 0: one a core on a software renderer
@@ -106,6 +110,8 @@ class FitObjective {
   // F of every column (42 coefficients) of particles, in one tiled render per camera and 64 poses.
   void Evaluate(const Eigen::MatrixXd& particles, Eigen::VectorXd& values);
   FitObjectiveTerms EvaluateTerms(const PoseCoefficients& pose);
+  // The weight of P(C) for the current frame (by the number of cameras that see the hand).
+  double interpenetration_weight() const;
 
   // Cameras that see the hand in the current frame.
   int active_cameras() const;

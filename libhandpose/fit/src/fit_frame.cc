@@ -28,6 +28,21 @@ ParticleSwarmResult RestartFingerGroup(const BatchObjective& batch, const BoxBou
   return MinimizeParticleSwarm(batch, bounds, from, finger);
 }
 
+// A quarter of the simplex budget from x (of F value), after a restart moved part of the pose;
+// x and value take the polished pose where it is lower.
+void PolishBriefly(const BatchObjective& batch, const BoxBounds& bounds, const Eigen::VectorXd& radii,
+                   const FitFrameOptions& options, Eigen::VectorXd& x, double& value) {
+  if (options.simplex.max_evaluations <= 0) return;
+  NelderMeadOptions simplex = options.simplex;
+  simplex.max_evaluations = std::max<std::int64_t>(1, options.simplex.max_evaluations / 4);
+  simplex.initial_steps = options.simplex_step_fraction * radii;
+  const NelderMeadResult polished = MinimizeNelderMeadBatch(batch, bounds, x, simplex);
+  if (polished.value < value) {
+    x = polished.x;
+    value = polished.value;
+  }
+}
+
 // The finger restarts after the polish (FitFrameOptions::finger_generations): moves best (of F
 // best_value) where a restart lowers F, then polishes once more.
 void RestartFingers(const BatchObjective& batch, const BoxBounds& bounds, const Eigen::VectorXd& radii,
@@ -73,13 +88,7 @@ void RestartFingers(const BatchObjective& batch, const BoxBounds& bounds, const 
       }
     }
   }
-  if (result.fingers_moved > 0 && options.simplex.max_evaluations > 0) {
-    NelderMeadOptions simplex = options.simplex;
-    simplex.max_evaluations = std::max<std::int64_t>(1, options.simplex.max_evaluations / 4);
-    simplex.initial_steps = options.simplex_step_fraction * radii;
-    const NelderMeadResult polished = MinimizeNelderMeadBatch(batch, bounds, best, simplex);
-    if (polished.value < best_value) best = polished.x;
-  }
+  if (result.fingers_moved > 0) PolishBriefly(batch, bounds, radii, options, best, best_value);
 }
 
 // Finger configurations of the curl candidates (flexion at the base, middle and end knuckles, rad).
@@ -289,19 +298,22 @@ FitFrameResult FitFrame(FitObjective& objective, const PoseCoefficients& start, 
   result.generations += swarm_result.generations;
   result.swarm_value = swarm_result.value;
   Eigen::VectorXd best = swarm_result.x;
+  double best_value = swarm_result.value;
   if (options.simplex.max_evaluations > 0) {
     NelderMeadOptions simplex = options.simplex;
     simplex.initial_steps = options.simplex_step_fraction * radii;
     const NelderMeadResult polished = MinimizeNelderMeadBatch(batch, bounds, best, simplex);
-    if (polished.value < swarm_result.value) best = polished.x;
+    if (polished.value < swarm_result.value) {
+      best = polished.x;
+      best_value = polished.value;
+    }
   }
   if (options.curl_refit_generations > 0) {
     // A second hypothesis: the best curl candidate of the fitted pose, refined by a short swarm and
     // polish of its own, replaces the fit only if it ends lower. Both are compared refined, so a
     // candidate is not taken for lowering F against a start that refining would have lowered more.
-    const double fit_value = objective.EvaluateTerms(best).total;
-    const CurlCandidate curl = BestFingerCurls(batch, bounds, best, fit_value);
-    if (curl.value < fit_value * (1 + options.curl_refit_margin)) {
+    const CurlCandidate curl = BestFingerCurls(batch, bounds, best, best_value);
+    if (curl.value < best_value * (1 + options.curl_refit_margin)) {
       ParticleSwarmOptions refit = swarm;
       refit.max_generations = options.curl_refit_generations;
       refit.seed = options.swarm.seed ^ 0x7f4a7c15ull;
@@ -309,24 +321,16 @@ FitFrameResult FitFrame(FitObjective& objective, const PoseCoefficients& start, 
       result.generations += refit_result.generations;
       Eigen::VectorXd candidate = refit_result.x;
       double candidate_value = refit_result.value;
-      if (options.simplex.max_evaluations > 0) {
-        NelderMeadOptions simplex = options.simplex;
-        simplex.max_evaluations = std::max<std::int64_t>(1, options.simplex.max_evaluations / 4);
-        simplex.initial_steps = options.simplex_step_fraction * radii;
-        const NelderMeadResult polished = MinimizeNelderMeadBatch(batch, bounds, candidate, simplex);
-        if (polished.value < candidate_value) {
-          candidate = polished.x;
-          candidate_value = polished.value;
-        }
-      }
-      if (candidate_value < fit_value) {
+      PolishBriefly(batch, bounds, radii, options, candidate, candidate_value);
+      if (candidate_value < best_value) {
         best = candidate;
+        best_value = candidate_value;
         result.fingers_recurled = curl.fingers;
       }
     }
   }
   if (options.finger_generations > 0) {
-    RestartFingers(batch, bounds, radii, options, objective.EvaluateTerms(best).total, best, result);
+    RestartFingers(batch, bounds, radii, options, best_value, best, result);
   }
   result.pose = best;
   result.terms = objective.EvaluateTerms(result.pose);

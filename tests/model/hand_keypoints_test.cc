@@ -106,6 +106,23 @@ TEST(Interpenetration, ZeroWithoutOverlapLinearInItAndBlindWithinAGroup) {
   EXPECT_EQ(SphereOverlapPenalty(spheres, {Eigen::Vector3d::Zero(), Eigen::Vector3d(50, 0, 0), Eigen::Vector3d(1, 0, 0)}), 0.0);
 }
 
+TEST(Interpenetration, MeasureNamesTheWorstPair) {
+  const std::vector<Keypoint> spheres = {{"a", "F1", 0, Eigen::Vector3d::Zero(), 5},
+                                         {"b", "F2", 0, Eigen::Vector3d::Zero(), 3},
+                                         {"c", "TH", 0, Eigen::Vector3d::Zero(), 4}};
+  // a-b overlap by 1 mm, a-c by 4 mm, b-c (17 mm apart, radii 7) not at all.
+  const std::vector<Eigen::Vector3d> centres = {Eigen::Vector3d::Zero(), Eigen::Vector3d(7, 0, 0), Eigen::Vector3d(-5, 0, 0)};
+  const SphereOverlap overlap = MeasureSphereOverlap(spheres, centres);
+  EXPECT_NEAR(overlap.total_mm, 5.0, 1e-12);
+  EXPECT_NEAR(overlap.worst_mm, 4.0, 1e-12);
+  EXPECT_EQ(overlap.worst_first, 0u);
+  EXPECT_EQ(overlap.worst_second, 2u);
+  EXPECT_EQ(overlap.total_mm, SphereOverlapPenalty(spheres, centres));
+  const SphereOverlap none = MeasureSphereOverlap(spheres, {Eigen::Vector3d::Zero(), Eigen::Vector3d(50, 0, 0), Eigen::Vector3d(0, 50, 0)});
+  EXPECT_EQ(none.total_mm, 0.0);
+  EXPECT_EQ(none.worst_mm, 0.0);
+}
+
 TEST(Interpenetration, PushingTheIndexIntoItsNeighbourRaisesP) {
   const HandModel* model = LibHandRightModel();
   if (!model) GTEST_SKIP() << testing::MissingSharedData(testing::kLibHandRightModel);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "handpose/core/camera_presets.h"
+#include "testing/libhand_model.h"
 
 namespace handpose {
 namespace {
@@ -50,6 +51,30 @@ TEST(RandomHandPose, PositionsStayWhereAllowed) {
   // A sequence eases between allowed keyframes, so a convex region holds every frame.
   Rng motion_rng(6);
   for (const PoseCoefficients& pose : RandomHandMotion(options, camera, 100, motion_rng)) EXPECT_GT(pose.x(), 0);
+}
+
+TEST(RandomHandPose, FingersDoNotPassThroughEachOtherWhenAsked) {
+  const HandModel& model = testing::DefaultHandModel();
+  PoseGeneratorOptions options;
+  const CameraIntrinsics camera = NyuCameraIntrinsics();
+  const auto overlap = [&model](const PoseCoefficients& pose) { return model.InterpenetrationPenalty(pose); };
+  Rng free_rng(7);
+  int overlapping = 0;
+  for (int i = 0; i < 100; ++i) overlapping += overlap(RandomHandPose(options, camera, free_rng)) > 3 ? 1 : 0;
+  EXPECT_GT(overlapping, 30) << "uniform joint angles often pass fingers through each other";
+  options.sphere_overlap = overlap;
+  Rng rng(7);
+  for (int i = 0; i < 100; ++i) EXPECT_LE(overlap(RandomHandPose(options, camera, rng)), options.max_sphere_overlap_mm) << "pose " << i;
+  // A sequence checks the motion between keyframes too, not only the keyframes.
+  Rng motion_rng(8);
+  const std::vector<PoseCoefficients> motion = RandomHandMotion(options, camera, 120, motion_rng);
+  for (std::size_t f = 0; f < motion.size(); ++f) EXPECT_LE(overlap(motion[f]), options.max_sphere_overlap_mm) << "frame " << f;
+  // Negative: not checked, the stream as without the function.
+  options.max_sphere_overlap_mm = -1;
+  Rng unchecked_rng(7);
+  Rng reference_rng(7);
+  PoseGeneratorOptions reference;
+  EXPECT_EQ(RandomHandPose(options, camera, unchecked_rng), RandomHandPose(reference, camera, reference_rng));
 }
 
 }  // namespace

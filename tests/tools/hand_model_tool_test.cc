@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "handpose/core/file_io.h"
+#include "handpose/model/pose_coefficients.h"
 #include "testing/temp_dir.h"
 #include "testing/test_data.h"
 #include "tools/run_command.h"
@@ -45,6 +46,35 @@ TEST(HandModelTool, PoseWritesAMeshAndKeypoints) {
   const nlohmann::json keypoints = nlohmann::json::parse(ReadFileText(dir / "keypoints.json"));
   EXPECT_EQ(keypoints.size(), 36u);
   EXPECT_NEAR(keypoints["PALM_6"][2].get<double>(), 600, 80);
+}
+
+TEST(HandModelTool, OverlapMeasuresFingersPassingThroughEachOther) {
+  testing::TempDir dir;
+  // Line 1: the rest pose; line 2: fingers spread, the last finger (keypoint group F4) pushed into its neighbour.
+  PoseCoefficients spread = PoseCoefficients::Zero();
+  spread[coeff::kPositionZ] = 600;
+  for (int f = 0; f < coeff::kFingerCount; ++f) spread[coeff::FingerTheta(f)] = 0.25 * (f - 1.5);
+  PoseCoefficients pushed = spread;
+  pushed[coeff::FingerTheta(3)] = -0.6;
+  std::string lines;
+  for (const PoseCoefficients& pose : {PoseCoefficients(PoseCoefficients::Zero()), pushed}) {
+    for (int i = 0; i < kPoseCoefficientCount; ++i) lines += std::to_string(pose[i]) + (i + 1 < kPoseCoefficientCount ? " " : "\n");
+  }
+  testing::WriteBytes(dir / "poses.txt", lines);
+  const auto result = RunTool("hand-model", "overlap --coeffs " + (dir / "poses.txt").string() + " --report " +
+                                                (dir / "overlap.json").string());
+  ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
+  const nlohmann::json report = nlohmann::json::parse(ReadFileText(dir / "overlap.json"));
+  ASSERT_EQ(report["poses"], 2);
+  EXPECT_EQ(report["per_pose"][0]["overlap_mm"].get<double>(), 0.0);
+  EXPECT_EQ(report["per_pose"][0]["worst_pair"], "-");
+  const double pushed_overlap = report["per_pose"][1]["overlap_mm"].get<double>();
+  EXPECT_GT(pushed_overlap, 5.0);
+  EXPECT_LE(report["per_pose"][1]["worst_overlap_mm"].get<double>(), pushed_overlap);
+  const std::string pair = report["per_pose"][1]["worst_pair"];
+  EXPECT_TRUE(pair.find("F4") != std::string::npos) << "the pushed finger (F4) is one of the worst pair: " << pair;
+  EXPECT_NEAR(report["mean_overlap_mm"].get<double>(), pushed_overlap / 2, 1e-9);
+  EXPECT_NE(result.stdout_text.find("poses 2, mean overlap"), std::string::npos) << result.stdout_text;
 }
 
 TEST(HandModelTool, BadCoefficientsAreOneLine) {

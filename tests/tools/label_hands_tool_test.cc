@@ -19,7 +19,8 @@ namespace {
 TEST(LabelHandsTool, LabelsASynthCaptureResumesAndRejectsMissingDepth) {
   testing::TempDir dir;
   const std::filesystem::path data = dir / "data", labels = dir / "labels";
-  const auto synth = testing::RunTool("synth", "--out " + data.string() + " --frames 2 --seed 5 --color");
+  // The poses of results.md's figure (drawn before synth checked fingers for overlap).
+  const auto synth = testing::RunTool("synth", "--out " + data.string() + " --frames 2 --seed 5 --color --max-sphere-overlap -1");
   ASSERT_EQ(synth.exit_code, 0) << synth.stderr_text;
   const std::string arguments = "--data " + data.string() + " --out " + labels.string() + " --reference-color 200,30,30 --report " +
                                 (dir / "report.json").string();

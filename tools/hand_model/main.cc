@@ -1,9 +1,11 @@
 // hand-model: inspect, pose and fit the hand model.
 //   hand-model info --model FILE [--report out.json]
+//   hand-model overlap --coeffs FILE [--scale S] [--report out.json]
 //   hand-model pose --model FILE --coeffs FILE [--line N] [--scale S] --out mesh.ply [--keypoints out.json]
 //   hand-model decimate --model FILE --triangles N --out model.hand [--report out.json]
 //   hand-model fit-keypoints --model FILE --labels LABELS [--camera nyu|FILE] [--dof 42|23]
 //                            [--frames N] [--coeffs out.txt] [--report out.json]
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 
@@ -76,6 +78,13 @@ int main(int argc, char** argv) {
   pose->add_option("--out", out_path, "Posed mesh, PLY")->required();
   pose->add_option("--keypoints", keypoints_path, "Posed keypoints (camera frame, mm), JSON");
 
+  CLI::App* overlap = app.add_subcommand(
+      "overlap", "Sphere overlap P(C) (mm) of every pose of a coefficient file, and the worst pair of spheres");
+  overlap->add_option("--model", model_path, "Hand model (default: the embedded default hand)")->check(CLI::ExistingFile);
+  overlap->add_option("--coeffs", coeffs_path, "Coefficient file (42 numbers a line)")->required()->check(CLI::ExistingFile);
+  overlap->add_option("--scale", scale, "Per-user scale")->capture_default_str();
+  overlap->add_option("--report", report_path, "Write the overlap of every pose as JSON");
+
   int target_triangles = 3381;
   CLI::App* decimate = app.add_subcommand("decimate", "Simplifies the mesh (quadric decimation), keeping skin weights");
   decimate->add_option("--model", model_path, "Hand model (default: the embedded default hand)")->check(CLI::ExistingFile);
@@ -113,6 +122,29 @@ int main(int argc, char** argv) {
       if (!keypoints_path.empty()) {
         handpose::WriteFileAtomically(keypoints_path,
                                       KeypointsJson(model, model.KeypointPositions(coefficients, scale)).dump(2) + "\n");
+      }
+    } else if (*overlap) {
+      const std::vector<handpose::PoseCoefficients> poses = handpose::ReadPoseFile(coeffs_path);
+      nlohmann::json per_pose = nlohmann::json::array();
+      double sum = 0, worst = 0;
+      for (std::size_t p = 0; p < poses.size(); ++p) {
+        const handpose::SphereOverlap pose_overlap =
+            handpose::MeasureSphereOverlap(model.keypoints(), model.KeypointPositions(poses[p], scale), scale);
+        const std::string pair = pose_overlap.total_mm > 0 ? model.keypoints()[pose_overlap.worst_first].name + "/" +
+                                                                 model.keypoints()[pose_overlap.worst_second].name
+                                                           : "-";
+        std::printf("%zu %.3f %s %.3f\n", p + 1, pose_overlap.total_mm, pair.c_str(), pose_overlap.worst_mm);
+        per_pose.push_back({{"pose", p + 1}, {"overlap_mm", pose_overlap.total_mm}, {"worst_pair", pair},
+                            {"worst_overlap_mm", pose_overlap.worst_mm}});
+        sum += pose_overlap.total_mm;
+        worst = std::max(worst, pose_overlap.total_mm);
+      }
+      const double mean = poses.empty() ? 0.0 : sum / static_cast<double>(poses.size());
+      std::printf("poses %zu, mean overlap %.3f mm, largest %.3f mm\n", poses.size(), mean, worst);
+      if (!report_path.empty()) {
+        const nlohmann::json json = {{"poses", poses.size()}, {"mean_overlap_mm", mean}, {"max_overlap_mm", worst},
+                                     {"per_pose", per_pose}};
+        handpose::WriteFileAtomically(report_path, json.dump(2) + "\n");
       }
     } else if (*decimate) {
       handpose::DecimationOptions options;

@@ -32,6 +32,10 @@ int main(int argc, char** argv) {
   app.add_option("--model", model_path, "Hand model (default: the embedded default hand; LibHand .dae works)")
       ->check(CLI::ExistingFile);
   app.add_option("--named-poses", poses_dir, "Folder of LibHand pose files (*.yml) to pass through");
+  app.add_option("--max-sphere-overlap", options.poses.max_sphere_overlap_mm,
+                 "Joint angles whose keypoint spheres overlap more than this (mm) are drawn again, fingers "
+                 "passing through each other (negative: not checked)")
+      ->capture_default_str();
   app.add_option("--users", options.users, "Users (hand and arm shapes), each a contiguous block of frames")
       ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--wrist-margin-mm", options.wrist_margin_mm,

@@ -84,18 +84,25 @@ std::vector<KeypointDefinition> ReadKeypointDefinitions(const std::filesystem::p
   return definitions;
 }
 
-double SphereOverlapPenalty(const std::vector<Keypoint>& keypoints, const std::vector<Eigen::Vector3d>& centres,
-                            double scale) {
+SphereOverlap MeasureSphereOverlap(const std::vector<Keypoint>& keypoints, const std::vector<Eigen::Vector3d>& centres,
+                                   double scale) {
   CheckInput(centres.size() == keypoints.size(), "SphereOverlapPenalty", "one centre per keypoint is needed");
-  double penalty = 0;
+  SphereOverlap result;
   for (std::size_t i = 0; i < keypoints.size(); ++i) {
     for (std::size_t j = i + 1; j < keypoints.size(); ++j) {
       if (keypoints[i].group == keypoints[j].group) continue;
       const double overlap = scale * (keypoints[i].radius_mm + keypoints[j].radius_mm) - (centres[i] - centres[j]).norm();
-      if (overlap > 0) penalty += overlap;
+      if (overlap <= 0) continue;
+      result.total_mm += overlap;
+      if (overlap > result.worst_mm) result = {result.total_mm, overlap, i, j};
     }
   }
-  return penalty;
+  return result;
+}
+
+double SphereOverlapPenalty(const std::vector<Keypoint>& keypoints, const std::vector<Eigen::Vector3d>& centres,
+                            double scale) {
+  return MeasureSphereOverlap(keypoints, centres, scale).total_mm;
 }
 
 std::vector<Keypoint> PlaceKeypoints(const ImportedSkinnedMesh& mesh, const std::vector<KeypointDefinition>& definitions) {

@@ -41,17 +41,55 @@ Eigen::Vector3d RandomHandPosition(const PoseGeneratorOptions& options, const Ca
   return UvdToXyz(camera, Eigen::Vector3d(u, v, z));
 }
 
-}  // namespace
+bool ChecksOverlap(const PoseGeneratorOptions& options) {
+  return options.sphere_overlap && options.max_sphere_overlap_mm >= 0;
+}
 
-PoseCoefficients RandomHandPose(const PoseGeneratorOptions& options, const CameraIntrinsics& camera, Rng& rng) {
-  options.Check();
-  PoseCoefficients pose = PoseCoefficients::Zero();
+// The joint angles (wrist and fingers): around a named pose or uniform, with a spread.
+void DrawJointAngles(const PoseGeneratorOptions& options, Rng& rng, PoseCoefficients& pose) {
   const bool named = !options.named_poses.empty() && rng.Uniform() < options.named_pose_probability;
   const PoseCoefficients* base = named ? &options.named_poses[rng.UniformIndex(options.named_poses.size())] : nullptr;
   for (int i = coeff::kWristTheta; i < kPoseCoefficientCount; ++i) {
     const CoefficientInfo& info = PoseCoefficientTable()[static_cast<std::size_t>(i)];
     const double centre = base ? (*base)[i] : rng.Uniform(info.lower, info.upper);
     pose[i] = std::clamp(centre + rng.Normal(0, options.angle_spread * (info.upper - info.lower)), info.lower, info.upper);
+  }
+}
+
+// Where a sequence's frames fall between two keyframes: smoothstep, zero velocity at keyframes.
+double EasedStep(int step, int interval) {
+  const double t = static_cast<double>(step) / interval;
+  return t * t * (3 - 2 * t);
+}
+
+// The largest overlap of the frames eased from one keyframe towards the next (the next one included).
+double LargestOverlapOnTheWay(const PoseGeneratorOptions& options, const PoseCoefficients& from, const PoseCoefficients& to) {
+  double largest = 0;
+  for (int step = 1; step <= options.keyframe_interval; ++step) {
+    const double eased = EasedStep(step, options.keyframe_interval);
+    largest = std::max(largest, options.sphere_overlap(from + eased * (to - from)));
+  }
+  return largest;
+}
+
+}  // namespace
+
+PoseCoefficients RandomHandPose(const PoseGeneratorOptions& options, const CameraIntrinsics& camera, Rng& rng) {
+  options.Check();
+  PoseCoefficients pose = PoseCoefficients::Zero();
+  constexpr int kJointAngleTries = 50;
+  DrawJointAngles(options, rng, pose);
+  if (ChecksOverlap(options)) {
+    double least = options.sphere_overlap(pose);
+    PoseCoefficients candidate = pose;
+    for (int attempt = 1; attempt < kJointAngleTries && least > options.max_sphere_overlap_mm; ++attempt) {
+      DrawJointAngles(options, rng, candidate);
+      const double overlap = options.sphere_overlap(candidate);
+      if (overlap < least) {
+        least = overlap;
+        pose = candidate;
+      }
+    }
   }
   // Orientation: a random axis, an angle up to max_rotation (drawn again while the forearm would
   // point at the camera; a bounded number of tries keeps the stream's length bounded).
@@ -77,17 +115,32 @@ std::vector<PoseCoefficients> RandomHandMotion(const PoseGeneratorOptions& optio
                                                Rng& rng) {
   CheckInput(frames >= 1, "RandomHandMotion", "frames must be >= 1");
   std::vector<PoseCoefficients> poses;
+  // The next keyframe: drawn again (bounded tries, the least overlapping kept) while the motion
+  // towards it passes fingers through each other.
+  const auto next_keyframe = [&](const PoseCoefficients& from) {
+    PoseCoefficients to = RandomHandPose(options, camera, rng);
+    if (!ChecksOverlap(options)) return to;
+    constexpr int kKeyframeTries = 20;
+    double least = LargestOverlapOnTheWay(options, from, to);
+    for (int attempt = 1; attempt < kKeyframeTries && least > options.max_sphere_overlap_mm; ++attempt) {
+      const PoseCoefficients candidate = RandomHandPose(options, camera, rng);
+      const double overlap = LargestOverlapOnTheWay(options, from, candidate);
+      if (overlap < least) {
+        least = overlap;
+        to = candidate;
+      }
+    }
+    return to;
+  };
   PoseCoefficients from = RandomHandPose(options, camera, rng);
-  PoseCoefficients to = RandomHandPose(options, camera, rng);
+  PoseCoefficients to = next_keyframe(from);
   for (int f = 0; f < frames; ++f) {
     const int step = f % options.keyframe_interval;
     if (f > 0 && step == 0) {
       from = to;
-      to = RandomHandPose(options, camera, rng);
+      to = next_keyframe(from);
     }
-    const double t = static_cast<double>(step) / options.keyframe_interval;
-    const double eased = t * t * (3 - 2 * t);  // smoothstep: zero velocity at keyframes
-    poses.push_back(from + eased * (to - from));
+    poses.push_back(from + EasedStep(step, options.keyframe_interval) * (to - from));
   }
   return poses;
 }

@@ -218,6 +218,10 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
       return Eigen::Vector3d(joints[static_cast<std::size_t>(forearm_joint)].linear.col(1));
     };
   }
+  if (!pose_options.sphere_overlap) {
+    // Scale-free: radii and distances scale alike, so the base model at scale 1 speaks for every user.
+    pose_options.sphere_overlap = [&base_model](const PoseCoefficients& pose) { return base_model.InterpenetrationPenalty(pose); };
+  }
   std::vector<Camera> cameras;
   for (int k = 1; k <= options.cameras; ++k) cameras.push_back(SynthCamera(options.camera, k));
   if (options.cameras > 1 && options.hand_in_every_view && !pose_options.position_allowed) {

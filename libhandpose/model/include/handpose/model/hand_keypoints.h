@@ -6,6 +6,7 @@
 // ../shared/data/libhand/nyu_keypoints.csv lists the same numbers.
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -43,6 +44,17 @@ struct Keypoint {
 // in mm (s the per-user scale). Zero without overlap, linear in the overlap.
 double SphereOverlapPenalty(const std::vector<Keypoint>& keypoints, const std::vector<Eigen::Vector3d>& centres,
                             double scale = 1.0);
+
+// P(C) with where it comes from: the total (SphereOverlapPenalty) and the pair of spheres that
+// overlaps most (indices into keypoints; both 0 when nothing overlaps).
+struct SphereOverlap {
+  double total_mm = 0;
+  double worst_mm = 0;
+  std::size_t worst_first = 0;
+  std::size_t worst_second = 0;
+};
+SphereOverlap MeasureSphereOverlap(const std::vector<Keypoint>& keypoints, const std::vector<Eigen::Vector3d>& centres,
+                                   double scale = 1.0);
 
 // Places the definitions on an imported mesh. Throws Error naming a keypoint whose bone is missing.
 std::vector<Keypoint> PlaceKeypoints(const ImportedSkinnedMesh& mesh, const std::vector<KeypointDefinition>& definitions);

@@ -41,6 +41,14 @@ struct PoseGeneratorOptions {
   // the user did. Poses of a sequence are eased between keyframes, so a convex volume (an
   // intersection of view frusta) holds the whole motion.
   std::function<bool(const Eigen::Vector3d&)> position_allowed;
+  // Where set, the sphere overlap P(C) of a pose (mm, the fit's interpenetration term unweighted);
+  // joint angles overlapping more than max_sphere_overlap_mm are drawn again, and so is a sequence's
+  // next keyframe while the motion towards it passes more: fingers do not pass through each other,
+  // and uniform draws of the angles often would (synthetic sequences averaged 5-23 mm a frame without
+  // the check, and the fit, which penalises overlap, was pushed off such truth). Bounded tries keep
+  // the random stream bounded; the least overlapping draw is kept. Negative: not checked.
+  std::function<double(const PoseCoefficients&)> sphere_overlap;
+  double max_sphere_overlap_mm = 3;
 
   void Check() const;
 };

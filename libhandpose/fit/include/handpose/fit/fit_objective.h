@@ -58,11 +58,10 @@ struct FitObjectiveOptions {
   double data_weight = 1;
   // Phi(C): per radian outside the bounds, times the coefficient's penalty weight (docs/model.md).
   double prior_weight = 1;
-  // P(C): per mm of sphere overlap, when two or three cameras see the hand. The model's spheres
-  // overlap in many poses a hand can take (and in synth's, which are not checked for it): at 0.02 the
-  // truth of a synthetic sequence paid 0.09-0.62 of F on average (sv31: 31 mm of overlap a frame),
-  // the fits less, and fingers were pushed off the truth; 0.005 halved the error of the sequences
-  // that lost a finger (docs/results.md, session 10).
+  // P(C): per mm of sphere overlap, when two or three cameras see the hand. Chosen at 0.005 when
+  // synth's truth overlapped (up to 31 mm a frame), which 0.02 pushed the fingers off; on sequences
+  // whose truth does not overlap (session 11) 0.02 was still no better with three views (four
+  // held-out sequences, seed 1: 3.43 mm against 3.15 mm; docs/results.md).
   double interpenetration_weight = 0.005;
   // P(C)'s weight when one camera sees the hand: from one view the hidden fingers are held mostly
   // by P, and 0.005 was worse there (sv42: 11.1 mm against 7.5 mm at 0.02).

@@ -86,7 +86,7 @@ std::vector<KeypointDefinition> ReadKeypointDefinitions(const std::filesystem::p
 
 SphereOverlap MeasureSphereOverlap(const std::vector<Keypoint>& keypoints, const std::vector<Eigen::Vector3d>& centres,
                                    double scale) {
-  CheckInput(centres.size() == keypoints.size(), "SphereOverlapPenalty", "one centre per keypoint is needed");
+  CheckInput(centres.size() == keypoints.size(), "MeasureSphereOverlap", "one centre per keypoint is needed");
   SphereOverlap result;
   for (std::size_t i = 0; i < keypoints.size(); ++i) {
     for (std::size_t j = i + 1; j < keypoints.size(); ++j) {

@@ -4,5 +4,6 @@ handpose_add_test(NAME fit_tests
     fit_frame_test.cc
     fit_objective_test.cc
     hand_points_center_test.cc
+    hand_visibility_test.cc
   DEPS handpose::fit handpose::synth handpose::testing_model
   LABELS fit)

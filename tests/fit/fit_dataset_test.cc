@@ -4,7 +4,9 @@
 
 #include <fstream>
 
+#include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "handpose/core/dataset_layout.h"
 #include "handpose/core/depth_png.h"
@@ -138,6 +140,53 @@ TEST_F(FitDatasetTest, ShardsTogetherGiveWhatOneRunGives) {
   shard.shard = 1;
   EXPECT_TRUE(FitDataset(testing::DefaultHandModel(), shard).complete);
   EXPECT_EQ(ReadPoseFile(shard.out / "coefficients.txt"), ReadPoseFile(whole.out / "coefficients.txt"));
+}
+
+// The frame's record in a fitted dataset.
+nlohmann::json FrameRecord(const std::filesystem::path& out, int frame) {
+  std::ifstream in(out / "fit" / ("frame_000000" + std::to_string(frame) + ".json"));
+  return nlohmann::json::parse(in);
+}
+
+TEST_F(FitDatasetTest, FingersAreNotRestartedWhereSomethingHidesTheHand) {
+  // A copy of the data in which a bar 150 mm in front of the hand hides its upper half in frame 2
+  // (both cameras), the mask cut where the bar lies, as a forest would leave it.
+  const std::filesystem::path data = *dir_ / "occluded";
+  std::filesystem::copy(*data_, data, std::filesystem::copy_options::recursive);
+  for (int camera : {1, 2}) {
+    const std::filesystem::path depth_path = data / DatasetFrameFileName(FrameKind::kDepth, camera, 2);
+    const std::filesystem::path mask_path = data / DatasetFrameFileName(FrameKind::kMask, camera, 2);
+    cv::Mat depth = ReadDepthPng(depth_path);
+    cv::Mat mask = ReadPng(mask_path);
+    const cv::Rect hand = cv::boundingRect(mask);
+    const cv::Rect bar(hand.x, hand.y, hand.width, hand.height / 2);
+    double nearest = 0;
+    cv::minMaxLoc(depth(hand), &nearest, nullptr, nullptr, nullptr, mask(hand));
+    depth(bar).setTo(nearest - 150);
+    mask(bar).setTo(0);
+    WriteDepthPng(depth_path, depth);
+    WritePng(mask_path, mask);
+  }
+  FitDatasetOptions options = QuickOptions(data, *dir_ / "occluded_fit");
+  options.max_frames = 2;
+  options.frame.finger_generations = 2;
+  ASSERT_EQ(FitDataset(testing::DefaultHandModel(), options).frames_fitted, 2);
+  const nlohmann::json seen = FrameRecord(options.out, 1);
+  const nlohmann::json hidden = FrameRecord(options.out, 2);
+  const int swarm_generations = options.frame.global_generations + options.frame.swarm.max_generations;
+  const int restart_generations = 5 * options.frame.finger_generations;  // thumb and four fingers
+  EXPECT_LE(seen.at("start_hidden_fraction").get<double>(), options.finger_restart_max_hidden);
+  EXPECT_EQ(seen.at("generations").get<int>(), swarm_generations + restart_generations);
+  EXPECT_GT(hidden.at("start_hidden_fraction").get<double>(), 0.3);
+  EXPECT_GT(hidden.at("hidden_fraction").get<double>(), 0.3);
+  EXPECT_EQ(hidden.at("generations").get<int>(), swarm_generations) << "no finger restarts";
+  EXPECT_EQ(hidden.at("fingers_moved").get<int>(), 0);
+
+  // Without the gate the hidden frame's fingers are restarted too.
+  options.out = *dir_ / "occluded_fit_ungated";
+  options.finger_restart_max_hidden = 1;
+  FitDataset(testing::DefaultHandModel(), options);
+  EXPECT_EQ(FrameRecord(options.out, 2).at("generations").get<int>(), swarm_generations + restart_generations);
 }
 
 // Rendered pixels of the fitted model over the data's hand pixels, frame 1 of camera 1, for a user

@@ -39,6 +39,10 @@ int main(int argc, char** argv) {
   app.add_option("--finger-generations", options.frame.finger_generations,
                  "Generations of each finger's own restart swarm after the polish (0: none)")
       ->capture_default_str();
+  app.add_option("--finger-restart-max-hidden", options.finger_restart_max_hidden,
+                 "Restart fingers only where at most this share of the start pose's model is hidden behind "
+                 "something that is not the hand (1: always)")
+      ->capture_default_str();
   app.add_option("--finger-swarm", options.frame.finger_swarm_size, "Particles of a finger's restart swarm")
       ->capture_default_str();
   app.add_flag("--finger-pairs", options.frame.finger_pairs,

@@ -20,6 +20,7 @@
 #include "handpose/core/point_cloud.h"
 #include "handpose/core/random.h"
 #include "handpose/fit/hand_points_center.h"
+#include "handpose/fit/hand_visibility.h"
 #include "handpose/model/pose_file.h"
 #include "handpose/model/scale_finger_lengths.h"
 #include "handpose/model/thicken_hand_mesh.h"
@@ -173,6 +174,12 @@ void LoadFrame(const FitDatasetOptions& options, const std::vector<Camera>& came
 
 }  // namespace
 
+FitFrameOptions SequenceFrameOptions() {
+  FitFrameOptions options;
+  options.finger_generations = 5;
+  return options;
+}
+
 void FitDatasetOptions::Check() const {
   CheckInput(!data.empty() && !out.empty(), "fit-dataset", "a data folder and an output folder are needed");
   CheckInput(!init.empty(), "fit-dataset", "a start pose file (--init) is needed");
@@ -183,6 +190,9 @@ void FitDatasetOptions::Check() const {
   CheckInput(max_frames >= 0, "fit-dataset", "max_frames must be >= 0");
   CheckInput(restart_ratio == 0 || restart_ratio > 1, "fit-dataset", "restart_ratio must be 0 or > 1");
   CheckInput(restart_widening >= 1, "fit-dataset", "restart_widening must be >= 1");
+  CheckInput(finger_restart_max_hidden >= 0 && finger_restart_max_hidden <= 1, "fit-dataset",
+             "finger_restart_max_hidden must lie in [0, 1]");
+  CheckInput(occlusion_mm >= 0, "fit-dataset", "occlusion_mm must be >= 0");
   frame.Check();
   objective.Check();
   mask.Check();
@@ -228,6 +238,19 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
     const HandModel model = UserModel(base_model, sequence);
     FitObjective objective(context, model, cameras, options.objective);
     DepthRenderer full_renderer(context, model, FullFrameRendererOptions());
+    DepthRendererOptions hand_only = FullFrameRendererOptions();
+    hand_only.hidden_joints = {kForearmJointName};
+    DepthRenderer visibility_renderer(context, model, hand_only);
+    // The model's share hidden behind something that is not the hand, over every camera of the frame.
+    const auto hidden_fraction = [&](const PoseCoefficients& pose) {
+      HandVisibility visibility;
+      for (std::size_t k = 0; k < cameras.size(); ++k) {
+        visibility += MeasureHandVisibility(depth[k], masks[k],
+                                            RenderFittedDepth(visibility_renderer, pose, sequence.scale, cameras[k]),
+                                            options.occlusion_mm);
+      }
+      return visibility.HiddenFraction();
+    };
     PoseCoefficients previous = init[init.size() == 1 ? 0 : static_cast<std::size_t>(sequence.first - 1)];
     PoseCoefficients before_previous = previous;
     bool have_velocity = false;
@@ -274,6 +297,8 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
       if (options.motion_guess && have_velocity && !options.predict_motion) {
         guesses.push_back(start + (previous - before_previous));
       }
+      const double start_hidden = hidden_fraction(start);
+      if (start_hidden > options.finger_restart_max_hidden) frame_options.finger_generations = 0;
       FitFrameResult result = FitFrame(objective, start, frame_options, guesses);
       bool restarted = false;
       if (options.restart_ratio > 0 && f > sequence.first && result.terms.total > options.restart_ratio * previous_value) {
@@ -305,7 +330,10 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
                                          {"generations", result.generations},
                                          {"evaluations", result.evaluations},
                                          {"seconds", seconds},
-                                         {"restarted", restarted}};
+                                         {"restarted", restarted},
+                                         {"fingers_moved", result.fingers_moved},
+                                         {"start_hidden_fraction", start_hidden},
+                                         {"hidden_fraction", hidden_fraction(result.pose)}};
       // Written last: its presence means the frame and its pictures are complete.
       WriteFileAtomically(result_path, frame_json.dump(1) + "\n");
       before_previous = previous;

@@ -34,7 +34,8 @@ void PolishBriefly(const BatchObjective& batch, const BoxBounds& bounds, const E
                    const FitFrameOptions& options, Eigen::VectorXd& x, double& value) {
   if (options.simplex.max_evaluations <= 0) return;
   NelderMeadOptions simplex = options.simplex;
-  simplex.max_evaluations = std::max<std::int64_t>(1, options.simplex.max_evaluations / 4);
+  // Nelder-Mead needs a simplex's evaluations at least.
+  simplex.max_evaluations = std::max<std::int64_t>(kPoseCoefficientCount + 1, options.simplex.max_evaluations / 4);
   simplex.initial_steps = options.simplex_step_fraction * radii;
   const NelderMeadResult polished = MinimizeNelderMeadBatch(batch, bounds, x, simplex);
   if (polished.value < value) {

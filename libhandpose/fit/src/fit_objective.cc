@@ -14,8 +14,6 @@ namespace handpose {
 
 // Tiles a render pass holds (the swarm of the paper).
 constexpr int kPosesPerPass = 64;
-// The rig's joint of the forearm stub (LibHand's name, kept by the default hand).
-constexpr const char* kForearmJoint = "carpals";
 // Fewest poses a render thread is given: a share's fixed cost (a pass, a read-back, a wake-up)
 // outweighs a second core below this. Nelder-Mead's few poses a step stay on the caller's thread.
 constexpr int kMinPosesPerThread = 8;
@@ -57,7 +55,7 @@ FitObjective::FitObjective(const EglContext& context, const HandModel& model, st
   DepthRendererOptions render_options;
   render_options.max_poses = kPosesPerPass;
   render_options.triangles = options_.triangles;
-  if (options_.hide_forearm) render_options.hidden_joints = {kForearmJoint};
+  if (options_.hide_forearm) render_options.hidden_joints = {kForearmJointName};
   for (const Camera& camera : cameras_) {
     camera.intrinsics.Check();
     CameraState state;

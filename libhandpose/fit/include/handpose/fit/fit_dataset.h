@@ -3,7 +3,9 @@
 // initial pose, which the paper posed by hand; with predict_motion, from t-1 moved on by its last
 // step), by FitFrame (PrPSO, then Nelder-Mead) against 1-3
 // cameras. A frame whose objective jumps (fast motion, a dropped frame) is fitted again from a wider
-// swarm, and the better result is kept.
+// swarm, and the better result is kept. Where the hand is seen (little of the start pose hidden
+// behind something else, hand_visibility.h), every finger also gets a restart of its own, which
+// brings back fingers the sequence lost while the forearm hid them or drifted off slowly.
 //
 // Layout (docs/formats.md "Fitted dataset"): every finished frame is written at once and atomically,
 // as fit/frame_<frame:07d>.json (coefficients, objective terms, time) and synthdepth_<camera>_<frame>.png
@@ -26,6 +28,9 @@
 #include "handpose/model/hand_model.h"
 
 namespace handpose {
+
+// The frame options of a sequence fit: FitFrameOptions' with finger restarts of 5 generations.
+FitFrameOptions SequenceFrameOptions();
 
 struct FitDatasetOptions {
   std::filesystem::path data;
@@ -67,7 +72,16 @@ struct FitDatasetOptions {
   // search radii and generations scaled by restart_widening.
   double restart_ratio = 1.6;
   double restart_widening = 2.0;
-  FitFrameOptions frame;
+  // Finger restarts (frame.finger_generations) only in frames where at most this share of the start
+  // pose's model, drawn in every camera's depth of the frame, lies hidden behind something that is
+  // not the hand (hand_visibility.h); 1: in every frame. Where the forearm hides much of the hand,
+  // a wide finger search lowers F by tucking fingers in behind it, and the sequence does not recover.
+  double finger_restart_max_hidden = 0.2;
+  // How far (mm) an observed reading must lie in front of the model to hide it.
+  double occlusion_mm = 20;
+  // FitFrameOptions' defaults, with finger restarts of 5 generations (where the hand is seen, above):
+  // on the tuning sequences they lowered the 3-camera error from 3.48 to 2.85 mm (docs/results.md).
+  FitFrameOptions frame = SequenceFrameOptions();
   FitObjectiveOptions objective;
   // Hand masks: the dataset's mask files when there, else the forest's (then required).
   HandMaskOptions mask;

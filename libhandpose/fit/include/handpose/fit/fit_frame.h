@@ -43,7 +43,8 @@ struct FitFrameOptions {
   // own over their coefficients alone (the rest held), with radii of finger_radius_fraction of each
   // angle's range — wide enough to leave a wrong basin (a finger bent the wrong way or lying on its
   // neighbour's place) that the full swarm's small radii do not reach; a finger's result is kept
-  // where it lowers F, and a short polish follows any change. 0 generations: none.
+  // where it lowers F, and a short polish follows any change. 0 generations: none (a sequence fit,
+  // SequenceFrameOptions, runs 5 where the hand is seen).
   int finger_generations = 0;
   int finger_swarm_size = 32;
   double finger_radius_fraction = 0.4;

@@ -40,6 +40,10 @@
 
 namespace handpose {
 
+// The rig's joint of the forearm stub (LibHand's name, kept by the default hand), which fitting
+// leaves out of its renderings.
+inline constexpr const char* kForearmJointName = "carpals";
+
 struct FitObjectiveOptions {
   // d_max of the data term (mm): the paper's 40 (its published code used 30).
   float clamp_mm = 40;

@@ -187,6 +187,17 @@ TEST_F(FitDatasetTest, FingersAreNotRestartedWhereSomethingHidesTheHand) {
   options.finger_restart_max_hidden = 1;
   FitDataset(testing::DefaultHandModel(), options);
   EXPECT_EQ(FrameRecord(options.out, 2).at("generations").get<int>(), swarm_generations + restart_generations);
+
+  // One camera: no restarts (finger_restart_min_cameras), unless asked for.
+  options.cameras = {1};
+  options.max_frames = 1;
+  options.out = *dir_ / "one_camera";
+  FitDataset(testing::DefaultHandModel(), options);
+  EXPECT_EQ(FrameRecord(options.out, 1).at("generations").get<int>(), swarm_generations);
+  options.out = *dir_ / "one_camera_restarts";
+  options.finger_restart_min_cameras = 1;
+  FitDataset(testing::DefaultHandModel(), options);
+  EXPECT_EQ(FrameRecord(options.out, 1).at("generations").get<int>(), swarm_generations + restart_generations);
 }
 
 // Rendered pixels of the fitted model over the data's hand pixels, frame 1 of camera 1, for a user

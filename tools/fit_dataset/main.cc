@@ -43,6 +43,9 @@ int main(int argc, char** argv) {
                  "Restart fingers only where at most this share of the start pose's model is hidden behind "
                  "something that is not the hand (1: always)")
       ->capture_default_str();
+  app.add_option("--finger-restart-min-cameras", options.finger_restart_min_cameras,
+                 "Restart fingers only where at least this many cameras see the hand")
+      ->capture_default_str();
   app.add_option("--finger-swarm", options.frame.finger_swarm_size, "Particles of a finger's restart swarm")
       ->capture_default_str();
   app.add_flag("--finger-pairs", options.frame.finger_pairs,

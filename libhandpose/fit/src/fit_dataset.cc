@@ -193,6 +193,8 @@ void FitDatasetOptions::Check() const {
   CheckInput(finger_restart_max_hidden >= 0 && finger_restart_max_hidden <= 1, "fit-dataset",
              "finger_restart_max_hidden must lie in [0, 1]");
   CheckInput(occlusion_mm >= 0, "fit-dataset", "occlusion_mm must be >= 0");
+  CheckInput(finger_restart_min_cameras >= 1 && finger_restart_min_cameras <= 3, "fit-dataset",
+             "finger_restart_min_cameras must lie in [1, 3]");
   frame.Check();
   objective.Check();
   mask.Check();
@@ -298,7 +300,9 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
         guesses.push_back(start + (previous - before_previous));
       }
       const double start_hidden = hidden_fraction(start);
-      if (start_hidden > options.finger_restart_max_hidden) frame_options.finger_generations = 0;
+      if (start_hidden > options.finger_restart_max_hidden || objective.active_cameras() < options.finger_restart_min_cameras) {
+        frame_options.finger_generations = 0;
+      }
       FitFrameResult result = FitFrame(objective, start, frame_options, guesses);
       bool restarted = false;
       if (options.restart_ratio > 0 && f > sequence.first && result.terms.total > options.restart_ratio * previous_value) {

@@ -77,6 +77,10 @@ struct FitDatasetOptions {
   // not the hand (hand_visibility.h); 1: in every frame. Where the forearm hides much of the hand,
   // a wide finger search lowers F by tucking fingers in behind it, and the sequence does not recover.
   double finger_restart_max_hidden = 0.2;
+  // ... and only where at least this many cameras see the hand: from one view a finger behind the
+  // palm is as free as one behind the forearm (one camera, held out: frames over 10 mm 2.3 % with
+  // them against 0.9 % without, docs/results.md).
+  int finger_restart_min_cameras = 2;
   // How far (mm) an observed reading must lie in front of the model to hide it.
   double occlusion_mm = 20;
   // FitFrameOptions' defaults, with finger restarts of 5 generations (where the hand is seen, above):

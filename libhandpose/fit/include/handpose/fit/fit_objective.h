@@ -49,9 +49,10 @@ struct FitObjectiveOptions {
   float clamp_mm = 40;
   // Tile edge (pixels) each pose is rendered at for scoring.
   int tile_size = 64;
-  // Triangles of the mesh drawn into tiles (0: the model's own); at tile resolution a 1,000-triangle
-  // decimation looks the same and renders ~2.7x faster on llvmpipe.
-  int triangles = 1000;
+  // Triangles of the mesh drawn into tiles (0: the model's own). llvmpipe's cost is in the
+  // triangles: 1,000 drew 2.7x the poses a second of the full 3,380, 800 another 1.2x (0.39 mm mean,
+  // 2.5 mm worst surface error); 600 was faster still but fitted worse (docs/results.md).
+  int triangles = 800;
   // The region of interest: the mask's bounding box grown by this fraction of its size on every side.
   double region_margin = 0.3;
   // Observed depth farther than this (mm, at the hand's depth) from the hand mask is dropped.

@@ -70,6 +70,9 @@ int main(int argc, char** argv) {
   app.add_option("--triangles", options.objective.triangles,
                  "Triangles of the mesh drawn into the tiles (0: the model's own)")
       ->capture_default_str();
+  app.add_option("--single-camera-triangles", options.objective.single_camera_triangles,
+                 "The same when one camera is fitted")
+      ->capture_default_str();
   app.add_option("--clamp-mm", options.objective.clamp_mm, "d_max of the data term (mm)")->capture_default_str();
   app.add_option("--temporal-weight", options.objective.temporal_weight,
                  "Weight of T(C): joint angles tied to the previous frame's, per squared tenth of a range (0: off)")

@@ -38,7 +38,7 @@ struct FitObjective::RenderWorker {
 void FitObjectiveOptions::Check() const {
   CheckInput(clamp_mm > 0, "FitObjectiveOptions", "clamp_mm must be positive");
   CheckInput(tile_size >= 8 && tile_size <= 512, "FitObjectiveOptions", "tile_size must lie in [8, 512]");
-  CheckInput(triangles >= 0, "FitObjectiveOptions", "triangles must be >= 0");
+  CheckInput(triangles >= 0 && single_camera_triangles >= 0, "FitObjectiveOptions", "triangles must be >= 0");
   CheckInput(region_margin >= 0 && mask_margin_mm >= 0, "FitObjectiveOptions", "margins must be >= 0");
   CheckInput(data_weight > 0 && prior_weight >= 0 && interpenetration_weight >= 0 &&
                  single_view_interpenetration_weight >= 0 && temporal_weight >= 0, "FitObjectiveOptions",
@@ -54,7 +54,7 @@ FitObjective::FitObjective(const EglContext& context, const HandModel& model, st
   CheckInput(!cameras_.empty() && cameras_.size() <= 3, "fit", "1 to 3 cameras are needed");
   DepthRendererOptions render_options;
   render_options.max_poses = kPosesPerPass;
-  render_options.triangles = options_.triangles;
+  render_options.triangles = cameras_.size() == 1 ? options_.single_camera_triangles : options_.triangles;
   if (options_.hide_forearm) render_options.hidden_joints = {kForearmJointName};
   for (const Camera& camera : cameras_) {
     camera.intrinsics.Check();

@@ -53,6 +53,9 @@ struct FitObjectiveOptions {
   // triangles: 1,000 drew 2.7x the poses a second of the full 3,380, 800 another 1.2x (0.39 mm mean,
   // 2.5 mm worst surface error); 600 was faster still but fitted worse (docs/results.md).
   int triangles = 800;
+  // The same for an objective of one camera: from one view 800 triangles fitted worse (held out,
+  // 5.16 mm against 4.50 mm at 1,000, docs/results.md), and one view is fast enough at 1,000.
+  int single_camera_triangles = 1000;
   // The region of interest: the mask's bounding box grown by this fraction of its size on every side.
   double region_margin = 0.3;
   // Observed depth farther than this (mm, at the hand's depth) from the hand mask is dropped.

@@ -20,7 +20,8 @@ TEST(FitDatasetTool, FitsASynthSequenceAndEvaluateReadsIt) {
   const std::filesystem::path data = dir / "data", fitted = dir / "fit";
   const auto synth = RunTool("synth", "--out " + data.string() + " --frames 2 --sequence --seed 3");
   ASSERT_EQ(synth.exit_code, 0) << synth.stderr_text;
-  const std::string budget = " --generations 2 --global-generations 2 --simplex-evaluations 50 --finger-generations 1";
+  // One camera: no finger restarts (fit-dataset's finger_restart_min_cameras).
+  const std::string budget = " --generations 2 --global-generations 2 --simplex-evaluations 50";
   const auto result = RunTool("fit-dataset", "--data " + data.string() + " --out " + fitted.string() + " --init " +
                                                  (data / "coefficients.txt").string() + budget + " --report " +
                                                  (dir / "report.json").string());

@@ -79,12 +79,13 @@ struct FitDatasetOptions {
   double finger_restart_max_hidden = 0.2;
   // ... and only where at least this many cameras see the hand: from one view a finger behind the
   // palm is as free as one behind the forearm (one camera, held out: frames over 10 mm 2.3 % with
-  // them against 0.9 % without, docs/results.md).
+  // them against 0.6 % without, docs/results.md).
   int finger_restart_min_cameras = 2;
   // How far (mm) an observed reading must lie in front of the model to hide it.
   double occlusion_mm = 20;
   // FitFrameOptions' defaults, with finger restarts of 5 generations (where the hand is seen, above):
-  // on the tuning sequences they lowered the 3-camera error from 3.48 to 2.85 mm (docs/results.md).
+  // on the tuning sequences they lowered the 3-camera error from 3.48 to 2.85 mm (1,000-triangle
+  // tiles; docs/results.md).
   FitFrameOptions frame = SequenceFrameOptions();
   FitObjectiveOptions objective;
   // Hand masks: the dataset's mask files when there, else the forest's (then required).

@@ -3,6 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <GLES3/gl32.h>
 
 #include "handpose/core/error.h"
 
@@ -27,6 +32,48 @@ TEST(EglContext, SurfacelessCanBeForcedAndBadSettingsAreErrors) {
   ::unsetenv("HANDPOSE_EGL_PLATFORM");
   options.device_index = -1;
   EXPECT_THROW(EglContext{options}, Error);
+}
+
+// Threads of this process whose name starts with prefix (Linux names its threads in /proc).
+int ThreadsNamed(const std::string& prefix) {
+  int count = 0;
+  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
+    std::ifstream comm(task.path() / "comm");
+    std::string name;
+    if (std::getline(comm, name) && name.rfind(prefix, 0) == 0) ++count;
+  }
+  return count;
+}
+
+// llvmpipe's threaded rasteriser writes into a freed fence now and then (egl_context.h): a context
+// must leave it without rasteriser threads unless the user asked for them.
+TEST(EglContext, LlvmpipeDrawsWithoutRasteriserThreads) {
+  const char* before = std::getenv("LP_NUM_THREADS");
+  const bool user_choice = before != nullptr && std::string(before) != "0";
+  EglContextOptions bad;
+  bad.software_rasterizer_threads = -2;
+  EXPECT_THROW(bad.Check(), Error);
+  const EglContext context;
+  ASSERT_NE(std::getenv("LP_NUM_THREADS"), nullptr);
+  if (user_choice) GTEST_SKIP() << "LP_NUM_THREADS=" << before << " was set by the user";
+  EXPECT_STREQ(std::getenv("LP_NUM_THREADS"), "0");
+  if (context.renderer().find("llvmpipe") == std::string::npos) GTEST_SKIP() << "not llvmpipe: " << context.renderer();
+  // Something drawn and read back: a threaded llvmpipe has started its rasteriser threads by now.
+  GLuint texture = 0, framebuffer = 0;
+  glGenTextures(1, &texture);
+  glBindTexture(GL_TEXTURE_2D, texture);
+  glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA8, 64, 64);
+  glGenFramebuffers(1, &framebuffer);
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture, 0);
+  glClearColor(0.25f, 0.5f, 0.75f, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT);
+  unsigned char pixel[4] = {0, 0, 0, 0};
+  glReadPixels(3, 5, 1, 1, GL_RGBA, GL_UNSIGNED_BYTE, pixel);
+  EXPECT_EQ(pixel[2], 191);
+  glDeleteFramebuffers(1, &framebuffer);
+  glDeleteTextures(1, &texture);
+  EXPECT_EQ(ThreadsNamed("llvmpipe"), 0);
 }
 
 }  // namespace

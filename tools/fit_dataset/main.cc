@@ -65,7 +65,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--tile-size", options.objective.tile_size, "Tile edge (pixels) poses are scored at")->capture_default_str();
   app.add_option("--render-threads", options.objective.render_threads,
-                 "Threads drawing the poses (0: one a core on a software renderer, one on a GPU; more than 1 is experimental)")
+                 "Threads drawing the poses (0: one a core on a software renderer, one on a GPU)")
       ->capture_default_str();
   app.add_option("--triangles", options.objective.triangles,
                  "Triangles of the mesh drawn into the tiles (0: the model's own)")

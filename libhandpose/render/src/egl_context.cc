@@ -6,6 +6,7 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <string>
 #include <sstream>
 #include <vector>
 
@@ -54,10 +55,17 @@ struct EglContext::State {
 
 void EglContextOptions::Check() const {
   CheckInput(device_index >= 0, "EglContextOptions", "device_index must be >= 0");
+  CheckInput(software_rasterizer_threads >= -1, "EglContextOptions",
+             "software_rasterizer_threads must be >= 0, or -1 for Mesa's default");
 }
 
 EglContext::EglContext(const EglContextOptions& options) : state_(std::make_unique<State>()) {
   options.Check();
+  // Read by llvmpipe when it makes its screen, at the process's first eglInitialize; a value the
+  // user set is kept (setenv does not overwrite).
+  if (options.software_rasterizer_threads >= 0) {
+    setenv("LP_NUM_THREADS", std::to_string(options.software_rasterizer_threads).c_str(), 0);
+  }
   const char* client_extensions = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
   if (client_extensions == nullptr) throw Error("EGL: no client extensions (is libEGL with Mesa or NVIDIA installed?)");
   auto get_platform_display =

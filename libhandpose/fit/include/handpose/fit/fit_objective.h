@@ -22,7 +22,7 @@
 //
 // A render pass is split between the caller's thread and render_threads - 1 RenderThreads, each with
 // its own context and renderers drawing a contiguous share of the poses for every camera (llvmpipe
-// draws on the thread that calls it). Each pose is drawn in the tile it has in the whole pass and the
+// draws and rasterises on the thread that calls it). Each pose is drawn in the tile it has in the whole pass and the
 // cameras' sums are added in camera order, so F does not depend on the number of threads.
 #pragma once
 
@@ -77,11 +77,9 @@ struct FitObjectiveOptions {
   // T(C): per squared tenth of each angle's range away from the anchor (0: off).
   double temporal_weight = 0;
   // Threads drawing a render pass, the caller's included; 0: one a core on a software renderer
-  // (HANDPOSE_NUM_THREADS caps it), one on a GPU. Default 1: two threads were 1.15-1.2x faster on a
-  // 2-core machine, but one of 21 sequence fits with two crashed inside libc's allocator (heap
-  // corruption not reproduced in 12,000 stress passes), so more threads are for trying, not yet the
-  // default (docs/results.md).
-  int render_threads = 1;
+  // (HANDPOSE_NUM_THREADS caps it), one on a GPU. llvmpipe has no rasteriser threads of its own
+  // (egl_context.h), so on a 2-core machine two drawing threads use both cores.
+  int render_threads = 0;
 
   void Check() const;
 };

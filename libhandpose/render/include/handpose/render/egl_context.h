@@ -7,6 +7,15 @@
 // A context is current on one thread at a time: create it, call MakeCurrent() on the thread that
 // renders, and keep all GL objects' lifetimes inside the context's. A second thread renders with a
 // sibling: another context on the same display (NewSibling), made on and used by that thread.
+//
+// llvmpipe rasterises on threads of its own unless told otherwise, and Mesa 22's threaded
+// rasteriser frees a scene's fence while the rasteriser thread that signalled it may still be
+// unlocking the fence's mutex (lp_fence_signalled polls the count without the lock): a write into
+// freed memory that corrupted the heap in about one of 80 sequence fits (docs/results.md, "A Mesa
+// race"). So by default the first context of the process asks llvmpipe for no rasteriser threads
+// (LP_NUM_THREADS=0, unless the environment already sets it): each context then draws entirely on
+// the thread that calls it, and work is spread over the cores by rendering threads of our own
+// (render_thread.h). The screen is made once a process, so the first context's choice holds.
 #pragma once
 
 #include <memory>
@@ -21,6 +30,10 @@ struct EglContextOptions {
   EglPlatform platform = EglPlatform::kAuto;
   // Which EGL device to use on the device platform.
   int device_index = 0;
+  // llvmpipe's rasteriser threads (LP_NUM_THREADS) when the environment does not set them: 0 draws
+  // on the calling thread only (safe, see above); -1 leaves Mesa's default (one a core). Ignored by
+  // GPU drivers, and by every context after the process's first.
+  int software_rasterizer_threads = 0;
 
   void Check() const;
 };

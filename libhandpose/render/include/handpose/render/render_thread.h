@@ -1,8 +1,9 @@
 // A thread with a GL context of its own, for rendering beside the caller's thread. A GL context is
-// current on one thread at a time, and on a software rasteriser (llvmpipe) each context runs its
-// vertex processing and triangle set-up on the thread that draws: one thread drawing keeps about
-// one core busy whatever the machine has. Fitting splits each batch of poses between the caller's
-// context and one RenderThread a further core, each drawing its share with renderers of its own.
+// current on one thread at a time, and on a software rasteriser (llvmpipe, which is given no
+// rasteriser threads of its own: egl_context.h) each context does all its work on the thread that
+// draws: one thread drawing keeps one core busy whatever the machine has. Fitting splits each batch
+// of poses between the caller's context and one RenderThread a further core, each drawing its share
+// with renderers of its own.
 //
 // The thread makes a sibling of a given context (EglContext::NewSibling) and runs one job at a time
 // with it current: Post hands a job over and returns, Wait blocks until it has run and rethrows

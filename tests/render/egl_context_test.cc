@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <string>
 
 #include <GLES3/gl32.h>
@@ -32,6 +33,31 @@ TEST(EglContext, SurfacelessCanBeForcedAndBadSettingsAreErrors) {
   ::unsetenv("HANDPOSE_EGL_PLATFORM");
   options.device_index = -1;
   EXPECT_THROW(EglContext{options}, Error);
+}
+
+// Two independent contexts open the same EGL display: closing one must leave the other working.
+TEST(EglContext, ClosingOneContextLeavesAnotherWorking) {
+  auto first = std::make_unique<EglContext>();
+  const EglContext second;
+  first.reset();
+  second.MakeCurrent();
+  GLuint texture = 0, framebuffer = 0;
+  glGenTextures(1, &texture);
+  glBindTexture(GL_TEXTURE_2D, texture);
+  glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA8, 16, 16);
+  glGenFramebuffers(1, &framebuffer);
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture, 0);
+  glClearColor(0.0f, 1.0f, 0.0f, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT);
+  unsigned char pixel[4] = {0, 0, 0, 0};
+  glReadPixels(2, 2, 1, 1, GL_RGBA, GL_UNSIGNED_BYTE, pixel);
+  EXPECT_EQ(glGetError(), static_cast<GLenum>(GL_NO_ERROR));
+  EXPECT_EQ(pixel[1], 255);
+  glDeleteFramebuffers(1, &framebuffer);
+  glDeleteTextures(1, &texture);
+  const EglContext third;  // and a context made after one was closed works too
+  EXPECT_FALSE(third.renderer().empty());
 }
 
 // Threads of this process whose name starts with prefix (Linux names its threads in /proc).

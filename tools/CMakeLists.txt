@@ -14,7 +14,7 @@ handpose_add_tool(NAME evaluate SOURCES evaluate/main.cc DEPS handpose::eval han
 handpose_add_tool(NAME fit-dataset SOURCES fit_dataset/main.cc DEPS handpose::fit handpose_tool_common)
 handpose_add_tool(NAME hand-model SOURCES hand_model/main.cc DEPS handpose::model handpose_tool_common)
 handpose_add_tool(NAME make-hand-model SOURCES make_hand_model/main.cc DEPS handpose::model handpose_tool_common)
-handpose_add_tool(NAME synth SOURCES synth/main.cc DEPS handpose::synth handpose_tool_common opencv_imgproc)
+handpose_add_tool(NAME synth SOURCES synth/main.cc DEPS handpose::synth handpose::ik handpose_tool_common opencv_imgproc)
 handpose_add_tool(NAME train-forest SOURCES train_forest/main.cc DEPS handpose::forest handpose_tool_common)
 handpose_add_tool(NAME segment SOURCES segment/main.cc DEPS handpose::forest handpose_tool_forest_options)
 handpose_add_tool(NAME calibrate SOURCES calibrate/main.cc DEPS handpose::calib handpose_tool_common)

@@ -2,7 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Geometry>
+
 #include "handpose/core/camera_presets.h"
+#include "handpose/core/error.h"
 #include "testing/libhand_model.h"
 
 namespace handpose {
@@ -75,6 +81,64 @@ TEST(RandomHandPose, FingersDoNotPassThroughEachOtherWhenAsked) {
   Rng reference_rng(7);
   PoseGeneratorOptions reference;
   EXPECT_EQ(RandomHandPose(options, camera, unchecked_rng), RandomHandPose(reference, camera, reference_rng));
+}
+
+// Two whole example poses (as fitted to labelled captures): every draw starts from one of them, lies
+// within a few spreads of it in place, orientation and angles, and outside the random generator's
+// own depth range if the example does.
+TEST(RandomHandPose, ExamplePosesGiveTheirDistribution) {
+  PoseGeneratorOptions options;
+  options.min_depth_mm = 1000;  // not used with examples
+  const CameraIntrinsics camera = NyuCameraIntrinsics();
+  PoseCoefficients open = PoseCoefficients::Zero(), bent = PoseCoefficients::Zero();
+  open.head<3>() << -110, 50, 760;
+  open.segment<3>(coeff::kOrientationX) << 0.8, -0.5, 0.2;
+  bent.head<3>() << 200, -120, 1000;  // far from open: each draw is told apart by its position
+  bent.segment<3>(coeff::kOrientationX) << 0.1, 0.2, -0.3;
+  for (int i = coeff::kWristTheta; i < kPoseCoefficientCount; ++i) {
+    const CoefficientInfo& info = PoseCoefficientTable()[static_cast<std::size_t>(i)];
+    bent[i] = info.lower + 0.7 * (info.upper - info.lower);
+  }
+  options.example_poses = {open, bent};
+  Rng rng(11);
+  int near_open = 0;
+  for (int n = 0; n < 200; ++n) {
+    const PoseCoefficients pose = RandomHandPose(options, camera, rng);
+    const PoseCoefficients& example = (pose.head<3>() - open.head<3>()).norm() < (pose.head<3>() - bent.head<3>()).norm() ? open : bent;
+    near_open += &example == &open ? 1 : 0;
+    EXPECT_LT((pose.head<3>() - example.head<3>()).cwiseAbs().maxCoeff(), 5 * options.example_position_spread_mm) << n;
+    const Eigen::Vector3d a = pose.segment<3>(coeff::kOrientationX), b = example.segment<3>(coeff::kOrientationX);
+    const Eigen::Quaterniond qa(Eigen::AngleAxisd(a.norm(), a.normalized())), qb(Eigen::AngleAxisd(b.norm(), b.normalized()));
+    EXPECT_LT(qa.angularDistance(qb), 5 * options.example_rotation_spread) << n;
+    for (int i = coeff::kWristTheta; i < kPoseCoefficientCount; ++i) {
+      const CoefficientInfo& info = PoseCoefficientTable()[static_cast<std::size_t>(i)];
+      ASSERT_LE(std::abs(pose[i] - example[i]), 5 * options.example_angle_spread * (info.upper - info.lower) + 1e-12) << n << " " << i;
+    }
+  }
+  EXPECT_GT(near_open, 60);
+  EXPECT_LT(near_open, 140);
+  // Without spread, a draw is an example itself.
+  options.example_position_spread_mm = options.example_rotation_spread = options.example_angle_spread = 0;
+  options.example_poses = {bent};
+  Rng exact_rng(2);
+  EXPECT_LT((RandomHandPose(options, camera, exact_rng) - bent).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST(RandomHandPose, ExamplePosesKeepTheChecksAndRefuseBadInput) {
+  PoseGeneratorOptions options;
+  const CameraIntrinsics camera = NyuCameraIntrinsics();
+  PoseCoefficients example = PoseCoefficients::Zero();
+  example.head<3>() << 0, 0, 800;
+  options.example_poses = {example};
+  options.example_position_spread_mm = 100;
+  options.position_allowed = [](const Eigen::Vector3d& position) { return position.x() > 0; };
+  Rng rng(4);
+  for (int n = 0; n < 100; ++n) EXPECT_GT(RandomHandPose(options, camera, rng).x(), 0) << n;
+  options.example_poses[0][coeff::kThumbTheta] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(options.Check(), Error);
+  options.example_poses[0][coeff::kThumbTheta] = 0;
+  options.example_angle_spread = -0.1;
+  EXPECT_THROW(options.Check(), Error);
 }
 
 }  // namespace

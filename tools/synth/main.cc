@@ -17,8 +17,11 @@
 #include "handpose/core/nyu_mat_files.h"
 #include "handpose/core/png_io.h"
 #include "handpose/core/draw_depth_preview.h"
+#include "handpose/core/error.h"
+#include "handpose/ik/pose_record.h"
 #include "handpose/model/hand_model.h"
 #include "handpose/model/libhand_pose.h"
+#include "handpose/model/pose_file.h"
 #include "handpose/synth/synthesize_dataset.h"
 
 int main(int argc, char** argv) {
@@ -32,6 +35,20 @@ int main(int argc, char** argv) {
   app.add_option("--model", model_path, "Hand model (default: the embedded default hand; LibHand .dae works)")
       ->check(CLI::ExistingFile);
   app.add_option("--named-poses", poses_dir, "Folder of LibHand pose files (*.yml) to pass through");
+  std::string examples_path;
+  app.add_option("--example-poses", examples_path,
+                 "Draw every pose around one of these whole poses: a coefficient file or a poses.jsonl "
+                 "(fit-keypoints, track), e.g. fitted to labelled captures")
+      ->check(CLI::ExistingFile);
+  app.add_option("--example-position-spread-mm", options.poses.example_position_spread_mm,
+                 "With --example-poses: normal spread of the position on each axis (mm)")
+      ->capture_default_str();
+  app.add_option("--example-rotation-spread", options.poses.example_rotation_spread,
+                 "With --example-poses: normal spread of the orientation (rad, about a random axis)")
+      ->capture_default_str();
+  app.add_option("--example-angle-spread", options.poses.example_angle_spread,
+                 "With --example-poses: normal spread of each joint angle (fraction of its range)")
+      ->capture_default_str();
   app.add_option("--max-sphere-overlap", options.poses.max_sphere_overlap_mm,
                  "Joint angles whose keypoint spheres overlap more than this (mm) are drawn again, fingers "
                  "passing through each other (negative: not checked)")
@@ -68,6 +85,16 @@ int main(int argc, char** argv) {
       }
       std::sort(options.poses.named_poses.begin(), options.poses.named_poses.end(),
                 [](const auto& a, const auto& b) { return std::lexicographical_compare(a.data(), a.data() + a.size(), b.data(), b.data() + b.size()); });
+    }
+    if (!examples_path.empty()) {
+      if (std::filesystem::path(examples_path).extension() == ".jsonl") {
+        for (const handpose::PoseRecord& record : handpose::ReadPoseRecords(examples_path)) {
+          if (record.has_pose) options.poses.example_poses.push_back(record.coefficients);
+        }
+      } else {
+        options.poses.example_poses = handpose::ReadPoseFile(examples_path);
+      }
+      if (options.poses.example_poses.empty()) throw handpose::Error(examples_path + ": holds no pose");
     }
     const handpose::HandModel model =
         handpose::LoadHandModel(model_path.empty() ? handpose::DefaultHandModelPath() : std::filesystem::path(model_path));

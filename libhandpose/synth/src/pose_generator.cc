@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <string>
+
+#include <Eigen/Geometry>
 
 #include "handpose/core/error.h"
 
@@ -16,6 +20,11 @@ void PoseGeneratorOptions::Check() const {
   CheckInput(partly_out_of_view_probability >= 0 && partly_out_of_view_probability <= 1, "PoseGeneratorOptions",
              "partly_out_of_view_probability must lie in [0, 1]");
   CheckInput(keyframe_interval >= 1, "PoseGeneratorOptions", "keyframe_interval must be >= 1");
+  CheckInput(example_position_spread_mm >= 0 && example_rotation_spread >= 0 && example_angle_spread >= 0,
+             "PoseGeneratorOptions", "the example spreads must be >= 0");
+  for (std::size_t k = 0; k < example_poses.size(); ++k) {
+    CheckPoseCoefficients(example_poses[k], "PoseGeneratorOptions: example pose " + std::to_string(k + 1));
+  }
 }
 
 namespace {
@@ -56,6 +65,24 @@ void DrawJointAngles(const PoseGeneratorOptions& options, Rng& rng, PoseCoeffici
   }
 }
 
+// An example pose moved a little: position, orientation (about a random axis) and every angle.
+PoseCoefficients DrawAroundExample(const PoseGeneratorOptions& options, const PoseCoefficients& example, Rng& rng) {
+  PoseCoefficients pose = example;
+  for (int i = coeff::kPositionX; i < coeff::kPositionX + 3; ++i) pose[i] += rng.Normal(0, options.example_position_spread_mm);
+  Eigen::Vector3d axis(rng.Normal(), rng.Normal(), rng.Normal());
+  axis.normalize();
+  const Eigen::Vector3d rotation = example.segment<3>(coeff::kOrientationX);
+  const Eigen::AngleAxisd start = rotation.norm() > 0 ? Eigen::AngleAxisd(rotation.norm(), rotation.normalized())
+                                                      : Eigen::AngleAxisd(0, Eigen::Vector3d::UnitX());
+  const Eigen::AngleAxisd moved(Eigen::AngleAxisd(rng.Normal(0, options.example_rotation_spread), axis) * start);
+  pose.segment<3>(coeff::kOrientationX) = moved.angle() * moved.axis();
+  for (int i = coeff::kWristTheta; i < kPoseCoefficientCount; ++i) {
+    const CoefficientInfo& info = PoseCoefficientTable()[static_cast<std::size_t>(i)];
+    pose[i] = std::clamp(example[i] + rng.Normal(0, options.example_angle_spread * (info.upper - info.lower)), info.lower, info.upper);
+  }
+  return pose;
+}
+
 // Where a sequence's frames fall between two keyframes: smoothstep, zero velocity at keyframes.
 double EasedStep(int step, int interval) {
   const double t = static_cast<double>(step) / interval;
@@ -72,10 +99,37 @@ double LargestOverlapOnTheWay(const PoseGeneratorOptions& options, const PoseCoe
   return largest;
 }
 
+// RandomHandPose with example poses: an example drawn, then moved; moved again (bounded tries) while
+// the forearm or position check rejects the draw or its fingers overlap. The first draw that passes
+// is kept, else the least overlapping of those placed, else of all.
+PoseCoefficients RandomPoseAroundExamples(const PoseGeneratorOptions& options, Rng& rng) {
+  const PoseCoefficients& example = options.example_poses[rng.UniformIndex(options.example_poses.size())];
+  constexpr int kTries = 50;
+  PoseCoefficients best = example;
+  double least = std::numeric_limits<double>::infinity();
+  bool best_placed = false;
+  for (int attempt = 0; attempt < kTries; ++attempt) {
+    const PoseCoefficients candidate = DrawAroundExample(options, example, rng);
+    const bool placed =
+        (!options.forearm_direction ||
+         -options.forearm_direction(candidate).normalized().z() <= options.max_forearm_towards_camera) &&
+        (!options.position_allowed || options.position_allowed(candidate.segment<3>(coeff::kPositionX)));
+    const double overlap = ChecksOverlap(options) ? options.sphere_overlap(candidate) : 0;
+    if ((placed && !best_placed) || (placed == best_placed && overlap < least)) {
+      best = candidate;
+      least = overlap;
+      best_placed = placed;
+    }
+    if (placed && (!ChecksOverlap(options) || overlap <= options.max_sphere_overlap_mm)) break;
+  }
+  return best;
+}
+
 }  // namespace
 
 PoseCoefficients RandomHandPose(const PoseGeneratorOptions& options, const CameraIntrinsics& camera, Rng& rng) {
   options.Check();
+  if (!options.example_poses.empty()) return RandomPoseAroundExamples(options, rng);
   PoseCoefficients pose = PoseCoefficients::Zero();
   constexpr int kJointAngleTries = 50;
   DrawJointAngles(options, rng, pose);

@@ -49,6 +49,18 @@ struct PoseGeneratorOptions {
   // the random stream bounded; the least overlapping draw is kept. Negative: not checked.
   std::function<double(const PoseCoefficients&)> sphere_overlap;
   double max_sphere_overlap_mm = 3;
+  // Where set, every pose starts from one of these whole poses (camera 1's frame, picked uniformly)
+  // instead of a random place, orientation and angles: poses fitted to labelled captures
+  // (fit-keypoints, fit-dataset), so that synthetic frames follow their distribution. The example's
+  // position moves by a normal of example_position_spread_mm on each axis, its orientation by a
+  // rotation about a random axis through a normal angle of example_rotation_spread (rad), each of
+  // its angles by a normal of example_angle_spread of the angle's range. The depth range,
+  // max_rotation, angle_spread and the named poses are then not used; the overlap, forearm and
+  // position checks are.
+  std::vector<PoseCoefficients> example_poses;
+  double example_position_spread_mm = 30;
+  double example_rotation_spread = 0.15;
+  double example_angle_spread = 0.05;
 
   void Check() const;
 };

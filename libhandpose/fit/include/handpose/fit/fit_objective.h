@@ -22,8 +22,9 @@
 //
 // A render pass is split between the caller's thread and render_threads - 1 RenderThreads, each with
 // its own context and renderers drawing a contiguous share of the poses for every camera (llvmpipe
-// draws and rasterises on the thread that calls it). Each pose is drawn in the tile it has in the whole pass and the
-// cameras' sums are added in camera order, so F does not depend on the number of threads.
+// draws and rasterises on the thread that calls it). Each pose is drawn in the tile it has in the
+// whole pass and the cameras' sums are added in camera order, so F does not depend on the number of
+// threads.
 #pragma once
 
 #include <functional>

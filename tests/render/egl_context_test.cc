@@ -35,27 +35,33 @@ TEST(EglContext, SurfacelessCanBeForcedAndBadSettingsAreErrors) {
   EXPECT_THROW(EglContext{options}, Error);
 }
 
+// Clears a 32x32 framebuffer of the current context to `blue` and reads a pixel's blue value back
+// (255 scale): proof that the context draws. GL objects are made and deleted here.
+int ClearAndReadBlue(float blue) {
+  GLuint texture = 0, framebuffer = 0;
+  glGenTextures(1, &texture);
+  glBindTexture(GL_TEXTURE_2D, texture);
+  glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA8, 32, 32);
+  glGenFramebuffers(1, &framebuffer);
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
+  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture, 0);
+  glClearColor(0.0f, 0.0f, blue, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT);
+  unsigned char pixel[4] = {0, 0, 0, 0};
+  glReadPixels(3, 5, 1, 1, GL_RGBA, GL_UNSIGNED_BYTE, pixel);
+  const bool failed = glGetError() != GL_NO_ERROR;
+  glDeleteFramebuffers(1, &framebuffer);
+  glDeleteTextures(1, &texture);
+  return failed ? -1 : pixel[2];
+}
+
 // Two independent contexts open the same EGL display: closing one must leave the other working.
 TEST(EglContext, ClosingOneContextLeavesAnotherWorking) {
   auto first = std::make_unique<EglContext>();
   const EglContext second;
   first.reset();
   second.MakeCurrent();
-  GLuint texture = 0, framebuffer = 0;
-  glGenTextures(1, &texture);
-  glBindTexture(GL_TEXTURE_2D, texture);
-  glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA8, 16, 16);
-  glGenFramebuffers(1, &framebuffer);
-  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture, 0);
-  glClearColor(0.0f, 1.0f, 0.0f, 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT);
-  unsigned char pixel[4] = {0, 0, 0, 0};
-  glReadPixels(2, 2, 1, 1, GL_RGBA, GL_UNSIGNED_BYTE, pixel);
-  EXPECT_EQ(glGetError(), static_cast<GLenum>(GL_NO_ERROR));
-  EXPECT_EQ(pixel[1], 255);
-  glDeleteFramebuffers(1, &framebuffer);
-  glDeleteTextures(1, &texture);
+  EXPECT_EQ(ClearAndReadBlue(1.0f), 255);
   const EglContext third;  // and a context made after one was closed works too
   EXPECT_FALSE(third.renderer().empty());
 }
@@ -85,20 +91,7 @@ TEST(EglContext, LlvmpipeDrawsWithoutRasteriserThreads) {
   EXPECT_STREQ(std::getenv("LP_NUM_THREADS"), "0");
   if (context.renderer().find("llvmpipe") == std::string::npos) GTEST_SKIP() << "not llvmpipe: " << context.renderer();
   // Something drawn and read back: a threaded llvmpipe has started its rasteriser threads by now.
-  GLuint texture = 0, framebuffer = 0;
-  glGenTextures(1, &texture);
-  glBindTexture(GL_TEXTURE_2D, texture);
-  glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA8, 64, 64);
-  glGenFramebuffers(1, &framebuffer);
-  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture, 0);
-  glClearColor(0.25f, 0.5f, 0.75f, 1.0f);
-  glClear(GL_COLOR_BUFFER_BIT);
-  unsigned char pixel[4] = {0, 0, 0, 0};
-  glReadPixels(3, 5, 1, 1, GL_RGBA, GL_UNSIGNED_BYTE, pixel);
-  EXPECT_EQ(pixel[2], 191);
-  glDeleteFramebuffers(1, &framebuffer);
-  glDeleteTextures(1, &texture);
+  EXPECT_EQ(ClearAndReadBlue(0.75f), 191);
   EXPECT_EQ(ThreadsNamed("llvmpipe"), 0);
 }
 

@@ -163,8 +163,18 @@ TEST(TrainConvNet, EarlyStoppingKeepsTheBestEpochAndResumesAlike) {
 
   options.keep_best_weights = true;
   ConvNetModel stopped = SmallUntrainedModel();
-  const std::vector<EpochReport> reports = TrainConvNet(stopped, training, validation, options);
+  std::vector<int> epochs_seen;
+  NetworkParameters<float> last_handed_over;
+  const std::vector<EpochReport> reports =
+      TrainConvNet(stopped, training, validation, options, {},
+                   [&](const std::vector<EpochReport>& so_far, const NetworkParameters<float>& final_weights) {
+                     epochs_seen.push_back(so_far.back().epoch);
+                     last_handed_over = final_weights;
+                   });
   EXPECT_EQ(static_cast<int>(reports.size()), stop);
+  ASSERT_EQ(static_cast<int>(epochs_seen.size()), stop) << "the callback runs once an epoch";
+  for (int e = 0; e < stop; ++e) EXPECT_EQ(epochs_seen[e], e + 1);
+  EXPECT_EQ(last_handed_over.tensors, at_best.parameters.tensors) << "the weights the run would end with: the best";
   EXPECT_EQ(stopped.training.at("best_epoch"), best);
   EXPECT_TRUE(stopped.training.at("stopped_early").get<bool>());
   EXPECT_EQ(stopped.parameters.tensors, at_best.parameters.tensors) << "the best epoch's weights";

@@ -85,5 +85,35 @@ TEST(CleanHandMask, TheFloodFillStopsAFewPixelsUpTheForearm) {
   EXPECT_EQ(cv::countNonZero(CleanHandMask(probability, depth, options)), 200 * 20) << "unbounded: the whole arm";
 }
 
+TEST(CleanHandMask, AConfidentBlobLinkedByModerateProbabilityJoinsTheHand) {
+  // A palm (P 0.9) and a thumb (P 0.9) on one surface, the thumb's base weak (P 0.3) for 30 pixels,
+  // beyond the border fill's reach; and a confident blob on the body, behind a depth edge.
+  cv::Mat depth(60, 200, CV_16UC1, cv::Scalar(1500));
+  cv::Mat probability(60, 200, CV_32FC1, cv::Scalar(0.05));
+  cv::rectangle(depth, cv::Rect(0, 10, 120, 20), cv::Scalar(700), cv::FILLED);
+  cv::rectangle(probability, cv::Rect(0, 10, 40, 20), cv::Scalar(0.9), cv::FILLED);   // the palm
+  cv::rectangle(probability, cv::Rect(40, 10, 30, 20), cv::Scalar(0.3), cv::FILLED);  // the thumb's base
+  cv::rectangle(probability, cv::Rect(70, 10, 20, 20), cv::Scalar(0.9), cv::FILLED);  // the thumb
+  cv::rectangle(probability, cv::Rect(150, 10, 30, 20), cv::Scalar(0.9), cv::FILLED);  // on the body
+  HandMaskOptions options;
+  options.min_blob_pixels = 20;
+  options.flood_max_steps = 5;
+  options.join_max_steps = 0;
+  const cv::Mat alone = CleanHandMask(probability, depth, options);
+  EXPECT_EQ(alone.at<std::uint8_t>(20, 80), 0) << "without joining, the thumb is a second blob and dropped";
+  EXPECT_EQ(alone.at<std::uint8_t>(20, 44), 255);
+  EXPECT_EQ(alone.at<std::uint8_t>(20, 45), 0) << "the border fill stops after 5 steps";
+  options.join_max_steps = 31;
+  const cv::Mat joined = CleanHandMask(probability, depth, options);
+  EXPECT_EQ(joined.at<std::uint8_t>(20, 80), 255) << "31 steps link the thumb to the palm";
+  EXPECT_EQ(joined.at<std::uint8_t>(20, 65), 255) << "the thumb's own border fill covers its base";
+  EXPECT_EQ(joined.at<std::uint8_t>(20, 55), 0) << "the weak middle of the base is not confident";
+  EXPECT_EQ(joined.at<std::uint8_t>(20, 160), 0) << "the body blob is behind a depth edge";
+  options.join_max_steps = 30;
+  EXPECT_EQ(CleanHandMask(probability, depth, options).at<std::uint8_t>(20, 80), 0) << "30 steps do not reach it";
+  options.join_max_steps = -2;
+  EXPECT_THROW(CleanHandMask(probability, depth, options), Error);
+}
+
 }  // namespace
 }  // namespace handpose

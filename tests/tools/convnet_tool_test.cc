@@ -44,6 +44,7 @@ TEST_F(ConvNetToolTest, TrainsWritesTheCurveAndResumes) {
                                                                      Path("a.csv") + " --curve-plot " + Path("a.png")));
   ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
   EXPECT_NE(result.stdout_text.find("training on 16 crops, validating on 4"), std::string::npos) << result.stdout_text;
+  EXPECT_NE(result.stdout_text.find("epoch   2: training MSE"), std::string::npos) << result.stdout_text;
   const nlohmann::json report = nlohmann::json::parse(ReadFileText(Path("a.json")));
   EXPECT_EQ(report.at("reports").size(), 2u);
   EXPECT_FALSE(report.at("resumed").get<bool>());
@@ -62,8 +63,10 @@ TEST_F(ConvNetToolTest, TrainsWritesTheCurveAndResumes) {
   const nlohmann::json resumed_report = nlohmann::json::parse(ReadFileText(Path("a.json")));
   EXPECT_TRUE(resumed_report.at("resumed").get<bool>());
   EXPECT_EQ(resumed_report.at("reports").size(), 3u);
-  const auto fresh = RunTool("train-convnet", Train("b.bin", 3));
+  // Writing the model after every epoch leaves the run's result as it was.
+  const auto fresh = RunTool("train-convnet", Train("b.bin", 3, "--save-every-epoch --curve " + Path("b.csv")));
   ASSERT_EQ(fresh.exit_code, 0) << fresh.stderr_text;
+  EXPECT_EQ(std::count(fresh.stdout_text.begin(), fresh.stdout_text.end(), '\n'), 6) << fresh.stdout_text << "a line an epoch";
   const ConvNetModel a = ReadConvNetFile(Path("a.bin")), b = ReadConvNetFile(Path("b.bin"));
   EXPECT_EQ(a.parameters.tensors, b.parameters.tensors);
   EXPECT_EQ(a.architecture.heatmaps, 14) << "the small network, resized to the 14 keypoints";

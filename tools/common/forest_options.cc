@@ -30,6 +30,10 @@ void AddHandMaskOptions(CLI::App& app, HandMaskOptions& options) {
   app.add_option("--flood-max-steps", options.flood_max_steps,
                  "Mask clean-up: farthest (pixels) the flood fill grows from the kept blob (-1: unbounded)")
       ->capture_default_str();
+  app.add_option("--join-max-steps", options.join_max_steps,
+                 "Mask clean-up: confident blobs this close (pixels, by the flood fill's rule) to the kept blob "
+                 "join it (0: none, -1: any distance)")
+      ->capture_default_str();
 }
 
 }  // namespace handpose

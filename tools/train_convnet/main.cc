@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
   std::string out, arch_name = "paper", init_path, checkpoint, report_path, curve_path, plot_path, camera_name = "nyu";
   handpose::TrainConvNetOptions options;
   handpose::CropDatasetOptions dataset_options;
-  bool no_augment = false, fresh = false;
+  bool no_augment = false, fresh = false, save_every_epoch = false;
   app.add_option("--data", data, "Training dataset folder, NYU layout (repeatable)")->required();
   app.add_option("--val", validation, "Validation dataset folder (repeatable)")->required();
   app.add_option("--out", out, "Model file to write")->required();
@@ -106,6 +106,9 @@ int main(int argc, char** argv) {
   app.add_option("--report", report_path, "Write a JSON report (epochs, validation accuracy)");
   app.add_option("--curve", curve_path, "Write the learning curve as CSV");
   app.add_option("--curve-plot", plot_path, "Write the learning curve as a PNG plot");
+  app.add_flag("--save-every-epoch", save_every_epoch,
+               "Also write OUT (and the curve files) after every epoch, with the weights the run would end with "
+               "then, to evaluate a long run while it goes on");
   return handpose::RunTool(app, argc, argv, [&] {
     const auto start = std::chrono::steady_clock::now();
     options.augment = !no_augment;
@@ -142,13 +145,25 @@ int main(int argc, char** argv) {
     std::vector<handpose::EpochReport> reports;
     {
       handpose::ProgressPrinter progress("training", std::cerr, handpose::StandardErrorIsTerminal());
-      reports = handpose::TrainConvNet(model, training, validation_samples, options, progress.Callback());
+      // Each epoch's line as it ends (stdout may be a file that a user follows), and the files so far.
+      const auto on_epoch = [&](const std::vector<handpose::EpochReport>& so_far,
+                                const handpose::NetworkParameters<float>& final_weights) {
+        const handpose::EpochReport& r = so_far.back();
+        std::printf("epoch %3d: training MSE %.6f, validation MSE %.6f, rate %g\n", r.epoch, r.training_loss,
+                    r.validation_loss, r.learning_rate);
+        std::fflush(stdout);
+        if (!save_every_epoch) return;
+        handpose::ConvNetModel snapshot{model.architecture, model.preprocessing, final_weights, options.ToJson()};
+        snapshot.training["reports"] = handpose::ReportsToJson(so_far);
+        snapshot.training["best_epoch"] = handpose::BestEpoch(so_far);
+        handpose::WriteConvNetFile(out, snapshot);
+        if (!curve_path.empty()) handpose::WriteTrainingCurveCsv(curve_path, so_far);
+        if (!plot_path.empty()) handpose::WriteTrainingCurvePlot(plot_path, so_far);
+      };
+      reports = handpose::TrainConvNet(model, training, validation_samples, options, progress.Callback(), on_epoch);
     }
     if (!init_path.empty()) model.training["initialised_from"] = init_path;
     handpose::WriteConvNetFile(out, model);
-    for (const handpose::EpochReport& r : reports) {
-      std::printf("epoch %3d: training MSE %.6f, validation MSE %.6f\n", r.epoch, r.training_loss, r.validation_loss);
-    }
     const int best = model.training.at("best_epoch").get<int>();
     std::printf("best epoch %d%s; wrote %s\n", best,
                 model.training.at("stopped_early").get<bool>() ? " (stopped early)" : "", out.c_str());

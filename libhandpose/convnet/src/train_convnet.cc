@@ -168,17 +168,6 @@ double ValidationLoss(const ConvNetModel& model, const std::vector<CropSample>& 
   return sum / static_cast<double>(validation.size());
 }
 
-nlohmann::json ReportsToJson(const std::vector<EpochReport>& reports) {
-  nlohmann::json json = nlohmann::json::array();
-  for (const EpochReport& r : reports) {
-    json.push_back({{"epoch", r.epoch},
-                    {"training_loss", r.training_loss},
-                    {"validation_loss", r.validation_loss},
-                    {"learning_rate", r.learning_rate}});
-  }
-  return json;
-}
-
 // The optimiser's state between steps: SGD's velocity, or Adam's moments and step count.
 struct OptimizerState {
   NetworkParameters<float> velocity;
@@ -261,6 +250,17 @@ void ReadCheckpoint(const std::filesystem::path& path, ConvNetModel& model, Conv
 
 }  // namespace
 
+nlohmann::json ReportsToJson(const std::vector<EpochReport>& reports) {
+  nlohmann::json json = nlohmann::json::array();
+  for (const EpochReport& r : reports) {
+    json.push_back({{"epoch", r.epoch},
+                    {"training_loss", r.training_loss},
+                    {"validation_loss", r.validation_loss},
+                    {"learning_rate", r.learning_rate}});
+  }
+  return json;
+}
+
 void TrainConvNetOptions::Check() const {
   CheckInput(epochs >= 1, "TrainConvNetOptions", "epochs must be >= 1");
   CheckInput(batch >= 1, "TrainConvNetOptions", "batch must be >= 1");
@@ -305,7 +305,7 @@ int BestEpoch(const std::vector<EpochReport>& reports) {
 
 std::vector<EpochReport> TrainConvNet(ConvNetModel& model, const std::vector<CropSample>& training,
                                       const std::vector<CropSample>& validation, const TrainConvNetOptions& options,
-                                      const ProgressCallback& progress) {
+                                      const ProgressCallback& progress, const EpochCallback& on_epoch) {
   options.Check();
   model.architecture.Check();
   model.preprocessing.Check();
@@ -392,6 +392,7 @@ std::vector<EpochReport> TrainConvNet(ConvNetModel& model, const std::vector<Cro
                        rate});
     if (keep_best && BestEpoch(reports) == epoch) best = model.parameters;
     if (!options.checkpoint.empty()) WriteCheckpoint(options.checkpoint, model, options.optimizer, state, reports, best);
+    if (on_epoch) on_epoch(reports, keep_best ? best : model.parameters);
   }
   if (keep_best && !best.tensors.empty()) model.parameters = best;
   model.training = options.ToJson();

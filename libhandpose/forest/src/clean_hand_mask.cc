@@ -1,5 +1,8 @@
 #include "handpose/forest/clean_hand_mask.h"
 
+#include <cstdint>
+#include <vector>
+
 #include <opencv2/imgproc.hpp>
 
 #include "handpose/core/depth_image.h"
@@ -9,6 +12,27 @@
 #include "handpose/forest/median_filter_mask.h"
 
 namespace handpose {
+namespace {
+
+// The 8-connected blobs of `mask` that have a pixel in `touched`, whole.
+cv::Mat BlobsTouching(const cv::Mat& mask, const cv::Mat& touched) {
+  cv::Mat labels;
+  const int count = cv::connectedComponents(mask, labels, 8, CV_32S);
+  std::vector<std::uint8_t> joins(count, 0);
+  for (int v = 0; v < mask.rows; ++v) {
+    for (int u = 0; u < mask.cols; ++u) {
+      if (touched.at<std::uint8_t>(v, u)) joins[labels.at<int>(v, u)] = 1;
+    }
+  }
+  joins[0] = 0;  // the background
+  cv::Mat blobs(mask.size(), CV_8UC1);
+  for (int v = 0; v < mask.rows; ++v) {
+    for (int u = 0; u < mask.cols; ++u) blobs.at<std::uint8_t>(v, u) = joins[labels.at<int>(v, u)] ? 255 : 0;
+  }
+  return blobs;
+}
+
+}  // namespace
 
 void HandMaskOptions::Check() const {
   CheckInput(threshold > 0 && threshold < 1, "HandMaskOptions", "threshold must lie in (0, 1)");
@@ -18,6 +42,7 @@ void HandMaskOptions::Check() const {
   CheckInput(flood_depth_step_mm >= 0 && flood_threshold >= 0 && flood_threshold <= threshold, "HandMaskOptions",
              "the flood fill needs a step >= 0 and a threshold in [0, threshold]");
   CheckInput(flood_max_steps >= -1, "HandMaskOptions", "flood_max_steps must be >= -1 (-1: unbounded)");
+  CheckInput(join_max_steps >= -1, "HandMaskOptions", "join_max_steps must be >= -1 (-1: unbounded)");
 }
 
 cv::Mat CleanHandMask(const cv::Mat& probability, const cv::Mat& depth, const HandMaskOptions& options) {
@@ -28,10 +53,15 @@ cv::Mat CleanHandMask(const cv::Mat& probability, const cv::Mat& depth, const Ha
   cv::Mat mask = (probability > options.threshold) & (depth > 0);
   if (options.median_size > 1) mask = MedianFilterMask(mask, options.median_size);
 
-  // The largest blobs, then the depth-sensitive flood fill from them into pixels of moderate P(hand).
-  const cv::Mat kept = KeepLargestBlobs(mask, options.max_blobs, options.min_blob_pixels);
-  return FloodFillDepth(kept, depth, probability >= options.flood_threshold, options.flood_depth_step_mm,
-                        options.flood_max_steps);
+  // The largest blobs, the confident pixels linked to them, then the depth-sensitive flood fill from
+  // them into pixels of moderate P(hand).
+  const cv::Mat moderate = probability >= options.flood_threshold;
+  cv::Mat kept = KeepLargestBlobs(mask, options.max_blobs, options.min_blob_pixels);
+  if (options.join_max_steps != 0) {
+    const cv::Mat linked = FloodFillDepth(kept, depth, moderate, options.flood_depth_step_mm, options.join_max_steps);
+    kept |= BlobsTouching(mask, linked);
+  }
+  return FloodFillDepth(kept, depth, moderate, options.flood_depth_step_mm, options.flood_max_steps);
 }
 
 }  // namespace handpose

@@ -20,6 +20,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <vector>
 
 #include "handpose/convnet/adam.h"
@@ -75,8 +76,18 @@ struct EpochReport {
   double learning_rate = 0;    // the SGD rate of the epoch (0 when read from a checkpoint without it)
 };
 
+// The reports as the model file and the checkpoint keep them: an array of {epoch, training_loss,
+// validation_loss, learning_rate}.
+nlohmann::json ReportsToJson(const std::vector<EpochReport>& reports);
+
 // The epoch (1-based) of least validation loss, the earliest of ties; 0 for no reports.
 int BestEpoch(const std::vector<EpochReport>& reports);
+
+// Called after every epoch trained (and its checkpoint) with the reports so far and the weights the
+// run would end with if it stopped now (the best epoch's with keep_best_weights, else the last): a
+// long run can be followed and its model evaluated while it goes on.
+using EpochCallback =
+    std::function<void(const std::vector<EpochReport>& reports, const NetworkParameters<float>& final_weights)>;
 
 // Trains model.parameters (initialised from the seed when empty) for the architecture and
 // preprocessing of model; model.training records the options, the reports, "best_epoch" and
@@ -84,6 +95,6 @@ int BestEpoch(const std::vector<EpochReport>& reports);
 // options.epochs when it stopped early). progress is called with (batches done, batches in all epochs).
 std::vector<EpochReport> TrainConvNet(ConvNetModel& model, const std::vector<CropSample>& training,
                                       const std::vector<CropSample>& validation, const TrainConvNetOptions& options,
-                                      const ProgressCallback& progress = {});
+                                      const ProgressCallback& progress = {}, const EpochCallback& on_epoch = {});
 
 }  // namespace handpose

@@ -2,7 +2,10 @@
 // filter against isolated false positives, connected components keeping the largest blob(s), and a
 // depth-sensitive flood fill that grows the kept blobs a few pixels into neighbouring pixels of
 // continuous depth whose P(hand) is at least moderate (recovering the hand's borders that the
-// threshold cut).
+// threshold cut). Between the last two, optionally, the other confident blobs that a path of moderate
+// P(hand) over continuous depth links to the kept ones join them: a thumb whose base the forest is
+// unsure of is cut off from the palm by the threshold, and without this step it is dropped as a
+// false-positive blob.
 #pragma once
 
 #include <opencv2/core/mat.hpp>
@@ -24,6 +27,11 @@ struct HandMaskOptions {
   float flood_depth_step_mm = 10;
   float flood_threshold = 0.2f;
   int flood_max_steps = 40;
+  // Confident pixels (P(hand) > threshold, after the median filter) join the kept blobs when the flood
+  // fill's rule (flood_depth_step_mm, flood_threshold) links them to the kept blobs within this many
+  // 4-neighbour steps (0: none join; -1: unbounded). With it NYU frame 1's thumb and wrist stay in
+  // the mask; synthetic error ratios move by under 0.001 (docs/results.md).
+  int join_max_steps = 20;
 
   void Check() const;
 };

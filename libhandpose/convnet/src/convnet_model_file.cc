@@ -12,6 +12,9 @@ void WriteConvNetFile(const std::filesystem::path& path, const ConvNetModel& mod
              "the parameters do not match the architecture");
   nlohmann::json tensors = nlohmann::json::array();
   BinaryWriter writer;
+  std::size_t bytes = 0;
+  for (const std::vector<float>& tensor : model.parameters.tensors) bytes += sizeof(std::uint64_t) + tensor.size() * sizeof(float);
+  writer.Reserve(bytes);
   for (std::size_t t = 0; t < infos.size(); ++t) {
     CheckInput(static_cast<std::int64_t>(model.parameters.tensors[t].size()) == infos[t].size, path.string(),
                infos[t].name + " has the wrong size");
@@ -25,7 +28,7 @@ void WriteConvNetFile(const std::filesystem::path& path, const ConvNetModel& mod
                    {"preprocessing", model.preprocessing.ToJson()},
                    {"training", model.training},
                    {"tensors", tensors}};
-  file.payload = writer.bytes();
+  file.payload = writer.TakeBytes();
   WriteVersionedFile(path, file);
 }
 

@@ -189,7 +189,12 @@ void WriteCheckpoint(const std::filesystem::path& path, const ConvNetModel& mode
                    {"optimizer", OptimizerName(optimizer)},
                    {"adam_steps", state.adam.steps},
                    {"best_weights", !best.tensors.empty()}};
+  // Weights, the optimiser's one or two tensors a weight, and the best weights: sized before writing.
+  std::size_t floats = 0, tensors = 0;
+  for (const std::vector<float>& tensor : model.parameters.tensors) floats += tensor.size(), ++tensors;
+  const std::size_t copies = (optimizer == ConvNetOptimizer::kAdam ? 3 : 2) + (best.tensors.empty() ? 0 : 1);
   BinaryWriter writer;
+  writer.Reserve(copies * (floats * sizeof(float) + tensors * sizeof(std::uint64_t)));
   for (const std::vector<float>& tensor : model.parameters.tensors) writer.WriteArray<float>(tensor);
   if (optimizer == ConvNetOptimizer::kAdam) {
     for (const std::vector<float>& tensor : state.adam.first_moment.tensors) writer.WriteArray<float>(tensor);
@@ -198,7 +203,7 @@ void WriteCheckpoint(const std::filesystem::path& path, const ConvNetModel& mode
     for (const std::vector<float>& tensor : state.velocity.tensors) writer.WriteArray<float>(tensor);
   }
   for (const std::vector<float>& tensor : best.tensors) writer.WriteArray<float>(tensor);
-  file.payload = writer.bytes();
+  file.payload = writer.TakeBytes();
   WriteVersionedFile(path, file);
 }
 

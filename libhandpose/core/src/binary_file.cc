@@ -101,17 +101,13 @@ void WriteVersionedFile(const std::filesystem::path& path, const VersionedFile& 
   CheckInput(!file.kind.empty() && file.kind.find_first_of(" \n\t") == std::string::npos,
              path.string(), "file kind must be one non-empty word");
   CheckInput(file.version >= 1, path.string(), "file version must be at least 1");
-  std::string bytes;
-  bytes += std::string(kMagic) + " " + file.kind + " " + std::to_string(file.version) + "\n";
-  bytes += (file.metadata.is_null() ? nlohmann::json::object() : file.metadata).dump() + "\n";
-  BinaryWriter payload;
-  payload.Write<std::uint64_t>(file.payload.size());
-  bytes += payload.bytes();
-  bytes += file.payload;
+  const std::string header = std::string(kMagic) + " " + file.kind + " " + std::to_string(file.version) + "\n" +
+                             (file.metadata.is_null() ? nlohmann::json::object() : file.metadata).dump() + "\n";
+  BinaryWriter size;
+  size.Write<std::uint64_t>(file.payload.size());
   BinaryWriter checksum;
   checksum.Write<std::uint32_t>(Crc32(file.payload));
-  bytes += checksum.bytes();
-  WriteFileAtomically(path, bytes);
+  WriteFileAtomically(path, {header, size.bytes(), file.payload, checksum.bytes()});
 }
 
 VersionedFile ReadVersionedFile(const std::filesystem::path& path, std::string_view expected_kind,

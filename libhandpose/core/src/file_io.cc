@@ -56,19 +56,25 @@ std::vector<std::uint8_t> ReadFileBytes(const std::filesystem::path& path) {
 std::string ReadFileText(const std::filesystem::path& path) { return ReadWhole<std::string>(path); }
 
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view bytes) {
+  WriteFileAtomically(path, {bytes});
+}
+
+void WriteFileAtomically(const std::filesystem::path& path, std::initializer_list<std::string_view> pieces) {
   WriteFileThroughTemporary(path, [&](const std::filesystem::path& temporary) {
     const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     if (fd < 0) ThrowFileError(path, "cannot create temporary file: " + ErrnoText());
-    std::size_t written = 0;
-    while (written < bytes.size()) {
-      const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
-      if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) {
-        const std::string reason = ErrnoText();
-        ::close(fd);
-        ThrowFileError(path, "write failed: " + reason);
+    for (const std::string_view bytes : pieces) {
+      std::size_t written = 0;
+      while (written < bytes.size()) {
+        const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) {
+          const std::string reason = ErrnoText();
+          ::close(fd);
+          ThrowFileError(path, "write failed: " + reason);
+        }
+        written += static_cast<std::size_t>(n);
       }
-      written += static_cast<std::size_t>(n);
     }
     if (::close(fd) != 0) ThrowFileError(path, "write failed: " + ErrnoText());
   });

@@ -162,7 +162,7 @@ void WriteForestFile(const std::filesystem::path& path, const DecisionForest& fo
   int height = 0;
   for (const DecisionTree& tree : forest.trees()) height = std::max(height, tree.Height());
   metadata["height"] = height;
-  WriteVersionedFile(path, {"forest", kForestFileVersion, metadata, writer.bytes()});
+  WriteVersionedFile(path, {"forest", kForestFileVersion, metadata, writer.TakeBytes()});
 }
 
 DecisionForest ReadForestFile(const std::filesystem::path& path, nlohmann::json* settings) {

@@ -74,7 +74,7 @@ void WriteHandModelFile(const std::filesystem::path& path, const HandModel& mode
                                    {"joints", mesh.skeleton.size()},
                                    {"keypoints", model.keypoints().size()},
                                    {"source_vertex_count", model.source().source_vertex_count}};
-  WriteVersionedFile(path, {kKind, kHandModelFileVersion, metadata, writer.bytes()});
+  WriteVersionedFile(path, {kKind, kHandModelFileVersion, metadata, writer.TakeBytes()});
 }
 
 HandModel ReadHandModelFile(const std::filesystem::path& path) {

@@ -15,6 +15,7 @@
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -36,8 +37,12 @@ class BinaryWriter {
     Append(values.data(), values.size_bytes());
   }
   void WriteString(std::string_view text);
+  // Room for this many bytes in all, so a large payload grows without being copied.
+  void Reserve(std::size_t size) { bytes_.reserve(size); }
 
   const std::string& bytes() const { return bytes_; }
+  // The bytes, moved out (the writer is left empty).
+  std::string TakeBytes() { return std::move(bytes_); }
 
  private:
   void Append(const void* data, std::size_t size);

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <initializer_list>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -19,6 +20,8 @@ std::string ReadFileText(const std::filesystem::path& path);
 // Writes bytes to path atomically (temporary file, fsync, rename). Creates missing parent folders.
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view bytes);
 void WriteFileAtomically(const std::filesystem::path& path, const std::vector<std::uint8_t>& bytes);
+// The pieces one after another, without joining them in memory first (model files of ~1 GB).
+void WriteFileAtomically(const std::filesystem::path& path, std::initializer_list<std::string_view> pieces);
 
 // For libraries that write by path (matio, OpenCV): write(temporary) writes the file at a temporary
 // path beside path, which is then flushed and renamed over path. If write throws, the temporary is

@@ -59,7 +59,9 @@ cv::Mat CleanHandMask(const cv::Mat& probability, const cv::Mat& depth, const Ha
   cv::Mat kept = KeepLargestBlobs(mask, options.max_blobs, options.min_blob_pixels);
   if (options.join_max_steps != 0) {
     const cv::Mat linked = FloodFillDepth(kept, depth, moderate, options.flood_depth_step_mm, options.join_max_steps);
-    kept |= BlobsTouching(mask, linked);
+    // Usually no other blob lies within reach; then the connected components are not needed.
+    const cv::Mat touched = linked & mask & ~kept;
+    if (cv::countNonZero(touched) > 0) kept |= BlobsTouching(mask, touched);
   }
   return FloodFillDepth(kept, depth, moderate, options.flood_depth_step_mm, options.flood_max_steps);
 }

@@ -27,10 +27,10 @@ struct HandMaskOptions {
   float flood_depth_step_mm = 10;
   float flood_threshold = 0.2f;
   int flood_max_steps = 40;
-  // Confident pixels (P(hand) > threshold, after the median filter) join the kept blobs when the flood
-  // fill's rule (flood_depth_step_mm, flood_threshold) links them to the kept blobs within this many
-  // 4-neighbour steps (0: none join; -1: unbounded). With it NYU frame 1's thumb and wrist stay in
-  // the mask; synthetic error ratios move by under 0.001 (docs/results.md).
+  // Confident blobs (8-connected P(hand) > threshold, after the median filter) join the kept blobs,
+  // whole, when the flood fill's rule (flood_depth_step_mm, flood_threshold) links one of their pixels
+  // to the kept blobs within this many 4-neighbour steps (0: none join; -1: unbounded). With it NYU
+  // frame 1's thumb stays in the mask; synthetic error ratios fall by 0.0013 or less (docs/results.md).
   int join_max_steps = 20;
 
   void Check() const;

@@ -53,7 +53,7 @@ cv::Mat CleanHandMask(const cv::Mat& probability, const cv::Mat& depth, const Ha
   cv::Mat mask = (probability > options.threshold) & (depth > 0);
   if (options.median_size > 1) mask = MedianFilterMask(mask, options.median_size);
 
-  // The largest blobs, the confident pixels linked to them, then the depth-sensitive flood fill from
+  // The largest blobs, the confident blobs linked to them, then the depth-sensitive flood fill from
   // them into pixels of moderate P(hand).
   const cv::Mat moderate = probability >= options.flood_threshold;
   cv::Mat kept = KeepLargestBlobs(mask, options.max_blobs, options.min_blob_pixels);

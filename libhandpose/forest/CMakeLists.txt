@@ -12,6 +12,7 @@ handpose_add_module(NAME forest
     src/label_dataset_from_color.cc
     src/label_hand_from_color.cc
     src/segmentation_dataset.cc
+    src/threshold_bin_search.cc
     src/train_forest.cc
   PUBLIC_DEPS handpose::core
   PRIVATE_DEPS opencv_imgproc)

@@ -5,6 +5,7 @@ handpose_add_test(NAME forest_tests
     forest_training_set_test.cc
     median_filter_mask_test.cc
     segmentation_dataset_test.cc
+    threshold_bin_search_test.cc
     train_forest_test.cc
   DEPS handpose::forest
   LABELS forest)

@@ -6,6 +6,7 @@
 
 #include "handpose/core/error.h"
 #include "handpose/core/random.h"
+#include "handpose/forest/threshold_bin_search.h"
 
 namespace handpose {
 namespace {
@@ -147,6 +148,26 @@ double BestThreshold(const std::array<double, 2>* histogram, const std::vector<f
   return best_gain;
 }
 
+// Adds the pixels samples[order[begin..end)] to the histograms of `count` candidates (histograms[c *
+// bins + b]: the class weights of candidate c's bin b). Pixel by pixel, every candidate for each: the
+// candidates' reads of one pixel fall in one image, which stays in the cache, and the pixel's own
+// values are looked up once. Each histogram still receives the pixels in order.
+void AddBlockToHistograms(const std::vector<Sample>& samples, const std::vector<std::size_t>& order, std::size_t begin,
+                          std::size_t end, const std::vector<ForestTrainingImage>& images, const DepthFeature* candidates,
+                          std::size_t count, const ThresholdBinSearch& bin_search, std::array<double, 2>* histograms,
+                          std::size_t bins) {
+  for (std::size_t j = begin; j < end; ++j) {
+    const Sample& s = samples[order[j]];
+    const cv::Mat& depth = images[static_cast<std::size_t>(s.image)].depth;
+    const double weight = s.weight;
+    std::array<double, 2>* histogram = histograms;
+    for (std::size_t c = 0; c < count; ++c, histogram += bins) {
+      const float response = FeatureResponse(candidates[c], depth, s.u, s.v, s.depth);
+      histogram[bin_search.Bin(response)][s.hand] += weight;
+    }
+  }
+}
+
 // order[begin, end) are pixels of node number `node` of a pass.
 struct SampleGroup {
   std::size_t node, begin, end;
@@ -253,6 +274,7 @@ DecisionTree TrainDecisionTree(const std::vector<ForestTrainingImage>& images, c
   // A node samples offset pairs and scores every threshold of the discrete set for each (one response
   // per pixel, binned): `candidates` weak learners = offset pairs x thresholds.
   const std::vector<float> thresholds = FeatureThresholds(options.features);
+  const ThresholdBinSearch bin_search(thresholds);
   const std::size_t bins = thresholds.size() + 1;
   const std::size_t offset_pairs = std::max<std::size_t>(1, static_cast<std::size_t>(options.candidates) / thresholds.size());
   const std::size_t node_bytes = offset_pairs * (bins * sizeof(std::array<double, 2>) + sizeof(DepthFeature));
@@ -341,17 +363,10 @@ DecisionTree TrainDecisionTree(const std::vector<ForestTrainingImage>& images, c
                 for (std::int64_t task = first; task < last; ++task) {
                   const SampleGroup& block = round[static_cast<std::size_t>(task) / shares];
                   const std::size_t share = static_cast<std::size_t>(task) % shares;
-                  for (std::size_t c = offset_pairs * share / shares; c < offset_pairs * (share + 1) / shares; ++c) {
-                    const DepthFeature& feature = candidates[block.node * offset_pairs + c];
-                    std::array<double, 2>* histogram = histograms.data() + (block.node * offset_pairs + c) * bins;
-                    for (std::size_t j = block.begin; j < block.end; ++j) {
-                      const Sample& s = samples[order[j]];
-                      const float response = FeatureResponse(feature, images[static_cast<std::size_t>(s.image)].depth, s.u, s.v, s.depth);
-                      const auto bin = static_cast<std::size_t>(std::upper_bound(thresholds.begin(), thresholds.end(), response) -
-                                                                thresholds.begin());
-                      histogram[bin][s.hand] += s.weight;
-                    }
-                  }
+                  const std::size_t first_candidate = block.node * offset_pairs + offset_pairs * share / shares;
+                  const std::size_t last_candidate = block.node * offset_pairs + offset_pairs * (share + 1) / shares;
+                  AddBlockToHistograms(samples, order, block.begin, block.end, images, candidates.data() + first_candidate,
+                                       last_candidate - first_candidate, bin_search, histograms.data() + first_candidate * bins, bins);
                 }
               },
               options.parallel);

@@ -1,6 +1,7 @@
 // Per-frame forest inference (paper section 3): P(hand) of a 640x480 NYU frame, evaluated at every
 // pixel and at stride 4 (160x120, the published code's quarter resolution, then upsampled), all cores,
-// with and without the early exit on clear background.
+// with and without the early exit on clear background; and the mask clean-up that follows it in the
+// tracker (median filter, largest blob, joining, bounded flood fill) on that frame's stride-4 output.
 // The forest comes from HANDPOSE_FOREST_FILE (a train-forest output); the frame is NYU's test frame 1
 // from ../shared/data. Either missing: the benchmark reports the reason and is skipped.
 #include <benchmark/benchmark.h>
@@ -11,6 +12,7 @@
 
 #include "handpose/core/camera_presets.h"
 #include "handpose/core/depth_png.h"
+#include "handpose/forest/clean_hand_mask.h"
 #include "handpose/forest/decision_forest.h"
 
 namespace {
@@ -68,6 +70,24 @@ BENCHMARK(BM_HandProbability)
     ->Args({1, 0, 0})
     ->Args({1, 2, 0})
     ->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_CleanHandMask(benchmark::State& state) {
+  const Inputs& inputs = LoadInputs();
+  if (!inputs.missing.empty()) {
+    state.SkipWithError(inputs.missing.c_str());
+    return;
+  }
+  handpose::ForestInferenceOptions forest_options;
+  forest_options.stride = 4;
+  cv::Mat probability;
+  inputs.forest.HandProbability(inputs.depth, forest_options, probability);
+  handpose::HandMaskCleaner cleaner;
+  for (auto _ : state) {
+    const cv::Mat& mask = cleaner.Clean(probability, inputs.depth, handpose::HandMaskOptions{});
+    benchmark::DoNotOptimize(mask.data);
+  }
+}
+BENCHMARK(BM_CleanHandMask)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

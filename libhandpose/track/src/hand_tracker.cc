@@ -124,7 +124,7 @@ const TrackedFrame& HandTracker::TrackFrame(const cv::Mat& depth, int frame,
   timings.emplace_back("forest", MillisecondsSince(stage));
 
   stage = Clock::now();
-  out.mask = CleanHandMask(probability_, depth, options_.mask);
+  out.mask = mask_cleaner_.Clean(probability_, depth, options_.mask);
   const std::optional<Eigen::Vector3d> center = center_finder_.Find(out.mask, depth);
   timings.emplace_back("mask", MillisecondsSince(stage));
   if (!center) {

@@ -6,13 +6,23 @@
 // P(hand) over continuous depth links to the kept ones join them: a thumb whose base the forest is
 // unsure of is cut off from the palm by the threshold, and without this step it is dropped as a
 // false-positive blob.
+//
+// HandMaskCleaner does it for a stream of frames without allocating: its buffers are kept from frame
+// to frame, and one breadth-first fill serves both the joining and the final flood fill.
 #pragma once
 
+#include <cstdint>
+#include <vector>
+
 #include <opencv2/core/mat.hpp>
+
+#include "handpose/forest/keep_largest_blobs.h"
+#include "handpose/forest/median_filter_mask.h"
 
 namespace handpose {
 
 struct HandMaskOptions {
+  // P(hand) above which a pixel with depth is hand.
   float threshold = 0.5f;
   // Median filter aperture (odd; 1 = none).
   int median_size = 5;
@@ -36,7 +46,32 @@ struct HandMaskOptions {
   void Check() const;
 };
 
-// probability: CV_32FC1; depth: CV_16UC1 of the same size. Returns CV_8UC1, 255 = hand.
+class HandMaskCleaner {
+ public:
+  // probability: CV_32FC1; depth: CV_16UC1 of the same size. Returns CV_8UC1, 255 = hand: the
+  // cleaner's own buffer, valid until the next call.
+  const cv::Mat& Clean(const cv::Mat& probability, const cv::Mat& depth, const HandMaskOptions& options = {});
+
+ private:
+  // A pixel reached by the fill (flat index into the continuous buffers) and its 4-neighbour steps
+  // from the nearest kept pixel.
+  struct Reached {
+    std::int32_t index;
+    std::int32_t steps;
+  };
+  void ThresholdAndFilter(const cv::Mat& probability, const cv::Mat& depth, const HandMaskOptions& options);
+  void FillFromKept(const cv::Mat& depth, const HandMaskOptions& options, int max_steps);
+  bool JoinLinkedBlobs(int join_max_steps);
+
+  cv::Mat depth_, probability_;  // continuous copies, only for inputs that are not continuous
+  cv::Mat thresholded_, mask_, moderate_, kept_, reached_, result_;
+  MedianFilterBuffers median_buffers_;
+  BlobBuffers blob_buffers_;
+  std::vector<Reached> fill_;
+  std::vector<std::int32_t> blob_queue_;
+};
+
+// One frame: HandMaskCleaner's result, in a Mat of its own.
 cv::Mat CleanHandMask(const cv::Mat& probability, const cv::Mat& depth, const HandMaskOptions& options = {});
 
 }  // namespace handpose

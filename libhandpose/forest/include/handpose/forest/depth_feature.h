@@ -36,14 +36,15 @@ inline float DepthOrBackground(const cv::Mat& depth, int u, int v) {
   return d == 0 ? kBackgroundDepthMm : static_cast<float>(d);
 }
 
+// An offset (pixel * mm) at depth 1 / inverse, in whole pixels (rounded half away from zero).
+inline int ScaledOffset(float offset, float inverse) { return static_cast<int>(offset * inverse + (offset >= 0 ? 0.5f : -0.5f)); }
+
 // The response f at pixel (u, v), whose depth d > 0 (the caller only classifies pixels with depth).
 inline float FeatureResponse(const DepthFeature& feature, const cv::Mat& depth, int u, int v, float d) {
   const float inverse = 1.0f / d;
-  const float first = DepthOrBackground(depth, u + static_cast<int>(feature.du1 * inverse + (feature.du1 >= 0 ? 0.5f : -0.5f)),
-                                        v + static_cast<int>(feature.dv1 * inverse + (feature.dv1 >= 0 ? 0.5f : -0.5f)));
+  const float first = DepthOrBackground(depth, u + ScaledOffset(feature.du1, inverse), v + ScaledOffset(feature.dv1, inverse));
   if (feature.kind == FeatureKind::kDepthDifference) return first - d;
-  const float second = DepthOrBackground(depth, u + static_cast<int>(feature.du2 * inverse + (feature.du2 >= 0 ? 0.5f : -0.5f)),
-                                         v + static_cast<int>(feature.dv2 * inverse + (feature.dv2 >= 0 ? 0.5f : -0.5f)));
+  const float second = DepthOrBackground(depth, u + ScaledOffset(feature.du2, inverse), v + ScaledOffset(feature.dv2, inverse));
   return first - second;
 }
 

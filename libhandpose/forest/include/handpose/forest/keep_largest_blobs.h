@@ -2,6 +2,9 @@
 // small false-positive clusters a per-pixel classifier (the forest, or a colour threshold) leaves.
 #pragma once
 
+#include <cstdint>
+#include <vector>
+
 #include <opencv2/core/mat.hpp>
 
 namespace handpose {
@@ -10,5 +13,15 @@ namespace handpose {
 // components of at least min_blob_pixels pixels (ties keep the lower label, i.e. the first in raster
 // order), 0 elsewhere.
 cv::Mat KeepLargestBlobs(const cv::Mat& mask, int max_blobs, int min_blob_pixels);
+
+// What the components are found and sorted in.
+struct BlobBuffers {
+  cv::Mat labels, stats, centroids;  // cv::connectedComponentsWithStats's outputs
+  std::vector<int> by_size;          // labels, largest blob first
+  std::vector<std::uint8_t> keep;    // per label: 255 = kept
+};
+
+// The same into `kept`, which with the buffers is reused when it already has the right size and type.
+void KeepLargestBlobs(const cv::Mat& mask, int max_blobs, int min_blob_pixels, cv::Mat& kept, BlobBuffers& buffers);
 
 }  // namespace handpose

@@ -83,7 +83,8 @@ struct TrackedFrame {
   // Whether a pose was recovered; otherwise `note` says why.
   bool hand_found = false;
   std::string note;
-  // The cleaned forest mask (CV_8UC1, 255 = hand) and the crop the network saw.
+  // The cleaned forest mask (CV_8UC1, 255 = hand; valid until the next Track) and the crop the
+  // network saw.
   cv::Mat mask;
   HandCrop crop;
   // The heat maps (valid until the next Track), their peaks and the targets made from them.
@@ -145,6 +146,7 @@ class HandTracker {
   std::vector<KeypointObservation> observations_;
   std::vector<const float*> levels_;  // the pyramid's levels, the network's inputs
   cv::Mat probability_;               // the forest's P(hand), reused frame to frame
+  HandMaskCleaner mask_cleaner_;      // and the clean-up's buffers
   // Temporal state.
   bool have_previous_ = false;
   PoseCoefficients previous_ = PoseCoefficients::Zero();

@@ -1,6 +1,9 @@
 #include "handpose/forest/segmentation_dataset.h"
 #include "handpose/forest/clean_hand_mask.h"
 
+#include <set>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include <opencv2/core.hpp>
@@ -8,6 +11,9 @@
 
 #include "handpose/core/depth_png.h"
 #include "handpose/core/error.h"
+#include "handpose/forest/flood_fill_depth.h"
+#include "handpose/forest/keep_largest_blobs.h"
+#include "handpose/forest/median_filter_mask.h"
 #include "handpose/core/png_io.h"
 #include "testing/temp_dir.h"
 
@@ -113,6 +119,67 @@ TEST(CleanHandMask, AConfidentBlobLinkedByModerateProbabilityJoinsTheHand) {
   EXPECT_EQ(CleanHandMask(probability, depth, options).at<std::uint8_t>(20, 80), 0) << "30 steps do not reach it";
   options.join_max_steps = -2;
   EXPECT_THROW(CleanHandMask(probability, depth, options), Error);
+}
+
+// The clean-up written out step by step with the module's single-purpose functions, as it was
+// before HandMaskCleaner fused the two fills: the cleaner must give the same masks.
+cv::Mat CleanHandMaskStepByStep(const cv::Mat& probability, const cv::Mat& depth, const HandMaskOptions& options) {
+  cv::Mat mask = MedianFilterMask((probability > options.threshold) & (depth > 0), options.median_size);
+  const cv::Mat moderate = probability >= options.flood_threshold;
+  cv::Mat kept = KeepLargestBlobs(mask, options.max_blobs, options.min_blob_pixels);
+  const cv::Mat linked = FloodFillDepth(kept, depth, moderate, options.flood_depth_step_mm, options.join_max_steps);
+  const cv::Mat touched = linked & mask & ~kept;
+  cv::Mat labels;
+  cv::connectedComponents(mask, labels, 8, CV_32S);
+  std::set<int> joining;
+  for (int v = 0; v < mask.rows; ++v) {
+    for (int u = 0; u < mask.cols; ++u) {
+      if (touched.at<std::uint8_t>(v, u)) joining.insert(labels.at<int>(v, u));
+    }
+  }
+  for (int v = 0; v < mask.rows; ++v) {
+    for (int u = 0; u < mask.cols; ++u) {
+      if (joining.count(labels.at<int>(v, u))) kept.at<std::uint8_t>(v, u) = 255;
+    }
+  }
+  return FloodFillDepth(kept, depth, moderate, options.flood_depth_step_mm, options.flood_max_steps);
+}
+
+// Blobs of random P(hand) on a few depth planes, with holes.
+void RandomScene(int seed, cv::Size size, cv::Mat* probability, cv::Mat* depth) {
+  cv::RNG rng(static_cast<std::uint64_t>(seed));
+  *depth = cv::Mat(size, CV_16UC1, cv::Scalar(1500));
+  *probability = cv::Mat(size, CV_32FC1, cv::Scalar(0.05));
+  for (int i = 0; i < 25; ++i) {
+    const cv::Point centre(rng.uniform(0, size.width), rng.uniform(0, size.height));
+    const int radius = rng.uniform(2, 25);
+    cv::circle(*probability, centre, radius, cv::Scalar(rng.uniform(0.1, 1.0)), cv::FILLED);
+    cv::circle(*depth, centre, radius, cv::Scalar(rng.uniform(0, 4) * 6 + 700), cv::FILLED);
+  }
+  for (int i = 0; i < 40; ++i) depth->at<std::uint16_t>(rng.uniform(0, size.height), rng.uniform(0, size.width)) = 0;
+}
+
+TEST(CleanHandMask, TheCleanerGivesTheMasksOfTheStepsItFusesFrameAfterFrame) {
+  HandMaskCleaner cleaner;
+  int joined_frames = 0;
+  for (int frame = 0; frame < 24; ++frame) {
+    cv::Mat probability, depth;
+    // Frames of two sizes, so that the cleaner's buffers are both reused and resized.
+    RandomScene(frame, frame % 3 == 2 ? cv::Size(90, 70) : cv::Size(160, 120), &probability, &depth);
+    HandMaskOptions options;
+    options.min_blob_pixels = 20;
+    options.flood_max_steps = std::vector<int>{0, 3, 12, -1}[frame % 4];
+    options.join_max_steps = std::vector<int>{20, 0, 6, -1, 30}[frame % 5];
+    const cv::Mat expected = CleanHandMaskStepByStep(probability, depth, options);
+    const cv::Mat& mask = cleaner.Clean(probability, depth, options);
+    ASSERT_EQ(mask.size(), depth.size());
+    EXPECT_EQ(cv::countNonZero(mask != expected), 0) << "frame " << frame;
+    EXPECT_GT(cv::countNonZero(mask), 0) << "frame " << frame;
+    HandMaskOptions without_joining = options;
+    without_joining.join_max_steps = 0;
+    joined_frames += options.join_max_steps != 0 && cv::countNonZero(mask != CleanHandMask(probability, depth, without_joining)) > 0;
+  }
+  EXPECT_GE(joined_frames, 3) << "the scenes must exercise the joining";
 }
 
 }  // namespace

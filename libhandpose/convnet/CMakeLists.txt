@@ -3,6 +3,7 @@ handpose_add_module(NAME convnet
     src/augment_crop.cc
     src/conv2d.cc
     src/convnet_model_file.cc
+    src/draw_heatmap_view.cc
     src/evaluate_heatmaps.cc
     src/fit_heatmap_peak.cc
     src/fully_connected.cc

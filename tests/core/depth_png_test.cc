@@ -121,6 +121,16 @@ TEST(DepthPng, RealNyuColourFrameReadsAsBgr) {
   EXPECT_EQ(bgr.at<cv::Vec3b>(240, 320)[0], rgb.at<cv::Vec3b>(240, 320)[2]);
 }
 
+// A BGR picture goes out as RGB (what viewers show as drawn) and comes back as the same BGR.
+TEST(DepthPng, ColourPicturesAreWrittenAsRgb) {
+  TempDir dir;
+  const cv::Mat bgr(2, 3, CV_8UC3, cv::Scalar(10, 20, 230));  // red in BGR
+  WriteColorPng(dir / "red.png", bgr);
+  EXPECT_EQ(ReadPng(dir / "red.png").at<cv::Vec3b>(1, 2), cv::Vec3b(230, 20, 10)) << "file order is RGB";
+  EXPECT_EQ(cv::norm(ReadColorPng(dir / "red.png"), bgr, cv::NORM_INF), 0);
+  EXPECT_THROW(WriteColorPng(dir / "grey.png", cv::Mat(2, 2, CV_8UC1, cv::Scalar(0))), Error);
+}
+
 TEST(DepthImage, UnitConversionRoundsAndSaturates) {
   cv::Mat raw(1, 3, CV_16UC1);
   raw.at<std::uint16_t>(0, 0) = 8;

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include <Eigen/Geometry>
 
@@ -122,6 +123,70 @@ TEST(RandomHandPose, ExamplePosesGiveTheirDistribution) {
   options.example_poses = {bent};
   Rng exact_rng(2);
   EXPECT_LT((RandomHandPose(options, camera, exact_rng) - bent).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+// With both mix probabilities at 1 and no spread, every draw keeps one example's position and wrist,
+// takes its orientation whole from one of the examples and each digit's angles whole from one; and
+// the parts do come from different examples (about half the time for each, with two examples).
+TEST(RandomHandPose, ExampleMixingTakesOrientationAndDigitsFromOtherExamples) {
+  PoseGeneratorOptions options;
+  const CameraIntrinsics camera = NyuCameraIntrinsics();
+  PoseCoefficients open = PoseCoefficients::Zero(), bent = PoseCoefficients::Zero();
+  open.head<3>() << -110, 50, 760;
+  open.segment<3>(coeff::kOrientationX) << 0.8, -0.5, 0.2;
+  bent.head<3>() << 200, -120, 1000;
+  bent.segment<3>(coeff::kOrientationX) << 0.1, 0.2, -0.3;
+  for (int i = coeff::kWristTheta; i < kPoseCoefficientCount; ++i) {
+    const CoefficientInfo& info = PoseCoefficientTable()[static_cast<std::size_t>(i)];
+    open[i] = info.lower + 0.4 * (info.upper - info.lower);
+    bent[i] = info.lower + 0.7 * (info.upper - info.lower);
+  }
+  options.example_poses = {open, bent};
+  options.example_position_spread_mm = options.example_rotation_spread = options.example_angle_spread = 0;
+  options.max_sphere_overlap_mm = -1;
+  options.example_orientation_mix_probability = 1;
+  options.example_digit_mix_probability = 1;
+  // Each digit's coefficients: its angles and its twist.
+  std::vector<std::vector<int>> digits = {{coeff::kThumbTheta, coeff::kThumbPhi, coeff::kThumbK1Theta, coeff::kThumbK1Phi,
+                                           coeff::kThumbK2Phi, coeff::kThumbTwist}};
+  for (int f = 0; f < coeff::kFingerCount; ++f) {
+    digits.push_back({coeff::FingerTwist(f)});
+    for (int i = coeff::FingerRootTheta(f); i <= coeff::FingerKnuckleEnd(f); ++i) digits.back().push_back(i);
+  }
+  // Which example a group of coefficients equals: 0 open, 1 bent, -1 neither.
+  const auto source = [&](const PoseCoefficients& pose, const std::vector<int>& group) {
+    for (int e = 0; e < 2; ++e) {
+      bool equal = true;
+      for (const int i : group) equal = equal && std::abs(pose[i] - options.example_poses[e][i]) < 1e-12;
+      if (equal) return e;
+    }
+    return -1;
+  };
+  std::vector<int> base_group = {coeff::kPositionX, coeff::kPositionY, coeff::kPositionZ, coeff::kWristTheta,
+                                 coeff::kWristPhi};
+  const std::vector<int> orientation_group = {coeff::kOrientationX, coeff::kOrientationY, coeff::kOrientationZ};
+  Rng rng(8);
+  int orientation_from_other = 0, digits_from_other = 0;
+  constexpr int kDraws = 200;
+  for (int n = 0; n < kDraws; ++n) {
+    const PoseCoefficients pose = RandomHandPose(options, camera, rng);
+    const int base = source(pose, base_group);
+    ASSERT_GE(base, 0) << n;
+    const int orientation = source(pose, orientation_group);
+    ASSERT_GE(orientation, 0) << n;
+    orientation_from_other += orientation != base ? 1 : 0;
+    for (const std::vector<int>& digit : digits) {
+      const int from = source(pose, digit);
+      ASSERT_GE(from, 0) << n;
+      digits_from_other += from != base ? 1 : 0;
+    }
+  }
+  EXPECT_GT(orientation_from_other, kDraws / 4);
+  EXPECT_LT(orientation_from_other, 3 * kDraws / 4);
+  EXPECT_GT(digits_from_other, 5 * kDraws / 4);
+  EXPECT_LT(digits_from_other, 15 * kDraws / 4);
+  options.example_digit_mix_probability = 1.5;
+  EXPECT_THROW(options.Check(), Error);
 }
 
 TEST(RandomHandPose, ExamplePosesKeepTheChecksAndRefuseBadInput) {

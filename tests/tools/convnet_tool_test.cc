@@ -1,13 +1,18 @@
 // train-convnet and evaluate heatmaps on tiny synthetic datasets (synth, the small architecture).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "handpose/convnet/convnet_model_file.h"
 #include "handpose/core/file_io.h"
+#include "handpose/core/png_io.h"
 #include "testing/temp_dir.h"
 #include "tools/run_command.h"
 
@@ -83,6 +88,25 @@ TEST_F(ConvNetToolTest, TrainsWritesTheCurveAndResumes) {
       << "train-convnet's validation figure is evaluate's";
   const auto bf16 = RunTool("evaluate", "heatmaps --precision bf16 --convnet " + Path("a.bin") + " --data " + Path("val"));
   EXPECT_EQ(bf16.exit_code, 0) << bf16.stderr_text;
+
+  // --worst-views: pictures of the worst views, worst first, named by rank, view and error.
+  const auto worst = RunTool("evaluate", "heatmaps --convnet " + Path("a.bin") + " --data " + Path("val") +
+                                             " --worst-views " + Path("worst") + " --worst-count 3");
+  ASSERT_EQ(worst.exit_code, 0) << worst.stderr_text;
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(Path("worst"))) names.push_back(entry.path().filename().string());
+  std::sort(names.begin(), names.end());
+  ASSERT_EQ(names.size(), 3u);
+  std::vector<double> errors;
+  for (const std::string& name : names) errors.push_back(std::stod(name.substr(name.rfind('_') + 1)));
+  EXPECT_EQ(names[0].rfind("001_camera1_frame", 0), 0u) << names[0];
+  EXPECT_GE(errors[0], errors[1]);
+  EXPECT_GE(errors[1], errors[2]);
+  const std::vector<double> views = e.at("view_errors_px").get<std::vector<double>>();
+  EXPECT_NEAR(errors[0], *std::max_element(views.begin(), views.end()), 0.006) << "the first picture is the worst view";
+  const cv::Mat picture = ReadPng(Path("worst") + "/" + names[0]);
+  EXPECT_EQ(picture.type(), CV_8UC3);
+  EXPECT_EQ(picture.rows, 4 * a.preprocessing.input_size);
 }
 
 TEST_F(ConvNetToolTest, InitStartsFromAnotherModelsWeights) {

@@ -5,17 +5,23 @@
 //   evaluate segmentation --forest forest.bin --data DIR [--report out.json] [--raw]
 //   evaluate fit --truth DIR --pred DIR [--camera-view K] [--report out.json]
 //   evaluate heatmaps --convnet convnet.bin --data DIR [--precision fp32|bf16] [--report out.json]
+//                     [--worst-views DIR [--worst-count N]]
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
+#include <numeric>
 #include <iostream>
 
 #include <opencv2/core.hpp>
 
 #include "common/forest_options.h"
 #include "common/run_tool.h"
+#include "handpose/convnet/draw_heatmap_view.h"
 #include "handpose/convnet/evaluate_heatmaps.h"
 #include "handpose/core/camera_presets.h"
 #include "handpose/core/error.h"
 #include "handpose/core/file_io.h"
+#include "handpose/core/depth_png.h"
 #include "handpose/eval/evaluation_report.h"
 #include "handpose/forest/clean_hand_mask.h"
 #include "handpose/forest/segmentation_dataset.h"
@@ -23,6 +29,31 @@
 #include "handpose/eval/success_plot.h"
 #include "handpose/fit/evaluate_fit.h"
 #include "handpose/ik/pose_record.h"
+
+namespace {
+
+// Pictures of the `count` views with the largest mean heat-map error, worst first:
+// <rank>_camera<c>_frame<f>_<error>px.png.
+void WriteWorstViews(const std::filesystem::path& folder, int count, const handpose::CropDataset& dataset,
+                     const handpose::HeatmapEvaluation& evaluation) {
+  std::filesystem::create_directories(folder);
+  std::vector<std::size_t> order(evaluation.view_errors_px.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return evaluation.view_errors_px[a] > evaluation.view_errors_px[b];
+  });
+  order.resize(std::min(order.size(), static_cast<std::size_t>(count)));
+  for (std::size_t rank = 0; rank < order.size(); ++rank) {
+    const std::size_t i = order[rank];
+    char name[96];
+    std::snprintf(name, sizeof(name), "%03zu_camera%d_frame%07d_%.2fpx.png", rank + 1, dataset.info[i].camera,
+                  dataset.info[i].frame, evaluation.view_errors_px[i]);
+    handpose::WriteColorPng(folder / name, handpose::DrawHeatmapView(dataset.samples[i].depth, evaluation.view_truth_uv[i],
+                                                                evaluation.view_predicted_uv[i], evaluation.heatmap_size));
+  }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"Evaluates keypoint predictions against ground truth with the NYU hand pose metrics.", "evaluate"};
@@ -81,6 +112,12 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   heatmaps->add_option("--cameras", heatmap_cameras, "Camera views to evaluate, 1-based (default: all)");
   heatmaps->add_option("--report", heatmap_report, "Write the JSON report to this file");
+  std::string worst_views;
+  int worst_count = 20;
+  heatmaps->add_option("--worst-views", worst_views,
+                       "Write a picture of each of the worst views here (crop, true keypoints green, peaks red)");
+  heatmaps->add_option("--worst-count", worst_count, "How many of the worst views --worst-views draws")
+      ->check(CLI::PositiveNumber)->capture_default_str();
 
   return handpose::RunTool(app, argc, argv, [&] {
     if (*heatmaps) {
@@ -108,6 +145,7 @@ int main(int argc, char** argv) {
         report["data"] = heatmap_data;
         handpose::WriteFileAtomically(heatmap_report, report.dump(2) + "\n");
       }
+      if (!worst_views.empty()) WriteWorstViews(worst_views, worst_count, dataset, evaluation);
       return;
     }
     if (*fit) {

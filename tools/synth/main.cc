@@ -49,6 +49,16 @@ int main(int argc, char** argv) {
   app.add_option("--example-angle-spread", options.poses.example_angle_spread,
                  "With --example-poses: normal spread of each joint angle (fraction of its range)")
       ->capture_default_str();
+  app.add_option("--example-orientation-mix", options.poses.example_orientation_mix_probability,
+                 "With --example-poses: probability that a pose takes another example's orientation")
+      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  app.add_option("--example-digit-mix", options.poses.example_digit_mix_probability,
+                 "With --example-poses: probability, for each digit, that it takes another example's angles")
+      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  app.add_option("--max-rotation", options.poses.max_rotation,
+                 "Without --example-poses: largest rotation away from the palm facing the camera (rad; pi: "
+                 "every orientation, the back of the hand too)")
+      ->check(CLI::Range(0.0, 3.14159))->capture_default_str();
   app.add_option("--max-sphere-overlap", options.poses.max_sphere_overlap_mm,
                  "Joint angles whose keypoint spheres overlap more than this (mm) are drawn again, fingers "
                  "passing through each other (negative: not checked)")
@@ -113,10 +123,9 @@ int main(int argc, char** argv) {
         views.push_back(handpose::DrawDepthPreview(depth, handpose::ReadPng(mask_path),
                                                    joints.joint_uvd[static_cast<std::size_t>(k - 1)][0]));
       }
-      cv::Mat picture, rgb;
+      cv::Mat picture;
       cv::hconcat(views, picture);
-      cv::cvtColor(picture, rgb, cv::COLOR_BGR2RGB);
-      handpose::WritePng(preview_path, rgb);
+      handpose::WriteColorPng(preview_path, picture);
     }
     if (!report_path.empty()) {
       nlohmann::json users = nlohmann::json::array();

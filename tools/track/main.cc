@@ -19,6 +19,7 @@
 #include "common/run_tool.h"
 #include "handpose/convnet/convnet_model_file.h"
 #include "handpose/core/camera_presets.h"
+#include "handpose/core/depth_png.h"
 #include "handpose/core/error.h"
 #include "handpose/core/file_io.h"
 #include "handpose/core/png_io.h"
@@ -186,7 +187,7 @@ int main(int argc, char** argv) {
         }
         char name[64];
         std::snprintf(name, sizeof(name), "track_%07d.png", frame->number);
-        handpose::WritePng(std::filesystem::path(viz) / name, handpose::DrawTrackedFrame(frame->depth, tracked.mask, camera.intrinsics, overlay));
+        handpose::WriteColorPng(std::filesystem::path(viz) / name, handpose::DrawTrackedFrame(frame->depth, tracked.mask, camera.intrinsics, overlay));
       }
     }
     lines.close();

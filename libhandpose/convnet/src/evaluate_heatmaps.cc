@@ -127,8 +127,12 @@ HeatmapEvaluation EvaluateHeatmaps(const ConvNetModel& model, const CropDataset&
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double to_image = info.crop.side_px / size;
     double view_sum = 0;
+    std::vector<Eigen::Vector2d>& predicted_uv = evaluation.view_predicted_uv.emplace_back();
+    std::vector<Eigen::Vector2d>& truth_uv = evaluation.view_truth_uv.emplace_back();
     for (std::size_t k = 0; k < peaks.size(); ++k) {
       const Eigen::Vector2d truth = info.crop.ImageToGrid(info.keypoints_uvd[k].head<2>(), size);
+      predicted_uv.push_back(peaks[k].uv);
+      truth_uv.push_back(truth);
       const double error = (peaks[k].uv - truth).norm();
       view_sum += error;
       per_keypoint[k].Add(error, error * to_image, peaks[k].confidence);

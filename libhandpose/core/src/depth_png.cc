@@ -86,4 +86,11 @@ cv::Mat ReadColorPng(const std::filesystem::path& path) {
   return bgr;
 }
 
+void WriteColorPng(const std::filesystem::path& path, const cv::Mat& bgr) {
+  CheckInput(bgr.type() == CV_8UC3, "WriteColorPng", path.string() + ": expected an 8-bit BGR image");
+  cv::Mat rgb;
+  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+  WritePng(path, rgb);
+}
+
 }  // namespace handpose

@@ -22,6 +22,9 @@ void PoseGeneratorOptions::Check() const {
   CheckInput(keyframe_interval >= 1, "PoseGeneratorOptions", "keyframe_interval must be >= 1");
   CheckInput(example_position_spread_mm >= 0 && example_rotation_spread >= 0 && example_angle_spread >= 0,
              "PoseGeneratorOptions", "the example spreads must be >= 0");
+  CheckInput(example_orientation_mix_probability >= 0 && example_orientation_mix_probability <= 1 &&
+                 example_digit_mix_probability >= 0 && example_digit_mix_probability <= 1,
+             "PoseGeneratorOptions", "the example mix probabilities must lie in [0, 1]");
   for (std::size_t k = 0; k < example_poses.size(); ++k) {
     CheckPoseCoefficients(example_poses[k], "PoseGeneratorOptions: example pose " + std::to_string(k + 1));
   }
@@ -65,8 +68,36 @@ void DrawJointAngles(const PoseGeneratorOptions& options, Rng& rng, PoseCoeffici
   }
 }
 
-// An example pose moved a little: position, orientation (about a random axis) and every angle.
-PoseCoefficients DrawAroundExample(const PoseGeneratorOptions& options, const PoseCoefficients& example, Rng& rng) {
+// True with probability p; draws a number only when p > 0, so unused options keep the stream.
+bool Chance(double p, Rng& rng) { return p > 0 && rng.Uniform() < p; }
+
+// The example with its orientation and digits, each by chance, taken from other examples.
+PoseCoefficients MixExamples(const PoseGeneratorOptions& options, const PoseCoefficients& example, Rng& rng) {
+  PoseCoefficients mixed = example;
+  const auto other = [&]() -> const PoseCoefficients& {
+    return options.example_poses[rng.UniformIndex(options.example_poses.size())];
+  };
+  if (Chance(options.example_orientation_mix_probability, rng)) {
+    mixed.segment<3>(coeff::kOrientationX) = other().segment<3>(coeff::kOrientationX);
+  }
+  if (Chance(options.example_digit_mix_probability, rng)) {
+    const PoseCoefficients& donor = other();
+    for (int i = coeff::kThumbTheta; i <= coeff::kThumbK2Phi; ++i) mixed[i] = donor[i];
+    mixed[coeff::kThumbTwist] = donor[coeff::kThumbTwist];
+  }
+  for (int f = 0; f < coeff::kFingerCount; ++f) {
+    if (!Chance(options.example_digit_mix_probability, rng)) continue;
+    const PoseCoefficients& donor = other();
+    for (int i = coeff::FingerRootTheta(f); i <= coeff::FingerKnuckleEnd(f); ++i) mixed[i] = donor[i];
+    mixed[coeff::FingerTwist(f)] = donor[coeff::FingerTwist(f)];
+  }
+  return mixed;
+}
+
+// An example pose (mixed with others, see MixExamples) moved a little: position, orientation
+// (about a random axis) and every angle.
+PoseCoefficients DrawAroundExample(const PoseGeneratorOptions& options, const PoseCoefficients& first_example, Rng& rng) {
+  const PoseCoefficients example = MixExamples(options, first_example, rng);
   PoseCoefficients pose = example;
   for (int i = coeff::kPositionX; i < coeff::kPositionX + 3; ++i) pose[i] += rng.Normal(0, options.example_position_spread_mm);
   Eigen::Vector3d axis(rng.Normal(), rng.Normal(), rng.Normal());

@@ -51,6 +51,8 @@ struct HeatmapEvaluation {
   std::vector<HeatmapErrorSummary> keypoints;
   // Per view: mean heat-map error over its keypoints.
   std::vector<double> view_errors_px;
+  // Per view: every keypoint's fitted peak and true position, in heat-map pixels (not in ToJson).
+  std::vector<std::vector<Eigen::Vector2d>> view_predicted_uv, view_truth_uv;
   // Wall time of preprocessing + network + peak fits, mean per view (not a benchmark).
   double mean_milliseconds = 0;
 

@@ -32,4 +32,7 @@ void WriteDepthPng(const std::filesystem::path& path, const cv::Mat& depth,
 // Reads an 8-bit colour PNG (RGB or RGBA) into CV_8UC3 in OpenCV's BGR order.
 cv::Mat ReadColorPng(const std::filesystem::path& path);
 
+// Writes an 8-bit BGR image (OpenCV's order, what the Draw* functions return) as an RGB PNG, atomically.
+void WriteColorPng(const std::filesystem::path& path, const cv::Mat& bgr);
+
 }  // namespace handpose

@@ -61,6 +61,15 @@ struct PoseGeneratorOptions {
   double example_position_spread_mm = 30;
   double example_rotation_spread = 0.15;
   double example_angle_spread = 0.05;
+  // Captures tie each finger configuration to the few orientations it was recorded in, and each
+  // finger's bend to the others' (NYU's poses 1-1000 lie a median 23 mm from 1001-2000). Mixing
+  // examples before the spreads decouples them, so the network sees captured articulations from
+  // every captured viewpoint: with example_orientation_mix_probability the orientation is that of
+  // another example (drawn uniformly), and with example_digit_mix_probability, for each of the five
+  // digits independently, its angles and twist are another example's. The position and wrist stay
+  // the first example's. 0 (the default) draws no extra random numbers.
+  double example_orientation_mix_probability = 0;
+  double example_digit_mix_probability = 0;
 
   void Check() const;
 };

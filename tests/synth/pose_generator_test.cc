@@ -127,7 +127,8 @@ TEST(RandomHandPose, ExamplePosesGiveTheirDistribution) {
 
 // With both mix probabilities at 1 and no spread, every draw keeps one example's position and wrist,
 // takes its orientation whole from one of the examples and each digit's angles whole from one; and
-// the parts do come from different examples (about half the time for each, with two examples).
+// the parts do come from different examples (about half the time for each, with two examples). With
+// random orientations instead, no orientation is an example's and they reach past a half turn.
 TEST(RandomHandPose, ExampleMixingTakesOrientationAndDigitsFromOtherExamples) {
   PoseGeneratorOptions options;
   const CameraIntrinsics camera = NyuCameraIntrinsics();
@@ -185,6 +186,23 @@ TEST(RandomHandPose, ExampleMixingTakesOrientationAndDigitsFromOtherExamples) {
   EXPECT_LT(orientation_from_other, 3 * kDraws / 4);
   EXPECT_GT(digits_from_other, 5 * kDraws / 4);
   EXPECT_LT(digits_from_other, 15 * kDraws / 4);
+  // Random orientations instead: each within max_rotation of the rest pose, none an example's.
+  options.example_orientation_mix_probability = 0;
+  options.example_random_orientation_probability = 1;
+  options.max_rotation = 3.14159;
+  int beyond_half_turn = 0;
+  for (int n = 0; n < kDraws; ++n) {
+    const PoseCoefficients pose = RandomHandPose(options, camera, rng);
+    ASSERT_GE(source(pose, base_group), 0) << n;
+    EXPECT_EQ(source(pose, orientation_group), -1) << n;
+    const double angle = pose.segment<3>(coeff::kOrientationX).norm();
+    EXPECT_LE(angle, options.max_rotation + 1e-9) << n;
+    beyond_half_turn += angle > 3.14159 / 2 ? 1 : 0;
+  }
+  EXPECT_GT(beyond_half_turn, kDraws / 4);
+  options.example_random_orientation_probability = -0.1;
+  EXPECT_THROW(options.Check(), Error);
+  options.example_random_orientation_probability = 0;
   options.example_digit_mix_probability = 1.5;
   EXPECT_THROW(options.Check(), Error);
 }

@@ -52,11 +52,15 @@ int main(int argc, char** argv) {
   app.add_option("--example-orientation-mix", options.poses.example_orientation_mix_probability,
                  "With --example-poses: probability that a pose takes another example's orientation")
       ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+  app.add_option("--example-random-orientation", options.poses.example_random_orientation_probability,
+                 "With --example-poses: probability that a pose takes a random orientation (up to --max-rotation) "
+                 "instead of its example's")
+      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
   app.add_option("--example-digit-mix", options.poses.example_digit_mix_probability,
                  "With --example-poses: probability, for each digit, that it takes another example's angles")
       ->check(CLI::Range(0.0, 1.0))->capture_default_str();
   app.add_option("--max-rotation", options.poses.max_rotation,
-                 "Without --example-poses: largest rotation away from the palm facing the camera (rad; pi: "
+                 "Largest rotation of a random orientation away from the palm facing the camera (rad; pi: "
                  "every orientation, the back of the hand too)")
       ->check(CLI::Range(0.0, 3.14159))->capture_default_str();
   app.add_option("--max-sphere-overlap", options.poses.max_sphere_overlap_mm,

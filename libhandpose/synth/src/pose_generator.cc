@@ -23,7 +23,8 @@ void PoseGeneratorOptions::Check() const {
   CheckInput(example_position_spread_mm >= 0 && example_rotation_spread >= 0 && example_angle_spread >= 0,
              "PoseGeneratorOptions", "the example spreads must be >= 0");
   CheckInput(example_orientation_mix_probability >= 0 && example_orientation_mix_probability <= 1 &&
-                 example_digit_mix_probability >= 0 && example_digit_mix_probability <= 1,
+                 example_digit_mix_probability >= 0 && example_digit_mix_probability <= 1 &&
+                 example_random_orientation_probability >= 0 && example_random_orientation_probability <= 1,
              "PoseGeneratorOptions", "the example mix probabilities must lie in [0, 1]");
   for (std::size_t k = 0; k < example_poses.size(); ++k) {
     CheckPoseCoefficients(example_poses[k], "PoseGeneratorOptions: example pose " + std::to_string(k + 1));
@@ -68,6 +69,14 @@ void DrawJointAngles(const PoseGeneratorOptions& options, Rng& rng, PoseCoeffici
   }
 }
 
+// A rotation vector about a random axis through an angle up to max_rotation from the rest pose
+// (palm to the camera).
+Eigen::Vector3d RandomOrientation(const PoseGeneratorOptions& options, Rng& rng) {
+  Eigen::Vector3d axis(rng.Normal(), rng.Normal(), rng.Normal());
+  axis.normalize();
+  return axis * rng.Uniform(0, options.max_rotation);
+}
+
 // True with probability p; draws a number only when p > 0, so unused options keep the stream.
 bool Chance(double p, Rng& rng) { return p > 0 && rng.Uniform() < p; }
 
@@ -77,7 +86,9 @@ PoseCoefficients MixExamples(const PoseGeneratorOptions& options, const PoseCoef
   const auto other = [&]() -> const PoseCoefficients& {
     return options.example_poses[rng.UniformIndex(options.example_poses.size())];
   };
-  if (Chance(options.example_orientation_mix_probability, rng)) {
+  if (Chance(options.example_random_orientation_probability, rng)) {
+    mixed.segment<3>(coeff::kOrientationX) = RandomOrientation(options, rng);
+  } else if (Chance(options.example_orientation_mix_probability, rng)) {
     mixed.segment<3>(coeff::kOrientationX) = other().segment<3>(coeff::kOrientationX);
   }
   if (Chance(options.example_digit_mix_probability, rng)) {
@@ -180,9 +191,7 @@ PoseCoefficients RandomHandPose(const PoseGeneratorOptions& options, const Camer
   // point at the camera; a bounded number of tries keeps the stream's length bounded).
   constexpr int kOrientationTries = 20;
   for (int attempt = 0; attempt < kOrientationTries; ++attempt) {
-    Eigen::Vector3d axis(rng.Normal(), rng.Normal(), rng.Normal());
-    axis.normalize();
-    pose.segment<3>(coeff::kOrientationX) = axis * rng.Uniform(0, options.max_rotation);
+    pose.segment<3>(coeff::kOrientationX) = RandomOrientation(options, rng);
     if (!options.forearm_direction) break;
     if (-options.forearm_direction(pose).normalized().z() <= options.max_forearm_towards_camera) break;
   }

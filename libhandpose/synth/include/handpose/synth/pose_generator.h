@@ -55,8 +55,8 @@ struct PoseGeneratorOptions {
   // position moves by a normal of example_position_spread_mm on each axis, its orientation by a
   // rotation about a random axis through a normal angle of example_rotation_spread (rad), each of
   // its angles by a normal of example_angle_spread of the angle's range. The depth range,
-  // max_rotation, angle_spread and the named poses are then not used; the overlap, forearm and
-  // position checks are.
+  // angle_spread and the named poses are then not used (max_rotation only by the random orientations
+  // below); the overlap, forearm and position checks are.
   std::vector<PoseCoefficients> example_poses;
   double example_position_spread_mm = 30;
   double example_rotation_spread = 0.15;
@@ -67,9 +67,14 @@ struct PoseGeneratorOptions {
   // every captured viewpoint: with example_orientation_mix_probability the orientation is that of
   // another example (drawn uniformly), and with example_digit_mix_probability, for each of the five
   // digits independently, its angles and twist are another example's. The position and wrist stay
-  // the first example's. 0 (the default) draws no extra random numbers.
+  // the first example's. With example_random_orientation_probability the orientation is drawn
+  // instead as without examples (a random axis, an angle up to max_rotation): captured articulations
+  // seen from viewpoints no capture has (NYU's fits 1001-2000 leave upright backs of the hand 0.6-1.2
+  // rad from any of theirs, and the network mirrored such views of NYU's frames 1-1000). 0 (the
+  // default) draws no extra random numbers.
   double example_orientation_mix_probability = 0;
   double example_digit_mix_probability = 0;
+  double example_random_orientation_probability = 0;
 
   void Check() const;
 };

@@ -80,7 +80,8 @@ Eigen::Vector3d RandomOrientation(const PoseGeneratorOptions& options, Rng& rng)
 // True with probability p; draws a number only when p > 0, so unused options keep the stream.
 bool Chance(double p, Rng& rng) { return p > 0 && rng.Uniform() < p; }
 
-// The example with its orientation and digits, each by chance, taken from other examples.
+// The example with, each by chance, its orientation drawn at random or taken from another example,
+// and each digit's angles taken from another example.
 PoseCoefficients MixExamples(const PoseGeneratorOptions& options, const PoseCoefficients& example, Rng& rng) {
   PoseCoefficients mixed = example;
   const auto other = [&]() -> const PoseCoefficients& {

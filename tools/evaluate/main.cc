@@ -117,7 +117,7 @@ int main(int argc, char** argv) {
   heatmaps->add_option("--worst-views", worst_views,
                        "Write a picture of each of the worst views here (crop, true keypoints green, peaks red)");
   heatmaps->add_option("--worst-count", worst_count, "How many of the worst views --worst-views draws")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(CLI::Range(1, 1000000))->capture_default_str();
 
   return handpose::RunTool(app, argc, argv, [&] {
     if (*heatmaps) {

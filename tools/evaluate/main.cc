@@ -9,8 +9,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <numeric>
 #include <iostream>
+#include <numeric>
 
 #include <opencv2/core.hpp>
 
@@ -19,9 +19,9 @@
 #include "handpose/convnet/draw_heatmap_view.h"
 #include "handpose/convnet/evaluate_heatmaps.h"
 #include "handpose/core/camera_presets.h"
+#include "handpose/core/depth_png.h"
 #include "handpose/core/error.h"
 #include "handpose/core/file_io.h"
-#include "handpose/core/depth_png.h"
 #include "handpose/eval/evaluation_report.h"
 #include "handpose/forest/clean_hand_mask.h"
 #include "handpose/forest/segmentation_dataset.h"

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <opencv2/core.hpp>
 
 #include "handpose/core/camera_presets.h"
@@ -48,6 +50,49 @@ TEST(RaycastScene, CapsulesAndBoxesOccludeWhatIsBehind) {
   const Eigen::Isometry3d moved(Eigen::Translation3d(-100, 0, 0));
   const cv::Mat shifted = RaycastScene(scene, camera, moved);
   EXPECT_NEAR(shifted.at<float>(60, 80), 2000, 0.5) << "the capsule is no longer straight ahead";
+}
+
+// The ray's distance to a capsule's axis, from dense samples along the segment.
+double RayDistanceToAxis(const Capsule& capsule, const Eigen::Vector3d& ray) {
+  double distance = 1e9;
+  for (int k = 0; k <= 2000; ++k) {
+    const Eigen::Vector3d point = capsule.a + (capsule.b - capsule.a) * (k / 2000.0);
+    distance = std::min(distance, (point - point.dot(ray) * ray).norm());
+  }
+  return distance;
+}
+
+// Rays are culled against a sphere around each capsule; none near the silhouette may be lost. Every
+// ray that passes clearly inside a capsule hits it, every ray clearly outside sees the wall. The
+// short capsule fills its bounding sphere, so a cull too tight shows at its whole rim.
+TEST(RaycastScene, EveryRayThroughACapsuleHitsIt) {
+  Scene scene;
+  scene.planes.push_back({Eigen::Vector3d(0, 0, -1), -2000});
+  scene.capsules.push_back({Eigen::Vector3d(-150, -80, 700), Eigen::Vector3d(80, 60, 950), 40});
+  scene.capsules.push_back({Eigen::Vector3d(250, 150, 900), Eigen::Vector3d(252, 150, 900), 60});
+  const CameraIntrinsics camera = SmallCamera();
+  const cv::Mat depth = RaycastScene(scene, camera, Eigen::Isometry3d::Identity());
+  int inside = 0, outside = 0;
+  for (int v = 0; v < camera.height; ++v) {
+    for (int u = 0; u < camera.width; ++u) {
+      const Eigen::Vector3d ray = Eigen::Vector3d((u - camera.cx) / camera.fx, (v - camera.cy) / camera.fy, 1).normalized();
+      bool clearly_inside = false, clearly_outside = true;
+      for (const Capsule& capsule : scene.capsules) {
+        const double distance = RayDistanceToAxis(capsule, ray);
+        clearly_inside = clearly_inside || distance < capsule.radius - 0.5;
+        clearly_outside = clearly_outside && distance > capsule.radius + 0.5;
+      }
+      if (clearly_inside) {
+        ++inside;
+        EXPECT_LT(depth.at<float>(v, u), 1500) << "pixel " << u << ", " << v;
+      } else if (clearly_outside) {
+        ++outside;
+        EXPECT_NEAR(depth.at<float>(v, u), 2000, 1e-3) << "pixel " << u << ", " << v;
+      }
+    }
+  }
+  EXPECT_GT(inside, 500);
+  EXPECT_GT(outside, 5000);
 }
 
 TEST(RandomRoom, SameSeedSameRoom) {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "handpose/core/error.h"
 #include "handpose/core/parallel_for.h"
@@ -18,10 +19,36 @@ double HitPlane(const Plane& plane, const Eigen::Vector3d& origin, const Eigen::
   return t > 0 ? t : kNone;
 }
 
-double HitBox(const Box& box, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) {
-  const Eigen::Isometry3d box_from_world = box.world_from_box.inverse();
-  const Eigen::Vector3d o = box_from_world * origin;
-  const Eigen::Vector3d d = box_from_world.linear() * direction;
+// Whether a ray misses a sphere (squared radius): most rays miss most of the arm and the furniture,
+// so a test against a sphere that holds the primitive spares them the exact one.
+bool MissesBound(const Eigen::Vector3d& centre, double radius_squared, const Eigen::Vector3d& origin,
+                 const Eigen::Vector3d& direction) {
+  const Eigen::Vector3d oc = centre - origin;
+  const double along = oc.dot(direction);
+  return oc.squaredNorm() - along * along > radius_squared;
+}
+
+// A bounding radius with 1 mm of margin: the cull must never drop a ray the exact test would hit,
+// rounding included.
+double BoundRadiusSquared(double radius) { return (radius + 1.0) * (radius + 1.0); }
+
+// A box with its inverse pose computed once, not once a ray, and its bounding sphere.
+struct PreparedBox {
+  Eigen::Isometry3d box_from_world;
+  Eigen::Vector3d half_size;
+  Eigen::Vector3d bound_centre;
+  double bound_radius_squared = 0;
+};
+
+PreparedBox PrepareBox(const Box& box) {
+  return {box.world_from_box.inverse(), box.half_size, box.world_from_box.translation(),
+          BoundRadiusSquared(box.half_size.norm())};
+}
+
+double HitBox(const PreparedBox& box, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) {
+  if (MissesBound(box.bound_centre, box.bound_radius_squared, origin, direction)) return kNone;
+  const Eigen::Vector3d o = box.box_from_world * origin;
+  const Eigen::Vector3d d = box.box_from_world.linear() * direction;
   double near = -kNone, far = kNone;
   for (int i = 0; i < 3; ++i) {
     if (std::abs(d[i]) < 1e-12) {
@@ -46,14 +73,35 @@ double HitSphere(const Eigen::Vector3d& centre, double radius, const Eigen::Vect
   return t > 0 ? t : kNone;
 }
 
-// Ray (unit direction) against a capsule: the cylinder's side, then the two end spheres.
-double HitCapsule(const Capsule& capsule, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) {
+// A capsule with its axis computed once, and its bounding sphere.
+struct PreparedCapsule {
+  Capsule capsule;
+  Eigen::Vector3d axis_unit;  // from a to b; unused when length < 1e-9
+  double length = 0;
+  Eigen::Vector3d bound_centre;
+  double bound_radius_squared = 0;
+};
+
+PreparedCapsule PrepareCapsule(const Capsule& capsule) {
+  PreparedCapsule prepared;
+  prepared.capsule = capsule;
   const Eigen::Vector3d axis = capsule.b - capsule.a;
-  const double length = axis.norm();
+  prepared.length = axis.norm();
+  prepared.axis_unit = prepared.length < 1e-9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d(axis / prepared.length);
+  prepared.bound_centre = 0.5 * (capsule.a + capsule.b);
+  prepared.bound_radius_squared = BoundRadiusSquared(0.5 * prepared.length + capsule.radius);
+  return prepared;
+}
+
+// Ray (unit direction) against a capsule: the cylinder's side, then the two end spheres.
+double HitCapsule(const PreparedCapsule& prepared, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction) {
+  if (MissesBound(prepared.bound_centre, prepared.bound_radius_squared, origin, direction)) return kNone;
+  const Capsule& capsule = prepared.capsule;
+  const double length = prepared.length;
   double best = std::min(HitSphere(capsule.a, capsule.radius, origin, direction),
                          HitSphere(capsule.b, capsule.radius, origin, direction));
   if (length < 1e-9) return best;
-  const Eigen::Vector3d n = axis / length;
+  const Eigen::Vector3d& n = prepared.axis_unit;
   const Eigen::Vector3d oc = origin - capsule.a;
   const Eigen::Vector3d d_perp = direction - direction.dot(n) * n;
   const Eigen::Vector3d o_perp = oc - oc.dot(n) * n;
@@ -130,6 +178,10 @@ cv::Mat RaycastScene(const Scene& scene, const CameraIntrinsics& camera, const E
   cv::Mat depth(camera.height, camera.width, CV_32FC1, cv::Scalar(0));
   const Eigen::Isometry3d world_from_camera = camera_from_world.inverse();
   const Eigen::Vector3d origin = world_from_camera.translation();
+  std::vector<PreparedBox> boxes;
+  for (const Box& box : scene.boxes) boxes.push_back(PrepareBox(box));
+  std::vector<PreparedCapsule> capsules;
+  for (const Capsule& capsule : scene.capsules) capsules.push_back(PrepareCapsule(capsule));
   ParallelFor(0, camera.height, [&](std::int64_t begin, std::int64_t end) {
     for (auto v = static_cast<int>(begin); v < end; ++v) {
       auto* row = depth.ptr<float>(v);
@@ -138,8 +190,8 @@ cv::Mat RaycastScene(const Scene& scene, const CameraIntrinsics& camera, const E
         const Eigen::Vector3d direction = (world_from_camera.linear() * ray_camera).normalized();
         double t = kNone;
         for (const Plane& plane : scene.planes) t = std::min(t, HitPlane(plane, origin, direction));
-        for (const Box& box : scene.boxes) t = std::min(t, HitBox(box, origin, direction));
-        for (const Capsule& capsule : scene.capsules) t = std::min(t, HitCapsule(capsule, origin, direction));
+        for (const PreparedBox& box : boxes) t = std::min(t, HitBox(box, origin, direction));
+        for (const PreparedCapsule& capsule : capsules) t = std::min(t, HitCapsule(capsule, origin, direction));
         if (t == kNone) continue;
         // z-depth in this camera: the ray's length times its z component in the camera frame.
         row[u] = static_cast<float>(t * ray_camera.z() / ray_camera.norm());

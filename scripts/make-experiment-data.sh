@@ -1,0 +1,77 @@
+#!/usr/bin/env bash
+# Makes the named datasets of docs/results.md's experiments (forests, ConvNets, tracking) again, with
+# the commands and seeds recorded there, so a session whose /tmp was wiped can rebuild them by name.
+#   scripts/make-experiment-data.sh OUT_DIR [SET ...]      (no SET: every set, in the order below)
+# Environment: HANDPOSE_TOOLS (default build/tools), HANDPOSE_SHARED_DATA_DIR (default ../shared/data),
+# JOBS (sets made side by side, default the number of cores).
+# First fits the default hand to NYU's test labels (42 DOF, independent frames) and splits the fits
+# into frames 1-1000 (held-out poses) and 1001-2000 (training poses). A set whose synth run finished
+# is skipped; an unfinished one resumes (synth writes atomically and resumes).
+set -euo pipefail
+if [ $# -lt 1 ]; then
+  echo "usage: $0 OUT_DIR [SET ...]" >&2
+  exit 2
+fi
+out=$1
+shift
+tools=$(realpath "${HANDPOSE_TOOLS:-build/tools}")
+nyu=$(realpath -m "${HANDPOSE_SHARED_DATA_DIR:-../shared/data}/nyu")
+jobs=${JOBS:-$(nproc)}
+mkdir -p "$out"
+cd "$out"
+
+labels="$nyu/nyu_test_groundtruth_label_0001-2000.txt"
+if [ ! -f nyu_poses_1001-2000.jsonl ]; then
+  [ -f "$labels" ] || { echo "make-experiment-data: $labels is missing (set HANDPOSE_SHARED_DATA_DIR)" >&2; exit 1; }
+  "$tools/fit-keypoints" --labels "$labels" --camera nyu --dof 42 --method lm --independent --out nyufit.jsonl > nyufit.log
+  head -n 1000 nyufit.jsonl > nyu_poses_0001-1000.jsonl.part && mv nyu_poses_0001-1000.jsonl.part nyu_poses_0001-1000.jsonl
+  tail -n +1001 nyufit.jsonl > nyu_poses_1001-2000.jsonl.part && mv nyu_poses_1001-2000.jsonl.part nyu_poses_1001-2000.jsonl
+fi
+
+thick="--min-thickness-mm 0 --max-thickness-mm 8"
+train_poses="--example-poses nyu_poses_1001-2000.jsonl"
+held_out_poses="--example-poses nyu_poses_0001-1000.jsonl"
+mix="--example-orientation-mix 0.5 --example-digit-mix 0.5 --example-rotation-spread 0.25 --example-angle-spread 0.08"
+declare -A recipe=(
+  # Training sets (results.md: forest session 13, ConvNet sessions 14-16).
+  [ftN]="--frames 1500 --users 50 --seed 1 $thick $train_poses"
+  [ftD]="--frames 1500 --users 50 --seed 1 $thick"
+  [cNa]="--frames 4000 --users 40 --seed 11 $thick $train_poses"
+  [cNb]="--frames 3700 --users 37 --seed 12 $thick $train_poses"
+  [cDa]="--frames 4000 --users 40 --seed 13 $thick"
+  [cNw]="--frames 4000 --users 40 --seed 31 $thick $train_poses --example-angle-spread 0.15"
+  [cDb]="--frames 4000 --users 40 --seed 21 $thick"
+  [cDc]="--frames 4000 --users 40 --seed 22 $thick"
+  [cNm1]="--frames 3000 --users 30 --seed 31 $thick $train_poses $mix"
+  [cNm2]="--frames 3000 --users 30 --seed 32 $thick $train_poses $mix"
+  [cDr1]="--frames 2000 --users 20 --seed 41 $thick --max-rotation 3.14159"
+  [cDr2]="--frames 2000 --users 20 --seed 42 $thick --max-rotation 3.14159"
+  [cNr1]="--frames 3000 --users 30 --seed 51 $thick $train_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
+  [cNr2]="--frames 3000 --users 30 --seed 52 $thick $train_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
+  [cNr3]="--frames 3000 --users 30 --seed 53 $thick $train_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
+  [cNr4]="--frames 3000 --users 30 --seed 54 $thick $train_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
+  # Validation and held-out sets: poses 1-1000 or new seeds, never trained on.
+  [cNv]="--frames 300 --users 3 --seed 3 $held_out_poses"
+  [fbN]="--frames 300 --users 10 --seed 5 $held_out_poses"
+  [cNt]="--frames 200 --users 2 --seed 4 $thick $train_poses"
+  [cDh]="--frames 200 --users 2 --seed 2"
+  [tsN]="--frames 200 --sequence --seed 13 $held_out_poses"
+  [ts13]="--frames 200 --sequence --seed 13"
+)
+order=(ftN ftD cNv fbN cNt cDh tsN ts13 cNr1 cNr2 cNa cNb cDa cNm1 cNm2 cDr1 cDr2 cDb cDc cNw cNr3 cNr4)
+sets=("$@")
+[ ${#sets[@]} -gt 0 ] || sets=("${order[@]}")
+for set in "${sets[@]}"; do
+  [ -n "${recipe[$set]:-}" ] || { echo "make-experiment-data: no recipe named '$set' (known: ${order[*]})" >&2; exit 2; }
+done
+
+make_set() {
+  local set=$1 args=$2
+  if [ -f "$set.done" ]; then return 0; fi
+  # shellcheck disable=SC2086  # the recipe is a list of words
+  "$tools/synth" --out "$set" $args > "$set.log" 2>&1 && touch "$set.done" && echo "$set done ($(date +%H:%M:%S))"
+}
+export -f make_set
+export tools
+for set in "${sets[@]}"; do printf '%s\0%s\0' "$set" "${recipe[$set]}"; done |
+  xargs -0 -n 2 -P "$jobs" bash -c 'make_set "$0" "$1"'

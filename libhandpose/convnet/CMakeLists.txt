@@ -19,6 +19,7 @@ handpose_add_module(NAME convnet
     src/network_architecture.cc
     src/network_parameters.cc
     src/network_pass.cc
+    src/palm_facing.cc
     src/preprocess_hand.cc
     src/preprocess_options.cc
     src/sgd_momentum.cc

@@ -11,10 +11,11 @@ handpose_add_test(NAME convnet_tests
     layers_test.cc
     network_architecture_test.cc
     network_pass_test.cc
+    palm_facing_test.cc
     preprocess_test.cc
     sgd_momentum_test.cc
     train_convnet_test.cc
-  DEPS handpose::convnet
+  DEPS handpose::convnet handpose::testing_model
   LABELS convnet)
 # The same suite on the portable kernels (the AVX-512 ones are what runs above on machines that have it).
 gtest_discover_tests(convnet_tests TEST_PREFIX "portable_kernels." DISCOVERY_TIMEOUT 60

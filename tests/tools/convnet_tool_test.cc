@@ -86,6 +86,23 @@ TEST_F(ConvNetToolTest, TrainsWritesTheCurveAndResumes) {
   EXPECT_EQ(e.at("feature_types").size(), 4u);
   EXPECT_EQ(e.at("mean_uv_error_px"), resumed_report.at("validation")[0].at("mean_uv_error_px"))
       << "train-convnet's validation figure is evaluate's";
+  // Every view's palm facing, the views grouped by it, and the share of failed views (over 2 px).
+  ASSERT_EQ(e.at("view_palm_facing").size(), 4u);
+  int failed = 0, front_or_side = 0;
+  for (std::size_t i = 0; i < 4; ++i) {
+    const double facing = e.at("view_palm_facing")[i].get<double>();
+    EXPECT_GT(facing, -0.3) << "synth's default orientations stop 1.4 rad from the palm facing the camera";
+    front_or_side += facing > -0.3 ? 1 : 0;
+    failed += e.at("view_errors_px")[i].get<double>() > 2.0 ? 1 : 0;
+  }
+  int grouped = 0;
+  for (const auto& group : e.at("facing_groups")) {
+    EXPECT_NE(group.at("name"), "back");
+    grouped += group.at("views").get<int>();
+  }
+  EXPECT_EQ(grouped, front_or_side);
+  EXPECT_DOUBLE_EQ(e.at("failed_view_share").get<double>(), failed / 4.0);
+  EXPECT_NE(evaluation.stdout_text.find("by the palm's facing"), std::string::npos) << evaluation.stdout_text;
   const auto bf16 = RunTool("evaluate", "heatmaps --precision bf16 --convnet " + Path("a.bin") + " --data " + Path("val"));
   EXPECT_EQ(bf16.exit_code, 0) << bf16.stderr_text;
 

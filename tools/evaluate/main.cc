@@ -139,6 +139,13 @@ int main(int argc, char** argv) {
         std::printf("%-12s %7lld %14.3f %9.3f %14.2f %9.2f %6.3f\n", s.name.c_str(), static_cast<long long>(s.count),
                     s.mean_uv_error_px, s.sd_uv_error_px, s.mean_image_error_px, s.sd_image_error_px, s.mean_confidence);
       }
+      std::printf("views over %.1f px: %.1f %%; by the palm's facing (PALM_1-3):", options.failed_view_px,
+                  100 * evaluation.failed_view_share);
+      for (const handpose::HeatmapViewGroup& g : evaluation.facing_groups) {
+        std::printf(" %s %d views %.3f px (%.1f %% over)", g.name.c_str(), g.views, g.mean_uv_error_px,
+                    100 * g.failed_view_share);
+      }
+      std::printf("\n");
       if (!heatmap_report.empty()) {
         nlohmann::json report = evaluation.ToJson();
         report["convnet"] = convnet_path;

@@ -1,10 +1,13 @@
 #include "handpose/convnet/evaluate_heatmaps.h"
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <map>
 
+#include "handpose/convnet/palm_facing.h"
 #include "handpose/convnet/preprocess_hand.h"
 #include "handpose/core/error.h"
 
@@ -37,11 +40,50 @@ struct Accumulator {
   }
 };
 
+double ViewPalmFacing(const CropDataset& dataset, const CropSampleInfo& info) {
+  if (dataset.camera.fx == 0) return std::numeric_limits<double>::quiet_NaN();
+  std::vector<Eigen::Vector3d> xyz;
+  for (const Eigen::Vector3d& uvd : info.keypoints_uvd) xyz.push_back(UvdToXyz(dataset.camera, uvd));
+  return PalmFacing(dataset.keypoint_names, xyz).value_or(std::numeric_limits<double>::quiet_NaN());
+}
+
+// The failed views' share, and the views grouped by their palm's facing.
+void SummariseViews(const HeatmapEvaluationOptions& options, HeatmapEvaluation& evaluation) {
+  const std::size_t views = evaluation.view_errors_px.size();
+  std::array<HeatmapViewGroup, 3> groups{{{"back"}, {"side"}, {"front"}}};
+  std::array<int, 3> failed{};
+  int failed_views = 0;
+  for (std::size_t i = 0; i < views; ++i) {
+    const double error = evaluation.view_errors_px[i], facing = evaluation.view_palm_facing[i];
+    const bool is_failed = error > options.failed_view_px;
+    failed_views += is_failed ? 1 : 0;
+    if (!std::isfinite(facing)) continue;
+    const std::size_t g = facing < -options.facing_threshold ? 0 : facing < options.facing_threshold ? 1 : 2;
+    ++groups[g].views;
+    groups[g].mean_uv_error_px += error;
+    failed[g] += is_failed ? 1 : 0;
+  }
+  evaluation.failed_view_share = views == 0 ? 0 : static_cast<double>(failed_views) / static_cast<double>(views);
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    if (groups[g].views == 0) continue;
+    groups[g].mean_uv_error_px /= groups[g].views;
+    groups[g].failed_view_share = static_cast<double>(failed[g]) / groups[g].views;
+    evaluation.facing_groups.push_back(groups[g]);
+  }
+}
+
 }  // namespace
 
 void HeatmapEvaluationOptions::Check() const {
   inference.Check();
   peaks.Check();
+  CheckInput(failed_view_px > 0, "HeatmapEvaluationOptions", "failed_view_px must be positive");
+  CheckInput(facing_threshold >= 0 && facing_threshold <= 1, "HeatmapEvaluationOptions",
+             "facing_threshold must lie in [0, 1]");
+}
+
+nlohmann::json HeatmapViewGroup::ToJson() const {
+  return {{"name", name}, {"views", views}, {"mean_uv_error_px", mean_uv_error_px}, {"failed_view_share", failed_view_share}};
 }
 
 nlohmann::json HeatmapErrorSummary::ToJson() const {
@@ -58,6 +100,9 @@ nlohmann::json HeatmapEvaluation::ToJson() const {
   nlohmann::json types = nlohmann::json::array(), points = nlohmann::json::array();
   for (const HeatmapErrorSummary& s : feature_types) types.push_back(s.ToJson());
   for (const HeatmapErrorSummary& s : keypoints) points.push_back(s.ToJson());
+  nlohmann::json groups = nlohmann::json::array(), facing = nlohmann::json::array();
+  for (const HeatmapViewGroup& g : facing_groups) groups.push_back(g.ToJson());
+  for (const double f : view_palm_facing) facing.push_back(std::isfinite(f) ? nlohmann::json(f) : nlohmann::json());
   return {{"views", views},
           {"heatmap_size", heatmap_size},
           {"precision", precision},
@@ -66,10 +111,13 @@ nlohmann::json HeatmapEvaluation::ToJson() const {
           {"mean_image_error_px", all.mean_image_error_px},
           {"sd_image_error_px", all.sd_image_error_px},
           {"mean_confidence", all.mean_confidence},
+          {"failed_view_share", failed_view_share},
           {"mean_milliseconds", mean_milliseconds},
           {"feature_types", types},
           {"keypoints", points},
-          {"view_errors_px", view_errors_px}};
+          {"facing_groups", groups},
+          {"view_errors_px", view_errors_px},
+          {"view_palm_facing", facing}};
 }
 
 std::string KeypointFeatureType(const std::string& nyu_name) {
@@ -140,6 +188,7 @@ HeatmapEvaluation EvaluateHeatmaps(const ConvNetModel& model, const CropDataset&
       all.Add(error, error * to_image, peaks[k].confidence);
     }
     evaluation.view_errors_px.push_back(view_sum / static_cast<double>(peaks.size()));
+    evaluation.view_palm_facing.push_back(ViewPalmFacing(dataset, info));
     if (progress) progress(static_cast<std::int64_t>(i) + 1, static_cast<std::int64_t>(dataset.samples.size()));
   }
   evaluation.all = all.Summary("all");
@@ -151,6 +200,7 @@ HeatmapEvaluation EvaluateHeatmaps(const ConvNetModel& model, const CropDataset&
     evaluation.keypoints.push_back(per_keypoint[k].Summary(dataset.keypoint_names[k]));
   }
   evaluation.mean_milliseconds = 1000 * seconds / static_cast<double>(dataset.samples.size());
+  SummariseViews(options, evaluation);
   return evaluation;
 }
 

@@ -56,6 +56,7 @@ CropDataset LoadCropDataset(const std::filesystem::path& directory, const Prepro
 
   CropDataset dataset;
   dataset.directory = directory;
+  dataset.camera = options.camera;
   for (int k : options.keypoints) {
     dataset.keypoint_names.push_back(static_cast<std::size_t>(k) < joints.joint_names.size()
                                          ? joints.joint_names[static_cast<std::size_t>(k)]

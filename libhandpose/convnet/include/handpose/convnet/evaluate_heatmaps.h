@@ -26,6 +26,11 @@ struct HeatmapEvaluationOptions {
   InferenceOptions inference;
   // Peak fitting of every heat map.
   HeatmapPeakOptions peaks;
+  // A view whose mean error is over this (heat-map pixels) counts as failed: most such views are
+  // mirror images or a finger on the wrong one, not a few pixels off.
+  double failed_view_px = 2.0;
+  // Views whose PalmFacing is under -this show the back of the hand, at least this the palm.
+  double facing_threshold = 0.3;
 
   void Check() const;
 };
@@ -41,6 +46,16 @@ struct HeatmapErrorSummary {
   nlohmann::json ToJson() const;
 };
 
+// Views grouped by how the palm faces the camera.
+struct HeatmapViewGroup {
+  std::string name;  // "back", "side" or "front"
+  int views = 0;
+  double mean_uv_error_px = 0;   // mean of the views' mean errors
+  double failed_view_share = 0;  // share of the views over HeatmapEvaluationOptions::failed_view_px
+
+  nlohmann::json ToJson() const;
+};
+
 struct HeatmapEvaluation {
   int views = 0;
   int heatmap_size = 0;
@@ -51,13 +66,20 @@ struct HeatmapEvaluation {
   std::vector<HeatmapErrorSummary> keypoints;
   // Per view: mean heat-map error over its keypoints.
   std::vector<double> view_errors_px;
+  // Share of the views whose mean error is over HeatmapEvaluationOptions::failed_view_px.
+  double failed_view_share = 0;
+  // Per view: PalmFacing of its true keypoints; NaN where the dataset lacks PALM_1-3 or its camera.
+  std::vector<double> view_palm_facing;
+  // back, side, front (those with views); empty where no view has a facing.
+  std::vector<HeatmapViewGroup> facing_groups;
   // Per view: every keypoint's fitted peak and true position, in heat-map pixels (not in ToJson).
   std::vector<std::vector<Eigen::Vector2d>> view_predicted_uv, view_truth_uv;
   // Wall time of preprocessing + network + peak fits, mean per view (not a benchmark).
   double mean_milliseconds = 0;
 
   // {"views", "heatmap_size", "precision", "mean_uv_error_px", "sd_uv_error_px", "mean_image_error_px",
-  //  "sd_image_error_px", "mean_confidence", "feature_types": [...], "keypoints": [...], ...}
+  //  "sd_image_error_px", "mean_confidence", "failed_view_share", "feature_types": [...],
+  //  "keypoints": [...], "facing_groups": [...], "view_errors_px": [...], "view_palm_facing": [...]}
   nlohmann::json ToJson() const;
 };
 

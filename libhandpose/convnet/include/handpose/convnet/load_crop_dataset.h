@@ -54,6 +54,8 @@ struct CropSampleInfo {
 
 struct CropDataset {
   std::filesystem::path directory;
+  // The cameras' intrinsics (CropDatasetOptions::camera), to take keypoints back to 3D.
+  CameraIntrinsics camera;
   // Names of the chosen keypoints (joint_data.mat's joint_names).
   std::vector<std::string> keypoint_names;
   // samples[i] and info[i] describe the same view, camera-major then frame order.

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "handpose/core/camera_presets.h"
 #include "handpose/core/error.h"
 #include "handpose/ik/initial_ik_pose.h"
@@ -98,6 +100,31 @@ TEST(IkSolver, DenseLevenbergMarquardtRecoversAKnownPose) {
     EXPECT_LT(MeanKeypointError(model, result.coefficients, truth, 1.0), 0.5) << (reduced ? 23 : 42) << " DOF";
     EXPECT_GT(result.lm_iterations, 1);
   }
+}
+
+// A pose the 23-DOF reduction cannot hold (the wrist bent, one finger's last knuckle bent apart from
+// its middle one): the swarm in the reduction then LM on all 42 coefficients reaches it; LM in the
+// reduction does not.
+TEST(IkSolver, LocalSolverOnAllCoefficientsFitsWhatTheReductionCannot) {
+  const HandModel& model = testing::DefaultHandModel();
+  const IkObjective objective(model, NyuCameraIntrinsics());
+  PoseCoefficients truth = KnownPose();
+  truth[coeff::kWristTheta] = 0.4;
+  truth[coeff::FingerKnuckleEnd(1)] = -1.2;
+  const std::vector<IkTarget> targets = TargetsOf(objective, truth, 1.0, false);
+  PoseCoefficients start = Perturbed(truth);
+  start[coeff::kWristTheta] = 0;
+  start[coeff::FingerKnuckleEnd(1)] = start[coeff::FingerKnuckleMid(1)];
+  double error[2] = {0, 0};
+  for (bool all : {false, true}) {
+    IkSolverOptions options;
+    options.lm_all_coefficients = all;
+    IkSolver solver(objective, options);
+    error[all ? 1 : 0] = MeanKeypointError(model, solver.Solve(targets, start, 1.0, 0).coefficients, truth, 1.0);
+  }
+  std::printf("mean keypoint error: LM on the reduction %.3f mm, on all coefficients %.3f mm\n", error[0], error[1]);
+  EXPECT_GT(error[0], 0.5) << "the reduction holds the start's wrist and couples the knuckles";
+  EXPECT_LT(error[1], 0.1);
 }
 
 TEST(IkSolver, TwoDimensionalTargetsWithPalmDepthFitTheImage) {

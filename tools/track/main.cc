@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
   bool cold = false, fp32 = false, mask_centred = false;
   double fixed_scale = 0;
   std::string keypoints_path;
-  int keypoint_view = 1, dof = 23;
+  int keypoint_view = 1, dof = 23, lm_dof = 0;
   app.add_option("--forest", forest_path, "Forest file (train-forest)")->required()->check(CLI::ExistingFile);
   app.add_option("--convnet", convnet_path, "ConvNet file (train-convnet)")->required()->check(CLI::ExistingFile);
   app.add_option("--input", input, "Folder of depth PNGs or NYU dataset, an .oni recording, or 'openni'")->required();
@@ -93,6 +93,11 @@ int main(int argc, char** argv) {
   app.add_option("--ik", method, "IK solver: swarm, lm, swarm+lm, both")->capture_default_str();
   app.add_option("--dof", dof, "IK degrees of freedom: 23 (the paper's reduction) or 42")
       ->check(CLI::IsMember({23, 42}))->capture_default_str();
+  app.add_option("--lm-dof", lm_dof,
+                 "Degrees of freedom the local solver polishes after the swarm: 23 or 42 (0: as --dof)")
+      ->check(CLI::IsMember({0, 23, 42}))->capture_default_str();
+  app.add_option("--lm-iterations", options.ik.lm.max_iterations, "Iterations of the local solver")
+      ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--particles", options.ik.swarm_size, "IK swarm size")->capture_default_str();
   app.add_option("--generations", options.ik.generations, "IK swarm generations")->capture_default_str();
   app.add_option("--scale", fixed_scale, "Fix the hand's scale instead of estimating it over the first frames");
@@ -122,6 +127,7 @@ int main(int argc, char** argv) {
     options.ik.method = handpose::ParseIkMethod(method);
     options.temporal_start = !cold;
     options.ik.reduced = dof == 23;
+    options.ik.lm_all_coefficients = lm_dof == 42;
     options.recenter_crop = !mask_centred;
     if (fp32) options.convnet.fc_precision = handpose::WeightPrecision::kFloat32;
     if (fixed_scale > 0) {

@@ -58,7 +58,7 @@ void IkSolverOptions::Check() const {
 IkSolver::IkSolver(const IkObjective& objective, const IkSolverOptions& options)
     : objective_(&objective), options_(options), dimension_(options.reduced ? kReducedPoseCount : kPoseCoefficientCount) {
   options_.Check();
-  options_.lm.reduced = options_.reduced;
+  options_.lm.reduced = options_.reduced && !options_.lm_all_coefficients;
   radius_.resize(dimension_);
   for (int d = 0; d < dimension_; ++d) {
     const int c = CoefficientOf(options_.reduced, d);

@@ -40,6 +40,10 @@ struct IkSolverOptions {
   IkMethod method = IkMethod::kSwarmThenLevenbergMarquardt;
   // Search the 23-DOF reduction (true, the paper) or all 42 coefficients.
   bool reduced = true;
+  // With `reduced`, let the local solver polish all 42 coefficients from the swarm's best: the
+  // swarm's search stays small, and the coefficients the reduction ties together (synth's poses use
+  // them) are fitted too.
+  bool lm_all_coefficients = false;
   IkObjectiveOptions objective;
   // PrPSO: particles (>= 2), generations after the first (1..), the probability of re-drawing a
   // coordinate (ParticleSwarmOptions::kOneOverDimension = 1 / dimension).
@@ -56,7 +60,7 @@ struct IkSolverOptions {
   double position_range_mm = 100;
   double orientation_range = 1.0;
   double bound_margin = 0.05;
-  // The local solver (its `reduced` is overridden by the field above).
+  // The local solver (its `reduced` is overridden by the fields above).
   IkLevenbergMarquardtOptions lm;
   // Threads that score the swarm.
   ParallelOptions parallel;

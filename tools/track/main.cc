@@ -94,8 +94,9 @@ int main(int argc, char** argv) {
   app.add_option("--dof", dof, "IK degrees of freedom: 23 (the paper's reduction) or 42")
       ->check(CLI::IsMember({23, 42}))->capture_default_str();
   app.add_option("--lm-dof", lm_dof,
-                 "Degrees of freedom the local solver polishes after the swarm: 23 or 42 (0: as --dof)")
-      ->check(CLI::IsMember({0, 23, 42}))->capture_default_str();
+                 "42: the local solver polishes all 42 coefficients after a swarm in the 23-DOF reduction "
+                 "(0: as --dof)")
+      ->check(CLI::IsMember({0, 42}))->capture_default_str();
   app.add_option("--lm-iterations", options.ik.lm.max_iterations, "Iterations of the local solver")
       ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--particles", options.ik.swarm_size, "IK swarm size")->capture_default_str();

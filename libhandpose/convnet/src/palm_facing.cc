@@ -1,6 +1,7 @@
 #include "handpose/convnet/palm_facing.h"
 
 #include <algorithm>
+
 #include <Eigen/Geometry>
 
 #include "handpose/core/error.h"

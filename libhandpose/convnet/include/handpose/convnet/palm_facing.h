@@ -1,8 +1,8 @@
 // How squarely a hand's palm faces the camera, from three of NYU's keypoints: the two sides of the
-// wrist (PALM_1, PALM_2) and the palm's centre (PALM_3), which lie on the metacarpals, so the plane
-// through them turns with the palm and not with the fingers. The result is the cosine between the
-// palm's normal and the direction from the palm to the camera: +1 the palm straight at the camera,
-// -1 the back of the hand, 0 edge-on.
+// wrist (PALM_1, PALM_2) and PALM_3, on the palm towards the fingers; all three move with the
+// metacarpals, so the plane through them turns with the palm and not with the fingers. The result is
+// the cosine between the palm's normal and the direction from the palm to the camera: +1 the palm
+// straight at the camera, -1 the back of the hand, 0 edge-on.
 //
 // Why it matters: a right hand seen from the back has the silhouette of a left hand seen from the
 // front, and a network that has seen few backs returns their mirror image (results.md, session 16);

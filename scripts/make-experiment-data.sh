@@ -69,7 +69,12 @@ make_set() {
   local set=$1 args=$2
   if [ -f "$set.done" ]; then return 0; fi
   # shellcheck disable=SC2086  # the recipe is a list of words
-  "$tools/synth" --out "$set" $args > "$set.log" 2>&1 && touch "$set.done" && echo "$set done ($(date +%H:%M:%S))"
+  if "$tools/synth" --out "$set" $args > "$set.log" 2>&1; then
+    touch "$set.done" && echo "$set done ($(date +%H:%M:%S))"
+  else
+    echo "make-experiment-data: $set failed: $(tail -n 1 "$set.log") (log: $PWD/$set.log)" >&2
+    return 1
+  fi
 }
 export -f make_set
 export tools

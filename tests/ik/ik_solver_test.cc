@@ -2,8 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdio>
-
 #include "handpose/core/camera_presets.h"
 #include "handpose/core/error.h"
 #include "handpose/ik/initial_ik_pose.h"
@@ -122,7 +120,6 @@ TEST(IkSolver, LocalSolverOnAllCoefficientsFitsWhatTheReductionCannot) {
     IkSolver solver(objective, options);
     error[all ? 1 : 0] = MeanKeypointError(model, solver.Solve(targets, start, 1.0, 0).coefficients, truth, 1.0);
   }
-  std::printf("mean keypoint error: LM on the reduction %.3f mm, on all coefficients %.3f mm\n", error[0], error[1]);
   EXPECT_GT(error[0], 0.5) << "the reduction holds the start's wrist and couples the knuckles";
   EXPECT_LT(error[1], 0.1);
 }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include <opencv2/core.hpp>
 
@@ -93,6 +94,28 @@ TEST(RaycastScene, EveryRayThroughACapsuleHitsIt) {
   }
   EXPECT_GT(inside, 500);
   EXPECT_GT(outside, 5000);
+}
+
+// Boxes are culled against their bounding sphere too, which is tightest at the corners: a ray to a
+// point just inside each corner of a turned box must stop at or before that point.
+TEST(RaycastScene, RaysToATurnedBoxsCornersHitIt) {
+  Scene scene;
+  scene.planes.push_back({Eigen::Vector3d(0, 0, -1), -3000});
+  Box box;
+  box.world_from_box = Eigen::Translation3d(50, -30, 1200) * Eigen::AngleAxisd(0.6, Eigen::Vector3d::UnitY()) *
+                       Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX());
+  box.half_size = Eigen::Vector3d(200, 120, 160);
+  scene.boxes.push_back(box);
+  const CameraIntrinsics camera = SmallCamera();
+  const cv::Mat depth = RaycastScene(scene, camera, Eigen::Isometry3d::Identity());
+  for (int corner = 0; corner < 8; ++corner) {
+    const Eigen::Vector3d sign((corner & 1) ? 1 : -1, (corner & 2) ? 1 : -1, (corner & 4) ? 1 : -1);
+    const Eigen::Vector3d point = box.world_from_box * (0.8 * sign.cwiseProduct(box.half_size));
+    const Eigen::Vector3d uvd = XyzToUvd(camera, point);
+    const int u = static_cast<int>(std::lround(uvd.x())), v = static_cast<int>(std::lround(uvd.y()));
+    ASSERT_TRUE(u >= 0 && u < camera.width && v >= 0 && v < camera.height) << "corner " << corner;
+    EXPECT_LT(depth.at<float>(v, u), uvd.z() + 15) << "corner " << corner << " (the wall is at 3000 mm)";
+  }
 }
 
 TEST(RandomRoom, SameSeedSameRoom) {

@@ -1,5 +1,7 @@
 #include "handpose/convnet/train_convnet.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include <opencv2/imgproc.hpp>
@@ -261,6 +263,25 @@ TEST(ScheduledLearningRate, DropsAfterEachPlateauAndNeverBelowTheFloor) {
   EXPECT_THROW(schedule.Check(), Error);
 }
 
+TEST(ScheduledLearningRate, CosineFallsFromTheBaseToTheFloorAndStays) {
+  LearningRateSchedule schedule;
+  schedule.cosine_epochs = 5;
+  schedule.min_learning_rate = 1;
+  EXPECT_NO_THROW(schedule.Check());
+  EXPECT_DOUBLE_EQ(ScheduledLearningRate(3, schedule, {}), 3) << "epoch 1: the base";
+  EXPECT_NEAR(ScheduledLearningRate(3, schedule, {9, 9}), 2, 1e-12) << "epoch 3 of 5: half way";
+  EXPECT_NEAR(ScheduledLearningRate(3, schedule, {9}), 1 + 2 * 0.5 * (1 + std::cos(std::acos(-1.0) / 4)), 1e-12);
+  EXPECT_DOUBLE_EQ(ScheduledLearningRate(3, schedule, {9, 8, 7, 6}), 1) << "epoch 5: the floor";
+  EXPECT_DOUBLE_EQ(ScheduledLearningRate(3, schedule, {9, 8, 7, 6, 5, 4}), 1) << "after: stays";
+  EXPECT_DOUBLE_EQ(ScheduledLearningRate(3, schedule, {1, 9, 9}), ScheduledLearningRate(3, schedule, {9, 1, 0}))
+      << "the losses do not matter";
+  schedule.patience = 2;
+  EXPECT_THROW(schedule.Check(), Error) << "both rules";
+  schedule.patience = 0;
+  schedule.cosine_epochs = 1;
+  EXPECT_THROW(schedule.Check(), Error);
+}
+
 TEST(TrainConvNet, LowersTheRateOnPlateausAndResumesOnTheSameSchedule) {
   const PlateauScenario scenario;
   const std::vector<CropSample>& training = scenario.training;
@@ -291,6 +312,22 @@ TEST(TrainConvNet, LowersTheRateOnPlateausAndResumesOnTheSameSchedule) {
   ASSERT_EQ(after.size(), all.size());
   for (std::size_t e = 0; e < all.size(); ++e) EXPECT_EQ(after[e].learning_rate, all[e].learning_rate);
   EXPECT_EQ(resumed.parameters.tensors, full.parameters.tensors);
+}
+
+TEST(TrainConvNet, FollowsTheCosineWithoutValidation) {
+  const std::vector<CropSample> training = BlobSamples(32, 6);
+  TrainConvNetOptions options = SmallOptions();
+  options.sgd.learning_rate = 0.4;
+  options.learning_rate_schedule.cosine_epochs = 3;
+  options.learning_rate_schedule.min_learning_rate = 0.1;
+  ConvNetModel model = SmallUntrainedModel();
+  const std::vector<EpochReport> reports = TrainConvNet(model, training, {}, options);
+  ASSERT_EQ(reports.size(), 4u);
+  EXPECT_DOUBLE_EQ(reports[0].learning_rate, 0.4);
+  EXPECT_NEAR(reports[1].learning_rate, 0.25, 1e-12) << "half way";
+  EXPECT_NEAR(reports[2].learning_rate, 0.1, 1e-12);
+  EXPECT_NEAR(reports[3].learning_rate, 0.1, 1e-12) << "the floor after the fall";
+  EXPECT_EQ(model.training.at("learning_rate_schedule").at("cosine_epochs"), 3);
 }
 
 }  // namespace

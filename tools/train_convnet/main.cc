@@ -5,6 +5,7 @@
 //   train-convnet --data DIR [--data DIR ...] --val DIR --out convnet.bin [--arch FILE|paper|small]
 //                 [--epochs N] [--batch 64] [--seed S] [--patience N] [--checkpoint FILE]
 //                 [--optimizer sgd|adam] [--learning-rate L] [--lr-patience N] [--lr-factor F] [--min-learning-rate L]
+//                 [--lr-cosine-epochs N]
 //                 [--report out.json] [--curve FILE.csv] [--curve-plot FILE.png] [--init MODEL]
 // --init starts from a trained model's weights (to go on with more data or other settings); its
 // architecture must be the one asked for.
@@ -87,7 +88,11 @@ int main(int argc, char** argv) {
   app.add_option("--lr-factor", options.learning_rate_schedule.factor, "Multiplier of the rate at each drop")
       ->capture_default_str();
   app.add_option("--min-learning-rate", options.learning_rate_schedule.min_learning_rate,
-                 "The rate never drops below this")
+                 "The rate never drops below this; with --lr-cosine-epochs, the rate of the last epochs")
+      ->capture_default_str();
+  app.add_option("--lr-cosine-epochs", options.learning_rate_schedule.cosine_epochs,
+                 "Lower the rate along half a cosine to --min-learning-rate over this many epochs (0: off; "
+                 "not with --lr-patience)")
       ->capture_default_str();
   app.add_option("--momentum", options.sgd.momentum, "SGD momentum")->capture_default_str();
   app.add_option("--weight-decay", options.sgd.weight_decay, "L2 factor on the weights (SGD and Adam)")->capture_default_str();

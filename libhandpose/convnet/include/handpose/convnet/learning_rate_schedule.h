@@ -1,11 +1,17 @@
-// Learning rate of each epoch, lowered on a plateau of the validation loss: once `patience` epochs
-// have passed without a new least validation loss, the rate is multiplied by `factor` and the count
-// starts again, never below `min_learning_rate`. The paper trained with a constant rate; on the
-// synthetic data here the loss still falls after 90 epochs at the largest stable rate, and a lower
-// rate late in training takes it further (docs/results.md, section ConvNet).
+// Learning rate of each epoch, by one of two rules:
+// - on a plateau of the validation loss: once `patience` epochs have passed without a new least
+//   validation loss, the rate is multiplied by `factor` and the count starts again, never below
+//   `min_learning_rate`;
+// - by a fixed length of training (cosine annealing): the rate falls along half a cosine from the
+//   base rate in epoch 1 to `min_learning_rate` in epoch `cosine_epochs`, and stays there. This is
+//   the rule for a run whose length is set by the time there is: a rate that never dropped leaves
+//   the loss still falling when the time ends, and the low rate of the last epochs takes it further.
+// The paper trained with a constant rate; on the synthetic data here the loss still falls after 90
+// epochs at the largest stable rate, and a lower rate late in training takes it further
+// (docs/results.md, section ConvNet).
 //
-// The rate is a function of the losses so far and nothing else, so a run resumed from a checkpoint
-// uses the rates an uninterrupted run would have used.
+// The rate is a function of the losses so far (their number gives the epoch) and nothing else, so a
+// run resumed from a checkpoint uses the rates an uninterrupted run would have used.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -18,15 +24,17 @@ struct LearningRateSchedule {
   int patience = 0;
   // Multiplier at each drop, in (0, 1).
   double factor = 0.5;
-  // The rate never drops below this (>= 0).
+  // The rate never drops below this (>= 0); with cosine_epochs, the rate of the last epochs.
   double min_learning_rate = 0;
+  // Epochs of the cosine's fall (0: off, else >= 2); patience must then be 0.
+  int cosine_epochs = 0;
 
   void Check() const;
   nlohmann::json ToJson() const;
 };
 
 // The rate for the epoch after those whose validation losses are given (in epoch order), starting
-// from base_learning_rate.
+// from base_learning_rate. With cosine_epochs only the number of losses matters.
 double ScheduledLearningRate(double base_learning_rate, const LearningRateSchedule& schedule,
                              const std::vector<double>& validation_losses);
 

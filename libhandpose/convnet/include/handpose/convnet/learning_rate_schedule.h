@@ -3,9 +3,10 @@
 //   validation loss, the rate is multiplied by `factor` and the count starts again, never below
 //   `min_learning_rate`;
 // - by a fixed length of training (cosine annealing): the rate falls along half a cosine from the
-//   base rate in epoch 1 to `min_learning_rate` in epoch `cosine_epochs`, and stays there. This is
-//   the rule for a run whose length is set by the time there is: a rate that never dropped leaves
-//   the loss still falling when the time ends, and the low rate of the last epochs takes it further.
+//   base rate in epoch 1 to `min_learning_rate` in epoch `cosine_epochs`, and stays there: a rule
+//   for a run whose length the time sets. On the paper's network over 36 epochs it lost to a
+//   constant rate (docs/results.md, ConvNet, session 18): there the run is short of steps, not of
+//   quiet ones.
 // The paper trained with a constant rate; on the synthetic data here the loss still falls after 90
 // epochs at the largest stable rate, and a lower rate late in training takes it further
 // (docs/results.md, section ConvNet).

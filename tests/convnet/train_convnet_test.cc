@@ -282,6 +282,40 @@ TEST(ScheduledLearningRate, CosineFallsFromTheBaseToTheFloorAndStays) {
   EXPECT_THROW(schedule.Check(), Error);
 }
 
+TEST(ScheduledLearningRate, StepsAfterTheListedEpochsAloneOrWithPlateaus) {
+  LearningRateSchedule schedule;
+  schedule.step_epochs = {2, 4};
+  schedule.step_factor = 0.25;
+  EXPECT_NO_THROW(schedule.Check());
+  EXPECT_DOUBLE_EQ(ScheduledLearningRate(8, schedule, {}), 8) << "epoch 1";
+  EXPECT_DOUBLE_EQ(ScheduledLearningRate(8, schedule, {5, 4}), 2) << "epoch 3: after the first step";
+  EXPECT_DOUBLE_EQ(ScheduledLearningRate(8, schedule, {5, 4, 3}), 2) << "epoch 4";
+  EXPECT_DOUBLE_EQ(ScheduledLearningRate(8, schedule, {5, 4, 3, 2, 1, 0}), 0.5) << "after both steps";
+  EXPECT_DOUBLE_EQ(ScheduledLearningRate(8, schedule, {1, 9, 9, 9}), ScheduledLearningRate(8, schedule, {9, 1, 0, 0}))
+      << "without patience the losses do not matter";
+  schedule.min_learning_rate = 1;
+  EXPECT_DOUBLE_EQ(ScheduledLearningRate(8, schedule, {5, 4, 3, 2}), 1) << "never below the floor";
+  schedule.min_learning_rate = 0;
+  schedule.patience = 1;
+  schedule.factor = 0.5;
+  EXPECT_DOUBLE_EQ(ScheduledLearningRate(8, schedule, {5, 6}), 1) << "a plateau drop and a step after epoch 2";
+  EXPECT_DOUBLE_EQ(ScheduledLearningRate(8, schedule, {5, 4, 3, 2}), 0.5) << "steps only, the loss still falling";
+  EXPECT_DOUBLE_EQ(ValidationFree(schedule).patience, 0);
+  EXPECT_EQ(ValidationFree(schedule).step_epochs, schedule.step_epochs);
+
+  schedule.step_epochs = {3, 3};
+  EXPECT_THROW(schedule.Check(), Error) << "not increasing";
+  schedule.step_epochs = {0};
+  EXPECT_THROW(schedule.Check(), Error) << "epochs count from 1";
+  schedule.step_epochs = {3};
+  schedule.step_factor = 1;
+  EXPECT_THROW(schedule.Check(), Error);
+  schedule.step_factor = 0.2;
+  schedule.patience = 0;
+  schedule.cosine_epochs = 5;
+  EXPECT_THROW(schedule.Check(), Error) << "not with the cosine";
+}
+
 TEST(TrainConvNet, LowersTheRateOnPlateausAndResumesOnTheSameSchedule) {
   const PlateauScenario scenario;
   const std::vector<CropSample>& training = scenario.training;
@@ -309,6 +343,36 @@ TEST(TrainConvNet, LowersTheRateOnPlateausAndResumesOnTheSameSchedule) {
   options.epochs = 10;
   ConvNetModel resumed = SmallUntrainedModel();
   const std::vector<EpochReport> after = TrainConvNet(resumed, training, validation, options);
+  ASSERT_EQ(after.size(), all.size());
+  for (std::size_t e = 0; e < all.size(); ++e) EXPECT_EQ(after[e].learning_rate, all[e].learning_rate);
+  EXPECT_EQ(resumed.parameters.tensors, full.parameters.tensors);
+}
+
+TEST(TrainConvNet, StepsTheRateWithoutValidationAndResumesOnTheSameSteps) {
+  const std::vector<CropSample> training = BlobSamples(32, 6);
+  TrainConvNetOptions options = SmallOptions();
+  options.sgd.learning_rate = 0.4;
+  options.epochs = 4;
+  options.learning_rate_schedule.patience = 2;  // ignored without validation; the steps are not
+  options.learning_rate_schedule.step_epochs = {2};
+  options.learning_rate_schedule.step_factor = 0.25;
+  ConvNetModel full = SmallUntrainedModel();
+  const std::vector<EpochReport> all = TrainConvNet(full, training, {}, options);
+  ASSERT_EQ(all.size(), 4u);
+  EXPECT_DOUBLE_EQ(all[0].learning_rate, 0.4);
+  EXPECT_DOUBLE_EQ(all[1].learning_rate, 0.4);
+  EXPECT_DOUBLE_EQ(all[2].learning_rate, 0.1) << "after epoch 2";
+  EXPECT_DOUBLE_EQ(all[3].learning_rate, 0.1);
+  EXPECT_EQ(full.training.at("learning_rate_schedule").at("step_epochs"), nlohmann::json::array({2}));
+
+  testing::TempDir dir;
+  options.checkpoint = dir / "checkpoint.bin";
+  options.epochs = 2;
+  ConvNetModel first = SmallUntrainedModel();
+  TrainConvNet(first, training, {}, options);
+  options.epochs = 4;
+  ConvNetModel resumed = SmallUntrainedModel();
+  const std::vector<EpochReport> after = TrainConvNet(resumed, training, {}, options);
   ASSERT_EQ(after.size(), all.size());
   for (std::size_t e = 0; e < all.size(); ++e) EXPECT_EQ(after[e].learning_rate, all[e].learning_rate);
   EXPECT_EQ(resumed.parameters.tensors, full.parameters.tensors);

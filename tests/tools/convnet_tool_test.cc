@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -150,6 +151,21 @@ TEST_F(ConvNetToolTest, InitStartsFromAnotherModelsWeights) {
   EXPECT_FALSE(std::filesystem::exists(Path("f.bin")));
 }
 
+TEST_F(ConvNetToolTest, StepsTheRateAfterTheListedEpochs) {
+  const auto run = RunTool("train-convnet", Train("s.bin", 3, "--learning-rate 0.1 --lr-step-epochs 1,2 "
+                                                              "--lr-step-factor 0.5 --curve " + Path("s.csv")));
+  ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+  std::istringstream csv(ReadFileText(Path("s.csv")));
+  std::string line;
+  std::getline(csv, line);  // the header
+  std::vector<double> rates;
+  while (std::getline(csv, line)) rates.push_back(std::stod(line.substr(line.rfind(',') + 1)));
+  ASSERT_EQ(rates.size(), 3u);
+  EXPECT_DOUBLE_EQ(rates[0], 0.1);
+  EXPECT_DOUBLE_EQ(rates[1], 0.05);
+  EXPECT_DOUBLE_EQ(rates[2], 0.025);
+}
+
 TEST_F(ConvNetToolTest, BadInputsGetOneClearLine) {
   const auto missing = RunTool("train-convnet", "--data " + Path("nowhere") + " --val " + Path("val") + " --out " +
                                                     Path("x.bin") + " --arch small --epochs 1");
@@ -160,6 +176,12 @@ TEST_F(ConvNetToolTest, BadInputsGetOneClearLine) {
                                                  Path("x.bin") + " --arch huge");
   EXPECT_EQ(arch.exit_code, 1);
   EXPECT_NE(arch.stderr_text.find("huge: neither an architecture name"), std::string::npos) << arch.stderr_text;
+  const auto steps = RunTool("train-convnet", Train("x.bin", 1, "--lr-step-epochs 5,3"));
+  EXPECT_EQ(steps.exit_code, 1);
+  EXPECT_NE(steps.stderr_text.find("step_epochs must be >= 1 and strictly increasing"), std::string::npos)
+      << steps.stderr_text;
+  EXPECT_EQ(steps.stdout_text.find("training on"), std::string::npos) << "checked before reading the data";
+  EXPECT_FALSE(std::filesystem::exists(Path("x.bin")));
   const auto model = RunTool("evaluate", "heatmaps --convnet " + Path("train/joint_data.mat") + " --data " + Path("val"));
   EXPECT_EQ(model.exit_code, 1);
   EXPECT_NE(model.stderr_text.find("joint_data.mat: not a handpose file"), std::string::npos) << model.stderr_text;

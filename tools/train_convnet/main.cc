@@ -5,7 +5,7 @@
 //   train-convnet --data DIR [--data DIR ...] --val DIR --out convnet.bin [--arch FILE|paper|small]
 //                 [--epochs N] [--batch 64] [--seed S] [--patience N] [--checkpoint FILE]
 //                 [--optimizer sgd|adam] [--learning-rate L] [--lr-patience N] [--lr-factor F] [--min-learning-rate L]
-//                 [--lr-cosine-epochs N]
+//                 [--lr-cosine-epochs N] [--lr-step-epochs E1,E2,...] [--lr-step-factor F]
 //                 [--report out.json] [--curve FILE.csv] [--curve-plot FILE.png] [--init MODEL]
 // --init starts from a trained model's weights (to go on with more data or other settings); its
 // architecture must be the one asked for.
@@ -94,6 +94,12 @@ int main(int argc, char** argv) {
                  "Lower the rate along half a cosine to --min-learning-rate over this many epochs (0: off; "
                  "not with --lr-patience)")
       ->capture_default_str();
+  app.add_option("--lr-step-epochs", options.learning_rate_schedule.step_epochs,
+                 "Multiply the rate by --lr-step-factor after each of these epochs, e.g. 36,44 (with a constant "
+                 "rate or --lr-patience, not with --lr-cosine-epochs)")
+      ->delimiter(',');
+  app.add_option("--lr-step-factor", options.learning_rate_schedule.step_factor, "Multiplier of the rate at each step")
+      ->capture_default_str();
   app.add_option("--momentum", options.sgd.momentum, "SGD momentum")->capture_default_str();
   app.add_option("--weight-decay", options.sgd.weight_decay, "L2 factor on the weights (SGD and Adam)")->capture_default_str();
   app.add_option("--patience", options.early_stopping_patience,
@@ -121,6 +127,7 @@ int main(int argc, char** argv) {
     options.adam.weight_decay = options.sgd.weight_decay;
     if (learning_rate > 0) options.sgd.learning_rate = options.adam.learning_rate = learning_rate;
     options.checkpoint = checkpoint.empty() ? out + ".ckpt" : checkpoint;
+    options.Check();  // before minutes of reading the data
     if (fresh) std::filesystem::remove(options.checkpoint);
     dataset_options.camera = handpose::LoadCamera(camera_name).intrinsics;
     dataset_options.parallel = options.parallel;

@@ -366,10 +366,10 @@ std::vector<EpochReport> TrainConvNet(ConvNetModel& model, const std::vector<Cro
     for (const EpochReport& r : reports) validation_losses.push_back(r.validation_loss);
     const bool adam = options.optimizer == ConvNetOptimizer::kAdam;
     const double first_rate = adam ? options.adam.learning_rate : options.sgd.learning_rate;
-    // Plateaus need validation; the cosine's rate is a function of the epoch alone.
-    const double rate = validation.empty() && options.learning_rate_schedule.patience > 0
-                            ? first_rate
-                            : ScheduledLearningRate(first_rate, options.learning_rate_schedule, validation_losses);
+    // Plateaus need validation; the cosine's and the steps' rates are functions of the epoch alone.
+    const double rate = ScheduledLearningRate(
+        first_rate, validation.empty() ? ValidationFree(options.learning_rate_schedule) : options.learning_rate_schedule,
+        validation_losses);
     SgdOptions sgd = options.sgd;
     sgd.learning_rate = rate;
     AdamOptions adam_options = options.adam;

@@ -1,6 +1,7 @@
 #include "handpose/convnet/train_convnet.h"
 
 #include <cmath>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -48,6 +49,22 @@ TrainConvNetOptions SmallOptions() {
   return options;
 }
 
+// A run of options.epochs interrupted after stop_epoch and resumed from its checkpoint (in a fresh
+// folder): the resumed model, and the reports of all epochs.
+std::pair<ConvNetModel, std::vector<EpochReport>> TrainInterruptedAndResumed(const std::vector<CropSample>& training,
+                                                                             const std::vector<CropSample>& validation,
+                                                                             TrainConvNetOptions options, int stop_epoch) {
+  testing::TempDir dir;
+  options.checkpoint = dir / "checkpoint.bin";
+  const int epochs = options.epochs;
+  options.epochs = stop_epoch;
+  ConvNetModel first = SmallUntrainedModel();
+  TrainConvNet(first, training, validation, options);
+  options.epochs = epochs;
+  ConvNetModel resumed = SmallUntrainedModel();
+  std::vector<EpochReport> reports = TrainConvNet(resumed, training, validation, options);
+  return {std::move(resumed), std::move(reports)};
+}
 TEST(TrainConvNet, LossFallsAndTheRunIsRecorded) {
   ConvNetModel model = SmallUntrainedModel();
   const std::vector<CropSample> training = BlobSamples(64, 1), validation = BlobSamples(12, 2);
@@ -335,14 +352,7 @@ TEST(TrainConvNet, LowersTheRateOnPlateausAndResumesOnTheSameSchedule) {
   }
   EXPECT_LT(all.back().learning_rate, 0.5) << "the scenario must reach a plateau";
 
-  testing::TempDir dir;
-  options.checkpoint = dir / "checkpoint.bin";
-  options.epochs = 4;
-  ConvNetModel first = SmallUntrainedModel();
-  TrainConvNet(first, training, validation, options);
-  options.epochs = 10;
-  ConvNetModel resumed = SmallUntrainedModel();
-  const std::vector<EpochReport> after = TrainConvNet(resumed, training, validation, options);
+  const auto [resumed, after] = TrainInterruptedAndResumed(training, validation, options, 4);
   ASSERT_EQ(after.size(), all.size());
   for (std::size_t e = 0; e < all.size(); ++e) EXPECT_EQ(after[e].learning_rate, all[e].learning_rate);
   EXPECT_EQ(resumed.parameters.tensors, full.parameters.tensors);
@@ -365,14 +375,7 @@ TEST(TrainConvNet, StepsTheRateWithoutValidationAndResumesOnTheSameSteps) {
   EXPECT_DOUBLE_EQ(all[3].learning_rate, 0.1);
   EXPECT_EQ(full.training.at("learning_rate_schedule").at("step_epochs"), nlohmann::json::array({2}));
 
-  testing::TempDir dir;
-  options.checkpoint = dir / "checkpoint.bin";
-  options.epochs = 2;
-  ConvNetModel first = SmallUntrainedModel();
-  TrainConvNet(first, training, {}, options);
-  options.epochs = 4;
-  ConvNetModel resumed = SmallUntrainedModel();
-  const std::vector<EpochReport> after = TrainConvNet(resumed, training, {}, options);
+  const auto [resumed, after] = TrainInterruptedAndResumed(training, {}, options, 2);
   ASSERT_EQ(after.size(), all.size());
   for (std::size_t e = 0; e < all.size(); ++e) EXPECT_EQ(after[e].learning_rate, all[e].learning_rate);
   EXPECT_EQ(resumed.parameters.tensors, full.parameters.tensors);

@@ -65,6 +65,14 @@ std::pair<ConvNetModel, std::vector<EpochReport>> TrainInterruptedAndResumed(con
   std::vector<EpochReport> reports = TrainConvNet(resumed, training, validation, options);
   return {std::move(resumed), std::move(reports)};
 }
+
+// The resumed run took the uninterrupted one's rates and ended with its weights.
+void ExpectSameRun(const ConvNetModel& full, const std::vector<EpochReport>& all, const ConvNetModel& resumed,
+                   const std::vector<EpochReport>& after) {
+  ASSERT_EQ(after.size(), all.size());
+  for (std::size_t e = 0; e < all.size(); ++e) EXPECT_EQ(after[e].learning_rate, all[e].learning_rate) << "epoch " << e + 1;
+  EXPECT_EQ(resumed.parameters.tensors, full.parameters.tensors);
+}
 TEST(TrainConvNet, LossFallsAndTheRunIsRecorded) {
   ConvNetModel model = SmallUntrainedModel();
   const std::vector<CropSample> training = BlobSamples(64, 1), validation = BlobSamples(12, 2);
@@ -353,9 +361,7 @@ TEST(TrainConvNet, LowersTheRateOnPlateausAndResumesOnTheSameSchedule) {
   EXPECT_LT(all.back().learning_rate, 0.5) << "the scenario must reach a plateau";
 
   const auto [resumed, after] = TrainInterruptedAndResumed(training, validation, options, 4);
-  ASSERT_EQ(after.size(), all.size());
-  for (std::size_t e = 0; e < all.size(); ++e) EXPECT_EQ(after[e].learning_rate, all[e].learning_rate);
-  EXPECT_EQ(resumed.parameters.tensors, full.parameters.tensors);
+  ExpectSameRun(full, all, resumed, after);
 }
 
 TEST(TrainConvNet, StepsTheRateWithoutValidationAndResumesOnTheSameSteps) {
@@ -376,9 +382,7 @@ TEST(TrainConvNet, StepsTheRateWithoutValidationAndResumesOnTheSameSteps) {
   EXPECT_EQ(full.training.at("learning_rate_schedule").at("step_epochs"), nlohmann::json::array({2}));
 
   const auto [resumed, after] = TrainInterruptedAndResumed(training, {}, options, 2);
-  ASSERT_EQ(after.size(), all.size());
-  for (std::size_t e = 0; e < all.size(); ++e) EXPECT_EQ(after[e].learning_rate, all[e].learning_rate);
-  EXPECT_EQ(resumed.parameters.tensors, full.parameters.tensors);
+  ExpectSameRun(full, all, resumed, after);
 }
 
 TEST(TrainConvNet, FollowsTheCosineWithoutValidation) {

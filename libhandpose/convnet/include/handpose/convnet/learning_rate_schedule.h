@@ -1,4 +1,4 @@
-// Learning rate of each epoch, by one of two rules, either with steps at set epochs:
+// Learning rate of each epoch: the base rate, lowered by one of two rules and/or by steps at set epochs:
 // - on a plateau of the validation loss: once `patience` epochs have passed without a new least
 //   validation loss, the rate is multiplied by `factor` and the count starts again, never below
 //   `min_learning_rate`;

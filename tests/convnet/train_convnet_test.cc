@@ -73,6 +73,7 @@ void ExpectSameRun(const ConvNetModel& full, const std::vector<EpochReport>& all
   for (std::size_t e = 0; e < all.size(); ++e) EXPECT_EQ(after[e].learning_rate, all[e].learning_rate) << "epoch " << e + 1;
   EXPECT_EQ(resumed.parameters.tensors, full.parameters.tensors);
 }
+
 TEST(TrainConvNet, LossFallsAndTheRunIsRecorded) {
   ConvNetModel model = SmallUntrainedModel();
   const std::vector<CropSample> training = BlobSamples(64, 1), validation = BlobSamples(12, 2);

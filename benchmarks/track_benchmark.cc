@@ -58,6 +58,7 @@ const Inputs& LoadInputs() {
   return *inputs;
 }
 
+// Arguments: threads, and whether the depth refinement runs (at the settings docs/results.md measures).
 void BM_TrackFrame(benchmark::State& state) {
   const Inputs& inputs = LoadInputs();
   if (!inputs.missing.empty()) {
@@ -68,6 +69,11 @@ void BM_TrackFrame(benchmark::State& state) {
   options.forest.parallel.num_threads = static_cast<int>(state.range(0));
   options.convnet.parallel.num_threads = static_cast<int>(state.range(0));
   options.ik.parallel.num_threads = static_cast<int>(state.range(0));
+  if (state.range(1) != 0) {
+    options.refine.point_weight = 200;
+    options.refine.silhouette_weight = 100;
+    options.refine.point_tolerance_mm = 20;
+  }
   handpose::HandTracker tracker(inputs.forest, inputs.convnet, *inputs.model, handpose::NyuCameraIntrinsics(), options);
   std::map<std::string, double> stage_ms;
   std::int64_t frames = 0, found = 0;
@@ -81,7 +87,11 @@ void BM_TrackFrame(benchmark::State& state) {
   for (const auto& [stage, ms] : stage_ms) state.counters[stage + "_ms"] = ms / static_cast<double>(frames);
   state.counters["found"] = static_cast<double>(found) / static_cast<double>(frames);
 }
-BENCHMARK(BM_TrackFrame)->Arg(2)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_TrackFrame)
+    ->ArgsProduct({{2, 1}, {0, 1}})
+    ->ArgNames({"threads", "refine"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 

@@ -1,6 +1,7 @@
 handpose_add_module(NAME ik
   SOURCES
     src/constant_velocity_filter.cc
+    src/depth_refinement.cc
     src/ik_levenberg_marquardt.cc
     src/ik_objective.cc
     src/ik_solver.cc

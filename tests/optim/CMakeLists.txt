@@ -1,5 +1,6 @@
 set(optim_test_sources
     box_bounds_test.cc
+    dense_levenberg_marquardt_test.cc
     nelder_mead_test.cc
     parallel_batch_objective_test.cc
     particle_swarm_test.cc)

@@ -92,6 +92,26 @@ TEST_F(TrackToolTest, GivenKeypointsReplaceTheNetworksAndFramesBeyondThemGetThei
   EXPECT_EQ(scores.at("missing_frames"), 0);
   EXPECT_LT(scores.at("mean_error_px").get<double>(), 8.0) << "the IK fitted to the true keypoints";
 
+  // The same with the depth refinement: every frame refined and timed, no worse in 3D.
+  const auto refined = RunTool("track", Models() + "--input " + Path("sequence") + " --out " + Path("refined.jsonl") +
+                                            " --keypoints " + Path("sequence/joint_data.mat") +
+                                            " --refine-weight 200 --refine-silhouette 100 --refine-tolerance 20" +
+                                            " --report " + Path("refined_track.json"));
+  ASSERT_EQ(refined.exit_code, 0) << refined.stderr_text;
+  const nlohmann::json track_report = nlohmann::json::parse(ReadFileText(Path("refined_track.json")));
+  EXPECT_TRUE(track_report.at("timings_ms").contains("refine")) << track_report.dump();
+  ASSERT_EQ(RunTool("evaluate", "joints --truth " + Path("sequence/joint_data.mat") + " --pred " +
+                                    Path("refined.jsonl") + " --report " + Path("refined.json"))
+                .exit_code,
+            0);
+  const nlohmann::json refined_scores = nlohmann::json::parse(ReadFileText(Path("refined.json"))).at("predictions")[0];
+  EXPECT_EQ(refined_scores.at("missing_frames"), 0);
+  EXPECT_LT(refined_scores.at("mean_error_mm").get<double>(), scores.at("mean_error_mm").get<double>() + 2.0);
+  EXPECT_NE(RunTool("track", Models() + "--input " + Path("sequence") + " --out " + Path("never.jsonl") +
+                                 " --refine-weight -1")
+                .exit_code,
+            0);
+
   // A joint text file of two frames (14 x u v d a line): frames 3 and 4 have none.
   std::string two_frames;
   for (int f = 0; f < 2; ++f) {

@@ -2,10 +2,11 @@ handpose_add_test(NAME track_tests
   SOURCES
     convert_sensor_depth_test.cc
     depth_directory_source_test.cc
+    depth_refinement_test.cc
     draw_tracked_frame_test.cc
     find_hand_center_test.cc
     openni2_source_test.cc
-  DEPS handpose::track handpose::testing
+  DEPS handpose::track handpose::testing_render
   LABELS track)
 
 # The whole pipeline on rendered frames (needs EGL).

@@ -166,6 +166,39 @@ TEST_F(HandTrackerTest, FitsGivenKeypointsWithTheDepthLookedUpInTheFrame) {
   EXPECT_THROW(tracker.TrackWithKeypoints(frames_[0], 4, std::vector<KeypointObservation>(3)), Error);
 }
 
+TEST_F(HandTrackerTest, TheDepthRefinementPullsTheFitOntoTheSurface) {
+  const HandModel& model = testing::DefaultHandModel();
+  const std::vector<int> evaluation = NyuEvaluationKeypoints(model);
+  const auto mean_error_mm = [&](const HandTrackerOptions& options, bool& timed) {
+    HandTracker tracker(forest_, network_, model, camera_, options);
+    double sum = 0;
+    for (std::size_t f = 0; f < frames_.size(); ++f) {
+      const std::vector<Eigen::Vector3d> positions = model.KeypointPositions(HandPose(4.0 * static_cast<double>(f)), 1.0);
+      const TrackedFrame& result = tracker.TrackWithKeypoints(frames_[f], static_cast<int>(f) + 1, TrueKeypoints(f));
+      EXPECT_TRUE(result.hand_found) << result.note;
+      for (std::size_t k = 0; k < evaluation.size(); ++k) {
+        sum += (UvdToXyz(camera_, result.record.keypoints[k].uvd) - positions[static_cast<std::size_t>(evaluation[k])]).norm();
+      }
+      for (const auto& [stage, ms] : result.record.timings_ms) timed = timed || stage == "refine";
+    }
+    return sum / static_cast<double>(14 * frames_.size());
+  };
+  HandTrackerOptions options = SmallOptions();
+  options.estimate_scale = false;
+  options.ik.swarm_size = 16;
+  options.ik.generations = 20;
+  bool timed = false;
+  const double keypoints_only = mean_error_mm(options, timed);
+  EXPECT_FALSE(timed) << "off by default";
+  options.refine.point_weight = 200;
+  options.refine.silhouette_weight = 100;
+  const double refined = mean_error_mm(options, timed);
+  EXPECT_TRUE(timed);
+  // The keypoints' depth is guessed from the skin's; the surface says more. Measured: 5.07 mm without,
+  // 4.12 mm with (frames of half the NYU camera's resolution).
+  EXPECT_LT(refined, 0.9 * keypoints_only) << "without " << keypoints_only;
+}
+
 TEST_F(HandTrackerTest, AFitFarFromItsDepthTargetsIsNotTheNextStart) {
   HandTrackerOptions options = SmallOptions();
   options.estimate_scale = false;

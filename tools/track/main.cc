@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
   bool cold = false, fp32 = false, mask_centred = false;
   double fixed_scale = 0;
   std::string keypoints_path;
-  int keypoint_view = 1, dof = 23, lm_dof = 0;
+  int keypoint_view = 1, dof = 23, lm_dof = 0, refine_dof = 23;
   app.add_option("--forest", forest_path, "Forest file (train-forest)")->required()->check(CLI::ExistingFile);
   app.add_option("--convnet", convnet_path, "ConvNet file (train-convnet)")->required()->check(CLI::ExistingFile);
   app.add_option("--input", input, "Folder of depth PNGs or NYU dataset, an .oni recording, or 'openni'")->required();
@@ -123,12 +123,33 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--keypoint-view", keypoint_view, "Camera of a joint_data.mat given to --keypoints (1-based)")
       ->capture_default_str();
+  app.add_option("--refine-weight", options.refine.point_weight,
+                 "Pull the pose onto the mask's depth pixels with this total weight (0: off)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--refine-points", options.refine_points, "Depth pixels the refinement uses at most")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--refine-tolerance", options.refine.point_tolerance_mm,
+                 "A depth pixel the model cannot explain pulls at most about this (mm)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--refine-silhouette", options.refine.silhouette_weight,
+                 "Weight that keeps the model's joints within the mask's silhouette (0: none)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--refine-silhouette-tolerance", options.refine.silhouette_tolerance_px,
+                 "A joint outside the silhouette pulls at most about this (px)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--refine-rounds", options.refine.rounds, "Rounds of matching the pixels to the mesh")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--refine-iterations", options.refine.iterations_per_round, "LM iterations a round")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--refine-dof", refine_dof, "Coefficients the refinement moves: 23 or 42")
+      ->check(CLI::IsMember({23, 42}))->capture_default_str();
   app.add_flag("--fp32", fp32, "Fully connected weights in fp32 instead of bf16");
   return handpose::RunTool(app, argc, argv, [&] {
     options.ik.method = handpose::ParseIkMethod(method);
     options.temporal_start = !cold;
     options.ik.reduced = dof == 23;
     options.ik.lm_all_coefficients = lm_dof == 42;
+    options.refine.reduced = refine_dof == 23;
     options.recenter_crop = !mask_centred;
     if (fp32) options.convnet.fc_precision = handpose::WeightPrecision::kFloat32;
     if (fixed_scale > 0) {

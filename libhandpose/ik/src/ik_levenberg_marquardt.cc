@@ -8,6 +8,7 @@
 
 #include "handpose/core/error.h"
 #include "handpose/model/reduced_pose.h"
+#include "handpose/optim/dense_levenberg_marquardt.h"
 
 namespace handpose {
 namespace {
@@ -31,64 +32,6 @@ struct IkResidualFunctor {
     return true;
   }
 };
-
-// The dense LM of IkLevenbergMarquardtBackend::kDense on parameters x (reduced or full) with the
-// angle bounds lower/upper; returns the iterations run.
-int MinimizeDense(const IkResidualFunctor& functor, double scale, Eigen::VectorXd& x, const Eigen::VectorXd& lower,
-                  const Eigen::VectorXd& upper, int residual_count, const IkLevenbergMarquardtOptions& options) {
-  const Eigen::Index n = x.size();
-  Eigen::VectorXd r(residual_count), r_trial(residual_count), r_plus(residual_count), r_minus(residual_count);
-  Eigen::MatrixXd jacobian(residual_count, n);
-  Eigen::VectorXd trial(n), step(n), point(n);
-  const auto residuals = [&](const Eigen::VectorXd& at, Eigen::VectorXd& out) { functor(at.data(), &scale, out.data()); };
-  residuals(x, r);
-  double cost = 0.5 * r.squaredNorm();
-  double mu = -1, nu = 2;
-  int iteration = 0;
-  for (; iteration < options.max_iterations; ++iteration) {
-    point = x;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const double h = 1e-6 * std::max(1.0, std::abs(x[i]));
-      point[i] = x[i] + h;
-      residuals(point, r_plus);
-      point[i] = x[i] - h;
-      residuals(point, r_minus);
-      point[i] = x[i];
-      jacobian.col(i) = (r_plus - r_minus) / (2 * h);
-    }
-    const Eigen::MatrixXd hessian = jacobian.transpose() * jacobian;
-    const Eigen::VectorXd gradient = jacobian.transpose() * r;
-    if (gradient.lpNorm<Eigen::Infinity>() < 1e-12) break;
-    if (mu < 0) mu = 1e-4 * hessian.diagonal().maxCoeff();
-    bool accepted = false;
-    while (!accepted) {
-      Eigen::MatrixXd damped = hessian;
-      damped.diagonal() += mu * (hessian.diagonal().array() + 1e-9).matrix();
-      step = damped.ldlt().solve(-gradient);
-      trial = (x + step).cwiseMax(lower).cwiseMin(upper);
-      step = trial - x;
-      residuals(trial, r_trial);
-      const double trial_cost = 0.5 * r_trial.squaredNorm();
-      const double predicted = -(gradient.dot(step) + 0.5 * step.dot(hessian * step));
-      if (trial_cost < cost && predicted > 0) {
-        const double rho = (cost - trial_cost) / predicted;
-        const bool converged = cost - trial_cost < options.function_tolerance * cost;
-        x = trial;
-        r = r_trial;
-        cost = trial_cost;
-        mu *= std::max(1.0 / 3.0, 1 - std::pow(2 * rho - 1, 3));
-        nu = 2;
-        accepted = true;
-        if (converged) return iteration + 1;
-      } else {
-        mu *= nu;
-        nu *= 2;
-        if (!std::isfinite(mu) || mu > 1e12 || step.lpNorm<Eigen::Infinity>() < 1e-12) return iteration + 1;
-      }
-    }
-  }
-  return iteration;
-}
 
 }  // namespace
 
@@ -134,7 +77,14 @@ IkLevenbergMarquardtResult MinimizeIkLevenbergMarquardt(const IkObjective& objec
       upper[p] = table[static_cast<std::size_t>(i)].upper;
     }
     const IkResidualFunctor functor{&objective, &targets, options.reduced ? &fixed : nullptr};
-    result.iterations = MinimizeDense(functor, result.scale, x, lower, upper, residual_count, options);
+    const double fixed_scale = result.scale;
+    const DenseResidualFunction residuals = [&](const Eigen::VectorXd& at, Eigen::VectorXd& out) {
+      functor(at.data(), &fixed_scale, out.data());
+    };
+    DenseLevenbergMarquardtOptions dense;
+    dense.max_iterations = options.max_iterations;
+    dense.function_tolerance = options.function_tolerance;
+    result.iterations = MinimizeDenseLevenbergMarquardt(residuals, residual_count, x, lower, upper, dense);
     Eigen::Map<Eigen::VectorXd>(parameters, parameter_count) = x;
     if (options.reduced) result.coefficients = ExpandReducedPose(reduced, fixed);
     result.value = objective.Value(result.coefficients, result.scale, targets);

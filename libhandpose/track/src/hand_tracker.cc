@@ -4,12 +4,15 @@
 #include <chrono>
 #include <cmath>
 
+#include <opencv2/imgproc.hpp>
+
 #include "handpose/convnet/preprocess_hand.h"
 #include "handpose/core/depth_image.h"
 #include "handpose/core/error.h"
 #include "handpose/ik/initial_ik_pose.h"
 #include "handpose/ik/make_pose_record.h"
 #include "handpose/ik/solve_ik_sequence.h"
+#include "handpose/track/sample_hand_points.h"
 
 namespace handpose {
 namespace {
@@ -55,6 +58,8 @@ void HandTrackerOptions::Check() const {
   CheckInput(std::isfinite(min_confidence) && min_confidence >= 0 && min_confidence < 1, "HandTrackerOptions",
              "min_confidence must lie in [0, 1)");
   ik.Check();
+  refine.Check();
+  CheckInput(refine_points >= 1, "HandTrackerOptions", "refine_points must be >= 1");
   CheckInput(scale_frames >= 1, "HandTrackerOptions", "scale_frames must be >= 1");
   CheckInput(std::isfinite(scale) && scale > 0, "HandTrackerOptions", "scale must be positive");
   CheckInput(std::isfinite(restart_residual_px) && restart_residual_px > 0, "HandTrackerOptions",
@@ -75,6 +80,7 @@ HandTracker::HandTracker(const DecisionForest& forest, const ConvNetModel& convn
       engine_(CheckedArchitecture(convnet), convnet.parameters, options.convnet),
       objective_(model, camera, options.ik.objective),
       solver_(objective_, options.ik),
+      refiner_(objective_, options.refine),
       filter_(kPoseCoefficientCount, options.filter_options),
       keypoints_(NyuEvaluationKeypoints(model)),
       observations_(keypoints_.size()),
@@ -179,8 +185,7 @@ const TrackedFrame& HandTracker::TrackFrame(const cv::Mat& depth, int frame,
   }
 
   stage = Clock::now();
-  SolvePose(out);
-  timings.emplace_back("ik", MillisecondsSince(stage));
+  SolvePose(depth, out);
   timings.emplace_back("total", MillisecondsSince(start));
   return out;
 }
@@ -208,11 +213,37 @@ void HandTracker::RunNetwork(const cv::Mat& depth, const Eigen::Vector3d& crop_c
   peaks_ms += MillisecondsSince(stage);
 }
 
-void HandTracker::SolvePose(TrackedFrame& out) {
+void HandTracker::SolvePose(const cv::Mat& depth, TrackedFrame& out) {
+  Clock::time_point stage = Clock::now();
   const PoseCoefficients start = options_.temporal_start && have_previous_
                                      ? previous_
                                      : InitialIkPose(objective_, out.targets, scale_, out.crop.center_depth_mm);
   out.ik = solver_.Solve(out.targets, start, scale_, static_cast<std::uint64_t>(out.frame));
+  double ik_ms = MillisecondsSince(stage);  // the IK's stage: all of this but the refinement
+  double refine_ms = -1;
+  if (options_.refine.enabled()) {
+    stage = Clock::now();
+    SampleHandPoints(out.mask, depth, camera_, options_.refine_points, points_);
+    if (options_.refine.silhouette_weight > 0) {
+      // The distance to the hand's pixels, computed near the hand only: further out the term has
+      // long saturated (silhouette_tolerance_px), so a large constant stands in for it there.
+      const int margin = static_cast<int>(std::ceil(4 * options_.refine.silhouette_tolerance_px));
+      const cv::Rect box = cv::boundingRect(out.mask);
+      const cv::Rect near_hand =
+          cv::Rect(box.x - margin, box.y - margin, box.width + 2 * margin, box.height + 2 * margin) &
+          cv::Rect(0, 0, out.mask.cols, out.mask.rows);
+      silhouette_distance_.create(out.mask.size(), CV_32FC1);
+      silhouette_distance_.setTo(static_cast<float>(out.mask.cols + out.mask.rows));
+      cv::bitwise_not(out.mask(near_hand), not_hand_);
+      cv::Mat near_distance = silhouette_distance_(near_hand);
+      cv::distanceTransform(not_hand_, near_distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+    }
+    out.ik.coefficients =
+        refiner_.Refine(out.targets, points_, silhouette_distance_, out.ik.coefficients, scale_).coefficients;
+    out.ik.value = objective_.Value(out.ik.coefficients, scale_, out.targets);
+    refine_ms = MillisecondsSince(stage);
+  }
+  stage = Clock::now();
 
   if (options_.estimate_scale && !scale_fixed_) {
     scale_frames_.push_back(out.targets);
@@ -234,6 +265,9 @@ void HandTracker::SolvePose(TrackedFrame& out) {
   auto solver_timings = std::move(out.record.timings_ms);
   out.record.timings_ms = stage_timings;
   out.record.timings_ms.insert(out.record.timings_ms.end(), solver_timings.begin(), solver_timings.end());
+  ik_ms += MillisecondsSince(stage);
+  out.record.timings_ms.emplace_back("ik", ik_ms);
+  if (refine_ms >= 0) out.record.timings_ms.emplace_back("refine", refine_ms);
   out.hand_found = true;
 
   // A poor fit is not a start for the next frame: it would drag the swarm into the same basin.

@@ -26,6 +26,7 @@
 #include "handpose/forest/clean_hand_mask.h"
 #include "handpose/forest/decision_forest.h"
 #include "handpose/ik/constant_velocity_filter.h"
+#include "handpose/ik/depth_refinement.h"
 #include "handpose/ik/ik_solver.h"
 #include "handpose/ik/make_ik_targets.h"
 #include "handpose/ik/pose_record.h"
@@ -55,6 +56,11 @@ struct HandTrackerOptions {
   // The IK: PrPSO on the 23-DOF reduction, then LM (ik_solver.h); by default its real-time
   // configuration (16 particles, 20 generations, 8 iterations of the dense LM).
   IkSolverOptions ik;
+  // Then pull the pose onto the mask's depth pixels (articulated ICP with the keypoint targets kept,
+  // ik/depth_refinement.h; beyond the paper), with at most refine_points of them; off while
+  // refine.point_weight is 0.
+  DepthRefinementOptions refine;
+  int refine_points = 128;
   // Per-user scale: estimated (median of free-scale fits) over the first scale_frames frames with a
   // hand, `scale` until then; or `scale` throughout.
   bool estimate_scale = true;
@@ -129,8 +135,9 @@ class HandTracker {
   // image positions go to observations_; the stage times are added to the three totals.
   void RunNetwork(const cv::Mat& depth, const Eigen::Vector3d& crop_center, TrackedFrame& out, double& preprocess_ms,
                   double& convnet_ms, double& peaks_ms);
-  // IK from out.targets (temporal or cold start), the scale estimate, the filter, the record.
-  void SolvePose(TrackedFrame& out);
+  // IK from out.targets (temporal or cold start), the depth refinement, the scale estimate, the
+  // filter, the record.
+  void SolvePose(const cv::Mat& depth, TrackedFrame& out);
 
   const DecisionForest* forest_;
   const ConvNetModel* convnet_;
@@ -141,6 +148,9 @@ class HandTracker {
   InferenceEngine engine_;
   IkObjective objective_;
   IkSolver solver_;
+  DepthRefiner refiner_;
+  std::vector<Eigen::Vector3f> points_;  // the mask's points for the refinement, reused
+  cv::Mat not_hand_, silhouette_distance_;  // and the distance to its silhouette
   ConstantVelocityFilter filter_;
   std::vector<int> keypoints_;  // model keypoints of the 14 heat maps
   std::vector<KeypointObservation> observations_;

@@ -1,0 +1,103 @@
+// DepthRefiner: pulls the IK's pose onto the hand's observed depth pixels, a step beyond the paper,
+// whose IK sees only the 14 keypoints of the heat maps. Where the heat maps contradict each other
+// (a hand seen edge-on, fingers as strips) no pose fits all 14, and the observed surface is what
+// still says where the hand is. This is articulated ICP with the keypoint targets kept:
+//   repeat `rounds` times:
+//     pose the mesh, match every observed point p to its nearest camera-facing vertex (within
+//     max_match_distance_mm), and fix that vertex's position and normal in its strongest bone's frame;
+//     run `iterations_per_round` steps of the dense LM on
+//       sum_i c_i |r_i(C)|^2                                   (the IK objective's keypoint residuals)
+//     + (point_weight / matches) sum_p rho(n_p(C) . (x_p(C) - p))^2   (point-to-plane, mm)
+//     + (silhouette_weight / K) sum_k rho_s(max(0, D(project(x_k(C))) - r_k))^2   (K keypoints, px)
+// with rho(x) = tau x / sqrt(tau^2 + x^2) (tau = point_tolerance_mm): a point the model cannot
+// explain (a forest error, the forearm) stops pulling beyond ~tau. D is the image distance to the
+// nearest hand pixel of the mask (0 inside it) and r_k the image radius of keypoint k's sphere, so the
+// second term keeps the model's joints on the hand's silhouette, where the first, which only asks the model to explain what is seen, lets a
+// finger stray into empty space; rho_s saturates at silhouette_tolerance_px (an occluded finger). Matching to the posed mesh and then
+// moving the matched vertices rigidly with one bone is exact at the matching pose and a close
+// approximation near it; the next round matches again. Parameters: the 23-DOF reduction or all 42
+// coefficients, angles held within their bounds; the scale is fixed.
+//
+// Buffers are kept between calls: refining a frame allocates only what the LM itself does.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core/mat.hpp>
+
+#include "handpose/ik/ik_objective.h"
+#include "handpose/model/hand_model.h"
+
+namespace handpose {
+
+struct DepthRefinementOptions {
+  // Total weight of the point term, shared by the matched points: their mean squared distance (mm^2)
+  // weighs as much as point_weight keypoints' squared image residuals (px^2). 0 turns the refinement
+  // off. >= 0.
+  double point_weight = 0;
+  // tau of rho above (mm). > 0.
+  double point_tolerance_mm = 10;
+  // Weight of the silhouette term, shared by the model's keypoints, and its rho's tau (px). >= 0, > 0.
+  double silhouette_weight = 0;
+  double silhouette_tolerance_px = 10;
+  // A point further than this from every camera-facing vertex of the posed mesh gets no match (mm). > 0.
+  double max_match_distance_mm = 30;
+  // Rounds of matching, and LM iterations within a round. >= 1.
+  int rounds = 3;
+  int iterations_per_round = 3;
+  // Refine the 23-DOF reduction (the IK's) or all 42 coefficients.
+  bool reduced = true;
+
+  bool enabled() const { return point_weight > 0; }
+  void Check() const;
+};
+
+struct DepthRefinementResult {
+  PoseCoefficients coefficients = PoseCoefficients::Zero();
+  // Points matched in the last round, LM iterations run, and the wall-clock time (ms).
+  int matches = 0;
+  int iterations = 0;
+  double ms = 0;
+};
+
+class DepthRefiner {
+ public:
+  // The objective (and its model) must outlive the refiner.
+  DepthRefiner(const IkObjective& objective, const DepthRefinementOptions& options);
+
+  const DepthRefinementOptions& options() const { return options_; }
+
+  // The pose refined from start (angles clamped into their bounds first) against the keypoint targets,
+  // the observed points (camera frame, mm) and, where silhouette_distance is not empty (CV_32FC1 of
+  // the camera's size, px), the silhouette. Returns start, clamped, when no point finds a match.
+  DepthRefinementResult Refine(const std::vector<IkTarget>& targets, const std::vector<Eigen::Vector3f>& points,
+                               const cv::Mat& silhouette_distance, const PoseCoefficients& start, double scale);
+
+ private:
+  struct PointMatch {
+    Eigen::Vector3d point;           // observed, camera frame
+    int joint = 0;                   // the matched vertex's strongest bone
+    Eigen::Vector3d local_position;  // the vertex in that bone's frame
+    Eigen::Vector3d local_normal;    // its normal there (unit at scale 1)
+  };
+
+  // Matches points to the mesh posed at coefficients; fills matches_.
+  void MatchPoints(const std::vector<Eigen::Vector3f>& points, const PoseCoefficients& coefficients, double scale);
+  // The keypoint residuals, then one residual a match.
+  void Residuals(const PoseCoefficients& coefficients, double scale, const std::vector<IkTarget>& targets,
+                 const cv::Mat& silhouette_distance, double point_scale, double* residuals);
+
+  const IkObjective* objective_;
+  DepthRefinementOptions options_;
+  std::vector<int> strongest_joint_;  // a vertex's strongest bone
+  Eigen::Matrix3Xi triangles_;
+  HandModel::PoseWorkspace workspace_;
+  Eigen::Matrix3Xf posed_;
+  Eigen::Matrix3Xf normals_;
+  std::vector<int> facing_;  // vertices facing the camera
+  std::vector<PointMatch> matches_;
+  std::vector<RigidTransform<double>> joints_;
+};
+
+}  // namespace handpose

@@ -1,0 +1,195 @@
+#include "handpose/ik/depth_refinement.h"
+
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "handpose/core/error.h"
+#include "handpose/model/reduced_pose.h"
+#include "handpose/optim/dense_levenberg_marquardt.h"
+
+namespace handpose {
+namespace {
+
+// The coefficient that LM parameter `parameter` stands for, in the reduced or the full pose.
+int CoefficientOf(bool reduced, int parameter) {
+  return reduced ? ReducedPoseCoefficients()[static_cast<std::size_t>(parameter)] : parameter;
+}
+
+// distance (CV_32FC1) at (u, v), bilinear, the border's value beyond the image.
+double Bilinear(const cv::Mat& distance, double u, double v) {
+  u = std::clamp(u, 0.0, distance.cols - 1.001);
+  v = std::clamp(v, 0.0, distance.rows - 1.001);
+  const int u0 = static_cast<int>(u), v0 = static_cast<int>(v);
+  const double a = u - u0, b = v - v0;
+  const float* top = distance.ptr<float>(v0) + u0;
+  const float* bottom = distance.ptr<float>(v0 + 1) + u0;
+  return (1 - b) * ((1 - a) * top[0] + a * top[1]) + b * ((1 - a) * bottom[0] + a * bottom[1]);
+}
+
+double Saturate(double x, double tau) { return tau * x / std::sqrt(tau * tau + x * x); }
+
+}  // namespace
+
+void DepthRefinementOptions::Check() const {
+  constexpr const char* context = "DepthRefinementOptions";
+  CheckInput(std::isfinite(point_weight) && point_weight >= 0, context, "point_weight must be >= 0");
+  CheckInput(std::isfinite(point_tolerance_mm) && point_tolerance_mm > 0, context, "point_tolerance_mm must be > 0");
+  CheckInput(std::isfinite(silhouette_weight) && silhouette_weight >= 0, context, "silhouette_weight must be >= 0");
+  CheckInput(std::isfinite(silhouette_tolerance_px) && silhouette_tolerance_px > 0, context,
+             "silhouette_tolerance_px must be > 0");
+  CheckInput(std::isfinite(max_match_distance_mm) && max_match_distance_mm > 0, context,
+             "max_match_distance_mm must be > 0");
+  CheckInput(rounds >= 1, context, "rounds must be >= 1");
+  CheckInput(iterations_per_round >= 1, context, "iterations_per_round must be >= 1");
+}
+
+DepthRefiner::DepthRefiner(const IkObjective& objective, const DepthRefinementOptions& options)
+    : objective_(&objective), options_(options) {
+  options_.Check();
+  const SkinnedMesh& mesh = objective.model().mesh();
+  strongest_joint_.resize(static_cast<std::size_t>(mesh.vertex_count()));
+  for (std::size_t v = 0; v < strongest_joint_.size(); ++v) strongest_joint_[v] = mesh.influences[v].front().joint;
+  triangles_ = Triangles(mesh);
+}
+
+void DepthRefiner::MatchPoints(const std::vector<Eigen::Vector3f>& points, const PoseCoefficients& coefficients,
+                               double scale) {
+  const HandModel& model = objective_->model();
+  model.PoseMesh(coefficients, scale, posed_, workspace_);
+  // Vertex normals from the triangles' winding, and whether that winding points out of the hand in
+  // this pose: the hand's frame may mirror the file's (a left hand from a right-hand mesh), and so
+  // turn the winding inside out. The sign of the enclosed volume tells.
+  normals_.setZero(3, posed_.cols());
+  const Eigen::Vector3f centre = posed_.rowwise().mean();
+  double volume = 0;
+  for (Eigen::Index f = 0; f < triangles_.cols(); ++f) {
+    const int a = triangles_(0, f), b = triangles_(1, f), c = triangles_(2, f);
+    const Eigen::Vector3f area_normal = (posed_.col(b) - posed_.col(a)).cross(posed_.col(c) - posed_.col(a));
+    volume += area_normal.dot(posed_.col(a) - centre);
+    normals_.col(a) += area_normal;
+    normals_.col(b) += area_normal;
+    normals_.col(c) += area_normal;
+  }
+  const float outward = volume < 0 ? -1.0f : 1.0f;
+  facing_.clear();
+  for (Eigen::Index v = 0; v < posed_.cols(); ++v) {
+    // The camera sits at the origin: a vertex faces it when its outward normal points against its position.
+    if (outward * normals_.col(v).dot(posed_.col(v)) < 0) facing_.push_back(static_cast<int>(v));
+  }
+
+  matches_.clear();
+  const float max_squared = static_cast<float>(options_.max_match_distance_mm * options_.max_match_distance_mm);
+  for (const Eigen::Vector3f& point : points) {
+    float best = max_squared;
+    int nearest = -1;
+    for (int v : facing_) {
+      const float squared = (posed_.col(v) - point).squaredNorm();
+      if (squared < best) {
+        best = squared;
+        nearest = v;
+      }
+    }
+    if (nearest < 0) continue;
+    const int joint = strongest_joint_[static_cast<std::size_t>(nearest)];
+    const RigidTransform<double>& bone = workspace_.joints[static_cast<std::size_t>(joint)];
+    PointMatch match;
+    match.point = point.cast<double>();
+    match.joint = joint;
+    match.local_position = bone.linear.inverse() * (posed_.col(nearest).cast<double>() - bone.translation);
+    match.local_normal = (bone.linear.transpose() * normals_.col(nearest).cast<double>()).normalized();
+    matches_.push_back(match);
+  }
+}
+
+void DepthRefiner::Residuals(const PoseCoefficients& coefficients, double scale, const std::vector<IkTarget>& targets,
+                             const cv::Mat& silhouette_distance, double point_scale, double* residuals) {
+  objective_->Residuals(coefficients.data(), scale, targets, joints_, residuals);
+  double* r = residuals + 3 * targets.size();
+  const double tau = options_.point_tolerance_mm;
+  for (const PointMatch& match : matches_) {
+    const RigidTransform<double>& bone = joints_[static_cast<std::size_t>(match.joint)];
+    const Eigen::Vector3d position = bone * match.local_position;
+    const Eigen::Vector3d normal = (bone.linear * match.local_normal).normalized();
+    const double distance = normal.dot(position - match.point);
+    *r++ = point_scale * Saturate(distance, tau);
+  }
+  if (silhouette_distance.empty()) return;
+  const std::vector<Keypoint>& keypoints = objective_->model().keypoints();
+  const double silhouette_scale = std::sqrt(options_.silhouette_weight / static_cast<double>(keypoints.size()));
+  const CameraIntrinsics& camera = objective_->camera();
+  for (const Keypoint& keypoint : keypoints) {
+    const Eigen::Vector3d p = joints_[static_cast<std::size_t>(keypoint.joint)] * keypoint.local;
+    const double z = std::max(p.z(), objective_->options().min_depth_mm);
+    const double distance = Bilinear(silhouette_distance, camera.fx * p.x() / z + camera.cx, camera.fy * p.y() / z + camera.cy);
+    const double radius_px = scale * keypoint.radius_mm * camera.fx / z;
+    *r++ = silhouette_scale * Saturate(std::max(0.0, distance - radius_px), options_.silhouette_tolerance_px);
+  }
+}
+
+DepthRefinementResult DepthRefiner::Refine(const std::vector<IkTarget>& targets,
+                                           const std::vector<Eigen::Vector3f>& points,
+                                           const cv::Mat& silhouette_distance, const PoseCoefficients& start,
+                                           double scale) {
+  const auto begin = std::chrono::steady_clock::now();
+  CheckPoseCoefficients(start, "DepthRefiner start");
+  CheckInput(std::isfinite(scale) && scale > 0, "DepthRefiner", "scale must be positive");
+  const bool silhouette = !silhouette_distance.empty() && options_.silhouette_weight > 0;
+  if (silhouette) {
+    const CameraIntrinsics& camera = objective_->camera();
+    CheckInput(silhouette_distance.type() == CV_32FC1 && silhouette_distance.cols == camera.width &&
+                   silhouette_distance.rows == camera.height,
+               "DepthRefiner", "the silhouette distance must be CV_32FC1 of the camera's size");
+  }
+  const cv::Mat no_silhouette;
+  const cv::Mat& distance = silhouette ? silhouette_distance : no_silhouette;
+  DepthRefinementResult result;
+  result.coefficients = start;
+  const auto& table = PoseCoefficientTable();
+  for (int i = coeff::kWristTheta; i < kPoseCoefficientCount; ++i) {
+    const CoefficientInfo& info = table[static_cast<std::size_t>(i)];
+    result.coefficients[i] = std::clamp(result.coefficients[i], info.lower, info.upper);
+  }
+
+  const bool reduced = options_.reduced;
+  const int parameter_count = reduced ? kReducedPoseCount : kPoseCoefficientCount;
+  Eigen::VectorXd lower = Eigen::VectorXd::Constant(parameter_count, -std::numeric_limits<double>::infinity());
+  Eigen::VectorXd upper = Eigen::VectorXd::Constant(parameter_count, std::numeric_limits<double>::infinity());
+  for (int p = 0; p < parameter_count; ++p) {
+    const int i = CoefficientOf(reduced, p);
+    if (i < coeff::kWristTheta) continue;
+    lower[p] = table[static_cast<std::size_t>(i)].lower;
+    upper[p] = table[static_cast<std::size_t>(i)].upper;
+  }
+  DenseLevenbergMarquardtOptions lm;
+  lm.max_iterations = options_.iterations_per_round;
+
+  PoseCoefficients full = result.coefficients;
+  for (int round = 0; round < options_.rounds; ++round) {
+    MatchPoints(points, result.coefficients, scale);
+    result.matches = static_cast<int>(matches_.size());
+    if (matches_.empty()) break;
+    const double point_scale = std::sqrt(options_.point_weight / static_cast<double>(matches_.size()));
+    const PoseCoefficients fixed = result.coefficients;
+    Eigen::VectorXd x = reduced ? Eigen::VectorXd(ReducePose(fixed)) : Eigen::VectorXd(fixed);
+    const auto residuals = [&](const Eigen::VectorXd& at, Eigen::VectorXd& out) {
+      if (reduced) {
+        ExpandReducedPose(at.data(), fixed, full.data());
+      } else {
+        full = at;
+      }
+      Residuals(full, scale, targets, distance, point_scale, out.data());
+    };
+    const std::size_t silhouette_count = silhouette ? objective_->model().keypoints().size() : 0;
+    const int residual_count = static_cast<int>(3 * targets.size() + matches_.size() + silhouette_count);
+    result.iterations += MinimizeDenseLevenbergMarquardt(residuals, residual_count, x, lower, upper, lm);
+    result.coefficients = reduced ? ExpandReducedPose(ReducedPose(x), fixed) : PoseCoefficients(x);
+  }
+  result.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin).count();
+  return result;
+}
+
+}  // namespace handpose

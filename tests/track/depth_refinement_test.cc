@@ -1,0 +1,202 @@
+#include "handpose/ik/depth_refinement.h"
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "handpose/core/camera_presets.h"
+#include "handpose/core/error.h"
+#include "handpose/ik/make_pose_record.h"
+#include "handpose/model/reduced_pose.h"
+#include "handpose/track/sample_hand_points.h"
+#include "testing/libhand_model.h"
+#include "testing/reference_rasterizer.h"
+
+namespace handpose {
+namespace {
+
+// A pose inside the 23-DOF reduction, palm towards the camera, fingers bent.
+PoseCoefficients TruePose() {
+  ReducedPose reduced = ReducedPose::Zero();
+  reduced.head<3>() << 10, -15, 620;
+  reduced.segment<3>(3) << 0.2, -0.25, 0.1;
+  reduced[7] = -0.3;
+  reduced[12] = -0.5;
+  reduced[13] = -0.6;
+  reduced[18] = -0.7;
+  return ExpandReducedPose(reduced);
+}
+
+// The posed model's depth (16-bit mm, as a sensor gives it) and its mask.
+void RenderDepth(const HandModel& model, const PoseCoefficients& pose, const CameraIntrinsics& camera, cv::Mat& depth,
+                 cv::Mat& mask) {
+  Eigen::Matrix3Xf positions;
+  model.PoseMesh(pose, 1.0, positions);
+  const cv::Mat rendered = testing::RasterizeDepth(positions, Triangles(model.mesh()), camera);
+  rendered.convertTo(depth, CV_16UC1, 1.0, 0.5);
+  mask = depth > 0;
+}
+
+// The 14 evaluation keypoints of a pose as 2D targets (the heat maps give no depth).
+std::vector<IkTarget> ImageTargets(const IkObjective& objective, const PoseCoefficients& pose) {
+  const std::vector<Eigen::Vector3d> positions = objective.model().KeypointPositions(pose, 1.0);
+  std::vector<IkTarget> targets;
+  for (int k : NyuEvaluationKeypoints(objective.model())) {
+    IkTarget target;
+    target.keypoint = k;
+    target.uvd = XyzToUvd(objective.camera(), positions[static_cast<std::size_t>(k)]);
+    target.uvd.z() = 0;
+    target.has_depth = false;
+    targets.push_back(target);
+  }
+  return targets;
+}
+
+double MeanKeypointError(const HandModel& model, const PoseCoefficients& a, const PoseCoefficients& b) {
+  const auto pa = model.KeypointPositions(a, 1.0);
+  const auto pb = model.KeypointPositions(b, 1.0);
+  double sum = 0;
+  for (int k : NyuEvaluationKeypoints(model)) {
+    sum += (pa[static_cast<std::size_t>(k)] - pb[static_cast<std::size_t>(k)]).norm();
+  }
+  return sum / 14;
+}
+
+TEST(SampleHandPointsTest, ThinsTheMaskAndBackProjects) {
+  CameraIntrinsics camera = NyuCameraIntrinsics();
+  cv::Mat depth(camera.height, camera.width, CV_16UC1, cv::Scalar(0));
+  cv::Mat mask(camera.height, camera.width, CV_8UC1, cv::Scalar(0));
+  mask(cv::Rect(300, 200, 40, 30)).setTo(255);  // 1,200 pixels, 100 of them without depth
+  depth(cv::Rect(300, 200, 40, 30)).setTo(700);
+  depth(cv::Rect(300, 200, 40, 30)).row(0).setTo(0);
+  depth(cv::Rect(300, 200, 40, 30)).row(1).setTo(0);
+  depth(cv::Rect(300, 200, 40, 30)).row(2).colRange(0, 20).setTo(0);
+  depth.at<std::uint16_t>(10, 10) = 900;  // depth outside the mask is not the hand's
+  std::vector<Eigen::Vector3f> points;
+  SampleHandPoints(mask, depth, camera, 128, points);
+  // 1,100 candidates, every 9th kept.
+  ASSERT_EQ(points.size(), 123u);
+  const Eigen::Vector3d first = UvdToXyz(camera, Eigen::Vector3d(320, 202, 700));
+  EXPECT_NEAR(points[0].x(), first.x(), 1e-3);
+  EXPECT_NEAR(points[0].y(), first.y(), 1e-3);
+  EXPECT_FLOAT_EQ(points[0].z(), 700);
+  for (const Eigen::Vector3f& p : points) EXPECT_FLOAT_EQ(p.z(), 700);
+
+  SampleHandPoints(mask, depth, camera, 5000, points);
+  EXPECT_EQ(points.size(), 1100u);
+  mask.setTo(0);
+  SampleHandPoints(mask, depth, camera, 128, points);
+  EXPECT_TRUE(points.empty());
+}
+
+TEST(SampleHandPointsTest, RejectsBadInput) {
+  const CameraIntrinsics camera = NyuCameraIntrinsics();
+  const cv::Mat depth(camera.height, camera.width, CV_16UC1, cv::Scalar(0));
+  const cv::Mat mask(camera.height, camera.width, CV_8UC1, cv::Scalar(0));
+  std::vector<Eigen::Vector3f> points;
+  EXPECT_THROW(SampleHandPoints(mask, cv::Mat(10, 10, CV_16UC1), camera, 10, points), Error);
+  EXPECT_THROW(SampleHandPoints(mask, cv::Mat(depth.size(), CV_32FC1), camera, 10, points), Error);
+  EXPECT_THROW(SampleHandPoints(mask, depth, camera, 0, points), Error);
+}
+
+TEST(DepthRefinementTest, OptionsAreChecked) {
+  DepthRefinementOptions options;
+  EXPECT_FALSE(options.enabled());
+  options.Check();
+  options.point_weight = -1;
+  EXPECT_THROW(options.Check(), Error);
+  options = {};
+  options.point_tolerance_mm = 0;
+  EXPECT_THROW(options.Check(), Error);
+  options = {};
+  options.rounds = 0;
+  EXPECT_THROW(options.Check(), Error);
+}
+
+// With only 2D targets the depth of the hand is unknown to the IK; the observed surface gives it back.
+TEST(DepthRefinementTest, RecoversDepthThatImageTargetsCannotGive) {
+  const HandModel& model = testing::DefaultHandModel();
+  const CameraIntrinsics camera = NyuCameraIntrinsics();
+  const IkObjective objective(model, camera);
+  const PoseCoefficients truth = TruePose();
+  cv::Mat depth, mask;
+  RenderDepth(model, truth, camera, depth, mask);
+  std::vector<Eigen::Vector3f> points;
+  SampleHandPoints(mask, depth, camera, 128, points);
+  ASSERT_GT(points.size(), 100u);
+
+  PoseCoefficients start = truth;
+  start.head<3>() *= 1.06;  // the same image, 37 mm deeper
+  start[coeff::kOrientationX] += 0.1;
+  const std::vector<IkTarget> targets = ImageTargets(objective, truth);
+  DepthRefinementOptions options;
+  options.point_weight = 50;
+  DepthRefiner refiner(objective, options);
+  const DepthRefinementResult refined = refiner.Refine(targets, points, cv::Mat(), start, 1.0);
+  const double before = MeanKeypointError(model, start, truth);
+  const double after = MeanKeypointError(model, refined.coefficients, truth);
+  EXPECT_GT(before, 30);
+  EXPECT_LT(after, 4) << "before " << before;
+  EXPECT_GT(refined.matches, 100);
+  EXPECT_GT(refined.iterations, 0);
+
+  // The same start with the refinement's points removed: nothing to match, nothing moves.
+  const DepthRefinementResult unmoved = refiner.Refine(targets, {}, cv::Mat(), start, 1.0);
+  EXPECT_EQ(unmoved.matches, 0);
+  EXPECT_EQ(unmoved.coefficients, start);
+}
+
+// Points the model cannot explain (an object beside the hand) barely move a pose that fits.
+TEST(DepthRefinementTest, OutlyingPointsPullLittle) {
+  const HandModel& model = testing::DefaultHandModel();
+  const CameraIntrinsics camera = NyuCameraIntrinsics();
+  const IkObjective objective(model, camera);
+  const PoseCoefficients truth = TruePose();
+  cv::Mat depth, mask;
+  RenderDepth(model, truth, camera, depth, mask);
+  std::vector<Eigen::Vector3f> points;
+  SampleHandPoints(mask, depth, camera, 128, points);
+  // A third more points, 15-25 mm in front of the hand's.
+  const std::size_t hand_points = points.size();
+  for (std::size_t i = 0; i < hand_points; i += 3) points.push_back(points[i] * (1.0f - 0.02f - 0.01f * (i % 2)));
+  DepthRefinementOptions options;
+  options.point_weight = 50;
+  DepthRefiner refiner(objective, options);
+  const DepthRefinementResult refined = refiner.Refine(ImageTargets(objective, truth), points, cv::Mat(), truth, 1.0);
+  EXPECT_LT(MeanKeypointError(model, refined.coefficients, truth), 6);
+}
+
+// The silhouette term moves joints that lie outside the hand's pixels back in; a distance image of the
+// wrong size is refused.
+TEST(DepthRefinementTest, TheSilhouetteTermKeepsTheJointsOnTheHand) {
+  const HandModel& model = testing::DefaultHandModel();
+  const CameraIntrinsics camera = NyuCameraIntrinsics();
+  const IkObjective objective(model, camera);
+  const PoseCoefficients truth = TruePose();
+  cv::Mat depth, mask;
+  RenderDepth(model, truth, camera, depth, mask);
+  std::vector<Eigen::Vector3f> points;
+  SampleHandPoints(mask, depth, camera, 128, points);
+  cv::Mat not_hand, distance;
+  cv::bitwise_not(mask, not_hand);
+  cv::distanceTransform(not_hand, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+
+  PoseCoefficients start = truth;
+  start[coeff::kPositionX] += 12;  // no keypoint targets: only the depth and the silhouette say where
+  DepthRefinementOptions options;
+  options.point_weight = 1;
+  const std::vector<IkTarget> no_targets;
+  const double points_only =
+      MeanKeypointError(model, DepthRefiner(objective, options).Refine(no_targets, points, cv::Mat(), start, 1.0).coefficients, truth);
+  options.silhouette_weight = 1;
+  DepthRefiner refiner(objective, options);
+  const double with_silhouette =
+      MeanKeypointError(model, refiner.Refine(no_targets, points, distance, start, 1.0).coefficients, truth);
+  // Measured: 3.81 mm from the points alone, 3.32 mm with the silhouette (12 mm at the start).
+  EXPECT_LT(with_silhouette, 0.95 * points_only);
+  EXPECT_LT(points_only, 6);
+  EXPECT_THROW(refiner.Refine(no_targets, points, distance(cv::Rect(0, 0, 100, 100)), start, 1.0), Error);
+}
+
+}  // namespace
+}  // namespace handpose

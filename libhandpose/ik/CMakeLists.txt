@@ -1,5 +1,6 @@
 handpose_add_module(NAME ik
   SOURCES
+    src/angle_bounds.cc
     src/constant_velocity_filter.cc
     src/depth_refinement.cc
     src/ik_levenberg_marquardt.cc

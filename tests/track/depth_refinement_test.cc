@@ -99,7 +99,7 @@ TEST(SampleHandPointsTest, RejectsBadInput) {
   EXPECT_THROW(SampleHandPoints(mask, depth, camera, 0, points), Error);
 }
 
-TEST(DepthRefinementTest, OptionsAreChecked) {
+TEST(DepthRefinementOptionsTest, AreChecked) {
   DepthRefinementOptions options;
   EXPECT_FALSE(options.enabled());
   options.Check();
@@ -113,30 +113,40 @@ TEST(DepthRefinementTest, OptionsAreChecked) {
   EXPECT_THROW(options.Check(), Error);
 }
 
-// With only 2D targets the depth of the hand is unknown to the IK; the observed surface gives it back.
-TEST(DepthRefinementTest, RecoversDepthThatImageTargetsCannotGive) {
-  const HandModel& model = testing::DefaultHandModel();
-  const CameraIntrinsics camera = NyuCameraIntrinsics();
-  const IkObjective objective(model, camera);
-  const PoseCoefficients truth = TruePose();
-  cv::Mat depth, mask;
-  RenderDepth(model, truth, camera, depth, mask);
-  std::vector<Eigen::Vector3f> points;
-  SampleHandPoints(mask, depth, camera, 128, points);
-  ASSERT_GT(points.size(), 100u);
+// The default hand at TruePose, rendered at the NYU camera's resolution, and its sampled points.
+class DepthRefinementTest : public ::testing::Test {
+ protected:
+  DepthRefinementTest() {
+    RenderDepth(model_, truth_, camera_, depth_, mask_);
+    SampleHandPoints(mask_, depth_, camera_, 128, points_);
+  }
 
-  PoseCoefficients start = truth;
+  double ErrorOf(const DepthRefinementResult& result) const {
+    return MeanKeypointError(model_, result.coefficients, truth_);
+  }
+
+  const HandModel& model_ = testing::DefaultHandModel();
+  const CameraIntrinsics camera_ = NyuCameraIntrinsics();
+  const IkObjective objective_{model_, camera_};
+  const PoseCoefficients truth_ = TruePose();
+  cv::Mat depth_, mask_;
+  std::vector<Eigen::Vector3f> points_;
+};
+
+// With only 2D targets the depth of the hand is unknown to the IK; the observed surface gives it back.
+TEST_F(DepthRefinementTest, RecoversDepthThatImageTargetsCannotGive) {
+  ASSERT_GT(points_.size(), 100u);
+  PoseCoefficients start = truth_;
   start.head<3>() *= 1.06;  // the same image, 37 mm deeper
   start[coeff::kOrientationX] += 0.1;
-  const std::vector<IkTarget> targets = ImageTargets(objective, truth);
+  const std::vector<IkTarget> targets = ImageTargets(objective_, truth_);
   DepthRefinementOptions options;
   options.point_weight = 50;
-  DepthRefiner refiner(objective, options);
-  const DepthRefinementResult refined = refiner.Refine(targets, points, cv::Mat(), start, 1.0);
-  const double before = MeanKeypointError(model, start, truth);
-  const double after = MeanKeypointError(model, refined.coefficients, truth);
+  DepthRefiner refiner(objective_, options);
+  const DepthRefinementResult refined = refiner.Refine(targets, points_, cv::Mat(), start, 1.0);
+  const double before = MeanKeypointError(model_, start, truth_);
   EXPECT_GT(before, 30);
-  EXPECT_LT(after, 4) << "before " << before;
+  EXPECT_LT(ErrorOf(refined), 4) << "before " << before;
   EXPECT_GT(refined.matches, 100);
   EXPECT_GT(refined.iterations, 0);
 
@@ -147,55 +157,35 @@ TEST(DepthRefinementTest, RecoversDepthThatImageTargetsCannotGive) {
 }
 
 // Points the model cannot explain (an object beside the hand) barely move a pose that fits.
-TEST(DepthRefinementTest, OutlyingPointsPullLittle) {
-  const HandModel& model = testing::DefaultHandModel();
-  const CameraIntrinsics camera = NyuCameraIntrinsics();
-  const IkObjective objective(model, camera);
-  const PoseCoefficients truth = TruePose();
-  cv::Mat depth, mask;
-  RenderDepth(model, truth, camera, depth, mask);
-  std::vector<Eigen::Vector3f> points;
-  SampleHandPoints(mask, depth, camera, 128, points);
+TEST_F(DepthRefinementTest, OutlyingPointsPullLittle) {
   // A third more points, 15-25 mm in front of the hand's.
-  const std::size_t hand_points = points.size();
-  for (std::size_t i = 0; i < hand_points; i += 3) points.push_back(points[i] * (1.0f - 0.02f - 0.01f * (i % 2)));
+  std::vector<Eigen::Vector3f> points = points_;
+  for (std::size_t i = 0; i < points_.size(); i += 3) points.push_back(points_[i] * (1.0f - 0.02f - 0.01f * (i % 2)));
   DepthRefinementOptions options;
   options.point_weight = 50;
-  DepthRefiner refiner(objective, options);
-  const DepthRefinementResult refined = refiner.Refine(ImageTargets(objective, truth), points, cv::Mat(), truth, 1.0);
-  EXPECT_LT(MeanKeypointError(model, refined.coefficients, truth), 6);
+  DepthRefiner refiner(objective_, options);
+  EXPECT_LT(ErrorOf(refiner.Refine(ImageTargets(objective_, truth_), points, cv::Mat(), truth_, 1.0)), 6);
 }
 
 // The silhouette term moves joints that lie outside the hand's pixels back in; a distance image of the
 // wrong size is refused.
-TEST(DepthRefinementTest, TheSilhouetteTermKeepsTheJointsOnTheHand) {
-  const HandModel& model = testing::DefaultHandModel();
-  const CameraIntrinsics camera = NyuCameraIntrinsics();
-  const IkObjective objective(model, camera);
-  const PoseCoefficients truth = TruePose();
-  cv::Mat depth, mask;
-  RenderDepth(model, truth, camera, depth, mask);
-  std::vector<Eigen::Vector3f> points;
-  SampleHandPoints(mask, depth, camera, 128, points);
+TEST_F(DepthRefinementTest, TheSilhouetteTermKeepsTheJointsOnTheHand) {
   cv::Mat not_hand, distance;
-  cv::bitwise_not(mask, not_hand);
+  cv::bitwise_not(mask_, not_hand);
   cv::distanceTransform(not_hand, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-
-  PoseCoefficients start = truth;
+  PoseCoefficients start = truth_;
   start[coeff::kPositionX] += 12;  // no keypoint targets: only the depth and the silhouette say where
+  const std::vector<IkTarget> no_targets;
   DepthRefinementOptions options;
   options.point_weight = 1;
-  const std::vector<IkTarget> no_targets;
-  const double points_only =
-      MeanKeypointError(model, DepthRefiner(objective, options).Refine(no_targets, points, cv::Mat(), start, 1.0).coefficients, truth);
+  const double points_only = ErrorOf(DepthRefiner(objective_, options).Refine(no_targets, points_, cv::Mat(), start, 1.0));
   options.silhouette_weight = 1;
-  DepthRefiner refiner(objective, options);
-  const double with_silhouette =
-      MeanKeypointError(model, refiner.Refine(no_targets, points, distance, start, 1.0).coefficients, truth);
+  DepthRefiner refiner(objective_, options);
+  const double with_silhouette = ErrorOf(refiner.Refine(no_targets, points_, distance, start, 1.0));
   // Measured: 3.81 mm from the points alone, 3.32 mm with the silhouette (12 mm at the start).
   EXPECT_LT(with_silhouette, 0.95 * points_only);
   EXPECT_LT(points_only, 6);
-  EXPECT_THROW(refiner.Refine(no_targets, points, distance(cv::Rect(0, 0, 100, 100)), start, 1.0), Error);
+  EXPECT_THROW(refiner.Refine(no_targets, points_, distance(cv::Rect(0, 0, 100, 100)), start, 1.0), Error);
 }
 
 }  // namespace

@@ -5,19 +5,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <limits>
 
 #include "handpose/core/error.h"
+#include "handpose/ik/angle_bounds.h"
 #include "handpose/model/reduced_pose.h"
 #include "handpose/optim/dense_levenberg_marquardt.h"
 
 namespace handpose {
 namespace {
-
-// The coefficient that LM parameter `parameter` stands for, in the reduced or the full pose.
-int CoefficientOf(bool reduced, int parameter) {
-  return reduced ? ReducedPoseCoefficients()[static_cast<std::size_t>(parameter)] : parameter;
-}
 
 // distance (CV_32FC1) at (u, v), bilinear, the border's value beyond the image.
 double Bilinear(const cv::Mat& distance, double u, double v) {
@@ -147,23 +142,11 @@ DepthRefinementResult DepthRefiner::Refine(const std::vector<IkTarget>& targets,
   const cv::Mat no_silhouette;
   const cv::Mat& distance = silhouette ? silhouette_distance : no_silhouette;
   DepthRefinementResult result;
-  result.coefficients = start;
-  const auto& table = PoseCoefficientTable();
-  for (int i = coeff::kWristTheta; i < kPoseCoefficientCount; ++i) {
-    const CoefficientInfo& info = table[static_cast<std::size_t>(i)];
-    result.coefficients[i] = std::clamp(result.coefficients[i], info.lower, info.upper);
-  }
+  result.coefficients = ClampAnglesToBounds(start);
 
   const bool reduced = options_.reduced;
-  const int parameter_count = reduced ? kReducedPoseCount : kPoseCoefficientCount;
-  Eigen::VectorXd lower = Eigen::VectorXd::Constant(parameter_count, -std::numeric_limits<double>::infinity());
-  Eigen::VectorXd upper = Eigen::VectorXd::Constant(parameter_count, std::numeric_limits<double>::infinity());
-  for (int p = 0; p < parameter_count; ++p) {
-    const int i = CoefficientOf(reduced, p);
-    if (i < coeff::kWristTheta) continue;
-    lower[p] = table[static_cast<std::size_t>(i)].lower;
-    upper[p] = table[static_cast<std::size_t>(i)].upper;
-  }
+  Eigen::VectorXd lower, upper;
+  AngleBoundsOfParameters(reduced, lower, upper);
   DenseLevenbergMarquardtOptions lm;
   lm.max_iterations = options_.iterations_per_round;
 

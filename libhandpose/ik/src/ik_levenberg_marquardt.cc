@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "handpose/core/error.h"
+#include "handpose/ik/angle_bounds.h"
 #include "handpose/model/reduced_pose.h"
 #include "handpose/optim/dense_levenberg_marquardt.h"
 
@@ -52,12 +53,7 @@ IkLevenbergMarquardtResult MinimizeIkLevenbergMarquardt(const IkObjective& objec
   CheckPoseCoefficients(start, "MinimizeIkLevenbergMarquardt start");
   CheckInput(std::isfinite(scale) && scale > 0, "MinimizeIkLevenbergMarquardt", "scale must be positive");
   IkLevenbergMarquardtResult result;
-  result.coefficients = start;
-  const auto& table = PoseCoefficientTable();
-  for (int i = coeff::kWristTheta; i < kPoseCoefficientCount; ++i) {
-    const CoefficientInfo& info = table[static_cast<std::size_t>(i)];
-    result.coefficients[i] = std::clamp(result.coefficients[i], info.lower, info.upper);
-  }
+  result.coefficients = ClampAnglesToBounds(start);
   result.scale = options.fit_scale ? std::clamp(scale, options.min_scale, options.max_scale) : scale;
 
   const PoseCoefficients fixed = result.coefficients;
@@ -68,14 +64,8 @@ IkLevenbergMarquardtResult MinimizeIkLevenbergMarquardt(const IkObjective& objec
 
   if (options.backend == IkLevenbergMarquardtBackend::kDense && !options.fit_scale) {
     Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(parameters, parameter_count);
-    Eigen::VectorXd lower = Eigen::VectorXd::Constant(parameter_count, -std::numeric_limits<double>::infinity());
-    Eigen::VectorXd upper = Eigen::VectorXd::Constant(parameter_count, std::numeric_limits<double>::infinity());
-    for (int p = 0; p < parameter_count; ++p) {
-      const int i = options.reduced ? ReducedPoseCoefficients()[static_cast<std::size_t>(p)] : p;
-      if (i < coeff::kWristTheta) continue;
-      lower[p] = table[static_cast<std::size_t>(i)].lower;
-      upper[p] = table[static_cast<std::size_t>(i)].upper;
-    }
+    Eigen::VectorXd lower, upper;
+    AngleBoundsOfParameters(options.reduced, lower, upper);
     const IkResidualFunctor functor{&objective, &targets, options.reduced ? &fixed : nullptr};
     const double fixed_scale = result.scale;
     const DenseResidualFunction residuals = [&](const Eigen::VectorXd& at, Eigen::VectorXd& out) {
@@ -111,12 +101,12 @@ IkLevenbergMarquardtResult MinimizeIkLevenbergMarquardt(const IkObjective& objec
         functor, residual_count);
   }
   problem.AddResidualBlock(cost, nullptr, parameters, &result.scale);
+  Eigen::VectorXd lower, upper;
+  AngleBoundsOfParameters(options.reduced, lower, upper);
   for (int p = 0; p < parameter_count; ++p) {
-    const int i = options.reduced ? ReducedPoseCoefficients()[static_cast<std::size_t>(p)] : p;
-    if (i < coeff::kWristTheta) continue;
-    const CoefficientInfo& info = table[static_cast<std::size_t>(i)];
-    problem.SetParameterLowerBound(parameters, p, info.lower);
-    problem.SetParameterUpperBound(parameters, p, info.upper);
+    if (!std::isfinite(lower[p])) continue;  // position and orientation
+    problem.SetParameterLowerBound(parameters, p, lower[p]);
+    problem.SetParameterUpperBound(parameters, p, upper[p]);
   }
   if (options.fit_scale) {
     problem.SetParameterLowerBound(&result.scale, 0, options.min_scale);

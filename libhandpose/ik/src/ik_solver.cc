@@ -5,6 +5,7 @@
 
 #include "handpose/core/error.h"
 #include "handpose/core/random.h"
+#include "handpose/ik/angle_bounds.h"
 #include "handpose/model/reduced_pose.h"
 #include "handpose/optim/particle_swarm.h"
 
@@ -13,11 +14,6 @@ namespace {
 
 double MillisecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-}
-
-// The full coefficient a search coordinate sets.
-int CoefficientOf(bool reduced, int coordinate) {
-  return reduced ? ReducedPoseCoefficients()[static_cast<std::size_t>(coordinate)] : coordinate;
 }
 
 }  // namespace
@@ -61,7 +57,7 @@ IkSolver::IkSolver(const IkObjective& objective, const IkSolverOptions& options)
   options_.lm.reduced = options_.reduced && !options_.lm_all_coefficients;
   radius_.resize(dimension_);
   for (int d = 0; d < dimension_; ++d) {
-    const int c = CoefficientOf(options_.reduced, d);
+    const int c = CoefficientOfParameter(options_.reduced, d);
     radius_[d] = c < coeff::kOrientationX  ? options_.position_radius_mm
                  : c < coeff::kWristTheta ? options_.orientation_radius
                                           : options_.angle_radius;
@@ -103,7 +99,7 @@ BoxBounds IkSolver::SearchBounds(const PoseCoefficients& start) const {
   bounds.upper.resize(dimension_);
   const auto& table = PoseCoefficientTable();
   for (int d = 0; d < dimension_; ++d) {
-    const int c = CoefficientOf(options_.reduced, d);
+    const int c = CoefficientOfParameter(options_.reduced, d);
     if (c < coeff::kOrientationX) {
       bounds.lower[d] = start[c] - options_.position_range_mm;
       bounds.upper[d] = start[c] + options_.position_range_mm;

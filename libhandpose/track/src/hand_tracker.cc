@@ -240,7 +240,7 @@ void HandTracker::SolvePose(const cv::Mat& depth, TrackedFrame& out) {
     }
     out.ik.coefficients =
         refiner_.Refine(out.targets, points_, silhouette_distance_, out.ik.coefficients, scale_).coefficients;
-    out.ik.value = objective_.Value(out.ik.coefficients, scale_, out.targets);
+    out.ik.value = objective_.Value(out.ik.coefficients, scale_, out.targets, value_joints_);
     refine_ms = MillisecondsSince(stage);
   }
   stage = Clock::now();

@@ -151,6 +151,7 @@ class HandTracker {
   DepthRefiner refiner_;
   std::vector<Eigen::Vector3f> points_;  // the mask's points for the refinement, reused
   cv::Mat not_hand_, silhouette_distance_;  // and the distance to its silhouette
+  std::vector<RigidTransform<double>> value_joints_;  // the refined pose's objective, reused
   ConstantVelocityFilter filter_;
   std::vector<int> keypoints_;  // model keypoints of the 14 heat maps
   std::vector<KeypointObservation> observations_;

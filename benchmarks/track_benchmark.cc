@@ -58,7 +58,8 @@ const Inputs& LoadInputs() {
   return *inputs;
 }
 
-// Arguments: threads, and whether the depth refinement runs (at the settings docs/results.md measures).
+// Arguments: threads, and whether the depth refinement runs (1: the defaults, 0: the paper's pipeline
+// without it).
 void BM_TrackFrame(benchmark::State& state) {
   const Inputs& inputs = LoadInputs();
   if (!inputs.missing.empty()) {
@@ -69,11 +70,7 @@ void BM_TrackFrame(benchmark::State& state) {
   options.forest.parallel.num_threads = static_cast<int>(state.range(0));
   options.convnet.parallel.num_threads = static_cast<int>(state.range(0));
   options.ik.parallel.num_threads = static_cast<int>(state.range(0));
-  if (state.range(1) != 0) {
-    options.refine.point_weight = 200;
-    options.refine.silhouette_weight = 100;
-    options.refine.point_tolerance_mm = 20;
-  }
+  if (state.range(1) == 0) options.refine.point_weight = 0;
   handpose::HandTracker tracker(inputs.forest, inputs.convnet, *inputs.model, handpose::NyuCameraIntrinsics(), options);
   std::map<std::string, double> stage_ms;
   std::int64_t frames = 0, found = 0;

@@ -4,6 +4,7 @@ set(track_sources
     src/draw_tracked_frame.cc
     src/find_hand_center.cc
     src/hand_tracker.cc
+    src/keypoint_refiner.cc
     src/sample_hand_points.cc
     src/tracking_summary.cc)
 set(track_private_deps opencv_imgproc)

@@ -2,6 +2,8 @@
 // network whose output is known (zero weights: the heat maps are its last biases).
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include <opencv2/imgproc.hpp>
 
 #include "handpose/convnet/evaluate_heatmaps.h"
@@ -83,6 +85,55 @@ TEST_F(CropDatasetTest, CropsAroundTheKeypointMeanWhateverTheThreadCount) {
     }
     EXPECT_EQ(cv::norm(crop, parallel.samples[i].depth, cv::NORM_INF), 0.0);
   }
+}
+
+TEST_F(CropDatasetTest, RefinerCropsAreCentredOnOneKeypointDrawnPerView) {
+  options_.center = CropCenter::kOneKeypoint;
+  options_.center_seed = 5;
+  options_.parallel.num_threads = 1;
+  const CropDataset serial = LoadCropDataset(dir_.path(), model_.preprocessing, options_);
+  options_.parallel.num_threads = 3;
+  const CropDataset parallel = LoadCropDataset(dir_.path(), model_.preprocessing, options_);
+  ASSERT_EQ(serial.samples.size(), 6u);
+  std::set<int> drawn;
+  for (std::size_t i = 0; i < serial.samples.size(); ++i) {
+    const CropSampleInfo& info = serial.info[i];
+    ASSERT_GE(info.center_keypoint, 0);
+    ASSERT_LT(info.center_keypoint, 14);
+    EXPECT_EQ(parallel.info[i].center_keypoint, info.center_keypoint) << "the draw depends on the threads";
+    drawn.insert(info.center_keypoint);
+    const Eigen::Vector3d& centre = info.keypoints_uvd[static_cast<std::size_t>(info.center_keypoint)];
+    EXPECT_NEAR(info.crop.center_u, centre.x(), 1e-9);
+    EXPECT_NEAR(info.crop.center_v, centre.y(), 1e-9);
+    EXPECT_NEAR(info.crop.center_depth_mm, centre.z(), 1e-9);
+    // That keypoint lies at the crop's centre (pixel centres at integers: (size - 1) / 2).
+    const Eigen::Vector2d at = serial.samples[i].keypoints[static_cast<std::size_t>(info.center_keypoint)];
+    EXPECT_NEAR(at.x(), 7.5, 1e-9);
+    EXPECT_NEAR(at.y(), 7.5, 1e-9);
+  }
+  EXPECT_GT(drawn.size(), 1u) << "every view centred on the same keypoint";
+  for (std::size_t i = 0; i < serial.samples.size(); ++i) {
+    EXPECT_EQ(serial.samples[i].only_heatmap, serial.info[i].center_keypoint) << "a sample trains its own map";
+  }
+  // Three crops a view, each on another keypoint, the view's crops one after another.
+  options_.crops_per_view = 3;
+  const CropDataset three = LoadCropDataset(dir_.path(), model_.preprocessing, options_);
+  ASSERT_EQ(three.samples.size(), 18u);
+  for (std::size_t view = 0; view < 6; ++view) {
+    std::set<int> keypoints;
+    for (std::size_t j = 0; j < 3; ++j) {
+      EXPECT_EQ(three.info[3 * view + j].frame, static_cast<int>(view) + 1);
+      keypoints.insert(three.info[3 * view + j].center_keypoint);
+    }
+    EXPECT_EQ(keypoints.size(), 3u) << "view " << view;
+  }
+  options_.crops_per_view = 15;
+  EXPECT_THROW(LoadCropDataset(dir_.path(), model_.preprocessing, options_), Error);
+  options_.crops_per_view = 3;
+  options_.center = CropCenter::kHand;
+  const CropDataset hand = LoadCropDataset(dir_.path(), model_.preprocessing, options_);
+  ASSERT_EQ(hand.samples.size(), 6u) << "one hand crop a view whatever crops_per_view says";
+  for (const CropSampleInfo& info : hand.info) EXPECT_EQ(info.center_keypoint, -1);
 }
 
 TEST_F(CropDatasetTest, ErrorsNameTheFile) {

@@ -133,5 +133,20 @@ TEST(L2Loss, IsTheMeanSquareAndItsGradient) {
   EXPECT_LT(MaxRelativeGradientError(y, d, [&] { return L2Loss<double>(12, y.data(), t.data(), nullptr); }), 1e-6);
 }
 
+TEST(L2Loss, MaskedCountsOnlyTheMaskedInOutputs) {
+  const std::vector<double> y = {1, 2, 3, 4}, t = {0, 0, 0, 10}, mask = {1, 0, 1, 0};
+  std::vector<double> d(4, 7);
+  EXPECT_DOUBLE_EQ(MaskedL2Loss<double>(4, y.data(), t.data(), mask.data(), d.data()), (1.0 + 9.0) / 2);
+  EXPECT_DOUBLE_EQ(d[0], 2.0 * 1 / 2);
+  EXPECT_DOUBLE_EQ(d[1], 0.0);
+  EXPECT_DOUBLE_EQ(d[2], 2.0 * 3 / 2);
+  EXPECT_DOUBLE_EQ(d[3], 0.0);
+  const std::vector<double> all = {1, 1, 1, 1}, none = {0, 0, 0, 0};
+  EXPECT_DOUBLE_EQ(MaskedL2Loss<double>(4, y.data(), t.data(), all.data(), nullptr),
+                   L2Loss<double>(4, y.data(), t.data(), nullptr));
+  EXPECT_DOUBLE_EQ(MaskedL2Loss<double>(4, y.data(), t.data(), none.data(), d.data()), 0.0);
+  EXPECT_DOUBLE_EQ(d[0], 0.0);
+}
+
 }  // namespace
 }  // namespace handpose

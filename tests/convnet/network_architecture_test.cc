@@ -30,6 +30,22 @@ TEST(NetworkArchitecture, PaperBanksEndAt32x9x9AndFeed7776IntoTheHeatMaps) {
   EXPECT_EQ(infos[2].size, 32 * 16 * 6 * 6);
 }
 
+TEST(NetworkArchitecture, RefinerBanksEndAt32x9x9AndFeedTwelvePixelMaps) {
+  const NetworkArchitecture arch = ArchitectureByName("refiner");
+  ASSERT_NO_THROW(arch.Check());
+  // 48-5+1=44, /2=22, 22-5+1=18, /2=9;  24-5+1=20, /2=10, 10-2+1=9, /1=9.
+  ASSERT_EQ(arch.banks.size(), 2u);
+  EXPECT_EQ(arch.banks[0].input_size, 48);
+  EXPECT_EQ(arch.banks[1].input_size, 24);
+  for (const BankArchitecture& bank : arch.banks) EXPECT_EQ(bank.OutputSize(), 32 * 9 * 9);
+  EXPECT_EQ(arch.ConcatenatedSize(), 5184);
+  EXPECT_EQ(arch.OutputSize(), 14 * 12 * 12);
+  const std::vector<ParameterInfo> infos = DescribeParameters(arch);
+  ASSERT_EQ(infos.size(), 12u);
+  EXPECT_EQ(infos[8].name, "fc0.weights");
+  EXPECT_EQ(infos[8].size + infos[10].size, 5184LL * 1024 + 1024LL * 2016);
+}
+
 TEST(NetworkArchitecture, CheckNamesWhatIsWrong) {
   NetworkArchitecture arch = PaperArchitecture();
   arch.banks[1].stages[0].pool_size = 3;  // 44 is not a multiple of 3

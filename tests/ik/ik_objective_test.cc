@@ -49,5 +49,19 @@ TEST(IkObjective, KeypointsBehindTheirTargetPayASaturatingResidual) {
   EXPECT_THROW(options.Check(), Error);
 }
 
+TEST(IkObjective, KeypointsInFrontOfTheirTargetSaturateAtTheirOwnTolerance) {
+  IkObjectiveOptions options;
+  options.occlusion_tolerance_mm = 20;
+  options.front_tolerance_mm = 40;
+  EXPECT_NEAR(DepthResidual(options, -30), -40 * 30 / std::sqrt(40.0 * 40 + 30 * 30), 1e-9);
+  EXPECT_GT(DepthResidual(options, -300), -40) << "never more than its tau";
+  EXPECT_NEAR(DepthResidual(options, 30), 20 * 30 / std::sqrt(20.0 * 20 + 30 * 30), 1e-9) << "behind: unchanged";
+  EXPECT_NEAR(DepthResidual(options, -0.01), -0.01, 1e-6) << "slope 1 at 0";
+  options.occlusion_tolerance_mm = 0;
+  EXPECT_NEAR(DepthResidual(options, 30), 30, 1e-9) << "each side on its own";
+  options.front_tolerance_mm = -1;
+  EXPECT_THROW(options.Check(), Error);
+}
+
 }  // namespace
 }  // namespace handpose

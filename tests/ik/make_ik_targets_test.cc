@@ -39,6 +39,25 @@ TEST(LookUpDepth, NoReadingsOrAllOutsideTheBandGiveNone) {
   EXPECT_TRUE(LookUpDepth(depth, NyuCameraIntrinsics(), {289, 189}, 700, options).has_value());
 }
 
+TEST(LookUpDepth, OnTheMaskOnlyTheHandsReadingsCount) {
+  // A finger at 700 mm in front of a palm at 780 mm, both in the band; the window straddles the edge.
+  cv::Mat depth(480, 640, CV_16UC1, cv::Scalar(780));
+  depth(cv::Rect(300, 190, 3, 20)).setTo(700);
+  cv::Mat mask(480, 640, CV_8UC1, cv::Scalar(0));
+  mask(cv::Rect(300, 190, 3, 20)).setTo(255);
+  const Eigen::Vector2d beside(299, 200);  // one pixel left of the finger: 2 of the 5 columns on it
+  EXPECT_DOUBLE_EQ(*LookUpDepth(depth, NyuCameraIntrinsics(), beside, 740), 780) << "the palm's majority";
+  EXPECT_DOUBLE_EQ(*LookUpDepth(depth, NyuCameraIntrinsics(), beside, 740, {}, mask), 700);
+  // Off the mask altogether: too few readings.
+  EXPECT_FALSE(LookUpDepth(depth, NyuCameraIntrinsics(), {320, 200}, 740, {}, mask).has_value());
+  EXPECT_THROW(LookUpDepth(depth, NyuCameraIntrinsics(), beside, 740, {}, cv::Mat(10, 10, CV_8UC1)), Error);
+  // MakeIkTargets passes it on.
+  std::vector<IkTarget> targets;
+  MakeIkTargets({1}, {{beside, 1.0}}, depth, NyuCameraIntrinsics(), 740, {}, targets, mask);
+  ASSERT_TRUE(targets[0].has_depth);
+  EXPECT_DOUBLE_EQ(targets[0].uvd.z(), 700 + DepthLookupOptions().surface_offset_mm);
+}
+
 TEST(LookUpDepth, EvenCountTakesTheMeanOfTheMiddleReadings) {
   cv::Mat depth(10, 10, CV_16UC1, cv::Scalar(0));
   depth.at<std::uint16_t>(5, 5) = 600;

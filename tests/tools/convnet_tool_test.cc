@@ -166,6 +166,24 @@ TEST_F(ConvNetToolTest, StepsTheRateAfterTheListedEpochs) {
   EXPECT_DOUBLE_EQ(rates[2], 0.025);
 }
 
+TEST_F(ConvNetToolTest, TrainsAKeypointRefinerOnCropsAroundOneKeypoint) {
+  const auto run = RunTool("train-convnet", "--data " + Path("train") + " --val " + Path("val") + " --out " +
+                                                Path("r.bin") + " --arch refiner --center keypoint --crop-side 96" +
+                                                " --max-shift 4 --batch 4 --seed 3 --epochs 1 --report " + Path("r.json"));
+  ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+  const ConvNetModel refiner = ReadConvNetFile(Path("r.bin"));
+  EXPECT_EQ(refiner.preprocessing.crop_side_mm, 96);
+  EXPECT_EQ(refiner.preprocessing.input_size, 48);
+  EXPECT_EQ(refiner.preprocessing.levels, 2);
+  EXPECT_EQ(refiner.architecture.heatmap_size, 12);
+  EXPECT_EQ(refiner.training.at("augmentation").at("max_shift_px").get<double>(), 4);
+  const nlohmann::json report = nlohmann::json::parse(ReadFileText(Path("r.json")));
+  EXPECT_GT(report.at("reports")[0].at("training_loss").get<double>(), 0);
+  // Starting from weights made for other crops is refused.
+  const auto other = RunTool("train-convnet", Train("q.bin", 1, "--init " + Path("r.bin") + " --crop-side 120"));
+  EXPECT_EQ(other.exit_code, 1);
+}
+
 TEST_F(ConvNetToolTest, BadInputsGetOneClearLine) {
   const auto missing = RunTool("train-convnet", "--data " + Path("nowhere") + " --val " + Path("val") + " --out " +
                                                     Path("x.bin") + " --arch small --epochs 1");

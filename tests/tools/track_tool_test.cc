@@ -112,6 +112,20 @@ TEST_F(TrackToolTest, GivenKeypointsReplaceTheNetworksAndFramesBeyondThemGetThei
                 .exit_code,
             0);
 
+  // A keypoint refiner (any network of the 14 maps runs as one): a line a frame, its stage timed.
+  const auto cascade = RunTool("track", Models() + "--input " + Path("sequence") + " --out " + Path("cascade.jsonl") +
+                                            " --refiner " + Path("convnet.bin") + " --report " + Path("cascade.json"));
+  ASSERT_EQ(cascade.exit_code, 0) << cascade.stderr_text;
+  EXPECT_EQ(CountLines(ReadFileText(Path("cascade.jsonl"))), 4);
+  const nlohmann::json cascade_report = nlohmann::json::parse(ReadFileText(Path("cascade.json")));
+  if (cascade_report.at("tracked").get<int>() > 0) {
+    EXPECT_TRUE(cascade_report.at("timings_ms").contains("keypoint_refiner")) << cascade_report.dump();
+  }
+  const auto no_refiner = RunTool("track", Models() + "--input " + Path("sequence") + " --out " + Path("never.jsonl") +
+                                               " --refiner " + Path("none.bin"));
+  EXPECT_NE(no_refiner.exit_code, 0);
+  EXPECT_NE(no_refiner.stderr_text.find("none.bin"), std::string::npos) << no_refiner.stderr_text;
+
   // A joint text file of two frames (14 x u v d a line): frames 3 and 4 have none.
   std::string two_frames;
   for (int f = 0; f < 2; ++f) {

@@ -5,6 +5,7 @@ handpose_add_test(NAME track_tests
     depth_refinement_test.cc
     draw_tracked_frame_test.cc
     find_hand_center_test.cc
+    keypoint_refiner_test.cc
     openni2_source_test.cc
   DEPS handpose::track handpose::testing_render
   LABELS track)

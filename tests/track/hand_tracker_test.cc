@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <opencv2/imgproc.hpp>
 
 #include "handpose/convnet/make_convnet_model.h"
@@ -187,16 +189,52 @@ TEST_F(HandTrackerTest, TheDepthRefinementPullsTheFitOntoTheSurface) {
   options.estimate_scale = false;
   options.ik.swarm_size = 16;
   options.ik.generations = 20;
+  HandTrackerOptions without = options;
+  without.refine.point_weight = 0;
   bool timed = false;
-  const double keypoints_only = mean_error_mm(options, timed);
-  EXPECT_FALSE(timed) << "off by default";
-  options.refine.point_weight = 200;
-  options.refine.silhouette_weight = 100;
+  const double keypoints_only = mean_error_mm(without, timed);
+  EXPECT_FALSE(timed) << "off at point weight 0";
   const double refined = mean_error_mm(options, timed);
-  EXPECT_TRUE(timed);
+  EXPECT_TRUE(timed) << "on by default";
   // The keypoints' depth is guessed from the skin's; the surface says more. Measured: 5.07 mm without,
   // 4.12 mm with (frames of half the NYU camera's resolution).
   EXPECT_LT(refined, 0.9 * keypoints_only) << "without " << keypoints_only;
+}
+
+TEST_F(HandTrackerTest, AFitThatContradictsItsTargetsCoastsOnTheLastGoodFit) {
+  HandTrackerOptions options = SmallOptions();
+  options.estimate_scale = false;
+  options.refine.point_weight = 0;  // the coasting alone
+  options.coast_residual_mm = 0;
+  // Frame 3's keypoints in reverse order: no hand matches them all.
+  std::vector<KeypointObservation> scrambled = TrueKeypoints(2);
+  std::reverse(scrambled.begin(), scrambled.end());
+  HandTracker plain(forest_, network_, testing::DefaultHandModel(), camera_, options);
+  const double good_residual = plain.TrackWithKeypoints(frames_[0], 1, TrueKeypoints(0)).record.residual_mm;
+  plain.TrackWithKeypoints(frames_[1], 2, TrueKeypoints(1));
+  const PoseRecord contradicted = plain.TrackWithKeypoints(frames_[2], 3, scrambled).record;
+  ASSERT_LT(2 * good_residual, contradicted.residual_mm);
+
+  options.coast_residual_mm = 0.5 * contradicted.residual_mm;
+  HandTracker coasting(forest_, network_, testing::DefaultHandModel(), camera_, options);
+  coasting.TrackWithKeypoints(frames_[0], 1, TrueKeypoints(0));
+  const PoseCoefficients good = coasting.TrackWithKeypoints(frames_[1], 2, TrueKeypoints(1)).record.coefficients;
+  const PoseCoefficients coasted = coasting.TrackWithKeypoints(frames_[2], 3, scrambled).record.coefficients;
+  // The last good pose, moved as the hand (and so the mask) moved: 4 mm along x.
+  EXPECT_EQ(coasted.tail<39>(), good.tail<39>());
+  EXPECT_NEAR(coasted[coeff::kPositionX] - good[coeff::kPositionX], 4.0, 1.5);
+  EXPECT_NEAR(coasted[coeff::kPositionY], good[coeff::kPositionY], 1.5);
+  EXPECT_NEAR(coasted[coeff::kPositionZ], good[coeff::kPositionZ], 1.5);
+  EXPECT_NE(coasted, contradicted.coefficients);
+
+  // No frames to coast: the contradicted fit is reported.
+  options.coast_frames = 0;
+  HandTracker never(forest_, network_, testing::DefaultHandModel(), camera_, options);
+  never.TrackWithKeypoints(frames_[0], 1, TrueKeypoints(0));
+  never.TrackWithKeypoints(frames_[1], 2, TrueKeypoints(1));
+  EXPECT_NE(never.TrackWithKeypoints(frames_[2], 3, scrambled).record.coefficients.tail<39>(), good.tail<39>());
+  options.coast_frames = -1;
+  EXPECT_THROW(options.Check(), Error);
 }
 
 TEST_F(HandTrackerTest, AFitFarFromItsDepthTargetsIsNotTheNextStart) {

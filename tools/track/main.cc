@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <optional>
 
 #include "common/forest_options.h"
 #include "common/run_tool.h"
@@ -108,6 +109,17 @@ int main(int argc, char** argv) {
   app.add_option("--occlusion-tolerance", options.ik.objective.occlusion_tolerance_mm,
                  "IK: a keypoint behind its target pays at most about this (mm; 0: plain L2)")
       ->capture_default_str();
+  app.add_option("--front-tolerance", options.ik.objective.front_tolerance_mm,
+                 "IK: a keypoint in front of its target pays at most about this (mm; 0: plain L2)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--depth-weight", options.ik.objective.depth_weight,
+                 "IK: weight of a target's depth difference (per mm) against its image difference (per px)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--lookup-window", options.depth_lookup.window,
+                 "Side of the window the depth at a keypoint is the median of (odd, px)")
+      ->capture_default_str();
+  app.add_flag("--lookup-in-mask", options.depth_lookup.in_mask,
+               "Look the depth at a keypoint up on the hand's mask only");
   app.add_option("--seed", options.ik.seed, "Seed of the IK swarm")->capture_default_str();
   app.add_flag("--filter", options.filter, "Smooth the coefficients with a constant-velocity Kalman filter");
   app.add_option("--restart-residual", options.restart_residual_px,
@@ -115,6 +127,12 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--restart-residual-mm", options.restart_residual_mm,
                  "Nor is a fit further than this from its 3D targets (mean mm)")
+      ->capture_default_str();
+  app.add_option("--coast-residual", options.coast_residual_mm,
+                 "A fit further than this from its 3D targets (mean mm) is reported as the last good fit moved "
+                 "with the mask (0: never)")
+      ->capture_default_str();
+  app.add_option("--coast-frames", options.coast_frames, "Frames in a row that may coast at most")
       ->capture_default_str();
   app.add_flag("--cold", cold, "Solve every frame from scratch (no temporal start)");
   app.add_flag("--mask-centred", mask_centred, "Centre the crop on the mask's centroid (no recentring on the keypoints)");
@@ -144,6 +162,17 @@ int main(int argc, char** argv) {
   app.add_option("--refine-dof", refine_dof, "Coefficients the refinement moves: 23 or 42")
       ->check(CLI::IsMember({23, 42}))->capture_default_str();
   app.add_flag("--fp32", fp32, "Fully connected weights in fp32 instead of bf16");
+  std::string refiner_path;
+  handpose::KeypointRefinerOptions refiner_options;
+  app.add_option("--refiner", refiner_path,
+                 "Keypoint refiner (train-convnet --arch refiner): re-estimate each keypoint in a small crop around it")
+      ->check(CLI::ExistingFile);
+  app.add_option("--refiner-min-confidence", refiner_options.min_confidence,
+                 "A refined peak holding less than this share of its map leaves the keypoint")
+      ->capture_default_str();
+  app.add_option("--refiner-max-move", refiner_options.max_move,
+                 "Nor does one further than this from the crop's centre (fraction of its half side)")
+      ->capture_default_str();
   return handpose::RunTool(app, argc, argv, [&] {
     options.ik.method = handpose::ParseIkMethod(method);
     options.temporal_start = !cold;
@@ -164,6 +193,13 @@ int main(int argc, char** argv) {
     const handpose::Camera camera = handpose::LoadCamera(camera_name);
     const std::unique_ptr<handpose::DepthFrameSource> source = OpenSource(input, camera, directory);
     handpose::HandTracker tracker(forest, convnet, model, camera.intrinsics, options);
+    std::optional<handpose::ConvNetModel> refiner;
+    if (!refiner_path.empty()) {
+      refiner = handpose::ReadConvNetFile(refiner_path);
+      refiner_options.inference = options.convnet;
+      refiner_options.depth_lookup = options.depth_lookup;
+      tracker.UseKeypointRefiner(*refiner, refiner_options);
+    }
     const handpose::JointFile given =
         keypoints_path.empty() ? handpose::JointFile() : handpose::LoadJointFile(keypoints_path, keypoint_view);
     if (!viz.empty()) std::filesystem::create_directories(viz);

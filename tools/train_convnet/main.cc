@@ -29,7 +29,9 @@ namespace {
 
 // "paper", "small", or a JSON file holding an architecture (docs/formats.md).
 handpose::NetworkArchitecture LoadArchitecture(const std::string& name_or_path) {
-  if (name_or_path == "paper" || name_or_path == "small") return handpose::ArchitectureByName(name_or_path);
+  if (name_or_path == "paper" || name_or_path == "small" || name_or_path == "refiner") {
+    return handpose::ArchitectureByName(name_or_path);
+  }
   if (!std::filesystem::is_regular_file(name_or_path)) {
     throw handpose::Error(name_or_path + ": neither an architecture name (paper, small) nor a file");
   }
@@ -69,7 +71,22 @@ int main(int argc, char** argv) {
   app.add_option("--data", data, "Training dataset folder, NYU layout (repeatable)")->required();
   app.add_option("--val", validation, "Validation dataset folder (repeatable)")->required();
   app.add_option("--out", out, "Model file to write")->required();
-  app.add_option("--arch", arch_name, "Architecture: paper, small or a JSON file")->capture_default_str();
+  app.add_option("--arch", arch_name, "Architecture: paper, small, refiner (the keypoint refiner's) or a JSON file")
+      ->capture_default_str();
+  double crop_side_mm = 0;
+  app.add_option("--crop-side", crop_side_mm,
+                 "Side of the crop in mm at the centre's depth (0: 300, the paper's; the refiner: 96)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  std::string center_name = "hand";
+  app.add_option("--center", center_name,
+                 "Centre of the crops: hand (the ConvNet's) or keypoint (one drawn per view, the refiner's)")
+      ->check(CLI::IsMember({"hand", "keypoint"}))->capture_default_str();
+  app.add_option("--crops-per-view", dataset_options.crops_per_view,
+                 "With --center keypoint: crops a view, each centred on another keypoint")
+      ->capture_default_str();
+  app.add_option("--max-shift", options.augmentation.max_shift_px,
+                 "Augmentation: largest random shift of a crop, crop pixels each axis")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--init", init_path,
                  "Start from this model's weights (same architecture); a checkpoint, if any, still wins");
   app.add_option("--epochs", options.epochs, "Epochs at most")->capture_default_str();
@@ -131,12 +148,20 @@ int main(int argc, char** argv) {
     if (fresh) std::filesystem::remove(options.checkpoint);
     dataset_options.camera = handpose::LoadCamera(camera_name).intrinsics;
     dataset_options.parallel = options.parallel;
+    dataset_options.center = center_name == "keypoint" ? handpose::CropCenter::kOneKeypoint : handpose::CropCenter::kHand;
+    dataset_options.center_seed = options.seed;
     handpose::ConvNetModel model = handpose::MakeUntrainedConvNetModel(
         LoadArchitecture(arch_name), static_cast<int>(dataset_options.keypoints.size()));
+    if (crop_side_mm > 0) model.preprocessing.crop_side_mm = crop_side_mm;
+    model.preprocessing.Check();
     if (!init_path.empty()) {
       handpose::ConvNetModel initial = handpose::ReadConvNetFile(init_path);
       if (initial.architecture.ToJson() != model.architecture.ToJson()) {
         handpose::ThrowFileError(init_path, "its architecture is not the one asked for (--arch " + arch_name + ")");
+      }
+      if (crop_side_mm > 0 && initial.preprocessing.crop_side_mm != crop_side_mm) {
+        handpose::ThrowFileError(init_path, "its crops are " + std::to_string(initial.preprocessing.crop_side_mm) +
+                                                " mm, not the --crop-side asked for");
       }
       model.preprocessing = initial.preprocessing;
       model.parameters = std::move(initial.parameters);

@@ -37,6 +37,7 @@ CropSample AugmentCrop(const CropSample& sample, const AugmentationOptions& opti
   const double a = scale * std::cos(angle), b = scale * std::sin(angle);
   const cv::Matx23d forward(a, -b, c - a * c + b * c + shift_x, b, a, c - b * c - a * c + shift_y);
   CropSample moved;
+  moved.only_heatmap = sample.only_heatmap;
   cv::warpAffine(sample.depth, moved.depth, forward, sample.depth.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT,
                  cv::Scalar(1.0f));
   for (const Eigen::Vector2d& p : sample.keypoints) {

@@ -175,19 +175,23 @@ HeatmapEvaluation EvaluateHeatmaps(const ConvNetModel& model, const CropDataset&
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double to_image = info.crop.side_px / size;
     double view_sum = 0;
+    int view_count = 0;
     std::vector<Eigen::Vector2d>& predicted_uv = evaluation.view_predicted_uv.emplace_back();
     std::vector<Eigen::Vector2d>& truth_uv = evaluation.view_truth_uv.emplace_back();
     for (std::size_t k = 0; k < peaks.size(); ++k) {
       const Eigen::Vector2d truth = info.crop.ImageToGrid(info.keypoints_uvd[k].head<2>(), size);
       predicted_uv.push_back(peaks[k].uv);
       truth_uv.push_back(truth);
+      // A keypoint refiner's view is scored on the keypoint its crop is centred on, the one it reads.
+      if (info.center_keypoint >= 0 && static_cast<int>(k) != info.center_keypoint) continue;
+      ++view_count;
       const double error = (peaks[k].uv - truth).norm();
       view_sum += error;
       per_keypoint[k].Add(error, error * to_image, peaks[k].confidence);
       per_type[KeypointFeatureType(dataset.keypoint_names[k])].Add(error, error * to_image, peaks[k].confidence);
       all.Add(error, error * to_image, peaks[k].confidence);
     }
-    evaluation.view_errors_px.push_back(view_sum / static_cast<double>(peaks.size()));
+    evaluation.view_errors_px.push_back(view_sum / static_cast<double>(view_count));
     evaluation.view_palm_facing.push_back(ViewPalmFacing(dataset, info));
     if (progress) progress(static_cast<std::int64_t>(i) + 1, static_cast<std::int64_t>(dataset.samples.size()));
   }

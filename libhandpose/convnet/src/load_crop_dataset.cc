@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <mutex>
+#include <numeric>
 
 #include "handpose/convnet/preprocess_hand.h"
 #include "handpose/core/camera_presets.h"
@@ -10,6 +11,7 @@
 #include "handpose/core/error.h"
 #include "handpose/core/nyu_joints.h"
 #include "handpose/core/nyu_mat_files.h"
+#include "handpose/core/random.h"
 
 namespace handpose {
 
@@ -25,6 +27,8 @@ void CropDatasetOptions::Check() const {
   for (int k : keypoints) CheckInput(k >= 0, "CropDatasetOptions", "keypoint indices must be >= 0");
   for (int k : center_keypoints) CheckInput(k >= 0, "CropDatasetOptions", "centre keypoint indices must be >= 0");
   for (int c : cameras) CheckInput(c >= 1, "CropDatasetOptions", "cameras are numbered from 1");
+  CheckInput(crops_per_view >= 1 && crops_per_view <= static_cast<int>(keypoints.size()), "CropDatasetOptions",
+             "crops_per_view must lie in [1, the keypoints' count]");
   parallel.Check();
 }
 
@@ -62,7 +66,8 @@ CropDataset LoadCropDataset(const std::filesystem::path& directory, const Prepro
                                          ? joints.joint_names[static_cast<std::size_t>(k)]
                                          : "keypoint " + std::to_string(k));
   }
-  // The views, camera-major.
+  // The views, camera-major; a refiner's dataset holds crops_per_view samples a view, one after another.
+  const int per_view = options.center == CropCenter::kOneKeypoint ? options.crops_per_view : 1;
   for (int c : cameras) {
     const JointFrames& frames = joints.joint_uvd[static_cast<std::size_t>(c - 1)];
     for (std::size_t f = 0; f < frames.size(); ++f) {
@@ -74,7 +79,7 @@ CropDataset LoadCropDataset(const std::filesystem::path& directory, const Prepro
       CropSampleInfo info;
       info.camera = c;
       info.frame = static_cast<int>(f) + 1;
-      dataset.info.push_back(info);
+      for (int j = 0; j < per_view; ++j) dataset.info.push_back(info);
     }
   }
   CheckInput(!dataset.info.empty(), joint_path.string(), "holds no frames");
@@ -83,34 +88,52 @@ CropDataset LoadCropDataset(const std::filesystem::path& directory, const Prepro
   std::mutex progress_mutex;
   std::atomic<std::int64_t> done{0};
   const auto total = static_cast<std::int64_t>(dataset.info.size());
+  const std::int64_t views = total / per_view;
+  const std::size_t keypoint_count = options.keypoints.size();
   ParallelOptions parallel = options.parallel;
   if (parallel.grain <= 0) parallel.grain = 1;
   ParallelFor(
-      0, total,
+      0, views,
       [&](std::int64_t begin, std::int64_t end) {
-        for (std::int64_t i = begin; i < end; ++i) {
-          CropSampleInfo& info = dataset.info[static_cast<std::size_t>(i)];
-          const JointFrame& uvd = joints.joint_uvd[static_cast<std::size_t>(info.camera - 1)]
-                                                  [static_cast<std::size_t>(info.frame - 1)];
+        std::vector<int> order(keypoint_count);
+        for (std::int64_t view = begin; view < end; ++view) {
+          const std::size_t first = static_cast<std::size_t>(view * per_view);
+          const CropSampleInfo& view_info = dataset.info[first];
+          const JointFrame& uvd = joints.joint_uvd[static_cast<std::size_t>(view_info.camera - 1)]
+                                                  [static_cast<std::size_t>(view_info.frame - 1)];
           const std::filesystem::path depth_path =
-              directory / DatasetFrameFileName(FrameKind::kDepth, info.camera, info.frame);
-          Eigen::Vector3d center = Eigen::Vector3d::Zero();
-          for (int k : options.center_keypoints) center += uvd.row(k).transpose();
-          center /= static_cast<double>(options.center_keypoints.size());
-          if (!center.allFinite() || center.z() <= 0) {
-            ThrowFileError(joint_path, "camera " + std::to_string(info.camera) + " frame " +
-                                           std::to_string(info.frame) + ": the hand centre has no positive depth");
-          }
+              directory / DatasetFrameFileName(FrameKind::kDepth, view_info.camera, view_info.frame);
           const cv::Mat depth = ReadDepthPng(depth_path, options.camera);
-          info.crop = MakeHandCrop(options.camera, center, preprocessing);
-          CropSample& sample = dataset.samples[static_cast<std::size_t>(i)];
-          sample.depth = CropNormalizedDepth(depth, info.crop, preprocessing);
-          for (int k : options.keypoints) {
-            const Eigen::Vector3d p = uvd.row(k).transpose();
-            info.keypoints_uvd.push_back(p);
-            sample.keypoints.push_back(info.crop.ImageToCrop(p.head<2>()));
+          // The refiner's keypoints of this view: the first per_view of a shuffle drawn from stream `view`
+          // (distinct while per_view <= the keypoints' count).
+          std::iota(order.begin(), order.end(), 0);
+          Rng rng(options.center_seed, static_cast<std::uint64_t>(view));
+          for (std::size_t k = keypoint_count; k > 1; --k) std::swap(order[k - 1], order[rng.UniformIndex(k)]);
+          for (int j = 0; j < per_view; ++j) {
+            CropSampleInfo& info = dataset.info[first + static_cast<std::size_t>(j)];
+            Eigen::Vector3d center = Eigen::Vector3d::Zero();
+            if (options.center == CropCenter::kOneKeypoint) {
+              info.center_keypoint = order[static_cast<std::size_t>(j) % keypoint_count];
+              center = uvd.row(options.keypoints[static_cast<std::size_t>(info.center_keypoint)]).transpose();
+            } else {
+              for (int k : options.center_keypoints) center += uvd.row(k).transpose();
+              center /= static_cast<double>(options.center_keypoints.size());
+            }
+            if (!center.allFinite() || center.z() <= 0) {
+              ThrowFileError(joint_path, "camera " + std::to_string(info.camera) + " frame " +
+                                             std::to_string(info.frame) + ": the hand centre has no positive depth");
+            }
+            info.crop = MakeHandCrop(options.camera, center, preprocessing);
+            CropSample& sample = dataset.samples[first + static_cast<std::size_t>(j)];
+            sample.only_heatmap = info.center_keypoint;
+            sample.depth = CropNormalizedDepth(depth, info.crop, preprocessing);
+            for (int k : options.keypoints) {
+              const Eigen::Vector3d p = uvd.row(k).transpose();
+              info.keypoints_uvd.push_back(p);
+              sample.keypoints.push_back(info.crop.ImageToCrop(p.head<2>()));
+            }
           }
-          const std::int64_t count = ++done;
+          const std::int64_t count = (done += per_view);
           if (progress) {
             std::lock_guard<std::mutex> lock(progress_mutex);
             progress(count, total);

@@ -110,10 +110,21 @@ NetworkArchitecture SmallArchitecture() {
   return arch;
 }
 
+NetworkArchitecture KeypointRefinerArchitecture() {
+  NetworkArchitecture arch;
+  // 48 -> 44 -> 22 -> 18 -> 9;  24 -> 20 -> 10 -> 9 -> 9 (no pool).
+  arch.banks = {{48, {{5, 16, 2}, {5, 32, 2}}}, {24, {{5, 16, 2}, {2, 32, 1}}}};
+  arch.fc_sizes = {1024, 14 * 12 * 12};
+  arch.heatmaps = 14;
+  arch.heatmap_size = 12;
+  return arch;
+}
+
 NetworkArchitecture ArchitectureByName(const std::string& name) {
   if (name == "paper") return PaperArchitecture();
   if (name == "small") return SmallArchitecture();
-  throw Error("ConvNet architecture: unknown preset '" + name + "' (paper, small)");
+  if (name == "refiner") return KeypointRefinerArchitecture();
+  throw Error("ConvNet architecture: unknown preset '" + name + "' (paper, small, refiner)");
 }
 
 }  // namespace handpose

@@ -33,7 +33,15 @@ std::uint64_t AugmentationStream(int epoch, std::int64_t position) {
 struct Batch {
   std::vector<std::vector<float>> inputs;
   std::vector<float> targets;
+  // 0 / 1 an output when a sample trains one heat map only (CropSample::only_heatmap); else empty.
+  std::vector<float> mask;
 };
+
+// The batch's loss (L2Loss, or MaskedL2Loss over its mask) over its first `outputs` values.
+double BatchLoss(const Batch& batch, std::int64_t outputs, const float* y, float* d_y) {
+  if (batch.mask.empty()) return L2Loss<float>(outputs, y, batch.targets.data(), d_y);
+  return MaskedL2Loss<float>(outputs, y, batch.targets.data(), batch.mask.data(), d_y);
+}
 
 void CheckSamples(const std::vector<CropSample>& samples, const ConvNetModel& model, const std::string& which) {
   const int size = model.preprocessing.input_size;
@@ -78,6 +86,15 @@ Batch MakeBatch(const std::vector<CropSample>& samples, const std::vector<std::i
     for (const Eigen::Vector2d& p : sample.keypoints) heat.push_back((p.array() + 0.5) * to_heatmap - 0.5);
     const std::vector<float> maps = MakeHeatmapTargets(heat, arch.heatmap_size, options.heatmap_sigma);
     std::copy(maps.begin(), maps.end(), out.targets.begin() + static_cast<std::ptrdiff_t>(i * plane));
+    if (sample.only_heatmap >= 0) {
+      CheckInput(sample.only_heatmap < arch.heatmaps, "train-convnet", "a sample trains a heat map the network lacks");
+      if (out.mask.empty()) out.mask.assign(out.targets.size(), 1.0f);
+      const std::size_t map = static_cast<std::size_t>(arch.heatmap_size) * static_cast<std::size_t>(arch.heatmap_size);
+      auto first_of_sample = out.mask.begin() + static_cast<std::ptrdiff_t>(i * plane);
+      std::fill(first_of_sample, first_of_sample + static_cast<std::ptrdiff_t>(plane), 0.0f);
+      auto first_of_map = first_of_sample + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(sample.only_heatmap) * map);
+      std::fill(first_of_map, first_of_map + static_cast<std::ptrdiff_t>(map), 1.0f);
+    }
   }
   return out;
 }
@@ -163,7 +180,7 @@ double ValidationLoss(const ConvNetModel& model, const std::vector<CropSample>& 
     const float* y = pass.Forward(model.parameters, Pointers(batch), options.parallel);
     const std::int64_t real =
         std::min<std::int64_t>(options.batch, static_cast<std::int64_t>(validation.size()) - first);
-    sum += L2Loss<float>(real * outputs, y, batch.targets.data(), nullptr) * static_cast<double>(real);
+    sum += BatchLoss(batch, real * outputs, y, nullptr) * static_cast<double>(real);
   }
   return sum / static_cast<double>(validation.size());
 }
@@ -384,7 +401,7 @@ std::vector<EpochReport> TrainConvNet(ConvNetModel& model, const std::vector<Cro
       for (std::int64_t b = 0; b < batches; ++b) {
         const Batch batch = producer.Next();
         const float* y = pass.Forward(model.parameters, Pointers(batch), options.parallel);
-        loss_sum += L2Loss<float>(outputs, y, batch.targets.data(), d_output.data());
+        loss_sum += BatchLoss(batch, outputs, y, d_output.data());
         pass.Backward(model.parameters, d_output.data(), gradients, options.parallel);
         if (adam) {
           AdamStep(adam_options, infos, gradients, state.adam, model.parameters, options.parallel);

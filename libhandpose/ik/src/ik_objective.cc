@@ -19,6 +19,8 @@ void IkObjectiveOptions::Check() const {
   CheckInput(std::isfinite(min_depth_mm) && min_depth_mm > 0, "IkObjectiveOptions", "min_depth_mm must be > 0");
   CheckInput(std::isfinite(occlusion_tolerance_mm) && occlusion_tolerance_mm >= 0, "IkObjectiveOptions",
              "occlusion_tolerance_mm must be >= 0");
+  CheckInput(std::isfinite(front_tolerance_mm) && front_tolerance_mm >= 0, "IkObjectiveOptions",
+             "front_tolerance_mm must be >= 0");
 }
 
 IkObjective::IkObjective(const HandModel& model, const CameraIntrinsics& camera, const IkObjectiveOptions& options)

@@ -25,9 +25,11 @@ void DepthLookupOptions::Check() const {
 }
 
 std::optional<double> LookUpDepth(const cv::Mat& depth, const CameraIntrinsics& camera, const Eigen::Vector2d& uv,
-                                  double hand_depth_mm, const DepthLookupOptions& options) {
+                                  double hand_depth_mm, const DepthLookupOptions& options, const cv::Mat& mask) {
   if (depth.empty() || !uv.allFinite()) return std::nullopt;
   CheckInput(depth.type() == CV_16UC1, "LookUpDepth", "the depth image must be CV_16UC1");
+  CheckInput(mask.empty() || (mask.type() == CV_8UC1 && mask.size() == depth.size()), "LookUpDepth",
+             "the mask must be CV_8UC1 of the depth image's size");
   const int cu = static_cast<int>(std::lround(uv.x()));
   const int cv_ = static_cast<int>(std::lround(uv.y()));
   const int half = options.window / 2;
@@ -36,8 +38,9 @@ std::optional<double> LookUpDepth(const cv::Mat& depth, const CameraIntrinsics& 
   int count = 0;
   for (int v = std::max(0, cv_ - half); v <= std::min(depth.rows - 1, cv_ + half); ++v) {
     const std::uint16_t* row = depth.ptr<std::uint16_t>(v);
+    const std::uint8_t* on_hand = mask.empty() ? nullptr : mask.ptr<std::uint8_t>(v);
     for (int u = std::max(0, cu - half); u <= std::min(depth.cols - 1, cu + half); ++u) {
-      if (row[u] == 0) continue;
+      if (row[u] == 0 || (on_hand != nullptr && on_hand[u] == 0)) continue;
       const double mm = row[u] * camera.depth_unit_mm;
       if (banded && std::abs(mm - hand_depth_mm) > options.band_mm) continue;
       readings[static_cast<std::size_t>(count++)] = mm;
@@ -56,7 +59,7 @@ std::optional<double> LookUpDepth(const cv::Mat& depth, const CameraIntrinsics& 
 
 void MakeIkTargets(const std::vector<int>& keypoints, const std::vector<KeypointObservation>& observations,
                    const cv::Mat& depth, const CameraIntrinsics& camera, double hand_depth_mm,
-                   const DepthLookupOptions& options, std::vector<IkTarget>& targets) {
+                   const DepthLookupOptions& options, std::vector<IkTarget>& targets, const cv::Mat& mask) {
   options.Check();
   CheckInput(keypoints.size() == observations.size(), "MakeIkTargets",
              std::to_string(observations.size()) + " observations for " + std::to_string(keypoints.size()) +
@@ -70,7 +73,7 @@ void MakeIkTargets(const std::vector<int>& keypoints, const std::vector<Keypoint
     IkTarget& target = targets[i];
     target.keypoint = keypoints[i];
     target.confidence = observation.confidence;
-    const std::optional<double> d = LookUpDepth(depth, camera, observation.uv, hand_depth_mm, options);
+    const std::optional<double> d = LookUpDepth(depth, camera, observation.uv, hand_depth_mm, options, mask);
     target.has_depth = d.has_value();
     target.uvd = Eigen::Vector3d(observation.uv.x(), observation.uv.y(), d ? *d + options.surface_offset_mm : 0.0);
   }

@@ -46,6 +46,16 @@ HandTrackerOptions::HandTrackerOptions() {
   // The targets' depth is the skin's (plus an offset), and a keypoint may be hidden behind a nearer
   // finger: lying behind a target costs at most ~40 mm (docs/results.md, "Tracking").
   ik.objective.occlusion_tolerance_mm = 40;
+  // A depth looked up a few pixels beside a thin finger may be that of what lies behind it: lying in
+  // front of a target costs at most ~40 mm too. Then the pose is pulled onto the mask's depth pixels
+  // and silhouette, and a fit that contradicts its 3D targets (over 30 mm from them) coasts on the
+  // last good fit. Together these lower the tuning sequences' mean from 14.4 to 12.5 mm
+  // (docs/results.md, "Tracking", session 22).
+  ik.objective.front_tolerance_mm = 40;
+  refine.point_weight = 200;
+  refine.point_tolerance_mm = 20;
+  refine.silhouette_weight = 100;
+  coast_residual_mm = 30;
 }
 
 void HandTrackerOptions::Check() const {
@@ -66,6 +76,9 @@ void HandTrackerOptions::Check() const {
              "restart_residual_px must be positive");
   CheckInput(std::isfinite(restart_residual_mm) && restart_residual_mm > 0, "HandTrackerOptions",
              "restart_residual_mm must be positive");
+  CheckInput(std::isfinite(coast_residual_mm) && coast_residual_mm >= 0, "HandTrackerOptions",
+             "coast_residual_mm must be >= 0");
+  CheckInput(coast_frames >= 0, "HandTrackerOptions", "coast_frames must be >= 0");
   filter_options.Check();
 }
 
@@ -95,6 +108,8 @@ HandTracker::~HandTracker() = default;
 
 void HandTracker::ResetTemporalState() {
   have_previous_ = false;
+  have_good_ = false;
+  coasted_ = 0;
   filter_.Reset();
 }
 
@@ -172,9 +187,15 @@ const TrackedFrame& HandTracker::TrackFrame(const cv::Mat& depth, int frame,
   previous_mask_center_ = *center;
   timings.emplace_back("preprocess", preprocess_ms);
   timings.emplace_back("convnet", convnet_ms);
+  if (!given && keypoint_refiner_) {
+    stage = Clock::now();
+    keypoint_refiner_->Refine(depth, center->z(), observations_);
+    timings.emplace_back("keypoint_refiner", MillisecondsSince(stage));
+  }
 
   stage = Clock::now();
-  MakeIkTargets(keypoints_, observations_, depth, camera_, center->z(), options_.depth_lookup, out.targets);
+  MakeIkTargets(keypoints_, observations_, depth, camera_, center->z(), options_.depth_lookup, out.targets,
+                options_.depth_lookup.in_mask ? out.mask : cv::Mat());
   std::erase_if(out.targets, [&](const IkTarget& t) { return t.confidence < options_.min_confidence; });
   timings.emplace_back("targets", peaks_ms + MillisecondsSince(stage));
   if (out.targets.size() < 3) {
@@ -188,6 +209,31 @@ const TrackedFrame& HandTracker::TrackFrame(const cv::Mat& depth, int frame,
   SolvePose(depth, out);
   timings.emplace_back("total", MillisecondsSince(start));
   return out;
+}
+
+bool HandTracker::Coast(const TrackedFrame& out, IkResult& reported) {
+  const double residual_mm = MakePoseRecord(objective_, out.frame, out.ik, out.targets).residual_mm;
+  const Eigen::Vector3d center_xyz = UvdToXyz(camera_, previous_mask_center_);  // this frame's
+  if (!(residual_mm > options_.coast_residual_mm)) {  // NaN (no 3D targets) is not a reason to coast
+    have_good_ = true;
+    good_ = out.ik.coefficients;
+    good_center_xyz_ = center_xyz;
+    coasted_ = 0;
+    return false;
+  }
+  if (!have_good_ || coasted_ >= options_.coast_frames) return false;
+  ++coasted_;
+  reported.coefficients = good_;
+  reported.coefficients.head<3>() += center_xyz - good_center_xyz_;  // the position, mm
+  reported.value = objective_.Value(reported.coefficients, scale_, out.targets, value_joints_);
+  return true;
+}
+
+void HandTracker::UseKeypointRefiner(const ConvNetModel& refiner, const KeypointRefinerOptions& options) {
+  CheckInput(refiner.architecture.heatmaps == kPoseRecordKeypointCount, "HandTracker",
+             "the keypoint refiner outputs " + std::to_string(refiner.architecture.heatmaps) +
+                 " heat maps; tracking needs the 14 NYU evaluation keypoints");
+  keypoint_refiner_ = std::make_unique<KeypointRefiner>(refiner, camera_, options);
 }
 
 void HandTracker::RunNetwork(const cv::Mat& depth, const Eigen::Vector3d& crop_center, TrackedFrame& out,
@@ -259,7 +305,11 @@ void HandTracker::SolvePose(const cv::Mat& depth, TrackedFrame& out) {
   }
 
   IkResult reported = out.ik;
-  if (options_.filter) filter_.Update(out.ik.coefficients, reported.coefficients);
+  const bool coasting = options_.coast_residual_mm > 0 && Coast(out, reported);
+  if (options_.filter) {
+    const PoseCoefficients measured = reported.coefficients;
+    filter_.Update(measured, reported.coefficients);
+  }
   const auto stage_timings = std::move(out.record.timings_ms);
   out.record = MakePoseRecord(objective_, out.frame, reported, out.targets);
   auto solver_timings = std::move(out.record.timings_ms);
@@ -271,9 +321,9 @@ void HandTracker::SolvePose(const cv::Mat& depth, TrackedFrame& out) {
   out.hand_found = true;
 
   // A poor fit is not a start for the next frame: it would drag the swarm into the same basin.
-  have_previous_ = out.record.residual_px <= options_.restart_residual_px &&
-                   !(out.record.residual_mm > options_.restart_residual_mm);  // NaN (no 3D targets) passes
-  previous_ = out.ik.coefficients;
+  have_previous_ = coasting || (out.record.residual_px <= options_.restart_residual_px &&
+                                !(out.record.residual_mm > options_.restart_residual_mm));  // NaN passes
+  previous_ = coasting ? reported.coefficients : out.ik.coefficients;
   previous_keypoint_center_.setZero();
   for (const PoseRecordKeypoint& keypoint : out.record.keypoints) previous_keypoint_center_ += keypoint.uvd;
   previous_keypoint_center_ /= static_cast<double>(out.record.keypoints.size());

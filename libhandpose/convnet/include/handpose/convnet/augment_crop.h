@@ -17,6 +17,9 @@ namespace handpose {
 struct CropSample {
   cv::Mat depth;
   std::vector<Eigen::Vector2d> keypoints;
+  // The one heat map this sample trains (the keypoint refiner's samples: their centre keypoint's),
+  // or -1 for every map.
+  int only_heatmap = -1;
 };
 
 struct AugmentationOptions {

@@ -6,7 +6,8 @@
 // (palm, thumb, knuckles, tips, from the NYU keypoint names) and per keypoint.
 //
 // The crops come from LoadCropDataset, i.e. centred on the labels' hand centre: the figure isolates
-// the network (and the peak fit) from the segmentation that centres the crop at run time.
+// the network (and the peak fit) from the segmentation that centres the crop at run time. A keypoint
+// refiner's dataset (CropCenter::kOneKeypoint) is scored on each view's centre keypoint alone.
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -62,7 +62,12 @@ struct NetworkArchitecture {
 NetworkArchitecture PaperArchitecture();
 // A tiny network of the same shape (3 banks of 16, 8, 4 px, 2-4 maps, 3 heat maps of 4 x 4) for tests.
 NetworkArchitecture SmallArchitecture();
-// "paper" or "small"; anything else is an error.
+// The keypoint refiner's network (keypoint_refiner.h; beyond the paper, after the cascade of Tompson et
+// al. 2015): banks for 48 and 24 px (filters 5,5 / 5,2; pools 2,2 / 2,1), both ending at 32 x 9 x 9;
+// concatenated 5,184 -> FC 1,024 + ReLU -> FC 2,016 = 14 heat maps of 12 x 12. An eighth of the
+// paper's weights: it runs once a keypoint.
+NetworkArchitecture KeypointRefinerArchitecture();
+// "paper", "small" or "refiner"; anything else is an error.
 NetworkArchitecture ArchitectureByName(const std::string& name);
 
 }  // namespace handpose

@@ -7,7 +7,9 @@
 // with rho(x) = x (the paper's L2) unless occlusion_tolerance_mm tau > 0; then a keypoint further
 // from the camera than its target, which may be hidden behind something nearer (a finger in front of
 // another), pays a residual that saturates, rho(x) = tau x / sqrt(tau^2 + x^2) for x > 0, while one in
-// front of the surface seen there, which cannot be, keeps rho(x) = x (both meet with slope 1 at 0).
+// front of the surface seen there, which cannot be, keeps rho(x) = x (both meet with slope 1 at 0)
+// unless front_tolerance_mm > 0: a depth looked up a few pixels beside a thin finger may be that of
+// whatever lies behind it, so the side in front may saturate too, at its own tolerance.
 // The tracker uses it for depth looked up in the image (make_ik_targets.h); 3D labels keep the L2.
 // Image differences are in pixels, depth differences in mm times depth_weight (1 px ~ 1 mm at 590 mm
 // from the NYU camera). The paper sums distances |r_i|; handpose sums their squares, so that the local
@@ -39,6 +41,8 @@ struct IkObjectiveOptions {
   // tau of rho above (mm): how far behind its target a keypoint may lie before the depth stops
   // pulling it forward; 0 for the symmetric L2. >= 0.
   double occlusion_tolerance_mm = 0;
+  // The same for a keypoint in front of its target (mm); 0 keeps the L2 on that side. >= 0.
+  double front_tolerance_mm = 0;
 
   void Check() const;
 };
@@ -96,8 +100,8 @@ void IkObjective::Residuals(const T* coefficients, const T& scale, const std::ve
       continue;
     }
     const T behind = p.z() - T(target.uvd.z());
-    const double tau = options_.occlusion_tolerance_mm;
-    const T rho = tau > 0 && behind > T(0) ? T(tau) * behind / sqrt(T(tau * tau) + behind * behind) : behind;
+    const double tau = behind > T(0) ? options_.occlusion_tolerance_mm : options_.front_tolerance_mm;
+    const T rho = tau > 0 ? T(tau) * behind / sqrt(T(tau * tau) + behind * behind) : behind;
     r[2] = T(weight * options_.depth_weight) * rho;
   }
 }

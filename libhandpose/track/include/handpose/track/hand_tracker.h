@@ -32,6 +32,7 @@
 #include "handpose/ik/pose_record.h"
 #include "handpose/model/hand_model.h"
 #include "handpose/track/find_hand_center.h"
+#include "handpose/track/keypoint_refiner.h"
 
 namespace handpose {
 
@@ -57,8 +58,8 @@ struct HandTrackerOptions {
   // configuration (16 particles, 20 generations, 8 iterations of the dense LM).
   IkSolverOptions ik;
   // Then pull the pose onto the mask's depth pixels (articulated ICP with the keypoint targets kept,
-  // ik/depth_refinement.h; beyond the paper), with at most refine_points of them; off while
-  // refine.point_weight is 0.
+  // ik/depth_refinement.h; beyond the paper), with at most refine_points of them; on by default
+  // (point weight 200, tolerance 20 mm, silhouette weight 100), off while refine.point_weight is 0.
   DepthRefinementOptions refine;
   int refine_points = 128;
   // Per-user scale: estimated (median of free-scale fits) over the first scale_frames frames with a
@@ -76,6 +77,13 @@ struct HandTrackerOptions {
   // residual that saturates (ik.objective.occlusion_tolerance_mm), so a hand fitted far behind the
   // observed surface can match its targets in the image and stay there frame after frame.
   double restart_residual_mm = 100;
+  // Coast through fits that contradict their targets (edge-on views, where the heat maps disagree):
+  // a fit whose mean 3D distance to its 3D targets exceeds coast_residual_mm is reported as the last
+  // fit under that bar moved as the mask's centre moved since, for at most coast_frames frames in a
+  // row, and that pose is the next frame's start. 0: never (the paper); the default 30 mm lies above
+  // the good fits of the tuning sequences (most under 15 mm) and below the lost ones (40-130 mm).
+  double coast_residual_mm = 30;
+  int coast_frames = 15;
   // Smooth the coefficients with a constant-velocity Kalman filter (the paper's future work).
   bool filter = false;
   ConstantVelocityFilterOptions filter_options;
@@ -120,6 +128,10 @@ class HandTracker {
   // the order of the network's maps (NYU evaluation order); a confidence of 0 drops one.
   const TrackedFrame& TrackWithKeypoints(const cv::Mat& depth, int frame,
                                          const std::vector<KeypointObservation>& keypoints);
+  // From the next frame on, the ConvNet's keypoints are refined by this second network
+  // (keypoint_refiner.h) before they become targets; refiner must outlive the tracker. Throws Error
+  // when it does not output the 14 NYU evaluation keypoints.
+  void UseKeypointRefiner(const ConvNetModel& refiner, const KeypointRefinerOptions& options = {});
   // Forgets the previous pose (the next frame starts cold); the estimated scale is kept.
   void ResetTemporalState();
 
@@ -138,6 +150,9 @@ class HandTracker {
   // IK from out.targets (temporal or cold start), the depth refinement, the scale estimate, the
   // filter, the record.
   void SolvePose(const cv::Mat& depth, TrackedFrame& out);
+  // Coasting (HandTrackerOptions::coast_residual_mm): replaces reported's pose and returns true when
+  // out's fit contradicts its targets and a recent good fit can stand in; remembers good fits.
+  bool Coast(const TrackedFrame& out, IkResult& reported);
 
   const DecisionForest* forest_;
   const ConvNetModel* convnet_;
@@ -149,6 +164,7 @@ class HandTracker {
   IkObjective objective_;
   IkSolver solver_;
   DepthRefiner refiner_;
+  std::unique_ptr<KeypointRefiner> keypoint_refiner_;  // null: the ConvNet's keypoints as they are
   std::vector<Eigen::Vector3f> points_;  // the mask's points for the refinement, reused
   cv::Mat not_hand_, silhouette_distance_;  // and the distance to its silhouette
   std::vector<RigidTransform<double>> value_joints_;  // the refined pose's objective, reused
@@ -163,6 +179,11 @@ class HandTracker {
   PoseCoefficients previous_ = PoseCoefficients::Zero();
   Eigen::Vector3d previous_keypoint_center_ = Eigen::Vector3d::Zero();  // mean (u, v, d) of its keypoints
   Eigen::Vector3d previous_mask_center_ = Eigen::Vector3d::Zero();
+  // Coasting: the last fit under coast_residual_mm, the mask's centre (xyz) then, frames coasted since.
+  bool have_good_ = false;
+  PoseCoefficients good_ = PoseCoefficients::Zero();
+  Eigen::Vector3d good_center_xyz_ = Eigen::Vector3d::Zero();
+  int coasted_ = 0;
   double scale_ = 1.0;
   bool scale_fixed_ = false;
   std::vector<std::vector<IkTarget>> scale_frames_;

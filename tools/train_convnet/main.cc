@@ -33,7 +33,7 @@ handpose::NetworkArchitecture LoadArchitecture(const std::string& name_or_path) 
     return handpose::ArchitectureByName(name_or_path);
   }
   if (!std::filesystem::is_regular_file(name_or_path)) {
-    throw handpose::Error(name_or_path + ": neither an architecture name (paper, small) nor a file");
+    throw handpose::Error(name_or_path + ": neither an architecture name (paper, small, refiner) nor a file");
   }
   try {
     return handpose::NetworkArchitecture::FromJson(nlohmann::json::parse(handpose::ReadFileText(name_or_path)));

@@ -104,16 +104,18 @@ CropDataset LoadCropDataset(const std::filesystem::path& directory, const Prepro
           const std::filesystem::path depth_path =
               directory / DatasetFrameFileName(FrameKind::kDepth, view_info.camera, view_info.frame);
           const cv::Mat depth = ReadDepthPng(depth_path, options.camera);
-          // The refiner's keypoints of this view: the first per_view of a shuffle drawn from stream `view`
-          // (distinct while per_view <= the keypoints' count).
-          std::iota(order.begin(), order.end(), 0);
-          Rng rng(options.center_seed, static_cast<std::uint64_t>(view));
-          for (std::size_t k = keypoint_count; k > 1; --k) std::swap(order[k - 1], order[rng.UniformIndex(k)]);
+          if (options.center == CropCenter::kOneKeypoint) {
+            // The refiner's keypoints of this view: the first per_view of a shuffle drawn from stream
+            // `view` (distinct, as per_view <= the keypoints' count).
+            std::iota(order.begin(), order.end(), 0);
+            Rng rng(options.center_seed, static_cast<std::uint64_t>(view));
+            for (std::size_t k = keypoint_count; k > 1; --k) std::swap(order[k - 1], order[rng.UniformIndex(k)]);
+          }
           for (int j = 0; j < per_view; ++j) {
             CropSampleInfo& info = dataset.info[first + static_cast<std::size_t>(j)];
             Eigen::Vector3d center = Eigen::Vector3d::Zero();
             if (options.center == CropCenter::kOneKeypoint) {
-              info.center_keypoint = order[static_cast<std::size_t>(j) % keypoint_count];
+              info.center_keypoint = order[static_cast<std::size_t>(j)];
               center = uvd.row(options.keypoints[static_cast<std::size_t>(info.center_keypoint)]).transpose();
             } else {
               for (int k : options.center_keypoints) center += uvd.row(k).transpose();

@@ -211,8 +211,7 @@ const TrackedFrame& HandTracker::TrackFrame(const cv::Mat& depth, int frame,
   return out;
 }
 
-bool HandTracker::Coast(const TrackedFrame& out, IkResult& reported) {
-  const double residual_mm = MakePoseRecord(objective_, out.frame, out.ik, out.targets).residual_mm;
+bool HandTracker::Coast(double residual_mm, const TrackedFrame& out, IkResult& reported) {
   const Eigen::Vector3d center_xyz = UvdToXyz(camera_, previous_mask_center_);  // this frame's
   if (!(residual_mm > options_.coast_residual_mm)) {  // NaN (no 3D targets) is not a reason to coast
     have_good_ = true;
@@ -304,14 +303,16 @@ void HandTracker::SolvePose(const cv::Mat& depth, TrackedFrame& out) {
     }
   }
 
+  const auto stage_timings = std::move(out.record.timings_ms);
+  out.record = MakePoseRecord(objective_, out.frame, out.ik, out.targets);  // the fit's
   IkResult reported = out.ik;
-  const bool coasting = options_.coast_residual_mm > 0 && Coast(out, reported);
+  const bool coasting = options_.coast_residual_mm > 0 && Coast(out.record.residual_mm, out, reported);
   if (options_.filter) {
     const PoseCoefficients measured = reported.coefficients;
     filter_.Update(measured, reported.coefficients);
   }
-  const auto stage_timings = std::move(out.record.timings_ms);
-  out.record = MakePoseRecord(objective_, out.frame, reported, out.targets);
+  // The record is of the reported pose: the fit's, unless it coasted or was filtered.
+  if (coasting || options_.filter) out.record = MakePoseRecord(objective_, out.frame, reported, out.targets);
   auto solver_timings = std::move(out.record.timings_ms);
   out.record.timings_ms = stage_timings;
   out.record.timings_ms.insert(out.record.timings_ms.end(), solver_timings.begin(), solver_timings.end());

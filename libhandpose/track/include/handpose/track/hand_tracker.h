@@ -151,8 +151,9 @@ class HandTracker {
   // filter, the record.
   void SolvePose(const cv::Mat& depth, TrackedFrame& out);
   // Coasting (HandTrackerOptions::coast_residual_mm): replaces reported's pose and returns true when
-  // out's fit contradicts its targets and a recent good fit can stand in; remembers good fits.
-  bool Coast(const TrackedFrame& out, IkResult& reported);
+  // out's fit, residual_mm from its 3D targets, contradicts them and a recent good fit can stand in;
+  // remembers good fits.
+  bool Coast(double residual_mm, const TrackedFrame& out, IkResult& reported);
 
   const DecisionForest* forest_;
   const ConvNetModel* convnet_;

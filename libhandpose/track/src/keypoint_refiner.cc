@@ -9,6 +9,15 @@
 #include "handpose/core/error.h"
 
 namespace handpose {
+namespace {
+
+// The options, checked before the engine is built from them.
+const KeypointRefinerOptions& Checked(const KeypointRefinerOptions& options) {
+  options.Check();
+  return options;
+}
+
+}  // namespace
 
 void KeypointRefinerOptions::Check() const {
   inference.Check();
@@ -25,7 +34,7 @@ KeypointRefiner::KeypointRefiner(const ConvNetModel& model, const CameraIntrinsi
     : model_(&model),
       camera_(camera),
       options_(options),
-      engine_((options.Check(), model.architecture), model.parameters, options.inference),
+      engine_(model.architecture, model.parameters, Checked(options).inference),
       levels_(model.architecture.banks.size()) {
   CheckInput(static_cast<int>(model.architecture.banks.size()) == model.preprocessing.levels, "KeypointRefiner",
              "the refiner's banks do not match its preprocessing's pyramid levels");

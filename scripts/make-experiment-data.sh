@@ -32,6 +32,7 @@ thick="--min-thickness-mm 0 --max-thickness-mm 8"
 train_poses="--example-poses nyu_poses_1001-2000.jsonl"
 held_out_poses="--example-poses nyu_poses_0001-1000.jsonl"
 mix="--example-orientation-mix 0.5 --example-digit-mix 0.5 --example-rotation-spread 0.25 --example-angle-spread 0.08"
+digits="--example-orientation-mix 0.5 --example-digit-mix 1.0 --example-rotation-spread 0.25 --example-angle-spread 0.08"
 declare -A recipe=(
   # Training sets (results.md: forest session 13, ConvNet sessions 14-16).
   [ftN]="--frames 1500 --users 50 --seed 1 $thick $train_poses"
@@ -50,6 +51,9 @@ declare -A recipe=(
   [cNr2]="--frames 3000 --users 30 --seed 52 $thick $train_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
   [cNr3]="--frames 3000 --users 30 --seed 53 $thick $train_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
   [cNr4]="--frames 3000 --users 30 --seed 54 $thick $train_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
+  # Every digit from another training fit (session 24): new combinations of familiar digits.
+  [cNx1]="--frames 4000 --users 40 --seed 61 $thick $train_poses $digits"
+  [cNx2]="--frames 3000 --users 30 --seed 62 $thick $train_poses $digits"
   # Validation and held-out sets: poses 1-1000 or new seeds, never trained on.
   [cNv]="--frames 300 --users 3 --seed 3 $held_out_poses"
   [fbN]="--frames 300 --users 10 --seed 5 $held_out_poses"
@@ -65,7 +69,7 @@ declare -A recipe=(
   [tuN51]="--frames 200 --sequence --seed 51 $held_out_poses"
   [tu21]="--frames 200 --sequence --seed 21"
 )
-order=(ftN ftD cNv fbN cNt cDh tsN ts13 tuN tuN31 tuN41 tuN51 tu21 cNr1 cNr2 cNa cNb cDa cNm1 cNm2 cDr1 cDr2 cDb cDc cNw cNr3 cNr4)
+order=(ftN ftD cNv fbN cNt cDh tsN ts13 tuN tuN31 tuN41 tuN51 tu21 cNr1 cNr2 cNa cNb cDa cNm1 cNm2 cDr1 cDr2 cDb cDc cNw cNr3 cNr4 cNx1 cNx2)
 sets=("$@")
 [ ${#sets[@]} -gt 0 ] || sets=("${order[@]}")
 for set in "${sets[@]}"; do

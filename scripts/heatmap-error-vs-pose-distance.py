@@ -5,6 +5,13 @@ training pose, against the view's heat-map error from `evaluate heatmaps --repor
 correlation, over all views and over the views whose palm faces the camera, and the error by quartile
 of that distance.
 
+Then, digit by digit (where the report has `view_keypoint_errors_px`): does a digit's heat-map error
+follow how far that digit's own angles are from the nearest training pose's ("own"), or how far the
+rest of the hand is ("rest")? A network that places each digit from local evidence fails with its own
+distance only; one that recognises whole-hand configurations fails with the rest's too. Prints rank
+correlations and partial rank correlations (each with the other distance held out) over the front
+views' digits, and the median error split at the median own and rest distances.
+
   scripts/heatmap-error-vs-pose-distance.py TRAINING_POSES.jsonl DATASET_DIR HEATMAP_REPORT.json
 
 TRAINING_POSES.jsonl is a poses file (fit-keypoints, track) whose poses the training frames were made
@@ -59,6 +66,48 @@ def main():
         part = pairs[q * quarter:(q + 1) * quarter] if q < 3 else pairs[3 * quarter:]
         print(f"  quartile {q + 1}: distance {part[0][0]:.2f}-{part[-1][0]:.2f} rad, heat-map error median "
               f"{statistics.median(e for _, e in part):.3f} px, mean {statistics.mean(e for _, e in part):.3f} px")
+    if "view_keypoint_errors_px" in report:
+        digit_analysis(training, views, report, front)
+
+
+# LibHand's articulation coefficients (0-based) of each digit, by the prefix of its NYU keypoints:
+# LibHand's finger F0 (finger1) is NYU's F1, the little finger; F3 is NYU's F4, the index.
+DIGIT_COEFFICIENTS = {"TH_": [8, 9, 10, 11, 12, 41], "F1_": list(range(13, 19)) + [37],
+                      "F2_": list(range(19, 25)) + [38], "F3_": list(range(25, 31)) + [39],
+                      "F4_": list(range(31, 37)) + [40]}
+
+
+def partial(r_xy, r_xz, r_yz):
+    """Correlation of x and y with z held out, from the three pairwise correlations."""
+    return (r_xy - r_xz * r_yz) / math.sqrt((1 - r_xz ** 2) * (1 - r_yz ** 2))
+
+
+def digit_analysis(training, views, report, front):
+    names = [k["name"] for k in report["keypoints"]]
+    keypoint_errors = report["view_keypoint_errors_px"]
+    own, rest, error = [], [], []
+    for i in front:
+        v = views[i]
+        for prefix, coefficients in DIGIT_COEFFICIENTS.items():
+            keypoints = [k for k, name in enumerate(names) if name.startswith(prefix)]
+            others = [c for c in range(6, 42) if c not in coefficients]
+            own.append(math.sqrt(min(sum((v[c] - t[c]) ** 2 for c in coefficients) for t in training)))
+            rest.append(math.sqrt(min(sum((v[c] - t[c]) ** 2 for c in others) for t in training)))
+            error.append(statistics.mean(keypoint_errors[i][k] for k in keypoints))
+    r_own, r_rest, r_between = spearman(error, own), spearman(error, rest), spearman(own, rest)
+    print(f"digits of the front views, {len(error)}: rank correlation of a digit's error with its own "
+          f"distance {r_own:.3f}, with the rest's {r_rest:.3f} (own and rest {r_between:.3f})")
+    print(f"  partial: own with the rest held out {partial(r_own, r_rest, r_between):.3f}, "
+          f"rest with own held out {partial(r_rest, r_own, r_between):.3f}")
+    own_median, rest_median = statistics.median(own), statistics.median(rest)
+    print(f"  median error, split at own {own_median:.2f} rad and rest {rest_median:.2f} rad:")
+    for own_far in (False, True):
+        cells = []
+        for rest_far in (False, True):
+            part = [e for e, o, r in zip(error, own, rest) if (o > own_median) == own_far and (r > rest_median) == rest_far]
+            cells.append(f"rest {'far ' if rest_far else 'near'} {statistics.median(part):.3f} px ({len(part)})"
+                         if part else f"rest {'far ' if rest_far else 'near'} -")
+        print(f"    own {'far ' if own_far else 'near'}: " + ", ".join(cells))
 
 
 if __name__ == "__main__":

@@ -95,6 +95,12 @@ TEST_F(ConvNetToolTest, TrainsWritesTheCurveAndResumes) {
     EXPECT_GT(facing, -0.3) << "synth's default orientations stop 1.4 rad from the palm facing the camera";
     front_or_side += facing > -0.3 ? 1 : 0;
     failed += e.at("view_errors_px")[i].get<double>() > 2.0 ? 1 : 0;
+    // Each keypoint's own error, whose mean is the view's.
+    const std::vector<double> keypoint_errors = e.at("view_keypoint_errors_px")[i].get<std::vector<double>>();
+    ASSERT_EQ(keypoint_errors.size(), e.at("keypoints").size());
+    double sum = 0;
+    for (const double error : keypoint_errors) sum += error;
+    EXPECT_NEAR(sum / static_cast<double>(keypoint_errors.size()), e.at("view_errors_px")[i].get<double>(), 1e-9);
   }
   int grouped = 0;
   for (const auto& group : e.at("facing_groups")) {

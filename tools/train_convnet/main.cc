@@ -225,6 +225,7 @@ int main(int argc, char** argv) {
                   evaluation.heatmap_size, evaluation.all.mean_image_error_px);
       nlohmann::json json = evaluation.ToJson();
       json.erase("view_errors_px");
+      json.erase("view_keypoint_errors_px");
       json.erase("view_palm_facing");
       json["data"] = dataset.directory.string();
       accuracy.push_back(json);

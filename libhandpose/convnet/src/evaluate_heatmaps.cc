@@ -103,6 +103,13 @@ nlohmann::json HeatmapEvaluation::ToJson() const {
   nlohmann::json groups = nlohmann::json::array(), facing = nlohmann::json::array();
   for (const HeatmapViewGroup& g : facing_groups) groups.push_back(g.ToJson());
   for (const double f : view_palm_facing) facing.push_back(std::isfinite(f) ? nlohmann::json(f) : nlohmann::json());
+  nlohmann::json view_keypoint_errors = nlohmann::json::array();
+  for (std::size_t v = 0; v < view_predicted_uv.size(); ++v) {
+    nlohmann::json errors = nlohmann::json::array();
+    for (std::size_t k = 0; k < view_predicted_uv[v].size(); ++k)
+      errors.push_back((view_predicted_uv[v][k] - view_truth_uv[v][k]).norm());
+    view_keypoint_errors.push_back(std::move(errors));
+  }
   return {{"views", views},
           {"heatmap_size", heatmap_size},
           {"precision", precision},
@@ -117,6 +124,7 @@ nlohmann::json HeatmapEvaluation::ToJson() const {
           {"keypoints", points},
           {"facing_groups", groups},
           {"view_errors_px", view_errors_px},
+          {"view_keypoint_errors_px", view_keypoint_errors},
           {"view_palm_facing", facing}};
 }
 

@@ -73,14 +73,16 @@ struct HeatmapEvaluation {
   std::vector<double> view_palm_facing;
   // back, side, front (those with views); empty where no view has a facing.
   std::vector<HeatmapViewGroup> facing_groups;
-  // Per view: every keypoint's fitted peak and true position, in heat-map pixels (not in ToJson).
+  // Per view: every keypoint's fitted peak and true position, in heat-map pixels (ToJson writes only
+  // their distances, "view_keypoint_errors_px", every keypoint's, a refiner's view too).
   std::vector<std::vector<Eigen::Vector2d>> view_predicted_uv, view_truth_uv;
   // Wall time of preprocessing + network + peak fits, mean per view (not a benchmark).
   double mean_milliseconds = 0;
 
   // {"views", "heatmap_size", "precision", "mean_uv_error_px", "sd_uv_error_px", "mean_image_error_px",
   //  "sd_image_error_px", "mean_confidence", "failed_view_share", "feature_types": [...],
-  //  "keypoints": [...], "facing_groups": [...], "view_errors_px": [...], "view_palm_facing": [...]}
+  //  "keypoints": [...], "facing_groups": [...], "view_errors_px": [...],
+  //  "view_keypoint_errors_px": [[...], ...], "view_palm_facing": [...]}
   nlohmann::json ToJson() const;
 };
 

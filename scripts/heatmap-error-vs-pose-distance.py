@@ -8,7 +8,8 @@ of that distance.
 Then, digit by digit (where the report has `view_keypoint_errors_px`): does a digit's heat-map error
 follow how far that digit's own angles are from the nearest training pose's ("own"), or how far the
 rest of the hand is ("rest")? A network that places each digit from local evidence fails with its own
-distance only; one that recognises whole-hand configurations fails with the rest's too. Prints rank
+distance only; one that recognises whole-hand configurations fails with the rest's too (as it also
+does where the other digits hide this one, which these figures cannot tell apart). Prints rank
 correlations and partial rank correlations (each with the other distance held out) over the front
 views' digits, and the median error split at the median own and rest distances.
 

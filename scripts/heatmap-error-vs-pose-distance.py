@@ -86,12 +86,14 @@ def partial(r_xy, r_xz, r_yz):
 def digit_analysis(training, views, report, front):
     names = [k["name"] for k in report["keypoints"]]
     keypoint_errors = report["view_keypoint_errors_px"]
+    # Per digit: its coefficients, the rest of the articulation's, its keypoints.
+    digits = [(coefficients, [c for c in range(6, 42) if c not in coefficients],
+               [k for k, name in enumerate(names) if name.startswith(prefix)])
+              for prefix, coefficients in DIGIT_COEFFICIENTS.items()]
     own, rest, error = [], [], []
     for i in front:
         v = views[i]
-        for prefix, coefficients in DIGIT_COEFFICIENTS.items():
-            keypoints = [k for k, name in enumerate(names) if name.startswith(prefix)]
-            others = [c for c in range(6, 42) if c not in coefficients]
+        for coefficients, others, keypoints in digits:
             own.append(math.sqrt(min(sum((v[c] - t[c]) ** 2 for c in coefficients) for t in training)))
             rest.append(math.sqrt(min(sum((v[c] - t[c]) ** 2 for c in others) for t in training)))
             error.append(statistics.mean(keypoint_errors[i][k] for k in keypoints))

@@ -1,5 +1,5 @@
 // convnet_parity_dump: what scripts/convnet_pytorch_peer.py compares PyTorch against. Two modes:
-//   convnet_parity_dump --out DIR [--arch paper|small] [--batch N] [--seed S]
+//   convnet_parity_dump --out DIR [--arch paper|paper-head|small|small-head] [--batch N] [--seed S]
 //     writes DIR/model.bin (seeded weights, the convnet model format), DIR/input_<b>.f32 (bank b's
 //     batch of inputs), DIR/targets.f32, and our results for them: DIR/outputs.f32 (the heat maps),
 //     DIR/gradients.f32 (dL/dw of the L2 loss for every tensor, DescribeParameters order, one after

@@ -2,7 +2,8 @@
 """PyTorch peer of handpose's ConvNet (a benchmark, not part of CI).
 
 Builds the same network in PyTorch (per bank: [Conv2d, ReLU, MaxPool2d] per stage; the banks'
-outputs flattened and concatenated; Linear + ReLU ...; Linear), loads the weights that
+outputs flattened and concatenated; Linear + ReLU ...; Linear; where the architecture has a head,
+1 x 1 Conv2d layers over the banks' stacked maps, upsampled bilinearly and added), loads the weights that
 benchmarks/convnet_parity_dump wrote in handpose's convnet model format (read here directly:
 docs/formats.md), and in one run
 
@@ -77,27 +78,46 @@ class Network(torch.nn.Module):
                 channels = stage["maps"]
             self.banks.append(torch.nn.Sequential(*layers))
             concat += channels * side * side
+        head_channels = sum(b["stages"][-1]["maps"] for b in arch["banks"])
         self.fc = torch.nn.ModuleList()
         for size in arch["fc"]:
             self.fc.append(torch.nn.Linear(concat, size))
             concat = size
+        # The convolutional head (network_architecture.h): 1 x 1 convolutions over the banks' last
+        # maps stacked as channels, upsampled bilinearly (align_corners=False) and added.
+        self.head = torch.nn.ModuleList()
+        for size in arch.get("head", []):
+            self.head.append(torch.nn.Conv2d(head_channels, size, 1))
+            head_channels = size
 
     def forward(self, inputs):
-        x = torch.cat([bank(i).flatten(1) for bank, i in zip(self.banks, inputs)], dim=1)
+        maps = [bank(i) for bank, i in zip(self.banks, inputs)]
+        x = torch.cat([m.flatten(1) for m in maps], dim=1)
         for layer_index, layer in enumerate(self.fc):
             x = layer(x)
             if layer_index + 1 < len(self.fc):
                 x = torch.relu(x)
+        if len(self.head):
+            h = torch.cat(maps, dim=1)
+            for layer_index, layer in enumerate(self.head):
+                h = layer(h)
+                if layer_index + 1 < len(self.head):
+                    h = torch.relu(h)
+            side = self.arch["heatmap_size"]
+            h = torch.nn.functional.interpolate(h, size=(side, side), mode="bilinear", align_corners=False)
+            x = x + h.flatten(1)
         return x
 
     def ordered_parameters(self):
-        """Parameters in handpose's order (per bank, per stage: weights, bias; per FC: weights, bias)."""
+        """Parameters in handpose's order (per bank, per stage: weights, bias; per FC, then per head layer: weights, bias)."""
         ordered = []
         for bank in self.banks:
             for layer in bank:
                 if isinstance(layer, torch.nn.Conv2d):
                     ordered += [layer.weight, layer.bias]
         for layer in self.fc:
+            ordered += [layer.weight, layer.bias]
+        for layer in self.head:
             ordered += [layer.weight, layer.bias]
         return ordered
 
@@ -200,7 +220,7 @@ def time_both(helper, arch_name, threads, repeats):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--helper", required=True, help="path of the built convnet_parity_dump")
-    parser.add_argument("--arch", default="paper", choices=["paper", "small"], help="network of the parity check")
+    parser.add_argument("--arch", default="paper", choices=["paper", "paper-head", "small", "small-head"], help="network of the parity check")
     parser.add_argument("--batch", type=int, default=4, help="batch of the parity check")
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--tolerance", type=float, default=1e-4)

@@ -2,6 +2,7 @@ handpose_add_module(NAME convnet
   SOURCES
     src/augment_crop.cc
     src/conv2d.cc
+    src/conv_head.cc
     src/convnet_model_file.cc
     src/draw_heatmap_view.cc
     src/dropout.cc
@@ -27,5 +28,6 @@ handpose_add_module(NAME convnet
     src/adam.cc
     src/train_convnet.cc
     src/training_curve.cc
+    src/upsample_bilinear.cc
   PUBLIC_DEPS handpose::core Eigen3::Eigen
   PRIVATE_DEPS opencv_imgproc Threads::Threads Ceres::ceres)

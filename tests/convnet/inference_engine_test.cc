@@ -53,8 +53,10 @@ TEST(MatrixVector, MatchesTheDefinitionForFloatAndBfloat16) {
   }
 }
 
-TEST(InferenceEngine, MatchesTheTrainingPassAndBfloat16StaysClose) {
-  const NetworkArchitecture arch = SmallArchitecture();
+class InferenceEngineArchitecture : public ::testing::TestWithParam<bool> {};
+
+TEST_P(InferenceEngineArchitecture, MatchesTheTrainingPassAndBfloat16StaysClose) {
+  const NetworkArchitecture arch = GetParam() ? SmallWithHeadArchitecture() : SmallArchitecture();
   const NetworkParameters<float> parameters = InitializeParameters<float>(arch, 11);
   std::vector<std::vector<float>> inputs;
   std::vector<const float*> pointers;
@@ -81,6 +83,8 @@ TEST(InferenceEngine, MatchesTheTrainingPassAndBfloat16StaysClose) {
   std::vector<const float*> too_few(1, nullptr);
   EXPECT_THROW(fp32.Run(too_few), Error);
 }
+
+INSTANTIATE_TEST_SUITE_P(WithAndWithoutHead, InferenceEngineArchitecture, ::testing::Bool());
 
 TEST(InferenceEngine, PaperArchitectureProducesFourteenHeatMapsOf18x18) {
   // Shapes only: with zero weights the output is the last layer's bias, which tells where each value

@@ -8,6 +8,7 @@
 #include "handpose/convnet/l2_loss.h"
 #include "handpose/convnet/max_pool.h"
 #include "handpose/convnet/relu.h"
+#include "handpose/convnet/upsample_bilinear.h"
 
 namespace handpose {
 namespace {
@@ -91,6 +92,28 @@ TEST(MaxPool, BackwardMatchesFiniteDifferences) {
   loss();
   MaxPoolBackward(2, 6, 3, probe.data(), argmax.data(), d_in.data());
   EXPECT_LT(MaxRelativeGradientError(input, d_in, loss), 1e-6);
+}
+
+TEST(UpsampleBilinear, MatchesPyTorchsSamplingAndItsAdjoint) {
+  // 2 -> 4 with align_corners=False: outputs read the input at -0.25 (clamped to 0), 0.25, 0.75, 1.25.
+  const BilinearAxis axis(2, 4);
+  EXPECT_EQ(axis.first, (std::vector<int>{0, 0, 0, 1}));
+  EXPECT_EQ(axis.second, (std::vector<int>{1, 1, 1, 1}));
+  EXPECT_EQ(axis.weight, (std::vector<double>{0.0, 0.25, 0.75, 0.25}));
+  const std::vector<double> in = {1, 2, 3, 4};  // rows (1, 2), (3, 4)
+  std::vector<double> out(16, 1.0);
+  UpsampleBilinearAdd(axis, in.data(), out.data());
+  EXPECT_DOUBLE_EQ(out[0], 1 + 1.0);                 // (0, 0)
+  EXPECT_DOUBLE_EQ(out[1], 1 + 1.25);                // row 0, x 0.25
+  EXPECT_DOUBLE_EQ(out[5], 1 + 1.25 + 2 * 0.25);     // y 0.25, x 0.25
+  EXPECT_DOUBLE_EQ(out[15], 1 + 4.0);                // clamped to the last pixel
+  // <U x, y> = <x, U^T y> for random x, y, on the head's own sides.
+  const BilinearAxis head(9, 18);
+  const std::vector<double> x = RandomVector(81, 3), y = RandomVector(324, 4);
+  std::vector<double> ux(324, 0.0), uty(81);
+  UpsampleBilinearAdd(head, x.data(), ux.data());
+  UpsampleBilinearBackward(head, y.data(), uty.data());
+  EXPECT_NEAR(Dot(ux.data(), y), Dot(x.data(), uty), 1e-12);
 }
 
 TEST(Relu, ForwardAndBackward) {

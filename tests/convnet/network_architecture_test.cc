@@ -68,11 +68,42 @@ TEST(NetworkArchitecture, CheckNamesWhatIsWrong) {
   EXPECT_THROW(ArchitectureByName("huge"), Error);
 }
 
+TEST(NetworkArchitecture, HeadNeedsBanksOfOneSideAndOneOutputAHeatMap) {
+  const NetworkArchitecture paper_head = ArchitectureByName("paper-head");
+  EXPECT_EQ(paper_head.HeadSide(), 9);
+  EXPECT_EQ(paper_head.HeadInputChannels(), 96);
+  EXPECT_EQ(DescribeParameters(paper_head).size(), DescribeParameters(PaperArchitecture()).size() + 4);
+  EXPECT_EQ(DescribeParameters(paper_head).back().size, 14);
+  auto expect_error = [](const NetworkArchitecture& arch, const std::string& part) {
+    try {
+      arch.Check();
+      ADD_FAILURE() << "expected an error with " << part;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    }
+  };
+  NetworkArchitecture arch = SmallArchitecture();  // its banks end at 3, 2 and 1
+  arch.head_sizes = {3};
+  expect_error(arch, "bank 1 at 2");
+  arch = SmallWithHeadArchitecture();
+  arch.head_sizes = {5, 4};
+  expect_error(arch, "4 outputs but there are 3 heat maps");
+  arch = SmallWithHeadArchitecture();
+  arch.head_sizes = {0, 3};
+  expect_error(arch, "head layer 0");
+  arch = SmallWithHeadArchitecture();
+  arch.heatmap_size = 2;
+  arch.fc_sizes.back() = 3 * 2 * 2;
+  expect_error(arch, "under the banks' side 3");
+}
+
 TEST(NetworkArchitecture, JsonRoundTripAndBadJson) {
-  for (const NetworkArchitecture& arch : {PaperArchitecture(), SmallArchitecture()}) {
+  for (const NetworkArchitecture& arch : {PaperArchitecture(), SmallArchitecture(), SmallWithHeadArchitecture()}) {
     const nlohmann::json json = arch.ToJson();
     EXPECT_EQ(NetworkArchitecture::FromJson(json).ToJson(), json);
+    EXPECT_EQ(NetworkArchitecture::FromJson(json).head_sizes, arch.head_sizes);
   }
+  EXPECT_FALSE(PaperArchitecture().ToJson().contains("head"));  // files from before heads read the same
   nlohmann::json json = SmallArchitecture().ToJson();
   json["banks"][0]["stages"][0].erase("pool");
   EXPECT_THROW(NetworkArchitecture::FromJson(json), Error);

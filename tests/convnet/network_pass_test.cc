@@ -32,8 +32,7 @@ std::vector<const T*> Pointers(const std::vector<std::vector<T>>& inputs) {
   return pointers;
 }
 
-TEST(NetworkPass, WholeSmallNetworkGradientMatchesFiniteDifferences) {
-  const NetworkArchitecture arch = SmallArchitecture();
+void ExpectGradientMatchesFiniteDifferences(const NetworkArchitecture& arch) {
   const int batch = 2;
   NetworkParameters<double> parameters = InitializeParameters<double>(arch, 3);
   const auto inputs = RandomInputs<double>(arch, batch, 10);
@@ -48,6 +47,45 @@ TEST(NetworkPass, WholeSmallNetworkGradientMatchesFiniteDifferences) {
   ASSERT_EQ(gradients.tensors.size(), infos.size());
   for (std::size_t t = 0; t < infos.size(); ++t) {
     EXPECT_LT(MaxRelativeGradientError(parameters.tensors[t], gradients.tensors[t], loss), 1e-5) << infos[t].name;
+  }
+}
+
+TEST(NetworkPass, WholeSmallNetworkGradientMatchesFiniteDifferences) {
+  ExpectGradientMatchesFiniteDifferences(SmallArchitecture());
+}
+
+TEST(NetworkPass, GradientThroughTheConvolutionalHeadMatchesFiniteDifferences) {
+  const NetworkArchitecture arch = SmallWithHeadArchitecture();
+  ASSERT_EQ(DescribeParameters(arch).back().name, "head1.bias");
+  ExpectGradientMatchesFiniteDifferences(arch);
+}
+
+TEST(NetworkPass, TheHeadAddsItsUpsampledMapsToTheFullyConnectedOutput) {
+  // Zero the head's last layer but for one bias: every pixel of that heat map gains it (bilinear
+  // upsampling keeps a constant), the other maps are the network's without a head.
+  NetworkArchitecture with_head = SmallWithHeadArchitecture();
+  NetworkArchitecture without = with_head;
+  without.head_sizes.clear();
+  const int batch = 2;
+  NetworkParameters<double> parameters = InitializeParameters<double>(with_head, 8);
+  const std::size_t last = parameters.tensors.size() - 2;
+  std::fill(parameters.tensors[last].begin(), parameters.tensors[last].end(), 0.0);
+  std::fill(parameters.tensors[last + 1].begin(), parameters.tensors[last + 1].end(), 0.0);
+  parameters.tensors[last + 1][1] = 0.25;
+  NetworkParameters<double> plain = parameters;
+  plain.tensors.resize(DescribeParameters(without).size());
+  const auto inputs = RandomInputs<double>(with_head, batch, 12);
+  NetworkPass<double> pass(with_head, batch), plain_pass(without, batch);
+  const double* y = pass.Forward(parameters, Pointers(inputs));
+  const double* expected = plain_pass.Forward(plain, Pointers(inputs));
+  const int map = with_head.heatmap_size * with_head.heatmap_size;
+  for (int image = 0; image < batch; ++image) {
+    for (int k = 0; k < with_head.heatmaps; ++k) {
+      for (int p = 0; p < map; ++p) {
+        const std::int64_t i = (static_cast<std::int64_t>(image) * with_head.heatmaps + k) * map + p;
+        EXPECT_NEAR(y[i], expected[i] + (k == 1 ? 0.25 : 0.0), 1e-12);
+      }
+    }
   }
 }
 
@@ -81,8 +119,10 @@ TEST(NetworkPass, GradientThroughDropoutMatchesFiniteDifferencesAndClearingResto
   EXPECT_THROW(pass.SetDropout(1.0, rng), Error);
 }
 
-TEST(NetworkPass, FloatAgreesWithDoubleAndIgnoresTheThreadCount) {
-  const NetworkArchitecture arch = SmallArchitecture();
+class NetworkPassArchitecture : public ::testing::TestWithParam<bool> {};
+
+TEST_P(NetworkPassArchitecture, FloatAgreesWithDoubleAndIgnoresTheThreadCount) {
+  const NetworkArchitecture arch = GetParam() ? SmallWithHeadArchitecture() : SmallArchitecture();
   const int batch = 5;
   const NetworkParameters<double> parameters = InitializeParameters<double>(arch, 4);
   NetworkParameters<float> parameters_float;
@@ -116,6 +156,8 @@ TEST(NetworkPass, FloatAgreesWithDoubleAndIgnoresTheThreadCount) {
     }
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(WithAndWithoutHead, NetworkPassArchitecture, ::testing::Bool());
 
 TEST(NetworkPass, RejectsMismatchedInputs) {
   const NetworkArchitecture arch = SmallArchitecture();

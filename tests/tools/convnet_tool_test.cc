@@ -172,6 +172,21 @@ TEST_F(ConvNetToolTest, StepsTheRateAfterTheListedEpochs) {
   EXPECT_DOUBLE_EQ(rates[2], 0.025);
 }
 
+TEST_F(ConvNetToolTest, TrainsANetworkWithAConvolutionalHeadThatEvaluateRuns) {
+  const auto run = RunTool("train-convnet", "--data " + Path("train") + " --val " + Path("val") + " --out " +
+                                                Path("h.bin") + " --arch small-head --batch 4 --seed 3 --epochs 1");
+  ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+  const ConvNetModel model = ReadConvNetFile(Path("h.bin"));
+  EXPECT_EQ(model.architecture.head_sizes, (std::vector<int>{5, 14}));  // one output a NYU keypoint
+  EXPECT_EQ(model.parameters.tensors.size(), DescribeParameters(model.architecture).size());
+  const auto evaluated =
+      RunTool("evaluate", "heatmaps --convnet " + Path("h.bin") + " --data " + Path("val") + " --report " + Path("h.json"));
+  ASSERT_EQ(evaluated.exit_code, 0) << evaluated.stderr_text;
+  const nlohmann::json report = nlohmann::json::parse(ReadFileText(Path("h.json")));
+  EXPECT_GT(report.at("mean_uv_error_px").get<double>(), 0);
+  EXPECT_EQ(report.at("heatmap_size").get<int>(), 6);
+}
+
 TEST_F(ConvNetToolTest, TrainsAKeypointRefinerOnCropsAroundOneKeypoint) {
   const auto run = RunTool("train-convnet", "--data " + Path("train") + " --val " + Path("val") + " --out " +
                                                 Path("r.bin") + " --arch refiner --center keypoint --crop-side 96" +

@@ -2,7 +2,7 @@
 // (synth or fit-dataset output), validating after every epoch, checkpointing after every epoch
 // (rerun the same command to resume), with optional early stopping, and writes the model, the
 // learning curve and a report with the validation set's heat-map accuracy.
-//   train-convnet --data DIR [--data DIR ...] --val DIR --out convnet.bin [--arch FILE|paper|small]
+//   train-convnet --data DIR [--data DIR ...] --val DIR --out convnet.bin [--arch FILE|paper|paper-head|small]
 //                 [--epochs N] [--batch 64] [--seed S] [--patience N] [--checkpoint FILE]
 //                 [--optimizer sgd|adam] [--learning-rate L] [--lr-patience N] [--lr-factor F] [--min-learning-rate L]
 //                 [--lr-cosine-epochs N] [--lr-step-epochs E1,E2,...] [--lr-step-factor F]
@@ -27,13 +27,15 @@
 
 namespace {
 
-// "paper", "small", or a JSON file holding an architecture (docs/formats.md).
+// A preset's name (ArchitectureByName), or a JSON file holding an architecture (docs/formats.md).
 handpose::NetworkArchitecture LoadArchitecture(const std::string& name_or_path) {
-  if (name_or_path == "paper" || name_or_path == "small" || name_or_path == "refiner") {
-    return handpose::ArchitectureByName(name_or_path);
-  }
   if (!std::filesystem::is_regular_file(name_or_path)) {
-    throw handpose::Error(name_or_path + ": neither an architecture name (paper, small, refiner) nor a file");
+    try {
+      return handpose::ArchitectureByName(name_or_path);
+    } catch (const handpose::Error&) {
+      throw handpose::Error(name_or_path +
+                            ": neither an architecture name (paper, paper-head, small, small-head, refiner) nor a file");
+    }
   }
   try {
     return handpose::NetworkArchitecture::FromJson(nlohmann::json::parse(handpose::ReadFileText(name_or_path)));
@@ -71,7 +73,8 @@ int main(int argc, char** argv) {
   app.add_option("--data", data, "Training dataset folder, NYU layout (repeatable)")->required();
   app.add_option("--val", validation, "Validation dataset folder (repeatable)")->required();
   app.add_option("--out", out, "Model file to write")->required();
-  app.add_option("--arch", arch_name, "Architecture: paper, small, refiner (the keypoint refiner's) or a JSON file")
+  app.add_option("--arch", arch_name, "Architecture: paper, paper-head (the paper's with a convolutional head), small, refiner (the keypoint "
+                 "refiner's) or a JSON file")
       ->capture_default_str();
   double crop_side_mm = 0;
   app.add_option("--crop-side", crop_side_mm,

@@ -61,6 +61,10 @@ InferenceEngine::InferenceEngine(const NetworkArchitecture& arch, const NetworkP
     fc_.push_back(std::move(layer));
     inputs = outputs;
   }
+  if (arch_.has_head()) {
+    head_tensors_.assign(parameters.tensors.begin() + static_cast<std::ptrdiff_t>(tensor), parameters.tensors.end());
+    head_ = std::make_unique<ConvHead<float>>(arch_, 1);
+  }
 }
 
 std::span<const float> InferenceEngine::Run(std::span<const float* const> inputs) {
@@ -97,6 +101,7 @@ std::span<const float> InferenceEngine::Run(std::span<const float* const> inputs
     }
     x = layer.output.data();
   }
+  if (head_) head_->Forward(head_tensors_, concat_.data(), fc_.back().output.data(), options_.parallel);
   return {fc_.back().output.data(), fc_.back().output.size()};
 }
 

@@ -12,6 +12,7 @@ ConvNetModel MakeUntrainedConvNetModel(NetworkArchitecture architecture, int hea
              "the architecture needs banks and fully connected layers");
   architecture.heatmaps = heatmaps;
   architecture.fc_sizes.back() = static_cast<int>(architecture.OutputSize());
+  if (architecture.has_head()) architecture.head_sizes.back() = heatmaps;
   architecture.Check();
   ConvNetModel model;
   model.architecture = architecture;

@@ -56,6 +56,34 @@ void NetworkArchitecture::Check() const {
              "the last fully connected layer has " + std::to_string(fc_sizes.back()) + " outputs but " +
                  std::to_string(heatmaps) + " heat maps of " + std::to_string(heatmap_size) + "^2 need " +
                  std::to_string(OutputSize()));
+  if (!has_head()) return;
+  const int side = HeadSide();
+  for (std::size_t b = 0; b < banks.size(); ++b) {
+    const int bank_side = banks[b].SideAfterStage(static_cast<int>(banks[b].stages.size()) - 1);
+    CheckInput(bank_side == side, context + ", head",
+               "every bank must end at the same side; bank 0 ends at " + std::to_string(side) + ", bank " +
+                   std::to_string(b) + " at " + std::to_string(bank_side));
+  }
+  for (std::size_t l = 0; l < head_sizes.size(); ++l) {
+    CheckInput(head_sizes[l] >= 1 && head_sizes[l] <= 4096, context + ", head layer " + std::to_string(l),
+               "size must lie in [1, 4096]");
+  }
+  CheckInput(head_sizes.back() == heatmaps, context + ", head",
+             "the last layer has " + std::to_string(head_sizes.back()) + " outputs but there are " +
+                 std::to_string(heatmaps) + " heat maps");
+  CheckInput(heatmap_size >= side, context + ", head",
+             "heatmap_size " + std::to_string(heatmap_size) + " is under the banks' side " + std::to_string(side) +
+                 " (the head upsamples)");
+}
+
+int NetworkArchitecture::HeadSide() const {
+  return banks.empty() ? 0 : banks.front().SideAfterStage(static_cast<int>(banks.front().stages.size()) - 1);
+}
+
+int NetworkArchitecture::HeadInputChannels() const {
+  int channels = 0;
+  for (const BankArchitecture& bank : banks) channels += bank.OutputChannels();
+  return channels;
 }
 
 nlohmann::json NetworkArchitecture::ToJson() const {
@@ -67,7 +95,9 @@ nlohmann::json NetworkArchitecture::ToJson() const {
     }
     json_banks.push_back({{"input", bank.input_size}, {"stages", stages}});
   }
-  return {{"banks", json_banks}, {"fc", fc_sizes}, {"heatmaps", heatmaps}, {"heatmap_size", heatmap_size}};
+  nlohmann::json json = {{"banks", json_banks}, {"fc", fc_sizes}, {"heatmaps", heatmaps}, {"heatmap_size", heatmap_size}};
+  if (has_head()) json["head"] = head_sizes;  // absent in the paper's, as in files written before heads
+  return json;
 }
 
 NetworkArchitecture NetworkArchitecture::FromJson(const nlohmann::json& json) {
@@ -84,6 +114,7 @@ NetworkArchitecture NetworkArchitecture::FromJson(const nlohmann::json& json) {
     arch.fc_sizes = json.at("fc").get<std::vector<int>>();
     arch.heatmaps = json.at("heatmaps").get<int>();
     arch.heatmap_size = json.at("heatmap_size").get<int>();
+    if (json.contains("head")) arch.head_sizes = json.at("head").get<std::vector<int>>();
   } catch (const nlohmann::json::exception& e) {
     throw Error(std::string("ConvNet architecture JSON: ") + e.what());
   }
@@ -120,11 +151,30 @@ NetworkArchitecture KeypointRefinerArchitecture() {
   return arch;
 }
 
+NetworkArchitecture PaperWithHeadArchitecture() {
+  NetworkArchitecture arch = PaperArchitecture();
+  arch.head_sizes = {128, arch.heatmaps};
+  return arch;
+}
+
+NetworkArchitecture SmallWithHeadArchitecture() {
+  NetworkArchitecture arch;
+  // 16 -> 14 -> 7 -> 6 -> 3;  8 -> 6 -> 3 (no pools);  4 -> 3 (no pool).
+  arch.banks = {{16, {{3, 2, 2}, {2, 3, 2}}}, {8, {{3, 2, 1}, {4, 3, 1}}}, {4, {{2, 2, 1}}}};
+  arch.fc_sizes = {20, 3 * 6 * 6};
+  arch.heatmaps = 3;
+  arch.heatmap_size = 6;
+  arch.head_sizes = {5, 3};
+  return arch;
+}
+
 NetworkArchitecture ArchitectureByName(const std::string& name) {
   if (name == "paper") return PaperArchitecture();
+  if (name == "paper-head") return PaperWithHeadArchitecture();
   if (name == "small") return SmallArchitecture();
+  if (name == "small-head") return SmallWithHeadArchitecture();
   if (name == "refiner") return KeypointRefinerArchitecture();
-  throw Error("ConvNet architecture: unknown preset '" + name + "' (paper, small, refiner)");
+  throw Error("ConvNet architecture: unknown preset '" + name + "' (paper, paper-head, small, small-head, refiner)");
 }
 
 }  // namespace handpose

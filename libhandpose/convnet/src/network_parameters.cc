@@ -28,6 +28,14 @@ std::vector<ParameterInfo> DescribeParameters(const NetworkArchitecture& arch) {
     infos.push_back({prefix + ".bias", arch.fc_sizes[l], inputs, true});
     inputs = arch.fc_sizes[l];
   }
+  // The head after the fully connected layers, so that a network without one keeps the paper's list.
+  inputs = arch.has_head() ? arch.HeadInputChannels() : 0;
+  for (std::size_t l = 0; l < arch.head_sizes.size(); ++l) {
+    const std::string prefix = "head" + std::to_string(l);
+    infos.push_back({prefix + ".weights", static_cast<std::int64_t>(arch.head_sizes[l]) * inputs, inputs, false});
+    infos.push_back({prefix + ".bias", arch.head_sizes[l], inputs, true});
+    inputs = arch.head_sizes[l];
+  }
   return infos;
 }
 

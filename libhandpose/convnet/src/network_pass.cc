@@ -54,6 +54,8 @@ NetworkPass<T>::NetworkPass(const NetworkArchitecture& arch, int batch) : arch_(
     fc_out_.emplace_back(b * static_cast<std::size_t>(size));
     d_fc_.emplace_back(b * static_cast<std::size_t>(size));
   }
+  head_index_ = fc_index_ + 2 * arch_.fc_sizes.size();
+  if (arch_.has_head()) head_ = std::make_unique<ConvHead<T>>(arch_, batch);
 }
 
 template <typename T>
@@ -107,6 +109,10 @@ const T* NetworkPass<T>::Forward(const NetworkParameters<T>& parameters, std::sp
     x = y;
     in = out;
   }
+  if (head_) {
+    head_->Forward(std::span<const std::vector<T>>(parameters.tensors).subspan(head_index_), concat_.data(),
+                   fc_out_.back().data(), parallel);
+  }
   return fc_out_.back().data();
 }
 
@@ -133,6 +139,10 @@ void NetworkPass<T>::Backward(const NetworkParameters<T>& parameters, const T* d
     FullyConnectedBackward(batch_, in, out, x, parameters.tensors[fc_index_ + 2 * l].data(), d_fc_[l].data(),
                            gradients.tensors[fc_index_ + 2 * l].data(), gradients.tensors[fc_index_ + 2 * l + 1].data(),
                            d_x, parallel);
+  }
+  if (head_) {
+    head_->Backward(std::span<const std::vector<T>>(parameters.tensors).subspan(head_index_), d_output,
+                    std::span<std::vector<T>>(gradients.tensors).subspan(head_index_), d_concat_.data(), parallel);
   }
   const ParallelOptions serial{.num_threads = 1, .grain = 0};
   ParallelOptions per_task = parallel;

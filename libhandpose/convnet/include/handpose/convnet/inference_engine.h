@@ -3,15 +3,18 @@
 // allocates nothing. The banks' convolutions are im2col + Gemm split over columns on all cores; the
 // fully connected layers, >75% of the arithmetic and all of the memory traffic at batch 1, are
 // matrix-vector products streaming their weights once (matrix_vector.h), optionally stored as
-// bfloat16 to halve that traffic (accuracy cost measured in docs/results.md). Results do not depend
+// bfloat16 to halve that traffic (accuracy cost measured in docs/results.md); a convolutional head
+// (conv_head.h) runs in fp32. Results do not depend
 // on the thread count.
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
 #include "handpose/convnet/conv2d.h"
+#include "handpose/convnet/conv_head.h"
 #include "handpose/convnet/network_architecture.h"
 #include "handpose/convnet/network_parameters.h"
 #include "handpose/core/parallel_for.h"
@@ -59,6 +62,8 @@ class InferenceEngine {
   std::vector<std::vector<Stage>> banks_;
   std::vector<float> concat_;
   std::vector<FcLayer> fc_;
+  std::vector<std::vector<float>> head_tensors_;  // the head's weights and biases, fp32
+  std::unique_ptr<ConvHead<float>> head_;         // null: no head
 };
 
 }  // namespace handpose

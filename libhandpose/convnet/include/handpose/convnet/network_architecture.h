@@ -5,6 +5,13 @@
 // the model file stores) lets tests run a tiny network through the same code as the paper's, and lets
 // experiments change sizes without touching code. Check() verifies that every size divides and that
 // the last layer's size is heatmaps x heatmap_size^2.
+//
+// Beyond the paper, an optional convolutional head (head_sizes): per-pixel (1 x 1) convolutions over
+// the banks' last feature maps stacked as channels (every bank must end at the same side S), ReLU
+// between them, the last with one output per heat map; its S x S maps are upsampled bilinearly to
+// heatmap_size and added to the fully connected output. The fully connected layers see the whole
+// hand but learn every position separately; the head applies the same weights at every position, a
+// translation-equivariant path for where, locally, a keypoint lies.
 #pragma once
 
 #include <cstdint>
@@ -45,10 +52,17 @@ struct NetworkArchitecture {
   // Number of heat maps (keypoints) and their side in pixels.
   int heatmaps = 14;
   int heatmap_size = 18;
+  // Outputs of each layer of the convolutional head (see above); empty: none (the paper). The last
+  // must equal heatmaps.
+  std::vector<int> head_sizes;
 
   // Length of the concatenated bank outputs (the first fully connected layer's input).
   std::int64_t ConcatenatedSize() const;
   std::int64_t OutputSize() const { return static_cast<std::int64_t>(heatmaps) * heatmap_size * heatmap_size; }
+  bool has_head() const { return !head_sizes.empty(); }
+  // The side S the banks end at, and their channels summed: the head's input (valid with a head).
+  int HeadSide() const;
+  int HeadInputChannels() const;
   // Throws handpose::Error naming the bank/stage/layer whose sizes do not work.
   void Check() const;
 
@@ -67,7 +81,13 @@ NetworkArchitecture SmallArchitecture();
 // concatenated 5,184 -> FC 1,024 + ReLU -> FC 2,016 = 14 heat maps of 12 x 12. An eighth of the
 // paper's weights: it runs once a keypoint.
 NetworkArchitecture KeypointRefinerArchitecture();
-// "paper", "small" or "refiner"; anything else is an error.
+// The paper's network with a convolutional head of 128 then 14 outputs over its 96 x 9 x 9 bank
+// outputs (18 K weights beside the fully connected layers' 56 M; beyond the paper).
+NetworkArchitecture PaperWithHeadArchitecture();
+// A tiny network with a head, for tests: banks of 16, 8 and 4 px all ending at 3 x 3, 3 heat maps of
+// 6 x 6, head 5 -> 3.
+NetworkArchitecture SmallWithHeadArchitecture();
+// "paper", "paper-head", "small", "small-head" or "refiner"; anything else is an error.
 NetworkArchitecture ArchitectureByName(const std::string& name);
 
 }  // namespace handpose

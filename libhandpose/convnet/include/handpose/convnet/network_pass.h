@@ -1,7 +1,8 @@
 // One forward and backward pass of the multi-resolution network over a batch (training, and the
 // gradient checks). It owns the activations of the batch, allocated once for its batch size:
 //   bank b: input (batch x 1 x s x s) -> [conv -> ReLU -> max pool] per stage -> flattened;
-//   banks concatenated per image (bank 0 first) -> fully connected + ReLU ... -> fully connected.
+//   banks concatenated per image (bank 0 first) -> fully connected + ReLU ... -> fully connected,
+//   plus, where the architecture has one, the convolutional head's upsampled maps (conv_head.h).
 // Tensors are batch-major NCHW. The banks run image by image in parallel (each image's convolutions
 // serially); the fully connected layers are batch matrix products split over their outputs. Every sum
 // over images is taken in image order, so results do not depend on the thread count. For training,
@@ -9,10 +10,12 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
 #include "handpose/convnet/conv2d.h"
+#include "handpose/convnet/conv_head.h"
 #include "handpose/convnet/network_architecture.h"
 #include "handpose/convnet/network_parameters.h"
 #include "handpose/core/parallel_for.h"
@@ -63,6 +66,8 @@ class NetworkPass {
   std::vector<Bank> banks_;
   std::int64_t concat_size_ = 0;
   std::size_t fc_index_ = 0;  // tensor index of the first fully connected layer's weights
+  std::size_t head_index_ = 0;  // and of the head's first layer's
+  std::unique_ptr<ConvHead<T>> head_;  // null: no head
   std::vector<T> concat_, d_concat_;
   std::vector<std::vector<T>> fc_out_, d_fc_;
   std::int64_t max_col_size_ = 0;

@@ -35,15 +35,19 @@ std::vector<const float*> Pointers(const std::vector<std::vector<float>>& inputs
   return pointers;
 }
 
-// The paper network's weights (seeded, 224 MB), made once for all benchmarks.
+// The paper network's weights (seeded, 224 MB), made once for all benchmarks; and those of the
+// paper's network with the convolutional head (the same first tensors: seeds go by tensor).
 const NetworkParameters<float>& PaperParameters() {
   static const NetworkParameters<float> parameters = InitializeParameters<float>(PaperArchitecture(), 1);
   return parameters;
 }
+const NetworkParameters<float>& PaperWithHeadParameters() {
+  static const NetworkParameters<float> parameters = InitializeParameters<float>(PaperWithHeadArchitecture(), 1);
+  return parameters;
+}
 
-void BM_PaperInference(benchmark::State& state) {
-  const NetworkArchitecture arch = PaperArchitecture();
-  const NetworkParameters<float>& parameters = PaperParameters();
+// Batch-1 inference; state.range(0): 0 fp32, 1 bf16 fully connected weights.
+void Inference(benchmark::State& state, const NetworkArchitecture& arch, const NetworkParameters<float>& parameters) {
   InferenceOptions options;
   options.fc_precision = state.range(0) == 0 ? WeightPrecision::kFloat32 : WeightPrecision::kBfloat16;
   InferenceEngine engine(arch, parameters, options);
@@ -68,7 +72,15 @@ void BM_PaperInference(benchmark::State& state) {
   }
   state.SetLabel(state.range(0) == 0 ? "fc fp32" : "fc bf16");
 }
+
+void BM_PaperInference(benchmark::State& state) { Inference(state, PaperArchitecture(), PaperParameters()); }
 BENCHMARK(BM_PaperInference)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The head's cost: the same network with PaperWithHeadArchitecture()'s 1 x 1 head.
+void BM_PaperWithHeadInference(benchmark::State& state) {
+  Inference(state, PaperWithHeadArchitecture(), PaperWithHeadParameters());
+}
+BENCHMARK(BM_PaperWithHeadInference)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_PaperTrainingStep(benchmark::State& state) {
   const NetworkArchitecture arch = PaperArchitecture();

@@ -24,8 +24,7 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 namespace handpose {
 namespace {
 
-TEST(InferenceEngine, RunAllocatesNothingAfterTheFirstFrames) {
-  const NetworkArchitecture arch = SmallArchitecture();
+void ExpectRunAllocatesNothingAfterTheFirstFrames(const NetworkArchitecture& arch) {
   const NetworkParameters<float> parameters = InitializeParameters<float>(arch, 1);
   std::vector<std::vector<float>> inputs;
   std::vector<const float*> pointers;
@@ -41,6 +40,14 @@ TEST(InferenceEngine, RunAllocatesNothingAfterTheFirstFrames) {
       EXPECT_EQ(allocation_count - before, 0) << "threads " << threads;
     }
   }
+}
+
+TEST(InferenceEngine, RunAllocatesNothingAfterTheFirstFrames) {
+  ExpectRunAllocatesNothingAfterTheFirstFrames(SmallArchitecture());
+}
+
+TEST(InferenceEngine, RunWithAConvolutionalHeadAllocatesNothingAfterTheFirstFrames) {
+  ExpectRunAllocatesNothingAfterTheFirstFrames(SmallWithHeadArchitecture());
 }
 
 }  // namespace

@@ -82,7 +82,7 @@ NetworkArchitecture SmallArchitecture();
 // paper's weights: it runs once a keypoint.
 NetworkArchitecture KeypointRefinerArchitecture();
 // The paper's network with a convolutional head of 128 then 14 outputs over its 96 x 9 x 9 bank
-// outputs (18 K weights beside the fully connected layers' 56 M; beyond the paper).
+// outputs (14,222 parameters beside the fully connected layers' 56 M; beyond the paper).
 NetworkArchitecture PaperWithHeadArchitecture();
 // A tiny network with a head, for tests: banks of 16, 8 and 4 px all ending at 3 x 3, 3 heat maps of
 // 6 x 6, head 5 -> 3.

@@ -13,7 +13,7 @@ int BankArchitecture::SideAfterStage(int stage) const {
 }
 
 std::int64_t BankArchitecture::OutputSize() const {
-  const std::int64_t side = SideAfterStage(static_cast<int>(stages.size()) - 1);
+  const std::int64_t side = OutputSide();
   return OutputChannels() * side * side;
 }
 
@@ -59,7 +59,7 @@ void NetworkArchitecture::Check() const {
   if (!has_head()) return;
   const int side = HeadSide();
   for (std::size_t b = 0; b < banks.size(); ++b) {
-    const int bank_side = banks[b].SideAfterStage(static_cast<int>(banks[b].stages.size()) - 1);
+    const int bank_side = banks[b].OutputSide();
     CheckInput(bank_side == side, context + ", head",
                "every bank must end at the same side; bank 0 ends at " + std::to_string(side) + ", bank " +
                    std::to_string(b) + " at " + std::to_string(bank_side));
@@ -77,7 +77,7 @@ void NetworkArchitecture::Check() const {
 }
 
 int NetworkArchitecture::HeadSide() const {
-  return banks.empty() ? 0 : banks.front().SideAfterStage(static_cast<int>(banks.front().stages.size()) - 1);
+  return banks.empty() ? 0 : banks.front().OutputSide();
 }
 
 int NetworkArchitecture::HeadInputChannels() const {

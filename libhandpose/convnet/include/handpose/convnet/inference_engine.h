@@ -4,8 +4,7 @@
 // fully connected layers, >75% of the arithmetic and all of the memory traffic at batch 1, are
 // matrix-vector products streaming their weights once (matrix_vector.h), optionally stored as
 // bfloat16 to halve that traffic (accuracy cost measured in docs/results.md); a convolutional head
-// (conv_head.h) runs in fp32. Results do not depend
-// on the thread count.
+// (conv_head.h) runs in fp32. Results do not depend on the thread count.
 #pragma once
 
 #include <cstdint>

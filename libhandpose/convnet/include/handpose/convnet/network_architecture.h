@@ -38,7 +38,8 @@ struct BankArchitecture {
 
   // Spatial side after stage `stage` (after its pooling); stage = -1 gives the input side.
   int SideAfterStage(int stage) const;
-  // Channels x side^2 of the bank's output.
+  // Side of the bank's output (after its last stage), and channels x side^2.
+  int OutputSide() const { return SideAfterStage(static_cast<int>(stages.size()) - 1); }
   std::int64_t OutputSize() const;
   int OutputChannels() const { return stages.empty() ? 1 : stages.back().feature_maps; }
 };

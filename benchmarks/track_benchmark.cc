@@ -2,7 +2,8 @@
 // sequence of depth frames in order, with the stage split as counters (mean ms a frame of forest,
 // mask, preprocess, convnet, targets, ik). Models and frames come from the environment:
 //   HANDPOSE_FOREST_FILE   a train-forest output
-//   HANDPOSE_CONVNET_FILE  a train-convnet output
+//   HANDPOSE_CONVNET_FILE  a train-convnet output, or several separated by ':' (an ensemble,
+//                          heatmap_ensemble.h)
 //   HANDPOSE_TRACK_DATA    a dataset folder (depth_1_<frame>.png ...); default: NYU test frame 1
 //   HANDPOSE_HAND_MODEL    the hand model (default: the default hand)
 // Without the models the benchmark reports why and is skipped.
@@ -11,6 +12,9 @@
 #include <cstdlib>
 #include <map>
 #include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "handpose/convnet/convnet_model_file.h"
 #include "handpose/core/camera_presets.h"
@@ -24,7 +28,8 @@ namespace {
 
 struct Inputs {
   handpose::DecisionForest forest;
-  handpose::ConvNetModel convnet;
+  std::vector<handpose::ConvNetModel> convnets;
+  std::vector<const handpose::ConvNetModel*> networks;
   std::unique_ptr<handpose::HandModel> model;
   std::vector<cv::Mat> frames;
   std::string missing;
@@ -41,7 +46,9 @@ const Inputs& LoadInputs() {
       return loaded;
     }
     loaded->forest = handpose::ReadForestFile(forest);
-    loaded->convnet = handpose::ReadConvNetFile(convnet);
+    std::istringstream paths(convnet);
+    for (std::string path; std::getline(paths, path, ':');) loaded->convnets.push_back(handpose::ReadConvNetFile(path));
+    for (const handpose::ConvNetModel& network : loaded->convnets) loaded->networks.push_back(&network);
     loaded->model = std::make_unique<handpose::HandModel>(handpose::LoadHandModel(handpose::DefaultHandModelPath()));
     const handpose::CameraIntrinsics camera = handpose::NyuCameraIntrinsics();
     if (data != nullptr) {
@@ -72,7 +79,7 @@ void BM_TrackFrame(benchmark::State& state) {
   options.ik.parallel.num_threads = static_cast<int>(state.range(0));
   if (state.range(1) == 0) options.refine.point_weight = 0;
   options.test_time_crops = static_cast<int>(state.range(2));
-  handpose::HandTracker tracker(inputs.forest, inputs.convnet, *inputs.model, handpose::NyuCameraIntrinsics(), options);
+  handpose::HandTracker tracker(inputs.forest, inputs.networks, *inputs.model, handpose::NyuCameraIntrinsics(), options);
   std::map<std::string, double> stage_ms;
   std::int64_t frames = 0, found = 0;
   for (auto _ : state) {

@@ -11,6 +11,7 @@ handpose_add_module(NAME convnet
     src/fully_connected.cc
     src/gemm.cc
     src/hand_crop.cc
+    src/heatmap_ensemble.cc
     src/heatmap_targets.cc
     src/inference_engine.cc
     src/learning_rate_schedule.cc

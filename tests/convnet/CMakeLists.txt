@@ -7,6 +7,7 @@ handpose_add_test(NAME convnet_tests
     dropout_test.cc
     fit_heatmap_peak_test.cc
     gemm_test.cc
+    heatmap_ensemble_test.cc
     inference_allocation_test.cc
     inference_engine_test.cc
     layers_test.cc

@@ -1,4 +1,4 @@
-// The batch-1 engine allocates nothing per frame: this file replaces the global operator new of the
+// The batch-1 engine (and an ensemble of engines) allocates nothing per frame: this file replaces the global operator new of the
 // test program with one that counts calls (it only counts; every other test is unaffected).
 #include <gtest/gtest.h>
 
@@ -7,7 +7,9 @@
 #include <new>
 #include <vector>
 
+#include "handpose/convnet/heatmap_ensemble.h"
 #include "handpose/convnet/inference_engine.h"
+#include "handpose/convnet/make_convnet_model.h"
 
 namespace {
 std::atomic<long> allocation_count{0};
@@ -48,6 +50,22 @@ TEST(InferenceEngine, RunAllocatesNothingAfterTheFirstFrames) {
 
 TEST(InferenceEngine, RunWithAConvolutionalHeadAllocatesNothingAfterTheFirstFrames) {
   ExpectRunAllocatesNothingAfterTheFirstFrames(SmallWithHeadArchitecture());
+}
+
+TEST(HeatmapEnsemble, RunAllocatesNothingAfterTheFirstFrames) {
+  ConvNetModel first = MakeUntrainedConvNetModel(SmallArchitecture(), 3), second = first;
+  first.parameters = InitializeParameters<float>(first.architecture, 1);
+  second.parameters = InitializeParameters<float>(second.architecture, 2);
+  const ConvNetModel* const members[] = {&first, &second};
+  HeatmapEnsemble ensemble(members, {.fc_precision = WeightPrecision::kBfloat16, .parallel = {.num_threads = 2, .grain = 0}});
+  std::vector<std::vector<float>> inputs;
+  std::vector<const float*> pointers;
+  for (const BankArchitecture& bank : first.architecture.banks) inputs.emplace_back(bank.input_size * bank.input_size, 0.25f);
+  for (const auto& input : inputs) pointers.push_back(input.data());
+  for (int frame = 0; frame < 3; ++frame) ensemble.Run(pointers);
+  const long before = allocation_count;
+  for (int frame = 0; frame < 20; ++frame) ensemble.Run(pointers);
+  EXPECT_EQ(allocation_count - before, 0);
 }
 
 }  // namespace

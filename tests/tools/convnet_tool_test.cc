@@ -7,6 +7,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -185,6 +186,33 @@ TEST_F(ConvNetToolTest, TrainsANetworkWithAConvolutionalHeadThatEvaluateRuns) {
   const nlohmann::json report = nlohmann::json::parse(ReadFileText(Path("h.json")));
   EXPECT_GT(report.at("mean_uv_error_px").get<double>(), 0);
   EXPECT_EQ(report.at("heatmap_size").get<int>(), 6);
+}
+
+TEST_F(ConvNetToolTest, EvaluatesAnEnsembleOfNetworksThatReadTheSameCrops) {
+  for (const auto& [name, arch, seed] : {std::tuple{"s3.bin", "small", 3}, {"s4.bin", "small", 4}, {"h.bin", "small-head", 3}}) {
+    const auto run = RunTool("train-convnet", "--data " + Path("train") + " --val " + Path("val") + " --out " + Path(name) +
+                                                  " --arch " + arch + " --batch 4 --epochs 1 --seed " + std::to_string(seed));
+    ASSERT_EQ(run.exit_code, 0) << run.stderr_text;
+  }
+  const auto error_of = [&](const std::string& convnets, const std::string& report) {
+    const auto run = RunTool("evaluate", "heatmaps " + convnets + " --data " + Path("val") + " --report " + Path(report));
+    EXPECT_EQ(run.exit_code, 0) << run.stderr_text;
+    return nlohmann::json::parse(ReadFileText(Path(report)));
+  };
+  const nlohmann::json first = error_of("--convnet " + Path("s3.bin"), "s3.json");
+  const nlohmann::json second = error_of("--convnet " + Path("s4.bin"), "s4.json");
+  const nlohmann::json both = error_of("--convnet " + Path("s3.bin") + " --convnet " + Path("s4.bin"), "both.json");
+  EXPECT_EQ(both.at("convnet"), nlohmann::json({Path("s3.bin"), Path("s4.bin")}));
+  EXPECT_EQ(first.at("convnet"), Path("s3.bin"));
+  // The mean maps are neither member's: their peaks, hence the error, differ from both.
+  const double ensemble_error = both.at("mean_uv_error_px").get<double>();
+  EXPECT_NE(ensemble_error, first.at("mean_uv_error_px").get<double>());
+  EXPECT_NE(ensemble_error, second.at("mean_uv_error_px").get<double>());
+  // A member with other heat maps (small-head: 6 x 6, small: 4 x 4) is one clear error.
+  const auto mismatch =
+      RunTool("evaluate", "heatmaps --convnet " + Path("s3.bin") + " --convnet " + Path("h.bin") + " --data " + Path("val"));
+  EXPECT_NE(mismatch.exit_code, 0);
+  EXPECT_NE(mismatch.stderr_text.find("ensemble member 2"), std::string::npos) << mismatch.stderr_text;
 }
 
 TEST_F(ConvNetToolTest, TrainsAKeypointRefinerOnCropsAroundOneKeypoint) {

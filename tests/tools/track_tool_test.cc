@@ -81,6 +81,24 @@ TEST_F(TrackToolTest, WritesALinePerFrameThePicturesAndAReportThatEvaluateReads)
   EXPECT_EQ(scores.at("predictions")[0].at("frames"), 4);
 }
 
+TEST_F(TrackToolTest, AnEnsembleOfOneNetworkTwiceTracksAsTheNetworkAlone) {
+  // The mean of two equal heat maps is the map itself, to the bit: the same poses.
+  const auto alone = RunTool("track", Models() + "--input " + Path("sequence") + " --out " + Path("alone.jsonl"));
+  ASSERT_EQ(alone.exit_code, 0) << alone.stderr_text;
+  const auto twice = RunTool("track", Models() + "--convnet " + Path("convnet.bin") + " --input " + Path("sequence") +
+                                          " --out " + Path("twice.jsonl"));
+  ASSERT_EQ(twice.exit_code, 0) << twice.stderr_text;
+  const std::vector<PoseRecord> a = ReadPoseRecords(Path("alone.jsonl")), b = ReadPoseRecords(Path("twice.jsonl"));
+  ASSERT_EQ(a.size(), 4u);
+  ASSERT_EQ(b.size(), a.size());
+  for (std::size_t f = 0; f < a.size(); ++f) {
+    ASSERT_EQ(a[f].has_pose, b[f].has_pose) << f;
+    if (a[f].has_pose) {
+      EXPECT_EQ(a[f].coefficients, b[f].coefficients) << f;
+    }
+  }
+}
+
 TEST_F(TrackToolTest, GivenKeypointsReplaceTheNetworksAndFramesBeyondThemGetTheirOwnLine) {
   const auto result = RunTool("track", Models() + "--input " + Path("sequence") + " --out " + Path("given.jsonl") +
                                            " --keypoints " + Path("sequence/joint_data.mat"));

@@ -173,6 +173,30 @@ TEST_F(HandTrackerTest, TestTimeCropsAverageThePassesKeypoints) {
   EXPECT_THROW(bad.Check(), Error);
 }
 
+TEST_F(HandTrackerTest, AnEnsembleTracksWithItsMembersMeanHeatMaps) {
+  const ConvNetModel blob = FixedBlobNetwork();
+  HandTrackerOptions options = SmallOptions();
+  options.recenter_crop = false;  // every tracker crops the same place: the mask's
+  const auto heatmaps = [&](std::span<const ConvNetModel* const> networks) {
+    HandTracker tracker(forest_, networks, testing::DefaultHandModel(), camera_, options);
+    return tracker.Track(frames_[0], 1).heatmaps;
+  };
+  const ConvNetModel* const untrained[] = {&network_};
+  const ConvNetModel* const fixed[] = {&blob};
+  const ConvNetModel* const both[] = {&network_, &blob};
+  const std::vector<float> first = heatmaps(untrained), second = heatmaps(fixed), mean = heatmaps(both);
+  ASSERT_EQ(mean.size(), first.size());
+  ASSERT_EQ(second.size(), first.size());
+  for (std::size_t i = 0; i < mean.size(); ++i) EXPECT_NEAR(mean[i], 0.5f * (first[i] + second[i]), 1e-6f) << i;
+  const ConvNetModel three_maps = [] {
+    ConvNetModel model = MakeUntrainedConvNetModel(SmallArchitecture(), 3);
+    model.parameters = InitializeParameters<float>(model.architecture, 1);
+    return model;
+  }();
+  const ConvNetModel* const mismatched[] = {&network_, &three_maps};
+  EXPECT_THROW(HandTracker(forest_, mismatched, testing::DefaultHandModel(), camera_, options), Error);
+}
+
 TEST_F(HandTrackerTest, ReportsFramesWithoutAHandAndRejectsBadFrames) {
   HandTracker tracker(forest_, network_, testing::DefaultHandModel(), camera_, SmallOptions());
   const cv::Mat empty(camera_.height, camera_.width, CV_16UC1, cv::Scalar(0));

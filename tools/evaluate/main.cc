@@ -4,7 +4,8 @@
 //                   [--plot out.png] [--report out.json]
 //   evaluate segmentation --forest forest.bin --data DIR [--report out.json] [--raw]
 //   evaluate fit --truth DIR --pred DIR [--camera-view K] [--report out.json]
-//   evaluate heatmaps --convnet convnet.bin --data DIR [--precision fp32|bf16] [--report out.json]
+//   evaluate heatmaps --convnet convnet.bin [--convnet more.bin ...] --data DIR [--precision fp32|bf16]
+//                     [--report out.json]
 //                     [--worst-views DIR [--worst-count N]]
 #include <algorithm>
 #include <cstdio>
@@ -102,9 +103,12 @@ int main(int argc, char** argv) {
   fit->add_option("--report", fit_report, "Write the JSON report to this file");
 
   CLI::App* heatmaps = app.add_subcommand("heatmaps", "ConvNet heat-map UV error (peak fits) on a labelled dataset");
-  std::string convnet_path, heatmap_data, heatmap_report, precision = "fp32", heatmap_camera = "nyu";
+  std::vector<std::string> convnet_paths;
+  std::string heatmap_data, heatmap_report, precision = "fp32", heatmap_camera = "nyu";
   std::vector<int> heatmap_cameras;
-  heatmaps->add_option("--convnet", convnet_path, "ConvNet model file (train-convnet)")->required();
+  heatmaps->add_option("--convnet", convnet_paths,
+                       "ConvNet model file (train-convnet); repeated: an ensemble, the members' heat maps averaged")
+      ->required();
   heatmaps->add_option("--data", heatmap_data, "Dataset folder in NYU's layout with joint_data.mat")->required();
   heatmaps->add_option("--precision", precision, "Fully connected weights: fp32 or bf16")
       ->check(CLI::IsMember({"fp32", "bf16"}))->capture_default_str();
@@ -121,15 +125,18 @@ int main(int argc, char** argv) {
 
   return handpose::RunTool(app, argc, argv, [&] {
     if (*heatmaps) {
-      const handpose::ConvNetModel model = handpose::ReadConvNetFile(convnet_path);
+      std::vector<handpose::ConvNetModel> models;
+      for (const std::string& path : convnet_paths) models.push_back(handpose::ReadConvNetFile(path));
+      std::vector<const handpose::ConvNetModel*> members;
+      for (const handpose::ConvNetModel& model : models) members.push_back(&model);
       handpose::CropDatasetOptions dataset_options;
       dataset_options.camera = handpose::LoadCamera(heatmap_camera).intrinsics;
       dataset_options.cameras = heatmap_cameras;
-      const handpose::CropDataset dataset = handpose::LoadCropDataset(heatmap_data, model.preprocessing, dataset_options);
+      const handpose::CropDataset dataset = handpose::LoadCropDataset(heatmap_data, models.front().preprocessing, dataset_options);
       handpose::HeatmapEvaluationOptions options;
       options.inference.fc_precision =
           precision == "bf16" ? handpose::WeightPrecision::kBfloat16 : handpose::WeightPrecision::kFloat32;
-      const handpose::HeatmapEvaluation evaluation = handpose::EvaluateHeatmaps(model, dataset, options);
+      const handpose::HeatmapEvaluation evaluation = handpose::EvaluateHeatmaps(members, dataset, options);
       std::printf("%d views, %s weights, heat maps %dx%d\n", evaluation.views, evaluation.precision.c_str(),
                   evaluation.heatmap_size, evaluation.heatmap_size);
       std::printf("%-12s %7s %14s %9s %14s %9s %6s\n", "feature", "count", "heat-map px", "sd", "image px", "sd", "conf");
@@ -148,7 +155,7 @@ int main(int argc, char** argv) {
       std::printf("\n");
       if (!heatmap_report.empty()) {
         nlohmann::json report = evaluation.ToJson();
-        report["convnet"] = convnet_path;
+        report["convnet"] = convnet_paths.size() == 1 ? nlohmann::json(convnet_paths.front()) : nlohmann::json(convnet_paths);
         report["data"] = heatmap_data;
         handpose::WriteFileAtomically(heatmap_report, report.dump(2) + "\n");
       }

@@ -1,6 +1,6 @@
 // track: the real-time pipeline over a stream of depth frames (paper Fig. 2): forest -> mask -> crop
 // -> ConvNet -> heat-map peaks -> IK -> pose, one line of poses.jsonl a frame.
-//   track --forest forest.bin --convnet convnet.bin --input DIR|FILE.oni|openni [--model FILE]
+//   track --forest forest.bin --convnet convnet.bin [--convnet more.bin ...] --input DIR|FILE.oni|openni [--model FILE]
 //         [--camera nyu|FILE] --out poses.jsonl [--viz DIR] [--report out.json]
 //         [--keypoints FILE [--keypoint-view N]]
 // DIR is an NYU dataset directory (depth_<camera>_<frame>.png; --nyu-camera picks the camera) or any
@@ -70,7 +70,8 @@ std::optional<std::vector<handpose::KeypointObservation>> GivenKeypoints(const h
 
 int main(int argc, char** argv) {
   CLI::App app{"Tracks the hand's full pose in a stream of depth frames.", "track"};
-  std::string forest_path, convnet_path, input, model_path, camera_name = "nyu", out, viz, report_path;
+  std::vector<std::string> convnet_paths;
+  std::string forest_path, input, model_path, camera_name = "nyu", out, viz, report_path;
   handpose::DepthDirectoryOptions directory;
   handpose::HandTrackerOptions options;
   std::string method = handpose::ToString(options.ik.method);
@@ -79,7 +80,9 @@ int main(int argc, char** argv) {
   std::string keypoints_path;
   int keypoint_view = 1, dof = 23, lm_dof = 0, refine_dof = 23;
   app.add_option("--forest", forest_path, "Forest file (train-forest)")->required()->check(CLI::ExistingFile);
-  app.add_option("--convnet", convnet_path, "ConvNet file (train-convnet)")->required()->check(CLI::ExistingFile);
+  app.add_option("--convnet", convnet_paths,
+                 "ConvNet file (train-convnet); repeated: an ensemble, the networks' heat maps averaged (one pass each)")
+      ->required()->check(CLI::ExistingFile);
   app.add_option("--input", input, "Folder of depth PNGs or NYU dataset, an .oni recording, or 'openni'")->required();
   app.add_option("--model", model_path, "Hand model (default: the default hand; LibHand .dae works)");
   app.add_option("--camera", camera_name, "Camera preset (nyu, sr305) or camera file")->capture_default_str();
@@ -192,12 +195,15 @@ int main(int argc, char** argv) {
     }
     options.Check();
     const handpose::DecisionForest forest = handpose::ReadForestFile(forest_path);
-    const handpose::ConvNetModel convnet = handpose::ReadConvNetFile(convnet_path);
+    std::vector<handpose::ConvNetModel> convnets;
+    for (const std::string& path : convnet_paths) convnets.push_back(handpose::ReadConvNetFile(path));
+    std::vector<const handpose::ConvNetModel*> networks;
+    for (const handpose::ConvNetModel& convnet : convnets) networks.push_back(&convnet);
     const handpose::HandModel model =
         handpose::LoadHandModel(model_path.empty() ? handpose::DefaultHandModelPath() : std::filesystem::path(model_path));
     const handpose::Camera camera = handpose::LoadCamera(camera_name);
     const std::unique_ptr<handpose::DepthFrameSource> source = OpenSource(input, camera, directory);
-    handpose::HandTracker tracker(forest, convnet, model, camera.intrinsics, options);
+    handpose::HandTracker tracker(forest, networks, model, camera.intrinsics, options);
     std::optional<handpose::ConvNetModel> refiner;
     if (!refiner_path.empty()) {
       refiner = handpose::ReadConvNetFile(refiner_path);
@@ -246,7 +252,7 @@ int main(int argc, char** argv) {
       if (!viz.empty()) {
         handpose::TrackedFrameOverlay overlay;
         overlay.crop = tracked.crop;
-        overlay.heatmap_size = convnet.architecture.heatmap_size;
+        overlay.heatmap_size = convnets.front().architecture.heatmap_size;
         overlay.heatmaps = tracked.heatmaps;
         if (tracked.hand_found) {
           overlay.keypoints = handpose::PoseRecordUvd(tracked.record);

@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 
+#include "handpose/convnet/heatmap_ensemble.h"
 #include "handpose/convnet/palm_facing.h"
 #include "handpose/convnet/preprocess_hand.h"
 #include "handpose/core/error.h"
@@ -143,7 +144,15 @@ std::string KeypointFeatureType(const std::string& nyu_name) {
 
 HeatmapEvaluation EvaluateHeatmaps(const ConvNetModel& model, const CropDataset& dataset,
                                    const HeatmapEvaluationOptions& options, const ProgressCallback& progress) {
+  const ConvNetModel* const members[] = {&model};
+  return EvaluateHeatmaps(members, dataset, options, progress);
+}
+
+HeatmapEvaluation EvaluateHeatmaps(std::span<const ConvNetModel* const> models, const CropDataset& dataset,
+                                   const HeatmapEvaluationOptions& options, const ProgressCallback& progress) {
   options.Check();
+  CheckInput(!models.empty() && models.front() != nullptr, "evaluate heatmaps", "no network given");
+  const ConvNetModel& model = *models.front();
   const NetworkArchitecture& arch = model.architecture;
   arch.Check();
   CheckInput(dataset.samples.size() == dataset.info.size() && !dataset.samples.empty(), "evaluate heatmaps",
@@ -153,7 +162,7 @@ HeatmapEvaluation EvaluateHeatmaps(const ConvNetModel& model, const CropDataset&
                  std::to_string(dataset.keypoint_names.size()) + " keypoints");
   CheckInput(static_cast<int>(arch.banks.size()) == model.preprocessing.levels, "evaluate heatmaps",
              "the network needs one bank per pyramid level");
-  InferenceEngine engine(arch, model.parameters, options.inference);
+  HeatmapEnsemble networks(models, options.inference);
   const int size = arch.heatmap_size;
   std::vector<Accumulator> per_keypoint(static_cast<std::size_t>(arch.heatmaps));
   std::map<std::string, Accumulator> per_type;
@@ -178,7 +187,7 @@ HeatmapEvaluation EvaluateHeatmaps(const ConvNetModel& model, const CropDataset&
                  "pyramid level " + std::to_string(b) + " does not match bank " + std::to_string(b));
       inputs.push_back(levels.back().ptr<float>());
     }
-    const std::span<const float> maps = engine.Run(inputs);
+    const std::span<const float> maps = networks.Run(inputs);
     const std::vector<HeatmapPeak> peaks = FitHeatmapPeaks(maps, arch.heatmaps, size, options.peaks);
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double to_image = info.crop.side_px / size;

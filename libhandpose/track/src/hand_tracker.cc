@@ -1,6 +1,7 @@
 #include "handpose/track/hand_tracker.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 
@@ -23,13 +24,16 @@ double MillisecondsSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-const NetworkArchitecture& CheckedArchitecture(const ConvNetModel& convnet) {
+// The first network's (the others must match it, heatmap_ensemble.h).
+std::span<const ConvNetModel* const> CheckedNetworks(std::span<const ConvNetModel* const> convnets) {
+  CheckInput(!convnets.empty() && convnets.front() != nullptr, "HandTracker", "no ConvNet given");
+  const ConvNetModel& convnet = *convnets.front();
   CheckInput(convnet.architecture.heatmaps == kPoseRecordKeypointCount, "HandTracker",
              "the ConvNet outputs " + std::to_string(convnet.architecture.heatmaps) +
                  " heat maps; tracking needs the 14 NYU evaluation keypoints");
   CheckInput(static_cast<int>(convnet.architecture.banks.size()) == convnet.preprocessing.levels, "HandTracker",
              "the ConvNet's banks do not match its preprocessing's pyramid levels");
-  return convnet.architecture;
+  return convnets;
 }
 
 }  // namespace
@@ -87,13 +91,16 @@ void HandTrackerOptions::Check() const {
 
 HandTracker::HandTracker(const DecisionForest& forest, const ConvNetModel& convnet, const HandModel& model,
                          const CameraIntrinsics& camera, const HandTrackerOptions& options)
+    : HandTracker(forest, std::span<const ConvNetModel* const>(std::array{&convnet}), model, camera, options) {}
+
+HandTracker::HandTracker(const DecisionForest& forest, std::span<const ConvNetModel* const> convnets,
+                         const HandModel& model, const CameraIntrinsics& camera, const HandTrackerOptions& options)
     : forest_(&forest),
-      convnet_(&convnet),
       model_(&model),
       camera_(camera),
       options_(options),
       center_finder_(options.center),
-      engine_(CheckedArchitecture(convnet), convnet.parameters, options.convnet),
+      networks_(CheckedNetworks(convnets), options.convnet),
       objective_(model, camera, options.ik.objective),
       solver_(objective_, options.ik),
       refiner_(objective_, options.refine),
@@ -102,7 +109,7 @@ HandTracker::HandTracker(const DecisionForest& forest, const ConvNetModel& convn
       observations_(keypoints_.size()),
       weighted_uv_(keypoints_.size()),
       confidence_sum_(keypoints_.size()),
-      levels_(static_cast<std::size_t>(convnet.preprocessing.levels)),
+      levels_(static_cast<std::size_t>(networks_.preprocessing().levels)),
       scale_(options.scale) {
   options_.Check();
   camera_.Check();
@@ -170,7 +177,7 @@ const TrackedFrame& HandTracker::TrackFrame(const cv::Mat& depth, int frame,
   double preprocess_ms = 0, convnet_ms = 0, peaks_ms = 0;
   if (given) {
     std::copy(given->begin(), given->end(), observations_.begin());
-    out.crop = MakeHandCrop(camera_, crop_center, convnet_->preprocessing);  // the cold start's depth
+    out.crop = MakeHandCrop(camera_, crop_center, networks_.preprocessing());  // the cold start's depth
     out.heatmaps.clear();
     out.peaks.clear();
   } else if (!warm && options_.recenter_crop) {
@@ -244,19 +251,19 @@ void HandTracker::UseKeypointRefiner(const ConvNetModel& refiner, const Keypoint
 void HandTracker::RunNetwork(const cv::Mat& depth, const Eigen::Vector3d& crop_center, TrackedFrame& out,
                              double& preprocess_ms, double& convnet_ms, double& peaks_ms) {
   Clock::time_point stage = Clock::now();
-  const HandInput input = PreprocessHand(depth, camera_, crop_center, convnet_->preprocessing);
+  const HandInput input = PreprocessHand(depth, camera_, crop_center, networks_.preprocessing());
   out.crop = input.crop;
   for (std::size_t level = 0; level < input.pyramid.size(); ++level) levels_[level] = input.pyramid[level].ptr<float>();
   preprocess_ms += MillisecondsSince(stage);
 
   stage = Clock::now();
-  const std::span<const float> maps = engine_.Run(levels_);
+  const std::span<const float> maps = networks_.Run(levels_);
   out.heatmaps.assign(maps.begin(), maps.end());
   convnet_ms += MillisecondsSince(stage);
 
   stage = Clock::now();
-  const int size = convnet_->architecture.heatmap_size;
-  out.peaks = FitHeatmapPeaks(out.heatmaps, convnet_->architecture.heatmaps, size, options_.peaks);
+  const int size = networks_.architecture().heatmap_size;
+  out.peaks = FitHeatmapPeaks(out.heatmaps, networks_.architecture().heatmaps, size, options_.peaks);
   for (std::size_t k = 0; k < out.peaks.size(); ++k) {
     observations_[k].uv = out.crop.GridToImage(out.peaks[k].uv, size);
     observations_[k].confidence = out.peaks[k].valid ? out.peaks[k].confidence : 0.0;

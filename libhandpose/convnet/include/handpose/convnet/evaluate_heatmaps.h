@@ -11,6 +11,7 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -92,6 +93,11 @@ std::string KeypointFeatureType(const std::string& nyu_name);
 
 // The network's heat maps must be as many as the dataset's keypoints, its input the dataset's crops.
 HeatmapEvaluation EvaluateHeatmaps(const ConvNetModel& model, const CropDataset& dataset,
+                                   const HeatmapEvaluationOptions& options = {},
+                                   const ProgressCallback& progress = {});
+// The same for an ensemble (heatmap_ensemble.h): the members' mean heat maps are scored. The first
+// member's settings are checked against the dataset; the others must match the first.
+HeatmapEvaluation EvaluateHeatmaps(std::span<const ConvNetModel* const> models, const CropDataset& dataset,
                                    const HeatmapEvaluationOptions& options = {},
                                    const ProgressCallback& progress = {});
 

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <memory>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -21,6 +22,7 @@
 #include "handpose/convnet/convnet_model_file.h"
 #include "handpose/convnet/fit_heatmap_peak.h"
 #include "handpose/convnet/hand_crop.h"
+#include "handpose/convnet/heatmap_ensemble.h"
 #include "handpose/convnet/inference_engine.h"
 #include "handpose/core/camera.h"
 #include "handpose/forest/clean_hand_mask.h"
@@ -120,9 +122,14 @@ struct TrackedFrame {
 
 class HandTracker {
  public:
-  // forest, convnet and model are used by reference and must outlive the tracker. Throws Error when
-  // the network does not output the 14 NYU evaluation keypoints or the model lacks one of them.
+  // forest and model are used by reference and must outlive the tracker (the network's weights are
+  // copied). Throws Error when the network does not output the 14 NYU evaluation keypoints or the
+  // model lacks one of them.
   HandTracker(const DecisionForest& forest, const ConvNetModel& convnet, const HandModel& model,
+              const CameraIntrinsics& camera, const HandTrackerOptions& options = {});
+  // The same with an ensemble of networks whose heat maps are averaged (heatmap_ensemble.h): each
+  // must read the first's inputs and give its outputs.
+  HandTracker(const DecisionForest& forest, std::span<const ConvNetModel* const> convnets, const HandModel& model,
               const CameraIntrinsics& camera, const HandTrackerOptions& options = {});
   ~HandTracker();
   HandTracker(const HandTracker&) = delete;
@@ -168,12 +175,11 @@ class HandTracker {
   bool Coast(double residual_mm, const TrackedFrame& out, IkResult& reported);
 
   const DecisionForest* forest_;
-  const ConvNetModel* convnet_;
   const HandModel* model_;
   CameraIntrinsics camera_;
   HandTrackerOptions options_;
   HandCenterFinder center_finder_;
-  InferenceEngine engine_;
+  HeatmapEnsemble networks_;  // one network or several, their heat maps averaged
   IkObjective objective_;
   IkSolver solver_;
   DepthRefiner refiner_;

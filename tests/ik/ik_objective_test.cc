@@ -63,5 +63,40 @@ TEST(IkObjective, KeypointsInFrontOfTheirTargetSaturateAtTheirOwnTolerance) {
   EXPECT_THROW(options.Check(), Error);
 }
 
+// The image residuals of one 2D target moved by (du, dv) px from the keypoint's own (u, v).
+Eigen::Vector2d ImageResidual(const IkObjectiveOptions& options, double du, double dv) {
+  const HandModel& model = testing::DefaultHandModel();
+  const IkObjective objective(model, NyuCameraIntrinsics(), options);
+  PoseCoefficients pose = PoseCoefficients::Zero();
+  pose.head<3>() << 10, -5, 650;
+  IkTarget target;
+  target.keypoint = NyuEvaluationKeypoints(model)[3];
+  target.uvd = XyzToUvd(objective.camera(), model.KeypointPositions(pose, 1.0)[static_cast<std::size_t>(target.keypoint)]);
+  target.uvd.x() -= du;
+  target.uvd.y() -= dv;
+  target.has_depth = false;
+  target.confidence = 0.25;  // residuals scale with sqrt(confidence) = 0.5
+  std::vector<RigidTransform<double>> joints;
+  double residuals[3];
+  objective.Residuals(pose.data(), 1.0, {target}, joints, residuals);
+  EXPECT_EQ(residuals[2], 0);
+  return {residuals[0], residuals[1]};
+}
+
+TEST(IkObjective, FarImageTargetsPayASaturatingResidualAlongTheirDirection) {
+  IkObjectiveOptions options;
+  const Eigen::Vector2d plain = ImageResidual(options, 30, -40);
+  EXPECT_NEAR(plain.x(), 0.5 * 30, 1e-6);
+  EXPECT_NEAR(plain.y(), 0.5 * -40, 1e-6);
+  options.image_tolerance_px = 20;
+  const Eigen::Vector2d saturated = ImageResidual(options, 30, -40);  // 50 px off
+  EXPECT_NEAR(saturated.norm(), 0.5 * 20 * 50 / std::sqrt(20.0 * 20 + 50 * 50), 1e-6);
+  EXPECT_NEAR(saturated.normalized().dot(plain.normalized()), 1, 1e-9) << "same direction";
+  EXPECT_LT(ImageResidual(options, 3000, 0).norm(), 0.5 * 20) << "never more than tau";
+  EXPECT_NEAR(ImageResidual(options, 0.01, 0).x(), 0.5 * 0.01, 1e-6) << "slope 1 at 0";
+  options.image_tolerance_px = -1;
+  EXPECT_THROW(options.Check(), Error);
+}
+
 }  // namespace
 }  // namespace handpose

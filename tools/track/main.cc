@@ -115,6 +115,9 @@ int main(int argc, char** argv) {
   app.add_option("--front-tolerance", options.ik.objective.front_tolerance_mm,
                  "IK: a keypoint in front of its target pays at most about this (mm; 0: plain L2)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--image-tolerance", options.ik.objective.image_tolerance_px,
+                 "IK: a keypoint far from its target in the image pays at most about this (px; 0: plain L2)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--depth-weight", options.ik.objective.depth_weight,
                  "IK: weight of a target's depth difference (per mm) against its image difference (per px)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();

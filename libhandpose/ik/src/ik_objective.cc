@@ -21,6 +21,8 @@ void IkObjectiveOptions::Check() const {
              "occlusion_tolerance_mm must be >= 0");
   CheckInput(std::isfinite(front_tolerance_mm) && front_tolerance_mm >= 0, "IkObjectiveOptions",
              "front_tolerance_mm must be >= 0");
+  CheckInput(std::isfinite(image_tolerance_px) && image_tolerance_px >= 0, "IkObjectiveOptions",
+             "image_tolerance_px must be >= 0");
 }
 
 IkObjective::IkObjective(const HandModel& model, const CameraIntrinsics& camera, const IkObjectiveOptions& options)

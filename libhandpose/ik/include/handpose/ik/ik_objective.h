@@ -9,7 +9,8 @@
 // another), pays a residual that saturates, rho(x) = tau x / sqrt(tau^2 + x^2) for x > 0, while one in
 // front of the surface seen there, which cannot be, keeps rho(x) = x (both meet with slope 1 at 0)
 // unless front_tolerance_mm > 0: a depth looked up a few pixels beside a thin finger may be that of
-// whatever lies behind it, so the side in front may saturate too, at its own tolerance.
+// whatever lies behind it, so the side in front may saturate too, at its own tolerance. The image
+// part (u - u_i, v - v_i) may saturate the same way in its length (image_tolerance_px).
 // The tracker uses it for depth looked up in the image (make_ik_targets.h); 3D labels keep the L2.
 // Image differences are in pixels, depth differences in mm times depth_weight (1 px ~ 1 mm at 590 mm
 // from the NYU camera). The paper sums distances |r_i|; handpose sums their squares, so that the local
@@ -43,6 +44,10 @@ struct IkObjectiveOptions {
   double occlusion_tolerance_mm = 0;
   // The same for a keypoint in front of its target (mm); 0 keeps the L2 on that side. >= 0.
   double front_tolerance_mm = 0;
+  // tau of the image residual (px): its length l becomes tau l / sqrt(tau^2 + l^2), so that a target
+  // far off (a keypoint the network put on the wrong finger) pulls with a bounded force; 0 keeps the
+  // L2. >= 0.
+  double image_tolerance_px = 0;
 
   void Check() const;
 };
@@ -93,8 +98,15 @@ void IkObjective::Residuals(const T* coefficients, const T& scale, const std::ve
     const double weight = std::sqrt(target.confidence);
     const T u = T(camera_.fx) * p.x() / p.z() + T(camera_.cx);
     const T v = T(camera_.fy) * p.y() / p.z() + T(camera_.cy);
-    r[0] = T(weight) * (u - T(target.uvd.x()));
-    r[1] = T(weight) * (v - T(target.uvd.y()));
+    T du = u - T(target.uvd.x()), dv = v - T(target.uvd.y());
+    if (options_.image_tolerance_px > 0) {  // |(du, dv)| -> tau |(du, dv)| / sqrt(tau^2 + |(du, dv)|^2)
+      const double tau = options_.image_tolerance_px;
+      const T shrink = T(tau) / sqrt(T(tau * tau) + du * du + dv * dv);
+      du *= shrink;
+      dv *= shrink;
+    }
+    r[0] = T(weight) * du;
+    r[1] = T(weight) * dv;
     if (!target.has_depth) {
       r[2] = T(0);
       continue;

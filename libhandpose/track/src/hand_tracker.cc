@@ -24,7 +24,8 @@ double MillisecondsSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-// The first network's (the others must match it, heatmap_ensemble.h).
+// Checks the first network against what tracking needs (the others must match it: heatmap_ensemble.h)
+// and passes the list on.
 std::span<const ConvNetModel* const> CheckedNetworks(std::span<const ConvNetModel* const> convnets) {
   CheckInput(!convnets.empty() && convnets.front() != nullptr, "HandTracker", "no ConvNet given");
   const ConvNetModel& convnet = *convnets.front();

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Makes the named datasets of docs/results.md's experiments (forests, ConvNets, tracking) again, with
 # the commands and seeds recorded there, so a session whose /tmp was wiped can rebuild them by name.
-#   scripts/make-experiment-data.sh OUT_DIR [SET ...]      (no SET: every set, in the order below)
+#   scripts/make-experiment-data.sh OUT_DIR [SET ...]      (no SET: every set in `order` below)
 # Environment: HANDPOSE_TOOLS (default build/tools), HANDPOSE_SHARED_DATA_DIR (default ../shared/data),
-# JOBS (sets made side by side, default the number of cores).
+# JOBS (sets made side by side, default the number of cores), NYU_FULL_TEST_LABELS (the pN* sets only).
 # First fits the default hand to NYU's test labels (42 DOF, independent frames) and splits the fits
 # into frames 1-1000 (held-out poses) and 1001-2000 (training poses). A set whose synth run finished
 # is skipped; an unfinished one resumes (synth writes atomically and resumes).
@@ -28,8 +28,28 @@ if [ ! -f nyu_poses_1001-2000.jsonl ]; then
   tail -n +1001 nyufit.jsonl > nyu_poses_1001-2000.jsonl.part && mv nyu_poses_1001-2000.jsonl.part nyu_poses_1001-2000.jsonl
 fi
 
+# Optional: NYU's whole test set (8,252 frames of two people: frames 1-2440 and 2441-8252). Its labels
+# are not in ../shared/data, which has frames 1-2000; NYU_FULL_TEST_LABELS names the file (e.g.
+# evaluation/groundtruth/nyu/nyu_test_groundtruth_label.txt of github.com/xinghaochen/awesome-hand-pose-
+# estimation, whose first 2,000 lines are ../shared/data's). The pose pool of the pN* sets: the fits of
+# frames 1001-2440 and 2441-8252 (each person's scale estimated on their own frames), never 1-1000.
+if [ -n "${NYU_FULL_TEST_LABELS:-}" ] && [ ! -f nyu_pool_1001-8252.jsonl ]; then
+  full=$(realpath "$NYU_FULL_TEST_LABELS")
+  head -n 2440 "$full" > nyu_full_0001-2440.txt
+  tail -n +2441 "$full" > nyu_full_2441-8252.txt
+  "$tools/fit-keypoints" --labels nyu_full_0001-2440.txt --camera nyu --dof 42 --method lm --independent \
+    --out nyu_full_fit_0001-2440.jsonl > nyu_full_fit.log
+  "$tools/fit-keypoints" --labels nyu_full_2441-8252.txt --camera nyu --dof 42 --method lm --independent \
+    --out nyu_full_fit_2441-8252.jsonl >> nyu_full_fit.log
+  # The second person's fits are numbered from 1; the pool's frames must increase.
+  { tail -n +1001 nyu_full_fit_0001-2440.jsonl
+    awk '{ sub(/^\{"frame":[0-9]+/, "{\"frame\":" (NR + 2440)); print }' nyu_full_fit_2441-8252.jsonl
+  } > nyu_pool_1001-8252.jsonl.part && mv nyu_pool_1001-8252.jsonl.part nyu_pool_1001-8252.jsonl
+fi
+
 thick="--min-thickness-mm 0 --max-thickness-mm 8"
 train_poses="--example-poses nyu_poses_1001-2000.jsonl"
+pool_poses="--example-poses nyu_pool_1001-8252.jsonl"
 held_out_poses="--example-poses nyu_poses_0001-1000.jsonl"
 mix="--example-orientation-mix 0.5 --example-digit-mix 0.5 --example-rotation-spread 0.25 --example-angle-spread 0.08"
 digits="--example-orientation-mix 0.5 --example-digit-mix 1.0 --example-rotation-spread 0.25 --example-angle-spread 0.08"
@@ -54,6 +74,13 @@ declare -A recipe=(
   # Every digit from another training fit (session 24): new combinations of familiar digits.
   [cNx1]="--frames 4000 --users 40 --seed 61 $thick $train_poses $digits"
   [cNx2]="--frames 3000 --users 30 --seed 62 $thick $train_poses $digits"
+  # From the pose pool of NYU's whole test set (session 26; needs NYU_FULL_TEST_LABELS, above).
+  [pNr1]="--frames 3000 --users 30 --seed 151 $thick $pool_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
+  [pNr2]="--frames 3000 --users 30 --seed 152 $thick $pool_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
+  [pNr3]="--frames 3000 --users 30 --seed 153 $thick $pool_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
+  [pNx1]="--frames 3500 --users 35 --seed 161 $thick $pool_poses $digits"
+  [pNx2]="--frames 3500 --users 35 --seed 162 $thick $pool_poses $digits"
+  [pNa]="--frames 2000 --users 20 --seed 111 $thick $pool_poses"
   # Validation and held-out sets: poses 1-1000 or new seeds, never trained on.
   [cNv]="--frames 300 --users 3 --seed 3 $held_out_poses"
   [fbN]="--frames 300 --users 10 --seed 5 $held_out_poses"
@@ -69,11 +96,16 @@ declare -A recipe=(
   [tuN51]="--frames 200 --sequence --seed 51 $held_out_poses"
   [tu21]="--frames 200 --sequence --seed 21"
 )
+pool_sets=(pNr1 pNr2 pNr3 pNx1 pNx2 pNa)  # only by name, with NYU_FULL_TEST_LABELS
 order=(ftN ftD cNv fbN cNt cDh tsN ts13 tuN tuN31 tuN41 tuN51 tu21 cNr1 cNr2 cNa cNb cDa cNm1 cNm2 cDr1 cDr2 cDb cDc cNw cNr3 cNr4 cNx1 cNx2)
 sets=("$@")
 [ ${#sets[@]} -gt 0 ] || sets=("${order[@]}")
 for set in "${sets[@]}"; do
-  [ -n "${recipe[$set]:-}" ] || { echo "make-experiment-data: no recipe named '$set' (known: ${order[*]})" >&2; exit 2; }
+  if [[ $set == pN* && ! -f nyu_pool_1001-8252.jsonl ]]; then
+    echo "make-experiment-data: $set needs NYU's whole test set: set NYU_FULL_TEST_LABELS (see the script)" >&2
+    exit 2
+  fi
+  [ -n "${recipe[$set]:-}" ] || { echo "make-experiment-data: no recipe named '$set' (known: ${order[*]} ${pool_sets[*]})" >&2; exit 2; }
 done
 
 make_set() {

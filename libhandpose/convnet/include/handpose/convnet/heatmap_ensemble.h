@@ -1,6 +1,6 @@
 // Several trained networks that read the same crops, run one after the other on each input, their
 // heat maps averaged. Networks trained apart (another seed, other data, another architecture) make
-// partly independent mistakes, so the mean map is nearer the truth than either map; where they
+// partly independent mistakes, so the mean map tends to lie nearer the truth than either; where they
 // disagree on a keypoint, the mean holds one lobe per opinion and the peak fit keeps the stronger.
 // The paper runs one network; the ensemble is beyond it (its cost, one network pass per member, and
 // its accuracy are in docs/results.md).

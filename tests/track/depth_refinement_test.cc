@@ -188,5 +188,23 @@ TEST_F(DepthRefinementTest, TheSilhouetteTermKeepsTheJointsOnTheHand) {
   EXPECT_THROW(refiner.Refine(no_targets, points_, distance(cv::Rect(0, 0, 100, 100)), start, 1.0), Error);
 }
 
+// Rigid: the position and orientation move, the articulation stays the start's to the bit.
+TEST_F(DepthRefinementTest, RigidMovesOnlyThePositionAndOrientation) {
+  PoseCoefficients start = truth_;
+  start[coeff::kPositionX] += 10;
+  start[coeff::kOrientationY] += 0.15;
+  const std::vector<IkTarget> no_targets;
+  DepthRefinementOptions options;
+  options.point_weight = 1;
+  options.rigid = true;
+  options.rounds = 5;
+  DepthRefiner refiner(objective_, options);
+  const DepthRefinementResult refined = refiner.Refine(no_targets, points_, cv::Mat(), start, 1.0);
+  EXPECT_EQ(refined.coefficients.tail<36>(), start.tail<36>());
+  const double before = MeanKeypointError(model_, start, truth_);
+  EXPECT_LT(ErrorOf(refined), 0.3 * before) << "before " << before;
+  EXPECT_NEAR(refined.coefficients[coeff::kOrientationY], truth_[coeff::kOrientationY], 0.05);
+}
+
 }  // namespace
 }  // namespace handpose

@@ -315,6 +315,45 @@ TEST_F(HandTrackerTest, AFitThatContradictsItsTargetsCoastsOnTheLastGoodFit) {
   EXPECT_THROW(options.Check(), Error);
 }
 
+// With the refinement on, a coasted pose follows the depth pixels as a rigid body: the hand turned
+// while its keypoints were scrambled, and the held articulation turns with it.
+TEST_F(HandTrackerTest, ACoastedPoseFollowsTheDepthAsARigidBody) {
+  const HandModel& model = testing::DefaultHandModel();
+  PoseCoefficients turned = HandPose(8.0);
+  turned[coeff::kOrientationY] += 0.3;
+  cv::Mat turned_frame;
+  renderer_.Render(turned, 1.0, camera_).convertTo(turned_frame, CV_16UC1);
+  std::vector<KeypointObservation> scrambled = TrueKeypoints(2);
+  std::reverse(scrambled.begin(), scrambled.end());
+
+  HandTrackerOptions options = SmallOptions();
+  options.estimate_scale = false;
+  const auto coast_on_turned_frame = [&](bool follow_depth) {
+    options.coast_follow_depth = follow_depth;
+    HandTracker tracker(forest_, network_, model, camera_, options);
+    tracker.TrackWithKeypoints(frames_[0], 1, TrueKeypoints(0));
+    const PoseCoefficients good = tracker.TrackWithKeypoints(frames_[1], 2, TrueKeypoints(1)).record.coefficients;
+    const PoseCoefficients coasted = tracker.TrackWithKeypoints(turned_frame, 3, scrambled).record.coefficients;
+    EXPECT_EQ(coasted.tail<36>(), good.tail<36>()) << "the articulation is held";
+    return coasted;
+  };
+  options.coast_residual_mm = 15;  // between the good fits' residual and the scrambled frame's
+  const auto keypoint_error = [&](const PoseCoefficients& pose) {
+    const std::vector<Eigen::Vector3d> fitted = model.KeypointPositions(pose, 1.0);
+    const std::vector<Eigen::Vector3d> truth = model.KeypointPositions(turned, 1.0);
+    double sum = 0;
+    for (int k : NyuEvaluationKeypoints(model)) {
+      sum += (fitted[static_cast<std::size_t>(k)] - truth[static_cast<std::size_t>(k)]).norm();
+    }
+    return sum / 14;
+  };
+  const double moved_error = keypoint_error(coast_on_turned_frame(false));
+  const double followed_error = keypoint_error(coast_on_turned_frame(true));
+  EXPECT_GT(moved_error, 10) << "followed " << followed_error;
+  // Measured: 12.7 mm moved, 8.2 mm followed (the scrambled targets still pull).
+  EXPECT_LT(followed_error, 0.75 * moved_error) << "moved " << moved_error << " mm, followed " << followed_error;
+}
+
 TEST_F(HandTrackerTest, AFitFarFromItsDepthTargetsIsNotTheNextStart) {
   HandTrackerOptions options = SmallOptions();
   options.estimate_scale = false;

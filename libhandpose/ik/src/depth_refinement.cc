@@ -144,9 +144,14 @@ DepthRefinementResult DepthRefiner::Refine(const std::vector<IkTarget>& targets,
   DepthRefinementResult result;
   result.coefficients = ClampAnglesToBounds(start);
 
-  const bool reduced = options_.reduced;
+  const bool rigid = options_.rigid;
+  const bool reduced = options_.reduced && !rigid;
   Eigen::VectorXd lower, upper;
   AngleBoundsOfParameters(reduced, lower, upper);
+  if (rigid) {  // position and orientation: unbounded
+    lower = lower.head(coeff::kWristTheta).eval();
+    upper = upper.head(coeff::kWristTheta).eval();
+  }
   DenseLevenbergMarquardtOptions lm;
   lm.max_iterations = options_.iterations_per_round;
 
@@ -157,9 +162,14 @@ DepthRefinementResult DepthRefiner::Refine(const std::vector<IkTarget>& targets,
     if (matches_.empty()) break;
     const double point_scale = std::sqrt(options_.point_weight / static_cast<double>(matches_.size()));
     const PoseCoefficients fixed = result.coefficients;
-    Eigen::VectorXd x = reduced ? Eigen::VectorXd(ReducePose(fixed)) : Eigen::VectorXd(fixed);
+    Eigen::VectorXd x = rigid     ? Eigen::VectorXd(fixed.head(coeff::kWristTheta))
+                        : reduced ? Eigen::VectorXd(ReducePose(fixed))
+                                  : Eigen::VectorXd(fixed);
     const auto residuals = [&](const Eigen::VectorXd& at, Eigen::VectorXd& out) {
-      if (reduced) {
+      if (rigid) {
+        full = fixed;
+        full.head(coeff::kWristTheta) = at;
+      } else if (reduced) {
         ExpandReducedPose(at.data(), fixed, full.data());
       } else {
         full = at;
@@ -169,7 +179,11 @@ DepthRefinementResult DepthRefiner::Refine(const std::vector<IkTarget>& targets,
     const std::size_t silhouette_count = silhouette ? objective_->model().keypoints().size() : 0;
     const int residual_count = static_cast<int>(3 * targets.size() + matches_.size() + silhouette_count);
     result.iterations += MinimizeDenseLevenbergMarquardt(residuals, residual_count, x, lower, upper, lm);
-    result.coefficients = reduced ? ExpandReducedPose(ReducedPose(x), fixed) : PoseCoefficients(x);
+    if (rigid) {
+      result.coefficients.head(coeff::kWristTheta) = x;
+    } else {
+      result.coefficients = reduced ? ExpandReducedPose(ReducedPose(x), fixed) : PoseCoefficients(x);
+    }
   }
   result.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin).count();
   return result;

@@ -37,6 +37,11 @@ std::span<const ConvNetModel* const> CheckedNetworks(std::span<const ConvNetMode
   return convnets;
 }
 
+DepthRefinementOptions RigidRefinementOptions(DepthRefinementOptions options) {
+  options.rigid = true;
+  return options;
+}
+
 }  // namespace
 
 HandTrackerOptions::HandTrackerOptions() {
@@ -105,6 +110,7 @@ HandTracker::HandTracker(const DecisionForest& forest, std::span<const ConvNetMo
       objective_(model, camera, options.ik.objective),
       solver_(objective_, options.ik),
       refiner_(objective_, options.refine),
+      coast_refiner_(objective_, RigidRefinementOptions(options.refine)),
       filter_(kPoseCoefficientCount, options.filter_options),
       keypoints_(NyuEvaluationKeypoints(model)),
       observations_(keypoints_.size()),
@@ -236,8 +242,17 @@ bool HandTracker::Coast(double residual_mm, const TrackedFrame& out, IkResult& r
   }
   if (!have_good_ || coasted_ >= options_.coast_frames) return false;
   ++coasted_;
-  reported.coefficients = good_;
-  reported.coefficients.head<3>() += center_xyz - good_center_xyz_;  // the position, mm
+  // The held pose, moved as the mask's centre moved since the frame it comes from.
+  const bool follow_depth = options_.coast_follow_depth && options_.refine.enabled();  // its points are sampled
+  const bool from_coasted = follow_depth && coasted_ > 1;
+  reported.coefficients = from_coasted ? coast_pose_ : good_;
+  reported.coefficients.head<3>() += center_xyz - (from_coasted ? coast_center_xyz_ : good_center_xyz_);  // mm
+  if (follow_depth) {
+    reported.coefficients =
+        coast_refiner_.Refine(out.targets, points_, silhouette_distance_, reported.coefficients, scale_).coefficients;
+    coast_pose_ = reported.coefficients;
+    coast_center_xyz_ = center_xyz;
+  }
   reported.value = objective_.Value(reported.coefficients, scale_, out.targets, value_joints_);
   return true;
 }

@@ -16,7 +16,8 @@
 // finger stray into empty space; rho_s saturates at silhouette_tolerance_px (an occluded finger). Matching to the posed mesh and then
 // moving the matched vertices rigidly with one bone is exact at the matching pose and a close
 // approximation near it; the next round matches again. Parameters: the 23-DOF reduction or all 42
-// coefficients, angles held within their bounds; the scale is fixed.
+// coefficients, angles held within their bounds, or (rigid) the position and orientation alone, the
+// articulation held at the start's; the scale is fixed.
 //
 // Buffers are kept between calls: refining a frame allocates only what the LM itself does.
 #pragma once
@@ -48,6 +49,9 @@ struct DepthRefinementOptions {
   int iterations_per_round = 3;
   // Refine the 23-DOF reduction (the IK's) or all 42 coefficients.
   bool reduced = true;
+  // Move the position and orientation only (6 values; `reduced` is then ignored): the hand as a rigid
+  // body of the start's articulation, for frames whose keypoints are not to be trusted.
+  bool rigid = false;
 
   bool enabled() const { return point_weight > 0; }
   void Check() const;

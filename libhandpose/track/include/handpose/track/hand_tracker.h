@@ -94,6 +94,13 @@ struct HandTrackerOptions {
   // the good fits of the tuning sequences (most under 15 mm) and below the lost ones (40-130 mm).
   double coast_residual_mm = 30;
   int coast_frames = 15;
+  // While coasting, follow the mask's depth pixels with the held pose as a rigid body (beyond the
+  // paper): the depth refinement with refine's weights (and only while it is on) moves the position
+  // and orientation alone, the articulation held at the last good fit's, from the previous frame's
+  // reported pose moved with the mask; the frame's keypoint targets stay in, with the surface and the
+  // silhouette to outweigh them. A hand that turns edge-on goes on turning while its heat maps
+  // contradict each other (docs/results.md, Tracking, session 27). false: the held pose is only moved.
+  bool coast_follow_depth = true;
   // Smooth the coefficients with a constant-velocity Kalman filter (the paper's future work).
   bool filter = false;
   ConstantVelocityFilterOptions filter_options;
@@ -183,6 +190,7 @@ class HandTracker {
   IkObjective objective_;
   IkSolver solver_;
   DepthRefiner refiner_;
+  DepthRefiner coast_refiner_;  // refiner_'s weights, position and orientation only (coast_follow_depth)
   std::unique_ptr<KeypointRefiner> keypoint_refiner_;  // null: the ConvNet's keypoints as they are
   std::vector<Eigen::Vector3f> points_;  // the mask's points for the refinement, reused
   cv::Mat not_hand_, silhouette_distance_;  // and the distance to its silhouette
@@ -205,6 +213,10 @@ class HandTracker {
   PoseCoefficients good_ = PoseCoefficients::Zero();
   Eigen::Vector3d good_center_xyz_ = Eigen::Vector3d::Zero();
   int coasted_ = 0;
+  // The pose reported on the previous coasted frame and the mask's centre (xyz) then
+  // (coast_follow_depth).
+  PoseCoefficients coast_pose_ = PoseCoefficients::Zero();
+  Eigen::Vector3d coast_center_xyz_ = Eigen::Vector3d::Zero();
   double scale_ = 1.0;
   bool scale_fixed_ = false;
   std::vector<std::vector<IkTarget>> scale_frames_;

@@ -83,6 +83,43 @@ Eigen::Vector2d ImageResidual(const IkObjectiveOptions& options, double du, doub
   return {residuals[0], residuals[1]};
 }
 
+TEST(IkObjective, TheArticulationPriorAddsOneResidualAnAngleWhileSet) {
+  const HandModel& model = testing::DefaultHandModel();
+  IkObjectiveOptions options;
+  options.articulation_prior_weight = 4;
+  IkObjective objective(model, NyuCameraIntrinsics(), options);
+  PoseCoefficients pose = PoseCoefficients::Zero();
+  pose.head<3>() << 10, -5, 650;
+  IkTarget target;
+  target.keypoint = NyuEvaluationKeypoints(model)[0];
+  target.uvd = XyzToUvd(objective.camera(), model.KeypointPositions(pose, 1.0)[static_cast<std::size_t>(target.keypoint)]);
+  target.has_depth = true;
+  const std::vector<IkTarget> targets = {target};
+  EXPECT_EQ(objective.ResidualCount(1), 3) << "no prior set";
+  const double without = objective.Value(pose, 1.0, targets);
+
+  PoseCoefficients prior = pose;
+  prior[coeff::kThumbPhi] = 0.1;
+  prior[coeff::FingerKnuckleMid(2)] = -0.2;
+  prior[coeff::kPositionX] = 50;  // position and orientation are not the prior's
+  objective.SetArticulationPrior(prior);
+  EXPECT_EQ(objective.ResidualCount(1), 3 + IkObjective::kPriorResidualCount);
+  EXPECT_NEAR(objective.Value(pose, 1.0, targets) - without, 4 * (0.1 * 0.1 + 0.2 * 0.2), 1e-9);
+  std::vector<RigidTransform<double>> joints;
+  std::vector<double> residuals(static_cast<std::size_t>(objective.ResidualCount(1)));
+  objective.Residuals(pose.data(), 1.0, targets, joints, residuals.data());
+  EXPECT_NEAR(residuals[3 + coeff::kThumbPhi - coeff::kWristTheta], 2 * -0.1, 1e-12);
+
+  objective.ClearArticulationPrior();
+  EXPECT_EQ(objective.ResidualCount(1), 3);
+  EXPECT_EQ(objective.Value(pose, 1.0, targets), without);
+  PoseCoefficients bad = prior;
+  bad[coeff::kThumbPhi] = std::nan("");
+  EXPECT_THROW(objective.SetArticulationPrior(bad), Error);
+  options.articulation_prior_weight = -1;
+  EXPECT_THROW(options.Check(), Error);
+}
+
 TEST(IkObjective, FarImageTargetsPayASaturatingResidualAlongTheirDirection) {
   IkObjectiveOptions options;
   const Eigen::Vector2d plain = ImageResidual(options, 30, -40);

@@ -100,6 +100,36 @@ TEST(IkSolver, DenseLevenbergMarquardtRecoversAKnownPose) {
   }
 }
 
+// The thumb's three targets lost (hidden behind the palm): nothing in the targets says where the thumb
+// is, and it stays wherever the start put it; the articulation prior brings it to the previous frame's
+// angles (here the truth) while the targets fit the rest.
+TEST(IkSolver, TheArticulationPriorHoldsAnAngleNoTargetSees) {
+  const HandModel& model = testing::DefaultHandModel();
+  const PoseCoefficients truth = KnownPose();
+  const auto solve_without_thumb = [&](double prior_weight) {
+    IkObjectiveOptions objective_options;
+    objective_options.articulation_prior_weight = prior_weight;
+    IkObjective objective(model, NyuCameraIntrinsics(), objective_options);
+    std::vector<IkTarget> targets = TargetsOf(objective, truth, 1.0, false);
+    std::erase_if(targets, [&](const IkTarget& t) {
+      return model.keypoints()[static_cast<std::size_t>(t.keypoint)].group == "TH";
+    });
+    EXPECT_EQ(targets.size(), 11u);
+    objective.SetArticulationPrior(truth);
+    EXPECT_EQ(objective.ResidualCount(targets.size()), prior_weight > 0 ? 33 + 36 : 33);
+    IkSolver solver(objective, IkSolverOptions());
+    const PoseCoefficients fitted = solver.Solve(targets, Perturbed(truth), 1.0, 3).coefficients;
+    EXPECT_LT(MeanKeypointError(model, fitted, truth, 1.0), prior_weight > 0 ? 0.5 : 10);
+    double thumb_error = 0;
+    for (int c = coeff::kThumbTheta; c <= coeff::kThumbK2Phi; ++c) thumb_error += std::abs(fitted[c] - truth[c]);
+    return thumb_error;
+  };
+  const double free_thumb = solve_without_thumb(0);
+  const double held_thumb = solve_without_thumb(1000);
+  EXPECT_GT(free_thumb, 0.1) << "the start's thumb, 0.7 of the truth's angles";
+  EXPECT_LT(held_thumb, 0.01) << "free: " << free_thumb;
+}
+
 // A pose the 23-DOF reduction cannot hold (the wrist bent, one finger's last knuckle bent apart from
 // its middle one): the swarm in the reduction then LM on all 42 coefficients reaches it; LM in the
 // reduction does not.

@@ -118,6 +118,10 @@ int main(int argc, char** argv) {
   app.add_option("--image-tolerance", options.ik.objective.image_tolerance_px,
                  "IK: a keypoint far from its target in the image pays at most about this (px; 0: plain L2)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--articulation-prior", options.ik.objective.articulation_prior_weight,
+                 "IK: weight of each joint angle's squared change from the previous frame's (per rad^2, against px^2; 0: none)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--depth-weight", options.ik.objective.depth_weight,
                  "IK: weight of a target's depth difference (per mm) against its image difference (per px)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();

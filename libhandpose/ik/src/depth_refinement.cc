@@ -103,7 +103,7 @@ void DepthRefiner::MatchPoints(const std::vector<Eigen::Vector3f>& points, const
 void DepthRefiner::Residuals(const PoseCoefficients& coefficients, double scale, const std::vector<IkTarget>& targets,
                              const cv::Mat& silhouette_distance, double point_scale, double* residuals) {
   objective_->Residuals(coefficients.data(), scale, targets, joints_, residuals);
-  double* r = residuals + 3 * targets.size();
+  double* r = residuals + objective_->ResidualCount(targets.size());
   const double tau = options_.point_tolerance_mm;
   for (const PointMatch& match : matches_) {
     const RigidTransform<double>& bone = joints_[static_cast<std::size_t>(match.joint)];
@@ -177,7 +177,8 @@ DepthRefinementResult DepthRefiner::Refine(const std::vector<IkTarget>& targets,
       Residuals(full, scale, targets, distance, point_scale, out.data());
     };
     const std::size_t silhouette_count = silhouette ? objective_->model().keypoints().size() : 0;
-    const int residual_count = static_cast<int>(3 * targets.size() + matches_.size() + silhouette_count);
+    const int residual_count =
+        objective_->ResidualCount(targets.size()) + static_cast<int>(matches_.size() + silhouette_count);
     result.iterations += MinimizeDenseLevenbergMarquardt(residuals, residual_count, x, lower, upper, lm);
     if (rigid) {
       result.coefficients.head(coeff::kWristTheta) = x;

@@ -60,7 +60,7 @@ IkLevenbergMarquardtResult MinimizeIkLevenbergMarquardt(const IkObjective& objec
   ReducedPose reduced = ReducePose(result.coefficients);
   double* parameters = options.reduced ? reduced.data() : result.coefficients.data();
   const int parameter_count = options.reduced ? kReducedPoseCount : kPoseCoefficientCount;
-  const int residual_count = static_cast<int>(3 * targets.size());
+  const int residual_count = objective.ResidualCount(targets.size());
 
   if (options.backend == IkLevenbergMarquardtBackend::kDense && !options.fit_scale) {
     Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(parameters, parameter_count);

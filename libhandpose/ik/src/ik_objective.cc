@@ -23,6 +23,8 @@ void IkObjectiveOptions::Check() const {
              "front_tolerance_mm must be >= 0");
   CheckInput(std::isfinite(image_tolerance_px) && image_tolerance_px >= 0, "IkObjectiveOptions",
              "image_tolerance_px must be >= 0");
+  CheckInput(std::isfinite(articulation_prior_weight) && articulation_prior_weight >= 0, "IkObjectiveOptions",
+             "articulation_prior_weight must be >= 0");
 }
 
 IkObjective::IkObjective(const HandModel& model, const CameraIntrinsics& camera, const IkObjectiveOptions& options)
@@ -31,13 +33,20 @@ IkObjective::IkObjective(const HandModel& model, const CameraIntrinsics& camera,
   camera_.Check();
 }
 
+void IkObjective::SetArticulationPrior(const PoseCoefficients& prior) {
+  CheckPoseCoefficients(prior, "IkObjective articulation prior");
+  prior_ = prior;
+  has_prior_ = true;
+}
+
 double IkObjective::Value(const PoseCoefficients& coefficients, double scale, const std::vector<IkTarget>& targets,
                           std::vector<RigidTransform<double>>& joints) const {
   CheckInput(targets.size() <= kMaxTargets, "IkObjective", "more than 64 targets");
-  std::array<double, 3 * kMaxTargets> residuals;
+  std::array<double, 3 * kMaxTargets + kPriorResidualCount> residuals;
   Residuals(coefficients.data(), scale, targets, joints, residuals.data());
   double sum = 0;
-  for (std::size_t i = 0; i < 3 * targets.size(); ++i) sum += residuals[i] * residuals[i];
+  const int count = ResidualCount(targets.size());
+  for (int i = 0; i < count; ++i) sum += residuals[static_cast<std::size_t>(i)] * residuals[static_cast<std::size_t>(i)];
   if (options_.bound_weight > 0) sum += options_.bound_weight * BoundPenalty(coefficients);
   return sum;
 }

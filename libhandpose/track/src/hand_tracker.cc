@@ -66,6 +66,11 @@ HandTrackerOptions::HandTrackerOptions() {
   refine.point_tolerance_mm = 20;
   refine.silhouette_weight = 100;
   coast_residual_mm = 30;
+  // Each joint angle pays 3000 px^2 a rad^2 of change from the previous frame's: a thumb the heat maps
+  // lose for a few frames stays put instead of swinging between its bounds (0.1 rad costs as much as
+  // 30 px^2 of image residual). The tuning sequences' mean goes from 10.4-10.6 to 10.0-10.1 mm
+  // (docs/results.md, "Tracking", session 27).
+  ik.objective.articulation_prior_weight = 3000;
 }
 
 void HandTrackerOptions::Check() const {
@@ -324,9 +329,12 @@ void HandTracker::RunNetworkOnTestTimeCrops(const cv::Mat& depth, const Eigen::V
 
 void HandTracker::SolvePose(const cv::Mat& depth, TrackedFrame& out) {
   Clock::time_point stage = Clock::now();
-  const PoseCoefficients start = options_.temporal_start && have_previous_
-                                     ? previous_
-                                     : InitialIkPose(objective_, out.targets, scale_, out.crop.center_depth_mm);
+  const bool warm = options_.temporal_start && have_previous_;
+  const PoseCoefficients start =
+      warm ? previous_ : InitialIkPose(objective_, out.targets, scale_, out.crop.center_depth_mm);
+  // The articulation prior (ik.objective.articulation_prior_weight) is the previous pose, for this
+  // frame's solve and refinement only.
+  if (warm) objective_.SetArticulationPrior(previous_);
   out.ik = solver_.Solve(out.targets, start, scale_, static_cast<std::uint64_t>(out.frame));
   double ik_ms = MillisecondsSince(stage);  // the IK's stage: all of this but the refinement
   double refine_ms = -1;
@@ -349,9 +357,11 @@ void HandTracker::SolvePose(const cv::Mat& depth, TrackedFrame& out) {
     }
     out.ik.coefficients =
         refiner_.Refine(out.targets, points_, silhouette_distance_, out.ik.coefficients, scale_).coefficients;
-    out.ik.value = objective_.Value(out.ik.coefficients, scale_, out.targets, value_joints_);
     refine_ms = MillisecondsSince(stage);
   }
+  objective_.ClearArticulationPrior();
+  // The reported objective: the targets' and Phi's, without the prior.
+  out.ik.value = objective_.Value(out.ik.coefficients, scale_, out.targets, value_joints_);
   stage = Clock::now();
 
   if (options_.estimate_scale && !scale_fixed_) {

@@ -22,6 +22,12 @@
 // The residuals are a template on the scalar, so Ceres differentiates the very code the swarm calls.
 // A keypoint behind or at the camera (z < min_depth_mm) gets a large constant residual instead of a
 // projection.
+//
+// An articulation prior (beyond the paper; off unless articulation_prior_weight > 0 and a prior is
+// set): the tracker sets the previous frame's pose, and each joint angle j pays
+// w (C_j - P_j)^2, one more residual an angle after the targets' (ResidualCount). A finger the heat
+// maps lose for a frame (the thumb hidden behind the palm) then stays near where it was rather than
+// jumping between its bounds.
 #pragma once
 
 #include <vector>
@@ -48,6 +54,9 @@ struct IkObjectiveOptions {
   // far off (a keypoint the network put on the wrong finger) pulls with a bounded force; 0 keeps the
   // L2. >= 0.
   double image_tolerance_px = 0;
+  // w of the articulation prior: a joint angle's squared difference (rad^2) from the prior's weighs
+  // as much as w squared image residuals (px^2). 0: none. >= 0.
+  double articulation_prior_weight = 0;
 
   void Check() const;
 };
@@ -63,8 +72,20 @@ class IkObjective {
   const CameraIntrinsics& camera() const { return camera_; }
   const IkObjectiveOptions& options() const { return options_; }
 
-  // 3 residuals a target (the third 0 for 2D targets), weighted by sqrt(confidence), into residuals
-  // (3 * targets.size() values). joints is a reused buffer.
+  // The articulation prior's pose (its angles are used), until cleared; it acts only while
+  // options().articulation_prior_weight > 0.
+  void SetArticulationPrior(const PoseCoefficients& prior);
+  void ClearArticulationPrior() { has_prior_ = false; }
+  bool prior_active() const { return has_prior_ && options_.articulation_prior_weight > 0; }
+
+  // Residuals for this many targets: 3 a target, and one a joint angle while the prior acts.
+  int ResidualCount(std::size_t targets) const {
+    return static_cast<int>(3 * targets) + (prior_active() ? kPriorResidualCount : 0);
+  }
+  static constexpr int kPriorResidualCount = kPoseCoefficientCount - coeff::kWristTheta;
+
+  // 3 residuals a target (the third 0 for 2D targets), weighted by sqrt(confidence), then the prior's
+  // (ResidualCount(targets.size()) values in all). joints is a reused buffer.
   template <typename T>
   void Residuals(const T* coefficients, const T& scale, const std::vector<IkTarget>& targets,
                  std::vector<RigidTransform<T>>& joints, T* residuals) const;
@@ -78,6 +99,8 @@ class IkObjective {
   const HandModel* model_;
   CameraIntrinsics camera_;
   IkObjectiveOptions options_;
+  bool has_prior_ = false;
+  PoseCoefficients prior_ = PoseCoefficients::Zero();
 };
 
 template <typename T>
@@ -115,6 +138,12 @@ void IkObjective::Residuals(const T* coefficients, const T& scale, const std::ve
     const double tau = behind > T(0) ? options_.occlusion_tolerance_mm : options_.front_tolerance_mm;
     const T rho = tau > 0 ? T(tau) * behind / sqrt(T(tau * tau) + behind * behind) : behind;
     r[2] = T(weight * options_.depth_weight) * rho;
+  }
+  if (!prior_active()) return;
+  const double prior_scale = std::sqrt(options_.articulation_prior_weight);
+  T* r = residuals + 3 * targets.size();
+  for (int c = coeff::kWristTheta; c < kPoseCoefficientCount; ++c) {
+    *r++ = T(prior_scale) * (coefficients[c] - T(prior_[c]));
   }
 }
 

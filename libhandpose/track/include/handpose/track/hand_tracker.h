@@ -65,7 +65,8 @@ struct HandTrackerOptions {
   // Peaks whose confidence is below this give no target.
   double min_confidence = 0.05;
   // The IK: PrPSO on the 23-DOF reduction, then LM (ik_solver.h); by default its real-time
-  // configuration (16 particles, 20 generations, 8 iterations of the dense LM).
+  // configuration (16 particles, 20 generations, 8 iterations of the dense LM), with the previous
+  // frame's pose as the articulation prior (ik.objective.articulation_prior_weight 3000) while tracking.
   IkSolverOptions ik;
   // Then pull the pose onto the mask's depth pixels (articulated ICP with the keypoint targets kept,
   // ik/depth_refinement.h; beyond the paper), with at most refine_points of them; on by default

@@ -145,8 +145,8 @@ int main(int argc, char** argv) {
   app.add_option("--coast-frames", options.coast_frames, "Frames in a row that may coast at most")
       ->capture_default_str();
   app.add_flag("--coast-follow-depth,!--no-coast-follow-depth", options.coast_follow_depth,
-               "While coasting, move the held pose rigidly onto the mask's depth pixels (with the refinement on)")
-      ->capture_default_str();
+               "While coasting, move the held pose rigidly onto the mask's depth pixels (with the refinement on; on by "
+               "default)");
   app.add_flag("--cold", cold, "Solve every frame from scratch (no temporal start)");
   app.add_flag("--mask-centred", mask_centred, "Centre the crop on the mask's centroid (no recentring on the keypoints)");
   app.add_option("--keypoints", keypoints_path,

@@ -333,8 +333,12 @@ void HandTracker::SolvePose(const cv::Mat& depth, TrackedFrame& out) {
   const PoseCoefficients start =
       warm ? previous_ : InitialIkPose(objective_, out.targets, scale_, out.crop.center_depth_mm);
   // The articulation prior (ik.objective.articulation_prior_weight) is the previous pose, for this
-  // frame's solve and refinement only.
-  if (warm) objective_.SetArticulationPrior(previous_);
+  // frame's solve and refinement only; a cold frame has none.
+  if (warm) {
+    objective_.SetArticulationPrior(previous_);
+  } else {
+    objective_.ClearArticulationPrior();
+  }
   out.ik = solver_.Solve(out.targets, start, scale_, static_cast<std::uint64_t>(out.frame));
   double ik_ms = MillisecondsSince(stage);  // the IK's stage: all of this but the refinement
   double refine_ms = -1;

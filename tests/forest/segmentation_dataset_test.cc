@@ -75,6 +75,38 @@ TEST(CleanHandMask, DropsSpecksKeepsTheHandAndRecoversItsBorder) {
   EXPECT_THROW(CleanHandMask(probability, depth, {0.5f, 4, 1, 20, 15, 0.2f}), Error);
 }
 
+TEST(CleanHandMask, WithARegionKeepsTheLargestBlobNearTheTrackedHand) {
+  // A hand (20 x 20) and, beside it, a larger confident blob (a forearm seen end-on, 30 x 30).
+  cv::Mat depth(80, 120, CV_16UC1, cv::Scalar(1500));
+  cv::Mat probability(80, 120, CV_32FC1, cv::Scalar(0.05));
+  const cv::Rect hand(10, 10, 20, 20), forearm(70, 40, 30, 30);
+  for (const cv::Rect& blob : {hand, forearm}) {
+    depth(blob).setTo(700);
+    probability(blob).setTo(0.9);
+  }
+  HandMaskOptions options;
+  options.min_blob_pixels = 20;
+  const cv::Mat largest = CleanHandMask(probability, depth, options);
+  EXPECT_EQ(largest.at<std::uint8_t>(55, 85), 255) << "without a region, the larger blob";
+  EXPECT_EQ(largest.at<std::uint8_t>(20, 20), 0);
+
+  HandMaskCleaner cleaner;
+  BlobRegion near_hand{cv::Point2d(24, 22), 10};  // the hand's centroid is (19.5, 19.5)
+  const cv::Mat& tracked = cleaner.Clean(probability, depth, options, &near_hand);
+  EXPECT_EQ(tracked.at<std::uint8_t>(20, 20), 255) << "the blob within the region";
+  EXPECT_EQ(tracked.at<std::uint8_t>(55, 85), 0);
+  EXPECT_EQ(cv::countNonZero(tracked), 20 * 20);
+
+  BlobRegion too_small{cv::Point2d(24, 22), 5};  // 5.1 px from the hand's centroid
+  EXPECT_EQ(cleaner.Clean(probability, depth, options, &too_small).at<std::uint8_t>(55, 85), 255)
+      << "no blob within the region: the largest, as without one";
+  options.min_blob_pixels = 500;
+  EXPECT_EQ(cleaner.Clean(probability, depth, options, &near_hand).at<std::uint8_t>(55, 85), 255)
+      << "a blob under min_blob_pixels does not count as within";
+  BlobRegion negative{cv::Point2d(24, 22), -1};
+  EXPECT_THROW(cleaner.Clean(probability, depth, options, &negative), Error);
+}
+
 TEST(CleanHandMask, TheFloodFillStopsAFewPixelsUpTheForearm) {
   // A hand (P 0.9) on a forearm of continuous depth and moderate P (0.3) running to the image's edge.
   cv::Mat depth(40, 200, CV_16UC1, cv::Scalar(1500));

@@ -315,6 +315,39 @@ TEST_F(HandTrackerTest, AFitThatContradictsItsTargetsCoastsOnTheLastGoodFit) {
   EXPECT_THROW(options.Check(), Error);
 }
 
+// While tracking, the mask is the blob near the previous frame's hand, not the largest: a larger
+// confident blob (an object beside the hand, a forearm seen end-on) appears in frame 2.
+TEST_F(HandTrackerTest, WhileTrackingTheMaskStaysOnTheBlobNearThePreviousHand) {
+  const cv::Rect hand = cv::boundingRect(frames_[1] > 0);
+  ASSERT_GE(hand.x, 70) << "room for the other blob left of the hand";
+  cv::Mat with_object = frames_[1].clone();
+  with_object(cv::Rect(0, 0, hand.x - 10, camera_.height)).setTo(550);
+  const int hand_pixels = cv::countNonZero(frames_[1]);
+  ASSERT_GT((hand.x - 10) * camera_.height, hand_pixels) << "the object's blob is the larger";
+  const cv::Point inside_hand(hand.x + hand.width / 2, hand.y + hand.height / 2);
+  ASSERT_GT(frames_[1].at<std::uint16_t>(inside_hand), 0);
+
+  HandTrackerOptions options = SmallOptions();
+  options.estimate_scale = false;
+  for (double region_mm : {100.0, 0.0}) {
+    options.mask_region_mm = region_mm;
+    HandTracker tracker(forest_, network_, testing::DefaultHandModel(), camera_, options);
+    ASSERT_TRUE(tracker.TrackWithKeypoints(frames_[0], 1, TrueKeypoints(0)).hand_found);
+    const TrackedFrame& second = tracker.TrackWithKeypoints(with_object, 2, TrueKeypoints(1));
+    ASSERT_TRUE(second.hand_found) << second.note;
+    const bool on_hand = second.mask.at<std::uint8_t>(inside_hand) != 0;
+    const bool on_object = second.mask.at<std::uint8_t>(camera_.height / 2, (hand.x - 10) / 2) != 0;
+    if (region_mm > 0) {
+      EXPECT_TRUE(on_hand && !on_object) << "the hand's blob, within 100 mm of frame 1's";
+      EXPECT_NEAR(cv::countNonZero(second.mask), hand_pixels, 0.02 * hand_pixels);
+    } else {
+      EXPECT_TRUE(on_object && !on_hand) << "the largest blob";
+    }
+  }
+  options.mask_region_mm = -1;
+  EXPECT_THROW(options.Check(), Error);
+}
+
 // With the refinement on, a coasted pose follows the depth pixels as a rigid body: the hand turned
 // while its keypoints were scrambled, and the held articulation turns with it.
 TEST_F(HandTrackerTest, ACoastedPoseFollowsTheDepthAsARigidBody) {

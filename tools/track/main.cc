@@ -147,6 +147,10 @@ int main(int argc, char** argv) {
   app.add_flag("--coast-follow-depth,!--no-coast-follow-depth", options.coast_follow_depth,
                "While coasting, move the held pose rigidly onto the mask's depth pixels (with the refinement on; on by "
                "default)");
+  app.add_option("--mask-region", options.mask_region_mm,
+                 "Mask clean-up while tracking: keep the largest blob within this of the previous mask centre (mm at "
+                 "the hand's depth; 0: the largest of all)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_flag("--cold", cold, "Solve every frame from scratch (no temporal start)");
   app.add_flag("--mask-centred", mask_centred, "Centre the crop on the mask's centroid (no recentring on the keypoints)");
   app.add_option("--keypoints", keypoints_path,

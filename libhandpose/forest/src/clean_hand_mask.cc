@@ -119,7 +119,8 @@ bool HandMaskCleaner::JoinLinkedBlobs(int join_max_steps) {
   return joined;
 }
 
-const cv::Mat& HandMaskCleaner::Clean(const cv::Mat& probability_in, const cv::Mat& depth_in, const HandMaskOptions& options) {
+const cv::Mat& HandMaskCleaner::Clean(const cv::Mat& probability_in, const cv::Mat& depth_in, const HandMaskOptions& options,
+                                      const BlobRegion* region) {
   options.Check();
   CheckDepthImage(depth_in, "CleanHandMask");
   CheckInput(probability_in.type() == CV_32FC1 && probability_in.size() == depth_in.size(), "CleanHandMask",
@@ -127,7 +128,7 @@ const cv::Mat& HandMaskCleaner::Clean(const cv::Mat& probability_in, const cv::M
   const cv::Mat& depth = Continuous(depth_in, depth_);
   const cv::Mat& probability = Continuous(probability_in, probability_);
   ThresholdAndFilter(probability, depth, options);
-  KeepLargestBlobs(mask_, options.max_blobs, options.min_blob_pixels, kept_, blob_buffers_);
+  KeepLargestBlobs(mask_, options.max_blobs, options.min_blob_pixels, kept_, blob_buffers_, region);
 
   // One fill to the farther of the two reaches serves both: the confident blobs it reaches within
   // join_max_steps join the kept ones (then the fill is made again from them), and its pixels within

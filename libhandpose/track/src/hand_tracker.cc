@@ -94,6 +94,8 @@ void HandTrackerOptions::Check() const {
   CheckInput(std::isfinite(coast_residual_mm) && coast_residual_mm >= 0, "HandTrackerOptions",
              "coast_residual_mm must be >= 0");
   CheckInput(coast_frames >= 0, "HandTrackerOptions", "coast_frames must be >= 0");
+  CheckInput(std::isfinite(mask_region_mm) && mask_region_mm >= 0, "HandTrackerOptions",
+             "mask_region_mm must be >= 0 (0: the largest blob every frame)");
   CheckInput(test_time_crops >= 1 && test_time_crops <= 5, "HandTrackerOptions", "test_time_crops must lie in [1, 5]");
   CheckInput(std::isfinite(test_time_shift_mm) && test_time_shift_mm > 0, "HandTrackerOptions",
              "test_time_shift_mm must be positive");
@@ -169,7 +171,14 @@ const TrackedFrame& HandTracker::TrackFrame(const cv::Mat& depth, int frame,
   timings.emplace_back("forest", MillisecondsSince(stage));
 
   stage = Clock::now();
-  out.mask = mask_cleaner_.Clean(probability_, depth, options_.mask);
+  const bool warm = options_.temporal_start && have_previous_;
+  BlobRegion region;
+  const bool near_previous = warm && options_.mask_region_mm > 0;
+  if (near_previous) {
+    region.center = cv::Point2d(previous_mask_center_.x(), previous_mask_center_.y());
+    region.radius_px = options_.mask_region_mm * camera_.fx / previous_mask_center_.z();
+  }
+  out.mask = mask_cleaner_.Clean(probability_, depth, options_.mask, near_previous ? &region : nullptr);
   const std::optional<Eigen::Vector3d> center = center_finder_.Find(out.mask, depth);
   timings.emplace_back("mask", MillisecondsSince(stage));
   if (!center) {
@@ -184,7 +193,6 @@ const TrackedFrame& HandTracker::TrackFrame(const cv::Mat& depth, int frame,
   // fingers); so while tracking, the centre is the previous pose's keypoint mean moved as the mask
   // moved, and on a cold frame the network runs twice, the second time centred on its own peaks.
   Eigen::Vector3d crop_center = *center;
-  const bool warm = options_.temporal_start && have_previous_;
   if (warm && options_.recenter_crop) crop_center = previous_keypoint_center_ + (*center - previous_mask_center_);
   double preprocess_ms = 0, convnet_ms = 0, peaks_ms = 0;
   if (given) {

@@ -49,8 +49,10 @@ struct HandMaskOptions {
 class HandMaskCleaner {
  public:
   // probability: CV_32FC1; depth: CV_16UC1 of the same size. Returns CV_8UC1, 255 = hand: the
-  // cleaner's own buffer, valid until the next call.
-  const cv::Mat& Clean(const cv::Mat& probability, const cv::Mat& depth, const HandMaskOptions& options = {});
+  // cleaner's own buffer, valid until the next call. With a region (a tracker's expectation), the
+  // kept blobs are the largest within it while any blob is (KeepLargestBlobs).
+  const cv::Mat& Clean(const cv::Mat& probability, const cv::Mat& depth, const HandMaskOptions& options = {},
+                       const BlobRegion* region = nullptr);
 
  private:
   // A pixel reached by the fill (flat index into the continuous buffers) and its 4-neighbour steps

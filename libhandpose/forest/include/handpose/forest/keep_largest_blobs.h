@@ -14,6 +14,15 @@ namespace handpose {
 // order), 0 elsewhere.
 cv::Mat KeepLargestBlobs(const cv::Mat& mask, int max_blobs, int min_blob_pixels);
 
+// Where a tracker expects the hand: the previous frame's mask centre and how far (pixels) the hand can
+// have moved since. Blobs whose centroid lies farther than radius_px from center are passed over
+// while a blob of at least min_blob_pixels lies within it; with none within, the largest are kept as
+// without a region (the hand left it, or the tracker followed the wrong blob).
+struct BlobRegion {
+  cv::Point2d center;
+  double radius_px = 0;
+};
+
 // What the components are found and sorted in.
 struct BlobBuffers {
   cv::Mat labels, stats, centroids;  // cv::connectedComponentsWithStats's outputs
@@ -21,7 +30,9 @@ struct BlobBuffers {
   std::vector<std::uint8_t> keep;    // per label: 255 = kept
 };
 
-// The same into `kept`, which with the buffers is reused when it already has the right size and type.
-void KeepLargestBlobs(const cv::Mat& mask, int max_blobs, int min_blob_pixels, cv::Mat& kept, BlobBuffers& buffers);
+// The same into `kept`, which with the buffers is reused when it already has the right size and type;
+// with a region, the largest blobs within it (above).
+void KeepLargestBlobs(const cv::Mat& mask, int max_blobs, int min_blob_pixels, cv::Mat& kept, BlobBuffers& buffers,
+                      const BlobRegion* region = nullptr);
 
 }  // namespace handpose

@@ -50,6 +50,11 @@ struct HandTrackerOptions {
   // Heat maps -> sub-pixel keypoints with confidences, and the depth looked up at each.
   HeatmapPeakOptions peaks;
   DepthLookupOptions depth_lookup;
+  // While tracking, the mask's kept blob is the largest whose centroid lies within mask_region_mm (at
+  // the hand's depth) of the previous frame's mask centre, the largest of all when none does (beyond
+  // the paper): a forearm seen end-on or an object beside the hand can be a larger confident blob than
+  // the hand itself (docs/results.md, Tracking, session 28). 0: the largest, every frame (the paper).
+  double mask_region_mm = 100;
   // Centre the crop as the network's training crops were (on the mean of the keypoints): from the
   // previous pose while tracking, by a second pass centred on the first pass's peaks on a cold frame.
   // Off: the mask's centroid.

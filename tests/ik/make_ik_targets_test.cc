@@ -97,5 +97,28 @@ TEST(MakeIkTargets, SwitchesBetweenThreeAndTwoDimensionalTargets) {
   EXPECT_THROW(MakeIkTargets({1}, {{{NAN, 1}, 1}}, depth, NyuCameraIntrinsics(), 700, {}, targets), Error);
 }
 
+TEST(MakeIkTargets, AddsAShareOfEachKeypointsRadiusBehindTheSkin) {
+  const cv::Mat depth = HandPatch(700);
+  const std::vector<int> keypoints = {3, 9};
+  const std::vector<KeypointObservation> observations = {{{301, 201}, 1.0}, {{299, 199}, 1.0}};
+  const std::vector<double> radii_mm = {4, 12};  // a fingertip, a knuckle
+  DepthLookupOptions options;
+  options.surface_offset_mm = 2;
+  options.radius_offset_factor = 0.5;
+  std::vector<IkTarget> targets;
+  MakeIkTargets(keypoints, observations, depth, NyuCameraIntrinsics(), 700, options, targets, cv::Mat(), radii_mm);
+  EXPECT_DOUBLE_EQ(targets[0].uvd.z(), 700 + 2 + 2);
+  EXPECT_DOUBLE_EQ(targets[1].uvd.z(), 700 + 2 + 6);
+  // Without radii the factor has nothing to scale; the constant offset alone.
+  MakeIkTargets(keypoints, observations, depth, NyuCameraIntrinsics(), 700, options, targets);
+  EXPECT_DOUBLE_EQ(targets[1].uvd.z(), 702);
+  // One radius a keypoint, and a negative factor, are checked.
+  EXPECT_THROW(MakeIkTargets(keypoints, observations, depth, NyuCameraIntrinsics(), 700, options, targets, cv::Mat(),
+                             std::vector<double>{4}),
+               Error);
+  options.radius_offset_factor = -1;
+  EXPECT_THROW(options.Check(), Error);
+}
+
 }  // namespace
 }  // namespace handpose

@@ -246,6 +246,30 @@ TEST_F(HandTrackerTest, FitsGivenKeypointsWithTheDepthLookedUpInTheFrame) {
   EXPECT_THROW(tracker.TrackWithKeypoints(frames_[0], 4, std::vector<KeypointObservation>(3)), Error);
 }
 
+TEST_F(HandTrackerTest, TargetDepthsAddEachKeypointsRadiusAtTheHandsScaleWhenAsked) {
+  HandTrackerOptions skin = SmallOptions();
+  skin.estimate_scale = false;
+  skin.scale = 1.2;
+  skin.depth_lookup.surface_offset_mm = 0;
+  HandTrackerOptions behind = skin;
+  behind.depth_lookup.radius_offset_factor = 0.5;
+  const HandModel& model = testing::DefaultHandModel();
+  HandTracker at_skin(forest_, network_, model, camera_, skin);
+  HandTracker at_joint(forest_, network_, model, camera_, behind);
+  const std::vector<IkTarget> skin_targets = at_skin.TrackWithKeypoints(frames_[0], 1, TrueKeypoints(0)).targets;
+  const std::vector<IkTarget>& joint_targets = at_joint.TrackWithKeypoints(frames_[0], 1, TrueKeypoints(0)).targets;
+  ASSERT_EQ(skin_targets.size(), joint_targets.size());
+  int with_depth = 0;
+  for (std::size_t i = 0; i < joint_targets.size(); ++i) {
+    ASSERT_EQ(skin_targets[i].has_depth, joint_targets[i].has_depth);
+    if (!joint_targets[i].has_depth) continue;
+    ++with_depth;
+    const double radius_mm = model.keypoints()[static_cast<std::size_t>(joint_targets[i].keypoint)].radius_mm;
+    EXPECT_NEAR(joint_targets[i].uvd.z() - skin_targets[i].uvd.z(), 0.5 * 1.2 * radius_mm, 1e-9) << "target " << i;
+  }
+  EXPECT_GE(with_depth, 10) << "the hand's keypoints find its depth";
+}
+
 TEST_F(HandTrackerTest, TheDepthRefinementPullsTheFitOntoTheSurface) {
   const HandModel& model = testing::DefaultHandModel();
   const std::vector<int> evaluation = NyuEvaluationKeypoints(model);

@@ -109,6 +109,9 @@ int main(int argc, char** argv) {
   app.add_option("--surface-offset", options.depth_lookup.surface_offset_mm,
                  "Depth of a keypoint behind the skin seen at its position (mm)")
       ->capture_default_str();
+  app.add_option("--radius-offset", options.depth_lookup.radius_offset_factor,
+                 "Plus this times the keypoint's sphere radius (at the hand's scale) behind the skin")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--occlusion-tolerance", options.ik.objective.occlusion_tolerance_mm,
                  "IK: a keypoint behind its target pays at most about this (mm; 0: plain L2)")
       ->capture_default_str();

@@ -20,6 +20,8 @@ void DepthLookupOptions::Check() const {
              "window must be odd and in [1, " + std::to_string(kMaxWindow) + "]");
   CheckInput(std::isfinite(band_mm), "DepthLookupOptions", "band_mm must be finite");
   CheckInput(std::isfinite(surface_offset_mm), "DepthLookupOptions", "surface_offset_mm must be finite");
+  CheckInput(std::isfinite(radius_offset_factor) && radius_offset_factor >= 0, "DepthLookupOptions",
+             "radius_offset_factor must be >= 0");
   CheckInput(min_readings >= 1 && min_readings <= window * window, "DepthLookupOptions",
              "min_readings must be in [1, window^2]");
 }
@@ -59,11 +61,14 @@ std::optional<double> LookUpDepth(const cv::Mat& depth, const CameraIntrinsics& 
 
 void MakeIkTargets(const std::vector<int>& keypoints, const std::vector<KeypointObservation>& observations,
                    const cv::Mat& depth, const CameraIntrinsics& camera, double hand_depth_mm,
-                   const DepthLookupOptions& options, std::vector<IkTarget>& targets, const cv::Mat& mask) {
+                   const DepthLookupOptions& options, std::vector<IkTarget>& targets, const cv::Mat& mask,
+                   std::span<const double> radii_mm) {
   options.Check();
   CheckInput(keypoints.size() == observations.size(), "MakeIkTargets",
              std::to_string(observations.size()) + " observations for " + std::to_string(keypoints.size()) +
                  " keypoints");
+  CheckInput(radii_mm.empty() || radii_mm.size() == keypoints.size(), "MakeIkTargets",
+             std::to_string(radii_mm.size()) + " radii for " + std::to_string(keypoints.size()) + " keypoints");
   targets.resize(observations.size());
   for (std::size_t i = 0; i < observations.size(); ++i) {
     const KeypointObservation& observation = observations[i];
@@ -75,7 +80,9 @@ void MakeIkTargets(const std::vector<int>& keypoints, const std::vector<Keypoint
     target.confidence = observation.confidence;
     const std::optional<double> d = LookUpDepth(depth, camera, observation.uv, hand_depth_mm, options, mask);
     target.has_depth = d.has_value();
-    target.uvd = Eigen::Vector3d(observation.uv.x(), observation.uv.y(), d ? *d + options.surface_offset_mm : 0.0);
+    const double offset =
+        options.surface_offset_mm + (radii_mm.empty() ? 0.0 : options.radius_offset_factor * radii_mm[i]);
+    target.uvd = Eigen::Vector3d(observation.uv.x(), observation.uv.y(), d ? *d + offset : 0.0);
   }
 }
 

@@ -120,6 +120,7 @@ HandTracker::HandTracker(const DecisionForest& forest, std::span<const ConvNetMo
       coast_refiner_(objective_, RigidRefinementOptions(options.refine)),
       filter_(kPoseCoefficientCount, options.filter_options),
       keypoints_(NyuEvaluationKeypoints(model)),
+      radii_mm_(keypoints_.size()),
       observations_(keypoints_.size()),
       weighted_uv_(keypoints_.size()),
       confidence_sum_(keypoints_.size()),
@@ -227,8 +228,11 @@ const TrackedFrame& HandTracker::TrackFrame(const cv::Mat& depth, int frame,
   }
 
   stage = Clock::now();
+  for (std::size_t k = 0; k < keypoints_.size(); ++k) {
+    radii_mm_[k] = scale_ * model_->keypoints()[static_cast<std::size_t>(keypoints_[k])].radius_mm;
+  }
   MakeIkTargets(keypoints_, observations_, depth, camera_, center->z(), options_.depth_lookup, out.targets,
-                options_.depth_lookup.in_mask ? out.mask : cv::Mat());
+                options_.depth_lookup.in_mask ? out.mask : cv::Mat(), radii_mm_);
   std::erase_if(out.targets, [&](const IkTarget& t) { return t.confidence < options_.min_confidence; });
   timings.emplace_back("targets", peaks_ms + MillisecondsSince(stage));
   if (out.targets.size() < 3) {

@@ -7,10 +7,13 @@
 // hand's mask, only the readings on the hand count (a keypoint a few pixels beside a thin finger
 // would otherwise take the depth of whatever lies behind it, within the band). The keypoints
 // are joint centres, inside the finger or palm, so the target depth is that surface depth plus
-// surface_offset_mm. A keypoint with too few such readings becomes a 2D target (u, v only).
+// surface_offset_mm, and optionally plus a share of the keypoint's sphere radius: a fingertip's joint
+// lies a few mm behind the skin, the wrist's about 20 (hand_keypoints.h has the radii). A keypoint
+// with too few such readings becomes a 2D target (u, v only).
 #pragma once
 
 #include <optional>
+#include <span>
 #include <vector>
 
 #include <Eigen/Core>
@@ -38,6 +41,10 @@ struct DepthLookupOptions {
   // lies a median 4-20 mm (fingertips to the wrist's base) behind the skin seen at its image position;
   // 10 fitted best on a tuning sequence (docs/results.md, "Tracking").
   double surface_offset_mm = 10;
+  // Plus this times the keypoint's sphere radius (mm, at the user's scale), where the caller gives the
+  // radii: the joint's depth behind the skin grows with the part's thickness. 0: surface_offset_mm
+  // alone, the same for every keypoint. >= 0.
+  double radius_offset_factor = 0;
   // Whether the tracker passes the cleaned hand mask to the look-up (only the hand's readings count).
   bool in_mask = false;
 
@@ -53,13 +60,15 @@ std::optional<double> LookUpDepth(const cv::Mat& depth, const CameraIntrinsics& 
                                   const cv::Mat& mask = cv::Mat());
 
 // One target per observation (keypoints[i] is the model keypoint of observations[i]): 3D where
-// LookUpDepth finds a depth (plus surface_offset_mm), 2D otherwise (always 2D when depth is empty). targets is resized to the
+// LookUpDepth finds a depth (plus surface_offset_mm, plus radius_offset_factor times radii_mm[i] when
+// radii are given), 2D otherwise (always 2D when depth is empty). targets is resized to the
 // observations' count and reused, so a caller that keeps it allocates nothing per frame. mask, when
-// given, restricts the look-up as in LookUpDepth. Throws Error on mismatched sizes, a non-finite
-// observation, a negative confidence or a mask of the wrong size or type.
+// given, restricts the look-up as in LookUpDepth. Throws Error on mismatched sizes (radii_mm is empty
+// or one a keypoint), a non-finite observation, a negative confidence or a mask of the wrong size or
+// type.
 void MakeIkTargets(const std::vector<int>& keypoints, const std::vector<KeypointObservation>& observations,
                    const cv::Mat& depth, const CameraIntrinsics& camera, double hand_depth_mm,
                    const DepthLookupOptions& options, std::vector<IkTarget>& targets,
-                   const cv::Mat& mask = cv::Mat());
+                   const cv::Mat& mask = cv::Mat(), std::span<const double> radii_mm = {});
 
 }  // namespace handpose

@@ -203,6 +203,7 @@ class HandTracker {
   std::vector<RigidTransform<double>> value_joints_;  // the refined pose's objective, reused
   ConstantVelocityFilter filter_;
   std::vector<int> keypoints_;  // model keypoints of the 14 heat maps
+  std::vector<double> radii_mm_;  // their sphere radii at the current scale (depth_lookup's radius offset)
   std::vector<KeypointObservation> observations_;
   std::vector<Eigen::Vector2d> weighted_uv_;  // the test-time crops' sums, reused
   std::vector<double> confidence_sum_;

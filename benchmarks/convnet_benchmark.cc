@@ -1,6 +1,6 @@
 // Speed of the ConvNet (paper section 5) with the paper's architecture: batch-1 inference with the
 // fully connected weights in fp32 and in bfloat16, and training throughput (batch 64: forward,
-// backward, SGD step). Peer on this machine (PyTorch 1.13 with OpenBLAS, same network): 22.3 ms a
+// backward, and the SGD or the Adam step, the latter alone as well). Peer on this machine (PyTorch 1.13 with OpenBLAS, same network): 22.3 ms a
 // frame, 48 training images/s. Figures in docs/results.md. Weights are random (seeded): speed does not
 // depend on their values.
 #include <benchmark/benchmark.h>
@@ -9,6 +9,7 @@
 #include <cmath>
 #include <vector>
 
+#include "handpose/convnet/adam.h"
 #include "handpose/convnet/inference_engine.h"
 #include "handpose/convnet/l2_loss.h"
 #include "handpose/convnet/network_pass.h"
@@ -82,11 +83,14 @@ void BM_PaperWithHeadInference(benchmark::State& state) {
 }
 BENCHMARK(BM_PaperWithHeadInference)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// Arg 0: the paper's SGD with momentum; 1: Adam (the recipes of docs/results.md since session 7).
 void BM_PaperTrainingStep(benchmark::State& state) {
+  const bool adam = state.range(0) == 1;
   const NetworkArchitecture arch = PaperArchitecture();
   const int batch = 64;
   NetworkParameters<float> parameters = PaperParameters();
   NetworkParameters<float> gradients = ZeroParameters<float>(arch), velocity = ZeroParameters<float>(arch);
+  AdamState<float> adam_state;
   const std::vector<ParameterInfo> infos = DescribeParameters(arch);
   NetworkPass<float> pass(arch, batch);
   const auto inputs = RandomInputs(arch, batch, 3);
@@ -94,16 +98,34 @@ void BM_PaperTrainingStep(benchmark::State& state) {
   const std::int64_t outputs = batch * arch.OutputSize();
   std::vector<float> targets(static_cast<std::size_t>(outputs), 0.1f), d_output(targets.size());
   const SgdOptions sgd;
+  const AdamOptions adam_options;
   for (auto _ : state) {
     const float* y = pass.Forward(parameters, pointers);
     benchmark::DoNotOptimize(L2Loss<float>(outputs, y, targets.data(), d_output.data()));
     pass.Backward(parameters, d_output.data(), gradients);
-    SgdMomentumStep(sgd, infos, gradients, velocity, parameters);
+    if (adam) {
+      AdamStep(adam_options, infos, gradients, adam_state, parameters);
+    } else {
+      SgdMomentumStep(sgd, infos, gradients, velocity, parameters);
+    }
   }
+  state.SetLabel(adam ? "adam" : "sgd");
   state.counters["images/s"] =
       benchmark::Counter(static_cast<double>(batch), benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_PaperTrainingStep)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+BENCHMARK(BM_PaperTrainingStep)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+
+// The Adam step alone over the paper network's 56 million parameters: memory-bound (it reads the
+// gradients and reads and writes the weights and both moments, 1.6 GB a step).
+void BM_PaperAdamStep(benchmark::State& state) {
+  const NetworkArchitecture arch = PaperArchitecture();
+  NetworkParameters<float> parameters = PaperParameters();
+  NetworkParameters<float> gradients = parameters;  // any values: the speed does not depend on them
+  AdamState<float> adam_state;
+  const std::vector<ParameterInfo> infos = DescribeParameters(arch);
+  for (auto _ : state) AdamStep(AdamOptions(), infos, gradients, adam_state, parameters);
+}
+BENCHMARK(BM_PaperAdamStep)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
 }  // namespace
 }  // namespace handpose

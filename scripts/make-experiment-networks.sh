@@ -5,22 +5,30 @@
 #   -> P (session 26: fine-tuned with NYU's whole-test-set pose pool, 46,000 frames, 10 epochs)
 #   -> Q -> R -> S (session 27: warm restarts, 53,000 frames, 9 epochs each)
 #   -> T (session 28: one more with synth's own poses and more pool digits, 70,000 frames, 9 epochs).
-#   scripts/make-experiment-networks.sh OUT_DIR [NETWORK ...]   (no NETWORK: the chain up to T)
-# A network names the chain's networks up to it (T: all six). Environment: as
-# scripts/make-experiment-data.sh, which makes the datasets into OUT_DIR first; P and after need
+#   scripts/make-experiment-networks.sh OUT_DIR [NETWORK]   (no NETWORK: the chain up to T)
+# NETWORK stops the chain after it (T: all six). Environment: as
+# scripts/make-experiment-data.sh, which makes each network's datasets into OUT_DIR before it trains; P and after need
 # NYU_FULL_TEST_LABELS. Each network is OUT_DIR/cn<NAME>.bin, marked finished by cn<NAME>.done; an
 # unfinished one resumes from its checkpoint (train-convnet resumes when run again), so the script can
 # be stopped and run again at any point. On the 2-core dev machine, idle: about 50 min for the data,
 # then Jx 106 min, P 36, Q, R and S 42 each, T 51 (docs/results.md, "ConvNet").
 set -euo pipefail
 if [ $# -lt 1 ]; then
-  echo "usage: $0 OUT_DIR [NETWORK ...]  (networks: Jx P Q R S T)" >&2
+  echo "usage: $0 OUT_DIR [NETWORK]  (networks: Jx P Q R S T)" >&2
   exit 2
 fi
-out=$1
+out=$(realpath -m "$1")
 shift
 here=$(dirname "$(realpath "$0")")
 tools=$(realpath "${HANDPOSE_TOOLS:-build/tools}")
+# Absolute, since the loop below works in OUT_DIR.
+export HANDPOSE_TOOLS=$tools
+HANDPOSE_SHARED_DATA_DIR=$(realpath -m "${HANDPOSE_SHARED_DATA_DIR:-../shared/data}")
+export HANDPOSE_SHARED_DATA_DIR
+if [ -n "${NYU_FULL_TEST_LABELS:-}" ]; then
+  NYU_FULL_TEST_LABELS=$(realpath -m "$NYU_FULL_TEST_LABELS")
+  export NYU_FULL_TEST_LABELS
+fi
 chain=(Jx P Q R S T)
 last=${1:-T}
 case " ${chain[*]} " in
@@ -47,19 +55,11 @@ declare -A recipe=(
   [T]="$restart --init cnS.bin --seed 14"
 )
 
-# Every dataset the chain up to `last` reads, once each, and the validation set.
-needed=(cNv)
 for net in "${chain[@]}"; do
-  for set in ${data[$net]}; do
-    [[ " ${needed[*]} " == *" $set "* ]] || needed+=("$set")
-  done
-  [ "$net" = "$last" ] && break
-done
-"$here/make-experiment-data.sh" "$out" "${needed[@]}"
-
-cd "$out"
-for net in "${chain[@]}"; do
-  if [ ! -f "cn$net.done" ]; then
+  if [ ! -f "$out/cn$net.done" ]; then
+    # shellcheck disable=SC2086  # the list of sets is a list of words
+    "$here/make-experiment-data.sh" "$out" cNv ${data[$net]}
+    cd "$out"  # the recorded commands name the sets relative to it
     args=()
     for set in ${data[$net]}; do args+=(--data "$set"); done
     echo "make-experiment-networks: training $net ($(date +%H:%M:%S))"

@@ -19,6 +19,10 @@ nyu=$(realpath -m "${HANDPOSE_SHARED_DATA_DIR:-../shared/data}/nyu")
 jobs=${JOBS:-$(nproc)}
 mkdir -p "$out"
 cd "$out"
+# One run at a time on a folder: a second one would start synth on the sets the first is making. The
+# lock is held until the last child exits (an orphaned xargs still holds it).
+exec 9> .make-experiment-data.lock
+flock -n 9 || { echo "make-experiment-data: another run is making sets in $PWD" >&2; exit 1; }
 
 labels="$nyu/nyu_test_groundtruth_label_0001-2000.txt"
 if [ ! -f nyu_poses_1001-2000.jsonl ]; then

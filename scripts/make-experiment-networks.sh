@@ -21,6 +21,12 @@ out=$(realpath -m "$1")
 shift
 here=$(dirname "$(realpath "$0")")
 tools=$(realpath "${HANDPOSE_TOOLS:-build/tools}")
+mkdir -p "$out"
+# One run at a time on a folder: a second would make the same sets and train the same network beside
+# the first. The lock is held until the last child exits.
+exec 9> "$out/.make-experiment-networks.lock"
+flock -n 9 || { echo "make-experiment-networks: another run is working in $out" >&2; exit 1; }
+
 # Absolute, since the loop below works in OUT_DIR.
 export HANDPOSE_TOOLS=$tools
 HANDPOSE_SHARED_DATA_DIR=$(realpath -m "${HANDPOSE_SHARED_DATA_DIR:-../shared/data}")

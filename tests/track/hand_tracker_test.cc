@@ -239,7 +239,7 @@ TEST_F(HandTrackerTest, FitsGivenKeypointsWithTheDepthLookedUpInTheFrame) {
       error_px += (fitted.head<2>() - given[k].uv).norm();
       error_mm += (UvdToXyz(camera_, fitted) - true_xyz).norm();
     }
-    // Measured: 1.2-1.3 px and 5-5.3 mm (the depth is the skin's plus the 10 mm offset).
+    // Measured with a 10 mm offset for every keypoint: 1.2-1.3 px and 5-5.3 mm.
     EXPECT_LT(error_px / 14, 2.0) << "frame " << f + 1;
     EXPECT_LT(error_mm / 14, 8.0) << "frame " << f + 1;
   }
@@ -251,6 +251,7 @@ TEST_F(HandTrackerTest, TargetDepthsAddEachKeypointsRadiusAtTheHandsScaleWhenAsk
   skin.estimate_scale = false;
   skin.scale = 1.2;
   skin.depth_lookup.surface_offset_mm = 0;
+  skin.depth_lookup.radius_offset_factor = 0;  // the default is 1
   HandTrackerOptions behind = skin;
   behind.depth_lookup.radius_offset_factor = 0.5;
   const HandModel& model = testing::DefaultHandModel();

@@ -71,6 +71,12 @@ HandTrackerOptions::HandTrackerOptions() {
   // 30 px^2 of image residual). The tuning sequences' mean goes from 10.4-10.6 to 10.0-10.1 mm
   // (docs/results.md, "Tracking", session 27).
   ik.objective.articulation_prior_weight = 3000;
+  // A joint lies behind the skin seen at it by about its sphere's radius (5-6 mm at a fingertip, 15 at
+  // the palm) rather than one 10 mm for all: with network Jx the tuning sequences go from 11.24 to
+  // 10.87 mm (four) and 20.80 to 20.31 (tu21), with the true keypoints from 7.10 to 6.72 (docs/results.md,
+  // "Tracking", session 29).
+  depth_lookup.surface_offset_mm = 0;
+  depth_lookup.radius_offset_factor = 1;
 }
 
 void HandTrackerOptions::Check() const {

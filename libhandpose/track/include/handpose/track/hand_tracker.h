@@ -47,7 +47,8 @@ struct HandTrackerOptions {
   HandCenterOptions center;
   // ConvNet inference: bf16 fully connected weights halve the memory traffic (docs/results.md).
   InferenceOptions convnet;
-  // Heat maps -> sub-pixel keypoints with confidences, and the depth looked up at each.
+  // Heat maps -> sub-pixel keypoints with confidences, and the depth looked up at each; a keypoint's
+  // target lies its sphere's radius behind the skin (surface offset 0, radius factor 1).
   HeatmapPeakOptions peaks;
   DepthLookupOptions depth_lookup;
   // While tracking, the mask's kept blob is the largest whose centroid lies within mask_region_mm (at

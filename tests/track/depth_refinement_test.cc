@@ -29,9 +29,9 @@ PoseCoefficients TruePose() {
 
 // The posed model's depth (16-bit mm, as a sensor gives it) and its mask.
 void RenderDepth(const HandModel& model, const PoseCoefficients& pose, const CameraIntrinsics& camera, cv::Mat& depth,
-                 cv::Mat& mask) {
+                 cv::Mat& mask, double scale = 1.0) {
   Eigen::Matrix3Xf positions;
-  model.PoseMesh(pose, 1.0, positions);
+  model.PoseMesh(pose, scale, positions);
   const cv::Mat rendered = testing::RasterizeDepth(positions, Triangles(model.mesh()), camera);
   rendered.convertTo(depth, CV_16UC1, 1.0, 0.5);
   mask = depth > 0;
@@ -110,6 +110,13 @@ TEST(DepthRefinementOptionsTest, AreChecked) {
   EXPECT_THROW(options.Check(), Error);
   options = {};
   options.rounds = 0;
+  EXPECT_THROW(options.Check(), Error);
+  options = {};
+  options.min_scale = 0;
+  EXPECT_THROW(options.Check(), Error);
+  options = {};
+  options.min_scale = 1.2;
+  options.max_scale = 1.1;
   EXPECT_THROW(options.Check(), Error);
 }
 
@@ -204,6 +211,43 @@ TEST_F(DepthRefinementTest, RigidMovesOnlyThePositionAndOrientation) {
   const double before = MeanKeypointError(model_, start, truth_);
   EXPECT_LT(ErrorOf(refined), 0.3 * before) << "before " << before;
   EXPECT_NEAR(refined.coefficients[coeff::kOrientationY], truth_[coeff::kOrientationY], 0.05);
+}
+
+// fit_scale: a hand 8 % larger than the model, started at scale 1 from the right image positions
+// (2D targets, which cannot tell a larger hand from a nearer one), gets its size back from the surface
+// and the silhouette; without fit_scale the scale is the one given.
+TEST_F(DepthRefinementTest, FitsTheScaleOfTheObservedHand) {
+  constexpr double kTrueScale = 1.08;
+  cv::Mat depth, mask, not_hand, distance;
+  RenderDepth(model_, truth_, camera_, depth, mask, kTrueScale);
+  std::vector<Eigen::Vector3f> points;
+  SampleHandPoints(mask, depth, camera_, 128, points);
+  cv::bitwise_not(mask, not_hand);
+  cv::distanceTransform(not_hand, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  std::vector<IkTarget> targets;
+  const std::vector<Eigen::Vector3d> positions = model_.KeypointPositions(truth_, kTrueScale);
+  for (int k : NyuEvaluationKeypoints(model_)) {
+    IkTarget target;
+    target.keypoint = k;
+    target.uvd = XyzToUvd(camera_, positions[static_cast<std::size_t>(k)]);
+    target.uvd.z() = 0;
+    target.has_depth = false;
+    targets.push_back(target);
+  }
+  DepthRefinementOptions options;
+  options.point_weight = 200;
+  options.silhouette_weight = 100;
+  options.rounds = 5;
+  options.iterations_per_round = 5;
+  EXPECT_EQ(DepthRefiner(objective_, options).Refine(targets, points, distance, truth_, 1.0).scale, 1.0);
+  options.fit_scale = true;
+  DepthRefiner refiner(objective_, options);
+  const DepthRefinementResult fitted = refiner.Refine(targets, points, distance, truth_, 1.0);
+  EXPECT_NEAR(fitted.scale, kTrueScale, 0.02);  // measured: 1.068
+  // The start's scale is clamped into the bounds.
+  options.max_scale = 0.9;
+  options.min_scale = 0.8;
+  EXPECT_LE(DepthRefiner(objective_, options).Refine(targets, points, distance, truth_, 1.0).scale, 0.9);
 }
 
 }  // namespace

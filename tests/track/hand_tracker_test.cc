@@ -90,10 +90,11 @@ class HandTrackerTest : public ::testing::Test {
   }
 
   // The true image positions of the 14 evaluation keypoints in frame f (0-based).
-  std::vector<KeypointObservation> TrueKeypoints(std::size_t f) const {
+  std::vector<KeypointObservation> TrueKeypoints(std::size_t f, double scale = 1.0) const {
     const HandModel& model = testing::DefaultHandModel();
     const std::vector<int> evaluation = NyuEvaluationKeypoints(model);
-    const std::vector<Eigen::Vector3d> positions = model.KeypointPositions(HandPose(4.0 * static_cast<double>(f)), 1.0);
+    const std::vector<Eigen::Vector3d> positions =
+        model.KeypointPositions(HandPose(4.0 * static_cast<double>(f)), scale);
     std::vector<KeypointObservation> given(evaluation.size());
     for (std::size_t k = 0; k < evaluation.size(); ++k) {
       given[k].uv = XyzToUvd(camera_, positions[static_cast<std::size_t>(evaluation[k])]).head<2>();
@@ -453,6 +454,29 @@ TEST_F(HandTrackerTest, FixesTheScaleAfterItsFramesAndGivesTheSamePosesForAnyThr
   for (std::size_t f = 0; f < frames_.size(); ++f) {
     EXPECT_EQ(runs[0][f].coefficients, runs[1][f].coefficients) << "frame " << f + 1;
   }
+}
+
+// The scale from the depth (the default): a hand 10 % larger than the model, given its true image
+// keypoints, is measured within 3 % over the first frames; the scale in use moves with each frame's
+// fit and is fixed after scale_frames.
+TEST_F(HandTrackerTest, MeasuresTheHandsScaleFromItsDepth) {
+  constexpr double kTrueScale = 1.1;
+  HandTrackerOptions options = SmallOptions();
+  options.scale_frames = 3;
+  ASSERT_TRUE(options.scale_from_depth);
+  HandTracker tracker(forest_, network_, testing::DefaultHandModel(), camera_, options);
+  for (std::size_t f = 0; f < 3; ++f) {
+    cv::Mat depth;
+    renderer_.Render(HandPose(4.0 * static_cast<double>(f)), kTrueScale, camera_).convertTo(depth, CV_16UC1);
+    const TrackedFrame& result = tracker.TrackWithKeypoints(depth, static_cast<int>(f) + 1, TrueKeypoints(f, kTrueScale));
+    ASSERT_TRUE(result.hand_found) << result.note;
+    EXPECT_EQ(tracker.scale_fixed(), f == 2) << "frame " << f + 1;
+    EXPECT_NE(tracker.scale(), 1.0) << "frame " << f + 1;
+  }
+  EXPECT_NEAR(tracker.scale(), kTrueScale, 0.03 * kTrueScale);  // measured: 1.094
+
+  options.scale_fit_rounds = 0;
+  EXPECT_THROW(options.Check(), Error);
 }
 
 }  // namespace

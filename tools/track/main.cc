@@ -106,6 +106,12 @@ int main(int argc, char** argv) {
   app.add_option("--particles", options.ik.swarm_size, "IK swarm size")->capture_default_str();
   app.add_option("--generations", options.ik.generations, "IK swarm generations")->capture_default_str();
   app.add_option("--scale", fixed_scale, "Fix the hand's scale instead of estimating it over the first frames");
+  app.add_option("--scale-frames", options.scale_frames, "Frames with a hand the scale is estimated over")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_flag("--scale-from-depth,!--scale-from-keypoints", options.scale_from_depth,
+               "Estimate the scale by fitting the depth pixels and silhouette (needs the depth refinement) "
+               "rather than the keypoint targets alone")
+      ->capture_default_str();
   app.add_option("--surface-offset", options.depth_lookup.surface_offset_mm,
                  "Depth of a keypoint behind the skin seen at its position (mm)")
       ->capture_default_str();

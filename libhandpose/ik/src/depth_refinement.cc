@@ -40,6 +40,8 @@ void DepthRefinementOptions::Check() const {
              "max_match_distance_mm must be > 0");
   CheckInput(rounds >= 1, context, "rounds must be >= 1");
   CheckInput(iterations_per_round >= 1, context, "iterations_per_round must be >= 1");
+  CheckInput(std::isfinite(min_scale) && std::isfinite(max_scale) && min_scale > 0 && min_scale <= max_scale,
+             context, "the scale bounds must satisfy 0 < min_scale <= max_scale");
 }
 
 DepthRefiner::DepthRefiner(const IkObjective& objective, const DepthRefinementOptions& options)
@@ -143,6 +145,7 @@ DepthRefinementResult DepthRefiner::Refine(const std::vector<IkTarget>& targets,
   const cv::Mat& distance = silhouette ? silhouette_distance : no_silhouette;
   DepthRefinementResult result;
   result.coefficients = ClampAnglesToBounds(start);
+  result.scale = options_.fit_scale ? std::clamp(scale, options_.min_scale, options_.max_scale) : scale;
 
   const bool rigid = options_.rigid;
   const bool reduced = options_.reduced && !rigid;
@@ -152,39 +155,51 @@ DepthRefinementResult DepthRefiner::Refine(const std::vector<IkTarget>& targets,
     lower = lower.head(coeff::kWristTheta).eval();
     upper = upper.head(coeff::kWristTheta).eval();
   }
+  const Eigen::Index pose_parameters = lower.size();
+  if (options_.fit_scale) {  // the scale is the last parameter
+    lower.conservativeResize(pose_parameters + 1);
+    upper.conservativeResize(pose_parameters + 1);
+    lower(pose_parameters) = options_.min_scale;
+    upper(pose_parameters) = options_.max_scale;
+  }
   DenseLevenbergMarquardtOptions lm;
   lm.max_iterations = options_.iterations_per_round;
 
   PoseCoefficients full = result.coefficients;
   for (int round = 0; round < options_.rounds; ++round) {
-    MatchPoints(points, result.coefficients, scale);
+    MatchPoints(points, result.coefficients, result.scale);
     result.matches = static_cast<int>(matches_.size());
     if (matches_.empty()) break;
     const double point_scale = std::sqrt(options_.point_weight / static_cast<double>(matches_.size()));
     const PoseCoefficients fixed = result.coefficients;
-    Eigen::VectorXd x = rigid     ? Eigen::VectorXd(fixed.head(coeff::kWristTheta))
-                        : reduced ? Eigen::VectorXd(ReducePose(fixed))
-                                  : Eigen::VectorXd(fixed);
+    Eigen::VectorXd x(lower.size());
+    x.head(pose_parameters) = rigid     ? Eigen::VectorXd(fixed.head(coeff::kWristTheta))
+                              : reduced ? Eigen::VectorXd(ReducePose(fixed))
+                                        : Eigen::VectorXd(fixed);
+    if (options_.fit_scale) x(pose_parameters) = result.scale;
     const auto residuals = [&](const Eigen::VectorXd& at, Eigen::VectorXd& out) {
       if (rigid) {
         full = fixed;
-        full.head(coeff::kWristTheta) = at;
+        full.head(coeff::kWristTheta) = at.head(coeff::kWristTheta);
       } else if (reduced) {
         ExpandReducedPose(at.data(), fixed, full.data());
       } else {
-        full = at;
+        full = at.head(kPoseCoefficientCount);
       }
-      Residuals(full, scale, targets, distance, point_scale, out.data());
+      const double at_scale = options_.fit_scale ? at(pose_parameters) : result.scale;
+      Residuals(full, at_scale, targets, distance, point_scale, out.data());
     };
     const std::size_t silhouette_count = silhouette ? objective_->model().keypoints().size() : 0;
     const int residual_count =
         objective_->ResidualCount(targets.size()) + static_cast<int>(matches_.size() + silhouette_count);
     result.iterations += MinimizeDenseLevenbergMarquardt(residuals, residual_count, x, lower, upper, lm);
     if (rigid) {
-      result.coefficients.head(coeff::kWristTheta) = x;
+      result.coefficients.head(coeff::kWristTheta) = x.head(coeff::kWristTheta);
     } else {
-      result.coefficients = reduced ? ExpandReducedPose(ReducedPose(x), fixed) : PoseCoefficients(x);
+      result.coefficients = reduced ? ExpandReducedPose(ReducedPose(x.head(pose_parameters)), fixed)
+                                    : PoseCoefficients(x.head(pose_parameters));
     }
+    if (options_.fit_scale) result.scale = x(pose_parameters);
   }
   result.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin).count();
   return result;

@@ -42,6 +42,15 @@ DepthRefinementOptions RigidRefinementOptions(DepthRefinementOptions options) {
   return options;
 }
 
+// The refinement's weights, the scale free, the scale estimate's own rounds (scale_from_depth).
+DepthRefinementOptions ScaleRefinementOptions(const HandTrackerOptions& tracker) {
+  DepthRefinementOptions options = tracker.refine;
+  options.fit_scale = true;
+  options.rounds = tracker.scale_fit_rounds;
+  options.iterations_per_round = tracker.scale_fit_iterations;
+  return options;
+}
+
 }  // namespace
 
 HandTrackerOptions::HandTrackerOptions() {
@@ -92,6 +101,8 @@ void HandTrackerOptions::Check() const {
   refine.Check();
   CheckInput(refine_points >= 1, "HandTrackerOptions", "refine_points must be >= 1");
   CheckInput(scale_frames >= 1, "HandTrackerOptions", "scale_frames must be >= 1");
+  CheckInput(scale_fit_rounds >= 1 && scale_fit_iterations >= 1, "HandTrackerOptions",
+             "scale_fit_rounds and scale_fit_iterations must be >= 1");
   CheckInput(std::isfinite(scale) && scale > 0, "HandTrackerOptions", "scale must be positive");
   CheckInput(std::isfinite(restart_residual_px) && restart_residual_px > 0, "HandTrackerOptions",
              "restart_residual_px must be positive");
@@ -124,6 +135,7 @@ HandTracker::HandTracker(const DecisionForest& forest, std::span<const ConvNetMo
       solver_(objective_, options.ik),
       refiner_(objective_, options.refine),
       coast_refiner_(objective_, RigidRefinementOptions(options.refine)),
+      scale_refiner_(objective_, ScaleRefinementOptions(options)),
       filter_(kPoseCoefficientCount, options.filter_options),
       keypoints_(NyuEvaluationKeypoints(model)),
       radii_mm_(keypoints_.size()),
@@ -387,15 +399,29 @@ void HandTracker::SolvePose(const cv::Mat& depth, TrackedFrame& out) {
   stage = Clock::now();
 
   if (options_.estimate_scale && !scale_fixed_) {
-    scale_frames_.push_back(out.targets);
-    if (static_cast<int>(scale_frames_.size()) >= options_.scale_frames) {
-      IkSequenceOptions sequence;
-      sequence.solver = options_.ik;
-      sequence.scale_frames = options_.scale_frames;
-      scale_ = EstimateIkScale(objective_, scale_frames_, sequence);
-      scale_fixed_ = true;
-      scale_frames_.clear();
-      scale_frames_.shrink_to_fit();
+    if (options_.scale_from_depth && options_.refine.enabled()) {
+      // The scale in use is the median of the depth fits so far, so the next frames' fits start nearer.
+      depth_scales_.push_back(
+          scale_refiner_.Refine(out.targets, points_, silhouette_distance_, out.ik.coefficients, scale_).scale);
+      sorted_scales_ = depth_scales_;
+      const auto middle = sorted_scales_.begin() + static_cast<std::ptrdiff_t>(sorted_scales_.size() / 2);
+      std::nth_element(sorted_scales_.begin(), middle, sorted_scales_.end());
+      scale_ = *middle;
+      if (static_cast<int>(depth_scales_.size()) >= options_.scale_frames) {
+        scale_fixed_ = true;
+        depth_scales_ = {};
+        sorted_scales_ = {};
+      }
+    } else {
+      scale_frames_.push_back(out.targets);
+      if (static_cast<int>(scale_frames_.size()) >= options_.scale_frames) {
+        IkSequenceOptions sequence;
+        sequence.solver = options_.ik;
+        sequence.scale_frames = options_.scale_frames;
+        scale_ = EstimateIkScale(objective_, scale_frames_, sequence);
+        scale_fixed_ = true;
+        scale_frames_ = {};
+      }
     }
   }
 

@@ -17,7 +17,9 @@
 // moving the matched vertices rigidly with one bone is exact at the matching pose and a close
 // approximation near it; the next round matches again. Parameters: the 23-DOF reduction or all 42
 // coefficients, angles held within their bounds, or (rigid) the position and orientation alone, the
-// articulation held at the start's; the scale is fixed.
+// articulation held at the start's; the scale is fixed unless fit_scale, which makes it one more
+// parameter: the observed surface and silhouette say how large the hand is far better than 14
+// keypoints whose depth is read at the skin (the tracker's per-user scale, hand_tracker.h).
 //
 // Buffers are kept between calls: refining a frame allocates only what the LM itself does.
 #pragma once
@@ -52,6 +54,10 @@ struct DepthRefinementOptions {
   // Move the position and orientation only (6 values; `reduced` is then ignored): the hand as a rigid
   // body of the start's articulation, for frames whose keypoints are not to be trusted.
   bool rigid = false;
+  // Fit the model's scale too, within [min_scale, max_scale] (DepthRefinementResult::scale).
+  bool fit_scale = false;
+  double min_scale = 0.7;
+  double max_scale = 1.4;
 
   bool enabled() const { return point_weight > 0; }
   void Check() const;
@@ -59,6 +65,8 @@ struct DepthRefinementOptions {
 
 struct DepthRefinementResult {
   PoseCoefficients coefficients = PoseCoefficients::Zero();
+  // The scale: the one given, or the fitted one (fit_scale).
+  double scale = 1;
   // Points matched in the last round, LM iterations run, and the wall-clock time (ms).
   int matches = 0;
   int iterations = 0;

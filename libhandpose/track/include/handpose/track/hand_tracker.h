@@ -79,11 +79,22 @@ struct HandTrackerOptions {
   // (point weight 200, tolerance 20 mm, silhouette weight 100), off while refine.point_weight is 0.
   DepthRefinementOptions refine;
   int refine_points = 128;
-  // Per-user scale: estimated (median of free-scale fits) over the first scale_frames frames with a
-  // hand, `scale` until then; or `scale` throughout.
+  // Per-user scale: estimated over the first scale_frames frames with a hand, then fixed; or `scale`
+  // throughout (estimate_scale false).
   bool estimate_scale = true;
-  int scale_frames = 10;
+  int scale_frames = 30;
   double scale = 1.0;
+  // How it is estimated. true (beyond the paper; while refine is on): each frame's refined pose is
+  // fitted once more to the mask's depth pixels and silhouette with the scale free (the depth
+  // refinement with fit_scale, scale_fit_rounds x scale_fit_iterations, in the refinement's DOF), and
+  // the scale in use is the median of those fits so far. The surface says how large the hand is far
+  // better than 14 targets whose depth is read at the skin: with network Jx on the tuning sequences
+  // within 2.7 % (one run 6.4 %) where the keypoint fits were up to 19 % off (docs/results.md,
+  // "Tracking", session 30). false: the median of free-scale 42-DOF fits to the frames' keypoint
+  // targets (ik/solve_ik_sequence.h), made once at scale_frames, `scale` until then.
+  bool scale_from_depth = true;
+  int scale_fit_rounds = 5;
+  int scale_fit_iterations = 5;
   // Start from the previous frame's pose (the paper); false solves every frame cold.
   bool temporal_start = true;
   // A fit whose mean image distance to its targets exceeds this (px) is not used as the next start
@@ -198,6 +209,7 @@ class HandTracker {
   IkSolver solver_;
   DepthRefiner refiner_;
   DepthRefiner coast_refiner_;  // refiner_'s weights, position and orientation only (coast_follow_depth)
+  DepthRefiner scale_refiner_;  // refiner_'s weights and the scale (scale_from_depth)
   std::unique_ptr<KeypointRefiner> keypoint_refiner_;  // null: the ConvNet's keypoints as they are
   std::vector<Eigen::Vector3f> points_;  // the mask's points for the refinement, reused
   cv::Mat not_hand_, silhouette_distance_;  // and the distance to its silhouette
@@ -227,7 +239,9 @@ class HandTracker {
   Eigen::Vector3d coast_center_xyz_ = Eigen::Vector3d::Zero();
   double scale_ = 1.0;
   bool scale_fixed_ = false;
-  std::vector<std::vector<IkTarget>> scale_frames_;
+  std::vector<std::vector<IkTarget>> scale_frames_;  // the estimate's frames: their targets,
+  std::vector<double> depth_scales_;                 // or their depth fits' scales (scale_from_depth)
+  std::vector<double> sorted_scales_;                // and their copy, for the median
   TrackedFrame result_;
 };
 

@@ -38,14 +38,14 @@ class KeypointRefinerTest : public ::testing::Test {
   }
 
   // Where keypoint k's estimate goes: its map's fitted peak in a crop centred on it at the plane's
-  // depth plus the surface offset.
-  Eigen::Vector2d Expected(int k) const {
+  // depth plus the surface offset (plus any radius offset: extra_mm).
+  Eigen::Vector2d Expected(int k, double extra_mm = 0) const {
     const int size = model_.architecture.heatmap_size, plane = size * size;
     const std::span<const float> map(model_.parameters.tensors.back().data() + k * plane, static_cast<std::size_t>(plane));
     const HeatmapPeak peak = FitHeatmapPeak(map, size);
     EXPECT_LT((peak.uv - peak_).norm(), 0.2) << "the map's peak is where it was put";
     const Eigen::Vector2d& uv = observations_[static_cast<std::size_t>(k)].uv;
-    const HandCrop crop = MakeHandCrop(camera_, Eigen::Vector3d(uv.x(), uv.y(), 610), model_.preprocessing);
+    const HandCrop crop = MakeHandCrop(camera_, Eigen::Vector3d(uv.x(), uv.y(), 610 + extra_mm), model_.preprocessing);
     return crop.GridToImage(peak.uv, size);
   }
 
@@ -75,6 +75,25 @@ TEST_F(KeypointRefinerTest, MovesEachKeypointToItsMapsPeakInACropAroundIt) {
   }
   // Map 0 has two equal lobes: each holds half its mass, over the default floor of 0.3.
   EXPECT_NE(refined[0].uv, observations_[0].uv);
+}
+
+// With radii and a radius factor, each crop sits that much deeper, as the IK's targets do.
+TEST_F(KeypointRefinerTest, CropsSitTheKeypointsRadiusBehindTheSkinWhenAsked) {
+  KeypointRefinerOptions options;
+  options.max_move = 2;
+  options.depth_lookup.radius_offset_factor = 2;
+  std::vector<double> radii(14);
+  for (std::size_t k = 0; k < radii.size(); ++k) radii[k] = 5.0 + static_cast<double>(k);
+  std::vector<KeypointObservation> refined = observations_;
+  KeypointRefiner refiner(model_, camera_, options);
+  EXPECT_EQ(refiner.Refine(depth_, 600, refined, radii), 14);
+  for (int k = 1; k < 14; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    EXPECT_LT((refined[i].uv - Expected(k, 2 * radii[i])).norm(), 0.05) << k;
+    EXPECT_GT((refined[i].uv - Expected(k)).norm(), 0.1) << k << ": a deeper crop is a smaller one";
+  }
+  std::vector<double> three(3, 5.0);
+  EXPECT_THROW(refiner.Refine(depth_, 600, refined, three), Error);
 }
 
 TEST_F(KeypointRefinerTest, WeakOrFarPeaksLeaveTheEstimate) {

@@ -239,16 +239,16 @@ const TrackedFrame& HandTracker::TrackFrame(const cv::Mat& depth, int frame,
   previous_mask_center_ = *center;
   timings.emplace_back("preprocess", preprocess_ms);
   timings.emplace_back("convnet", convnet_ms);
+  for (std::size_t k = 0; k < keypoints_.size(); ++k) {
+    radii_mm_[k] = scale_ * model_->keypoints()[static_cast<std::size_t>(keypoints_[k])].radius_mm;
+  }
   if (!given && keypoint_refiner_) {
     stage = Clock::now();
-    keypoint_refiner_->Refine(depth, center->z(), observations_);
+    keypoint_refiner_->Refine(depth, center->z(), observations_, radii_mm_);
     timings.emplace_back("keypoint_refiner", MillisecondsSince(stage));
   }
 
   stage = Clock::now();
-  for (std::size_t k = 0; k < keypoints_.size(); ++k) {
-    radii_mm_[k] = scale_ * model_->keypoints()[static_cast<std::size_t>(keypoints_[k])].radius_mm;
-  }
   MakeIkTargets(keypoints_, observations_, depth, camera_, center->z(), options_.depth_lookup, out.targets,
                 options_.depth_lookup.in_mask ? out.mask : cv::Mat(), radii_mm_);
   std::erase_if(out.targets, [&](const IkTarget& t) { return t.confidence < options_.min_confidence; });

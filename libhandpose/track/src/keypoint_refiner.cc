@@ -40,11 +40,14 @@ KeypointRefiner::KeypointRefiner(const ConvNetModel& model, const CameraIntrinsi
              "the refiner's banks do not match its preprocessing's pyramid levels");
 }
 
-int KeypointRefiner::Refine(const cv::Mat& depth, double hand_depth_mm, std::vector<KeypointObservation>& observations) {
+int KeypointRefiner::Refine(const cv::Mat& depth, double hand_depth_mm, std::vector<KeypointObservation>& observations,
+                            std::span<const double> radii_mm) {
   const NetworkArchitecture& arch = model_->architecture;
   CheckInput(static_cast<int>(observations.size()) == arch.heatmaps, "KeypointRefiner",
              std::to_string(observations.size()) + " keypoints for a refiner of " + std::to_string(arch.heatmaps) +
                  " heat maps");
+  CheckInput(radii_mm.empty() || radii_mm.size() == observations.size(), "KeypointRefiner",
+             std::to_string(radii_mm.size()) + " radii for " + std::to_string(observations.size()) + " keypoints");
   const int size = arch.heatmap_size;
   const auto map_size = static_cast<std::size_t>(size) * static_cast<std::size_t>(size);
   int moved = 0;
@@ -52,7 +55,9 @@ int KeypointRefiner::Refine(const cv::Mat& depth, double hand_depth_mm, std::vec
     KeypointObservation& observation = observations[k];
     if (!(observation.confidence > 0)) continue;
     const std::optional<double> surface = LookUpDepth(depth, camera_, observation.uv, hand_depth_mm, options_.depth_lookup);
-    const double center_depth = surface ? *surface + options_.depth_lookup.surface_offset_mm : hand_depth_mm;
+    const double offset = options_.depth_lookup.surface_offset_mm +
+                          (radii_mm.empty() ? 0.0 : options_.depth_lookup.radius_offset_factor * radii_mm[k]);
+    const double center_depth = surface ? *surface + offset : hand_depth_mm;
     const HandInput input = PreprocessHand(depth, camera_, Eigen::Vector3d(observation.uv.x(), observation.uv.y(), center_depth),
                                            model_->preprocessing);
     for (std::size_t level = 0; level < input.pyramid.size(); ++level) levels_[level] = input.pyramid[level].ptr<float>();

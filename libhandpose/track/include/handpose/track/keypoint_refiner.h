@@ -12,6 +12,7 @@
 // The refiner's model file is an ordinary ConvNet file whose preprocessing says how its crops are made.
 #pragma once
 
+#include <span>
 #include <vector>
 
 #include <opencv2/core/mat.hpp>
@@ -49,9 +50,12 @@ class KeypointRefiner {
 
   // Moves observations[k] (the estimate of the refiner's heat map k; those with confidence 0 are left)
   // to the refiner's peak in a crop centred on it. depth: CV_16UC1 of the camera's size;
-  // hand_depth_mm bounds the depth look-up. Returns how many moved. Throws Error when the count of
-  // observations is not the network's count of heat maps.
-  int Refine(const cv::Mat& depth, double hand_depth_mm, std::vector<KeypointObservation>& observations);
+  // hand_depth_mm bounds the depth look-up; radii_mm, empty or one a keypoint, are the keypoints'
+  // sphere radii at the hand's scale (depth_lookup.radius_offset_factor, as for the IK's targets).
+  // Returns how many moved. Throws Error when the count of observations is not the network's count of
+  // heat maps, or that of the radii not the observations'.
+  int Refine(const cv::Mat& depth, double hand_depth_mm, std::vector<KeypointObservation>& observations,
+             std::span<const double> radii_mm = {});
 
  private:
   const ConvNetModel* model_;

@@ -279,7 +279,7 @@ int main(int argc, char** argv) {
         overlay.heatmaps = tracked.heatmaps;
         if (tracked.hand_found) {
           overlay.keypoints = handpose::PoseRecordUvd(tracked.record);
-          model.PoseMesh(tracked.ik.coefficients, tracker.scale(), mesh);
+          model.PoseMesh(tracked.record.coefficients, tracked.record.scale, mesh);  // the reported pose
           overlay.mesh_positions = mesh;
           overlay.triangles = handpose::Triangles(model.mesh());
         }

@@ -109,8 +109,8 @@ int main(int argc, char** argv) {
   app.add_option("--scale-frames", options.scale_frames, "Frames with a hand the scale is estimated over")
       ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_flag("--scale-from-depth,!--scale-from-keypoints", options.scale_from_depth,
-               "Estimate the scale by fitting the depth pixels and silhouette (needs the depth refinement) "
-               "rather than the keypoint targets alone")
+               "Estimate the scale by fitting the depth pixels and silhouette (with the depth refinement; the "
+               "default), or the keypoint targets alone")
       ->capture_default_str();
   app.add_option("--surface-offset", options.depth_lookup.surface_offset_mm,
                  "Depth of a keypoint behind the skin seen at its position (mm)")

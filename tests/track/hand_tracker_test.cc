@@ -479,5 +479,34 @@ TEST_F(HandTrackerTest, MeasuresTheHandsScaleFromItsDepth) {
   EXPECT_THROW(options.Check(), Error);
 }
 
+// recenter_while_tracking: on a warm frame the kept crop is centred on the peaks of a first pass
+// whose crop is the one tracking alone would use (the previous pose's keypoint mean).
+TEST_F(HandTrackerTest, WhileTrackingTheCropIsCentredOnTheFirstPassesPeaks) {
+  const ConvNetModel blob = FixedBlobNetwork();  // every keypoint at one place of its crop
+  HandTrackerOptions options = SmallOptions();
+  options.restart_residual_px = 1e9;  // the blob's keypoints fit no hand: keep tracking anyway
+  options.restart_residual_mm = 1e9;
+  options.coast_residual_mm = 0;
+  const auto second_frame = [&](bool recenter_while_tracking, TrackedFrame& kept) {
+    options.recenter_while_tracking = recenter_while_tracking;
+    HandTracker tracker(forest_, blob, testing::DefaultHandModel(), camera_, options);
+    ASSERT_TRUE(tracker.Track(frames_[0], 1).hand_found);
+    kept = tracker.Track(frames_[1], 2);
+    ASSERT_TRUE(kept.hand_found) << kept.note;
+  };
+  TrackedFrame one_pass, two_passes;
+  second_frame(false, one_pass);
+  second_frame(true, two_passes);
+  // Without the option the kept crop is the first pass's; its peak, in the image, is the second
+  // pass's centre.
+  const int size = blob.architecture.heatmap_size;
+  const Eigen::Vector2d peak = one_pass.crop.GridToImage(one_pass.peaks[0].uv, size);
+  EXPECT_NEAR(two_passes.crop.center_u, peak.x(), 1e-6);
+  EXPECT_NEAR(two_passes.crop.center_v, peak.y(), 1e-6);
+  EXPECT_EQ(two_passes.crop.center_depth_mm, one_pass.crop.center_depth_mm);
+  EXPECT_GT(std::hypot(two_passes.crop.center_u - one_pass.crop.center_u,
+                       two_passes.crop.center_v - one_pass.crop.center_v), 1.0);
+}
+
 }  // namespace
 }  // namespace handpose

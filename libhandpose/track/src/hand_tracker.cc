@@ -209,18 +209,20 @@ const TrackedFrame& HandTracker::TrackFrame(const cv::Mat& depth, int frame,
 
   // The crop's centre. The network was trained on crops centred on the mean of the 14 keypoints,
   // which the mask's centroid only approximates (the mask holds part of the wrist, misses occluded
-  // fingers); so while tracking, the centre is the previous pose's keypoint mean moved as the mask
-  // moved, and on a cold frame the network runs twice, the second time centred on its own peaks.
+  // fingers); so while tracking, the first pass is centred on the previous pose's keypoint mean moved
+  // as the mask moved, on a cold frame on the mask's centre, and the network runs again centred on its
+  // own peaks (on a warm frame only with recenter_while_tracking).
   Eigen::Vector3d crop_center = *center;
   if (warm && options_.recenter_crop) crop_center = previous_keypoint_center_ + (*center - previous_mask_center_);
+  const bool second_pass = options_.recenter_crop && (!warm || options_.recenter_while_tracking);
   double preprocess_ms = 0, convnet_ms = 0, peaks_ms = 0;
   if (given) {
     std::copy(given->begin(), given->end(), observations_.begin());
     out.crop = MakeHandCrop(camera_, crop_center, networks_.preprocessing());  // the cold start's depth
     out.heatmaps.clear();
     out.peaks.clear();
-  } else if (!warm && options_.recenter_crop) {
-    // A first pass on the mask's centre finds the keypoints; the kept pass is centred on them.
+  } else if (second_pass) {
+    // A first pass finds the keypoints; the kept pass is centred on them.
     RunNetwork(depth, crop_center, out, preprocess_ms, convnet_ms, peaks_ms);
     Eigen::Vector2d sum = Eigen::Vector2d::Zero();
     int valid = 0;

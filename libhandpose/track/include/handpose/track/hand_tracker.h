@@ -60,6 +60,13 @@ struct HandTrackerOptions {
   // previous pose while tracking, by a second pass centred on the first pass's peaks on a cold frame.
   // Off: the mask's centroid.
   bool recenter_crop = true;
+  // While tracking too, the crop from the previous pose is only the first pass's: the network runs
+  // again on a crop centred on that pass's peaks (beyond the paper). A previous pose that is off puts
+  // the crop off the hand's keypoint mean, where the network was not trained, and its keypoints then
+  // keep the next pose off; centred on its own peaks the network sees a crop nearer its training's.
+  // One more network pass a frame (docs/results.md, "Tracking", session 30: with network Q the tuning
+  // sequences' mean of four 9.09 -> 8.64 mm). Only with recenter_crop.
+  bool recenter_while_tracking = false;
   // Test-time crops (beyond the paper): the network's final pass also runs on test_time_crops - 1
   // crops whose centres are moved diagonally by test_time_shift_mm (at the hand's depth), and each
   // keypoint is the confidence-weighted mean of the passes' image positions; the network is not

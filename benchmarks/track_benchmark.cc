@@ -66,7 +66,8 @@ const Inputs& LoadInputs() {
 }
 
 // Arguments: threads, whether the depth refinement runs (1: the defaults, 0: the paper's pipeline
-// without it), and the network's passes a frame (HandTrackerOptions::test_time_crops).
+// without it), the network's passes a frame (HandTrackerOptions::test_time_crops), and whether it
+// runs again while tracking on a crop centred on its first pass's keypoints (recenter_while_tracking).
 void BM_TrackFrame(benchmark::State& state) {
   const Inputs& inputs = LoadInputs();
   if (!inputs.missing.empty()) {
@@ -79,6 +80,7 @@ void BM_TrackFrame(benchmark::State& state) {
   options.ik.parallel.num_threads = static_cast<int>(state.range(0));
   if (state.range(1) == 0) options.refine.point_weight = 0;
   options.test_time_crops = static_cast<int>(state.range(2));
+  options.recenter_while_tracking = state.range(3) != 0;
   handpose::HandTracker tracker(inputs.forest, inputs.networks, *inputs.model, handpose::NyuCameraIntrinsics(), options);
   std::map<std::string, double> stage_ms;
   std::int64_t frames = 0, found = 0;
@@ -93,8 +95,10 @@ void BM_TrackFrame(benchmark::State& state) {
   state.counters["found"] = static_cast<double>(found) / static_cast<double>(frames);
 }
 BENCHMARK(BM_TrackFrame)
-    ->ArgsProduct({{2, 1}, {0, 1}, {1, 3}})
-    ->ArgNames({"threads", "refine", "crops"})
+    ->ArgsProduct({{2, 1}, {0, 1}, {1, 3}, {0}})
+    ->Args({2, 1, 1, 1})
+    ->Args({1, 1, 1, 1})
+    ->ArgNames({"threads", "refine", "crops", "recentre"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

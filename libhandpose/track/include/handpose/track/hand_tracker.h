@@ -65,7 +65,8 @@ struct HandTrackerOptions {
   // the crop off the hand's keypoint mean, where the network was not trained, and its keypoints then
   // keep the next pose off; centred on its own peaks the network sees a crop nearer its training's.
   // One more network pass a frame (docs/results.md, "Tracking", session 30: with network Q the tuning
-  // sequences' mean of four 9.09 -> 8.64 mm). Only with recenter_crop.
+  // sequences' mean of four 9.09 -> 8.64 mm). Only with recenter_crop. Off by default: the second pass
+  // doubles the network's time and a frame then takes 15 ms on 2 cores, the budget.
   bool recenter_while_tracking = false;
   // Test-time crops (beyond the paper): the network's final pass also runs on test_time_crops - 1
   // crops whose centres are moved diagonally by test_time_shift_mm (at the hand's depth), and each

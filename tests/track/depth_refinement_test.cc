@@ -244,10 +244,10 @@ TEST_F(DepthRefinementTest, FitsTheScaleOfTheObservedHand) {
   DepthRefiner refiner(objective_, options);
   const DepthRefinementResult fitted = refiner.Refine(targets, points, distance, truth_, 1.0);
   EXPECT_NEAR(fitted.scale, kTrueScale, 0.02);  // measured: 1.068
-  // The start's scale is clamped into the bounds.
+  // The start's scale is clamped into the bounds: with no points to match nothing else moves it.
   options.max_scale = 0.9;
   options.min_scale = 0.8;
-  EXPECT_LE(DepthRefiner(objective_, options).Refine(targets, points, distance, truth_, 1.0).scale, 0.9);
+  EXPECT_EQ(DepthRefiner(objective_, options).Refine(targets, {}, distance, truth_, 1.0).scale, 0.9);
 }
 
 }  // namespace

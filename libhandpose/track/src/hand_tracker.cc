@@ -405,14 +405,13 @@ void HandTracker::SolvePose(const cv::Mat& depth, TrackedFrame& out) {
       // The scale in use is the median of the depth fits so far, so the next frames' fits start nearer.
       depth_scales_.push_back(
           scale_refiner_.Refine(out.targets, points_, silhouette_distance_, out.ik.coefficients, scale_).scale);
-      sorted_scales_ = depth_scales_;
-      const auto middle = sorted_scales_.begin() + static_cast<std::ptrdiff_t>(sorted_scales_.size() / 2);
-      std::nth_element(sorted_scales_.begin(), middle, sorted_scales_.end());
+      // (Their order does not matter, so the median may reorder them in place.)
+      const auto middle = depth_scales_.begin() + static_cast<std::ptrdiff_t>(depth_scales_.size() / 2);
+      std::nth_element(depth_scales_.begin(), middle, depth_scales_.end());
       scale_ = *middle;
       if (static_cast<int>(depth_scales_.size()) >= options_.scale_frames) {
         scale_fixed_ = true;
         depth_scales_ = {};
-        sorted_scales_ = {};
       }
     } else {
       scale_frames_.push_back(out.targets);

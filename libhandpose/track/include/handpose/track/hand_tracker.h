@@ -249,7 +249,6 @@ class HandTracker {
   bool scale_fixed_ = false;
   std::vector<std::vector<IkTarget>> scale_frames_;  // the estimate's frames: their targets,
   std::vector<double> depth_scales_;                 // or their depth fits' scales (scale_from_depth)
-  std::vector<double> sorted_scales_;                // and their copy, for the median
   TrackedFrame result_;
 };
 

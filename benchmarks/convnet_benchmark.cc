@@ -1,5 +1,5 @@
 // Speed of the ConvNet (paper section 5) with the paper's architecture: batch-1 inference with the
-// fully connected weights in fp32 and in bfloat16, and training throughput (batch 64: forward,
+// fully connected weights in fp32, bfloat16 and int8, and training throughput (batch 64: forward,
 // backward, and the SGD or the Adam step, the latter alone as well). Peer on this machine (PyTorch 1.13 with OpenBLAS, same network): 22.3 ms a
 // frame, 48 training images/s. Figures in docs/results.md. Weights are random (seeded): speed does not
 // depend on their values.
@@ -47,10 +47,12 @@ const NetworkParameters<float>& PaperWithHeadParameters() {
   return parameters;
 }
 
-// Batch-1 inference; state.range(0): 0 fp32, 1 bf16 fully connected weights.
+// Batch-1 inference; state.range(0): 0 fp32, 1 bf16, 2 int8 fully connected weights.
 void Inference(benchmark::State& state, const NetworkArchitecture& arch, const NetworkParameters<float>& parameters) {
   InferenceOptions options;
-  options.fc_precision = state.range(0) == 0 ? WeightPrecision::kFloat32 : WeightPrecision::kBfloat16;
+  constexpr WeightPrecision kPrecisions[] = {WeightPrecision::kFloat32, WeightPrecision::kBfloat16,
+                                             WeightPrecision::kInt8};
+  options.fc_precision = kPrecisions[state.range(0)];
   InferenceEngine engine(arch, parameters, options);
   const auto inputs = RandomInputs(arch, 1, 2);
   const std::vector<const float*> pointers = Pointers(inputs);
@@ -58,8 +60,8 @@ void Inference(benchmark::State& state, const NetworkArchitecture& arch, const N
     const std::span<const float> out = engine.Run(pointers);
     benchmark::DoNotOptimize(out.data());
   }
-  if (options.fc_precision == WeightPrecision::kBfloat16) {
-    // Accuracy cost of the 16-bit weights: the largest output difference from fp32 on this input.
+  if (options.fc_precision != WeightPrecision::kFloat32) {
+    // Accuracy cost of the narrower weights: the largest output difference from fp32 on this input.
     InferenceEngine reference(arch, parameters);
     const std::vector<float> exact(reference.Run(pointers).begin(), reference.Run(pointers).end());
     const std::span<const float> approximate = engine.Run(pointers);
@@ -71,11 +73,11 @@ void Inference(benchmark::State& state, const NetworkArchitecture& arch, const N
     state.counters["max_abs_diff"] = max_difference;
     state.counters["max_abs_out"] = max_output;
   }
-  state.SetLabel(state.range(0) == 0 ? "fc fp32" : "fc bf16");
+  state.SetLabel("fc " + WeightPrecisionName(options.fc_precision));
 }
 
 void BM_PaperInference(benchmark::State& state) { Inference(state, PaperArchitecture(), PaperParameters()); }
-BENCHMARK(BM_PaperInference)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PaperInference)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The head's cost: the same network with PaperWithHeadArchitecture()'s 1 x 1 head.
 void BM_PaperWithHeadInference(benchmark::State& state) {

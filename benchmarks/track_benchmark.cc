@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "handpose/convnet/convnet_model_file.h"
+#include "handpose/convnet/weight_precision.h"
 #include "handpose/core/camera_presets.h"
 #include "handpose/core/depth_png.h"
 #include "handpose/forest/decision_forest.h"
@@ -67,7 +68,8 @@ const Inputs& LoadInputs() {
 
 // Arguments: threads, whether the depth refinement runs (1: the defaults, 0: the paper's pipeline
 // without it), the network's passes a frame (HandTrackerOptions::test_time_crops), and whether it
-// runs again while tracking on a crop centred on its first pass's keypoints (recenter_while_tracking).
+// runs again while tracking on a crop centred on its first pass's keypoints (recenter_while_tracking),
+// and the storage of its fully connected weights (0 fp32, 1 bf16, 2 int8).
 void BM_TrackFrame(benchmark::State& state) {
   const Inputs& inputs = LoadInputs();
   if (!inputs.missing.empty()) {
@@ -81,6 +83,9 @@ void BM_TrackFrame(benchmark::State& state) {
   if (state.range(1) == 0) options.refine.point_weight = 0;
   options.test_time_crops = static_cast<int>(state.range(2));
   options.recenter_while_tracking = state.range(3) != 0;
+  constexpr handpose::WeightPrecision kPrecisions[] = {
+      handpose::WeightPrecision::kFloat32, handpose::WeightPrecision::kBfloat16, handpose::WeightPrecision::kInt8};
+  options.convnet.fc_precision = kPrecisions[state.range(4)];
   handpose::HandTracker tracker(inputs.forest, inputs.networks, *inputs.model, handpose::NyuCameraIntrinsics(), options);
   std::map<std::string, double> stage_ms;
   std::int64_t frames = 0, found = 0;
@@ -95,10 +100,10 @@ void BM_TrackFrame(benchmark::State& state) {
   state.counters["found"] = static_cast<double>(found) / static_cast<double>(frames);
 }
 BENCHMARK(BM_TrackFrame)
-    ->ArgsProduct({{2, 1}, {0, 1}, {1, 3}, {0}})
-    ->Args({2, 1, 1, 1})
-    ->Args({1, 1, 1, 1})
-    ->ArgNames({"threads", "refine", "crops", "recentre"})
+    ->ArgsProduct({{2, 1}, {0, 1}, {1, 3}, {0}, {2}})
+    ->ArgsProduct({{2, 1}, {1}, {1}, {1}, {2}})
+    ->ArgsProduct({{2}, {1}, {1}, {0, 1}, {1}})
+    ->ArgNames({"threads", "refine", "crops", "recentre", "fc"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

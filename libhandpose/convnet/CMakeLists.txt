@@ -14,6 +14,7 @@ handpose_add_module(NAME convnet
     src/heatmap_ensemble.cc
     src/heatmap_targets.cc
     src/inference_engine.cc
+    src/int8_rows.cc
     src/learning_rate_schedule.cc
     src/load_crop_dataset.cc
     src/make_convnet_model.cc
@@ -30,5 +31,6 @@ handpose_add_module(NAME convnet
     src/train_convnet.cc
     src/training_curve.cc
     src/upsample_bilinear.cc
+    src/weight_precision.cc
   PUBLIC_DEPS handpose::core Eigen3::Eigen
   PRIVATE_DEPS opencv_imgproc Threads::Threads Ceres::ceres)

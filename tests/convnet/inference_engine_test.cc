@@ -7,6 +7,7 @@
 
 #include "gradient_check.h"
 #include "handpose/convnet/bfloat16.h"
+#include "handpose/convnet/int8_rows.h"
 #include "handpose/convnet/matrix_vector.h"
 #include "handpose/convnet/network_pass.h"
 #include "handpose/core/error.h"
@@ -53,9 +54,64 @@ TEST(MatrixVector, MatchesTheDefinitionForFloatAndBfloat16) {
   }
 }
 
+TEST(Int8Rows, EachWeightIsWithinHalfAStepOfItsRowsScale) {
+  const std::vector<float> weights = {0.5f, -1.27f, 0.01f, 0.0f,  // largest |w| 1.27: step 0.01
+                                      0.0f, 0.0f,   0.0f,  0.0f,  // a row of zeros
+                                      3.0f, 2.9f,   -1.0f, 1e-4f};
+  const Int8Rows q = QuantizeRowsToInt8(3, 4, weights);
+  ASSERT_EQ(q.values.size(), 12u);
+  EXPECT_FLOAT_EQ(q.scales[0], 0.01f);
+  EXPECT_EQ(q.values[1], -127);
+  EXPECT_EQ(q.values[0], 50);
+  EXPECT_EQ(q.values[2], 1);
+  EXPECT_EQ(q.scales[1], 0.0f);
+  for (int c = 0; c < 4; ++c) EXPECT_EQ(q.Dequantized(1, c), 0.0f);
+  EXPECT_EQ(q.values[8], 127);
+  EXPECT_EQ(q.values[11], 0);
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 4; ++c) EXPECT_LE(std::abs(q.Dequantized(r, c) - weights[r * 4 + c]), q.scales[r] / 2 * 1.0001f);
+  }
+  std::vector<float> with_nan = weights;
+  with_nan[5] = std::nanf("");
+  EXPECT_THROW(QuantizeRowsToInt8(3, 4, with_nan), Error);
+  EXPECT_THROW(QuantizeRowsToInt8(3, 5, weights), Error);
+}
+
+TEST(MatrixVector, Int8RowsMatchTheDefinitionOfTheirDequantizedWeights) {
+  for (const auto& [rows, cols] : {std::pair<int, int>{1, 1}, {7, 15}, {70, 33}, {130, 200}, {5, 4536}}) {
+    const std::vector<double> w = RandomVector(static_cast<std::size_t>(rows * cols), 4);
+    const std::vector<double> xd = RandomVector(static_cast<std::size_t>(cols), 5),
+                              bd = RandomVector(static_cast<std::size_t>(rows), 6);
+    const std::vector<float> wf(w.begin(), w.end()), x(xd.begin(), xd.end()), b(bd.begin(), bd.end());
+    const Int8Rows q = QuantizeRowsToInt8(rows, cols, wf);
+    std::vector<float> y(static_cast<std::size_t>(rows)), y_relu(y.size());
+    MatrixVector(q, x.data(), b.data(), false, y.data());
+    MatrixVector(q, x.data(), b.data(), true, y_relu.data(), {.num_threads = 2, .grain = 0});
+    for (int r = 0; r < rows; ++r) {
+      double expected = b[r], exact = b[r];
+      for (int c = 0; c < cols; ++c) {
+        expected += static_cast<double>(q.Dequantized(r, c)) * x[c];
+        exact += static_cast<double>(wf[r * cols + c]) * x[c];
+      }
+      EXPECT_NEAR(y[r], expected, 1e-5 * cols);
+      EXPECT_EQ(y_relu[r], std::max(y[r], 0.0f));
+      // The quantization error itself: each weight off by at most half a step.
+      EXPECT_NEAR(y[r], exact, q.scales[r] / 2 * cols + 1e-5 * cols);
+    }
+  }
+}
+
+TEST(WeightPrecision, NamesRoundTripAndUnknownNamesAreErrors) {
+  for (const WeightPrecision p : {WeightPrecision::kFloat32, WeightPrecision::kBfloat16, WeightPrecision::kInt8}) {
+    EXPECT_EQ(ParseWeightPrecision(WeightPrecisionName(p)), p);
+  }
+  EXPECT_EQ(WeightPrecisionName(WeightPrecision::kInt8), "int8");
+  EXPECT_THROW(ParseWeightPrecision("fp16"), Error);
+}
+
 class InferenceEngineArchitecture : public ::testing::TestWithParam<bool> {};
 
-TEST_P(InferenceEngineArchitecture, MatchesTheTrainingPassAndBfloat16StaysClose) {
+TEST_P(InferenceEngineArchitecture, MatchesTheTrainingPassAndBfloat16AndInt8StayClose) {
   const NetworkArchitecture arch = GetParam() ? SmallWithHeadArchitecture() : SmallArchitecture();
   const NetworkParameters<float> parameters = InitializeParameters<float>(arch, 11);
   std::vector<std::vector<float>> inputs;
@@ -72,14 +128,19 @@ TEST_P(InferenceEngineArchitecture, MatchesTheTrainingPassAndBfloat16StaysClose)
   InferenceEngine bf16(arch, parameters, {.fc_precision = WeightPrecision::kBfloat16, .parallel = {}});
   const std::vector<float> out(fp32.Run(pointers).begin(), fp32.Run(pointers).end());
   const std::span<const float> out16 = bf16.Run(pointers);
+  InferenceEngine int8(arch, parameters, {.fc_precision = WeightPrecision::kInt8, .parallel = {}});
+  const std::span<const float> out8 = int8.Run(pointers);
   ASSERT_EQ(out.size(), static_cast<std::size_t>(arch.OutputSize()));
-  float max_difference = 0;
+  float max_difference = 0, max_difference8 = 0;
   for (std::size_t i = 0; i < out.size(); ++i) {
     EXPECT_NEAR(out[i], expected[i], 1e-5);
     max_difference = std::max(max_difference, std::abs(out16[i] - out[i]));
+    max_difference8 = std::max(max_difference8, std::abs(out8[i] - out[i]));
   }
   EXPECT_GT(max_difference, 0.0f);  // the weights did change
   EXPECT_LT(max_difference, 0.02f);
+  EXPECT_GT(max_difference8, 0.0f);
+  EXPECT_LT(max_difference8, 0.04f);
   std::vector<const float*> too_few(1, nullptr);
   EXPECT_THROW(fp32.Run(too_few), Error);
 }

@@ -113,6 +113,11 @@ TEST_F(ConvNetToolTest, TrainsWritesTheCurveAndResumes) {
   EXPECT_NE(evaluation.stdout_text.find("by the palm's facing"), std::string::npos) << evaluation.stdout_text;
   const auto bf16 = RunTool("evaluate", "heatmaps --precision bf16 --convnet " + Path("a.bin") + " --data " + Path("val"));
   EXPECT_EQ(bf16.exit_code, 0) << bf16.stderr_text;
+  const auto int8 = RunTool("evaluate", "heatmaps --precision int8 --convnet " + Path("a.bin") + " --data " + Path("val"));
+  EXPECT_EQ(int8.exit_code, 0) << int8.stderr_text;
+  EXPECT_NE(int8.stdout_text.find("int8 weights"), std::string::npos) << int8.stdout_text;
+  const auto fp16 = RunTool("evaluate", "heatmaps --precision fp16 --convnet " + Path("a.bin") + " --data " + Path("val"));
+  EXPECT_NE(fp16.exit_code, 0);
 
   // --worst-views: pictures of the worst views, worst first, named by rank, view and error.
   const auto worst = RunTool("evaluate", "heatmaps --convnet " + Path("a.bin") + " --data " + Path("val") +

@@ -81,6 +81,19 @@ TEST_F(TrackToolTest, WritesALinePerFrameThePicturesAndAReportThatEvaluateReads)
   EXPECT_EQ(scores.at("predictions")[0].at("frames"), 4);
 }
 
+TEST_F(TrackToolTest, TheFullyConnectedWeightsPrecisionIsAnOption) {
+  for (const std::string precision : {"fp32", "bf16", "int8"}) {
+    const auto result = RunTool("track", Models() + "--input " + Path("sequence") + " --out " + Path(precision + ".jsonl") +
+                                             " --fc-precision " + precision);
+    ASSERT_EQ(result.exit_code, 0) << precision << ": " << result.stderr_text;
+    EXPECT_EQ(ReadPoseRecords(Path(precision + ".jsonl")).size(), 4u) << precision;
+  }
+  const auto bad = RunTool("track", Models() + "--input " + Path("sequence") + " --out " + Path("fp16.jsonl") +
+                                        " --fc-precision fp16");
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_FALSE(std::filesystem::exists(Path("fp16.jsonl")));
+}
+
 TEST_F(TrackToolTest, AnEnsembleOfOneNetworkTwiceTracksAsTheNetworkAlone) {
   // The mean of two equal heat maps is the map itself, to the bit: the same poses.
   const auto alone = RunTool("track", Models() + "--input " + Path("sequence") + " --out " + Path("alone.jsonl"));

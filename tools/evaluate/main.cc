@@ -4,7 +4,7 @@
 //                   [--plot out.png] [--report out.json]
 //   evaluate segmentation --forest forest.bin --data DIR [--report out.json] [--raw]
 //   evaluate fit --truth DIR --pred DIR [--camera-view K] [--report out.json]
-//   evaluate heatmaps --convnet convnet.bin [--convnet more.bin ...] --data DIR [--precision fp32|bf16]
+//   evaluate heatmaps --convnet convnet.bin [--convnet more.bin ...] --data DIR [--precision fp32|bf16|int8]
 //                     [--report out.json]
 //                     [--worst-views DIR [--worst-count N]]
 #include <algorithm>
@@ -19,6 +19,7 @@
 #include "common/run_tool.h"
 #include "handpose/convnet/draw_heatmap_view.h"
 #include "handpose/convnet/evaluate_heatmaps.h"
+#include "handpose/convnet/weight_precision.h"
 #include "handpose/core/camera_presets.h"
 #include "handpose/core/depth_png.h"
 #include "handpose/core/error.h"
@@ -110,8 +111,8 @@ int main(int argc, char** argv) {
                        "ConvNet model file (train-convnet); repeated: an ensemble, the members' heat maps averaged")
       ->required();
   heatmaps->add_option("--data", heatmap_data, "Dataset folder in NYU's layout with joint_data.mat")->required();
-  heatmaps->add_option("--precision", precision, "Fully connected weights: fp32 or bf16")
-      ->check(CLI::IsMember({"fp32", "bf16"}))->capture_default_str();
+  heatmaps->add_option("--precision", precision, "Fully connected weights: fp32, bf16 or int8")
+      ->check(CLI::IsMember({"fp32", "bf16", "int8"}))->capture_default_str();
   heatmaps->add_option("--camera", heatmap_camera, "Camera preset (nyu, sr305) or camera file of the dataset")
       ->capture_default_str();
   heatmaps->add_option("--cameras", heatmap_cameras, "Camera views to evaluate, 1-based (default: all)");
@@ -134,8 +135,7 @@ int main(int argc, char** argv) {
       dataset_options.cameras = heatmap_cameras;
       const handpose::CropDataset dataset = handpose::LoadCropDataset(heatmap_data, models.front().preprocessing, dataset_options);
       handpose::HeatmapEvaluationOptions options;
-      options.inference.fc_precision =
-          precision == "bf16" ? handpose::WeightPrecision::kBfloat16 : handpose::WeightPrecision::kFloat32;
+      options.inference.fc_precision = handpose::ParseWeightPrecision(precision);
       const handpose::HeatmapEvaluation evaluation = handpose::EvaluateHeatmaps(members, dataset, options);
       std::printf("%d views, %s weights, heat maps %dx%d\n", evaluation.views, evaluation.precision.c_str(),
                   evaluation.heatmap_size, evaluation.heatmap_size);

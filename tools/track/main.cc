@@ -19,6 +19,7 @@
 #include "common/forest_options.h"
 #include "common/run_tool.h"
 #include "handpose/convnet/convnet_model_file.h"
+#include "handpose/convnet/weight_precision.h"
 #include "handpose/core/camera_presets.h"
 #include "handpose/core/depth_png.h"
 #include "handpose/core/error.h"
@@ -75,7 +76,8 @@ int main(int argc, char** argv) {
   handpose::DepthDirectoryOptions directory;
   handpose::HandTrackerOptions options;
   std::string method = handpose::ToString(options.ik.method);
-  bool cold = false, fp32 = false, mask_centred = false;
+  bool cold = false, mask_centred = false;
+  std::string fc_precision = handpose::WeightPrecisionName(options.convnet.fc_precision);
   double fixed_scale = 0;
   std::string keypoints_path;
   int keypoint_view = 1, dof = 23, lm_dof = 0, refine_dof = 23;
@@ -164,7 +166,8 @@ int main(int argc, char** argv) {
   app.add_flag("--mask-centred", mask_centred, "Centre the crop on the mask's centroid (no recentring on the keypoints)");
   app.add_flag("--recentre-while-tracking,!--no-recentre-while-tracking", options.recenter_while_tracking,
                "While tracking, run the network again on a crop centred on its first pass's keypoints (the first "
-               "pass is centred on the previous pose's; one more network pass a frame)");
+               "pass is centred on the previous pose's; one more network pass a frame)")
+      ->capture_default_str();
   app.add_option("--keypoints", keypoints_path,
                  "Use these keypoints (joint text, test_predictions.mat, joint_data.mat) instead of the ConvNet's")
       ->check(CLI::ExistingFile);
@@ -195,7 +198,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 5))->capture_default_str();
   app.add_option("--test-time-shift", options.test_time_shift_mm, "Shift of the test-time crops, mm each axis")
       ->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_flag("--fp32", fp32, "Fully connected weights in fp32 instead of bf16");
+  app.add_option("--fc-precision", fc_precision, "Storage of the network's fully connected weights: fp32, bf16 or int8")
+      ->check(CLI::IsMember({"fp32", "bf16", "int8"}))->capture_default_str();
   std::string refiner_path;
   handpose::KeypointRefinerOptions refiner_options;
   app.add_option("--refiner", refiner_path,
@@ -214,7 +218,7 @@ int main(int argc, char** argv) {
     options.ik.lm_all_coefficients = lm_dof == 42;
     options.refine.reduced = refine_dof == 23;
     options.recenter_crop = !mask_centred;
-    if (fp32) options.convnet.fc_precision = handpose::WeightPrecision::kFloat32;
+    options.convnet.fc_precision = handpose::ParseWeightPrecision(fc_precision);
     if (fixed_scale > 0) {
       options.estimate_scale = false;
       options.scale = fixed_scale;

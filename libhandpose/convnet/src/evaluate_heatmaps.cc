@@ -170,7 +170,7 @@ HeatmapEvaluation EvaluateHeatmaps(std::span<const ConvNetModel* const> models, 
   HeatmapEvaluation evaluation;
   evaluation.views = static_cast<int>(dataset.samples.size());
   evaluation.heatmap_size = size;
-  evaluation.precision = options.inference.fc_precision == WeightPrecision::kBfloat16 ? "bf16" : "fp32";
+  evaluation.precision = WeightPrecisionName(options.inference.fc_precision);
   double seconds = 0;
   for (std::size_t i = 0; i < dataset.samples.size(); ++i) {
     const CropSample& sample = dataset.samples[i];

@@ -50,11 +50,17 @@ InferenceEngine::InferenceEngine(const NetworkArchitecture& arch, const NetworkP
     layer.inputs = inputs;
     layer.outputs = outputs;
     const std::vector<float>& weights = parameters.tensors[tensor++];
-    if (options_.fc_precision == WeightPrecision::kBfloat16) {
-      layer.weights_bf16.resize(weights.size());
-      std::transform(weights.begin(), weights.end(), layer.weights_bf16.begin(), FloatToBfloat16);
-    } else {
-      layer.weights = weights;
+    switch (options_.fc_precision) {
+      case WeightPrecision::kFloat32:
+        layer.weights = weights;
+        break;
+      case WeightPrecision::kBfloat16:
+        layer.weights_bf16.resize(weights.size());
+        std::transform(weights.begin(), weights.end(), layer.weights_bf16.begin(), FloatToBfloat16);
+        break;
+      case WeightPrecision::kInt8:
+        layer.weights_int8 = QuantizeRowsToInt8(outputs, inputs, weights);
+        break;
     }
     layer.bias = parameters.tensors[tensor++];
     layer.output.resize(static_cast<std::size_t>(outputs));
@@ -92,12 +98,18 @@ std::span<const float> InferenceEngine::Run(std::span<const float* const> inputs
   for (std::size_t l = 0; l < fc_.size(); ++l) {
     FcLayer& layer = fc_[l];
     const bool relu = l + 1 < fc_.size();
-    if (layer.weights_bf16.empty()) {
-      MatrixVector(layer.outputs, layer.inputs, layer.weights.data(), x, layer.bias.data(), relu, layer.output.data(),
-                   options_.parallel);
-    } else {
-      MatrixVector(layer.outputs, layer.inputs, layer.weights_bf16.data(), x, layer.bias.data(), relu,
-                   layer.output.data(), options_.parallel);
+    switch (options_.fc_precision) {
+      case WeightPrecision::kFloat32:
+        MatrixVector(layer.outputs, layer.inputs, layer.weights.data(), x, layer.bias.data(), relu,
+                     layer.output.data(), options_.parallel);
+        break;
+      case WeightPrecision::kBfloat16:
+        MatrixVector(layer.outputs, layer.inputs, layer.weights_bf16.data(), x, layer.bias.data(), relu,
+                     layer.output.data(), options_.parallel);
+        break;
+      case WeightPrecision::kInt8:
+        MatrixVector(layer.weights_int8, x, layer.bias.data(), relu, layer.output.data(), options_.parallel);
+        break;
     }
     x = layer.output.data();
   }

@@ -20,6 +20,7 @@ constexpr __mmask16 kAll = 0xFFFF;
 
 inline float Widen(float w) { return w; }
 inline float Widen(std::uint16_t w) { return Bfloat16ToFloat(w); }
+inline float Widen(std::int8_t w) { return static_cast<float>(w); }
 
 template <typename W>
 void RowsGeneric(std::int64_t begin, std::int64_t end, std::int64_t cols, const W* weights, const float* x, float* y) {
@@ -120,9 +121,39 @@ __attribute__((target("avx512f"))) void RowsAvx512Bf16(std::int64_t begin, std::
   }
 }
 
+// int8 rows, four at a time, 16 weights a step: each 16-byte load is sign-extended to 32 bits and
+// converted to fp32 (2 instructions per 16 weights) to meet x; the row's scale is applied to the sum.
+__attribute__((target("avx512f"))) void RowsAvx512Int8(std::int64_t begin, std::int64_t end, std::int64_t cols,
+                                                       const std::int8_t* weights, const float* x, float* y) {
+  constexpr int kRows = 4;
+  const std::int64_t full = cols / 16 * 16;
+  for (std::int64_t r = begin; r < end; r += kRows) {
+    const int rows = static_cast<int>(std::min<std::int64_t>(kRows, end - r));
+    const std::int8_t* row[kRows];
+    for (int i = 0; i < kRows; ++i) row[i] = weights + (r + (i < rows ? i : 0)) * cols;
+    __m512 sum[kRows];
+    for (int i = 0; i < kRows; ++i) sum[i] = _mm512_setzero_ps();
+    for (std::int64_t c = 0; c < full; c += 16) {
+      const __m512 xv = _mm512_loadu_ps(x + c);
+#pragma GCC unroll 4
+      for (int i = 0; i < kRows; ++i) {
+        const __m128i bytes = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row[i] + c));
+        const __m512 w = _mm512_maskz_cvtepi32_ps(kAll, _mm512_maskz_cvtepi8_epi32(kAll, bytes));
+        sum[i] = _mm512_fmadd_ps(w, xv, sum[i]);
+      }
+    }
+    for (int i = 0; i < rows; ++i) {
+      float total = Sum16(sum[i]);
+      for (std::int64_t c = full; c < cols; ++c) total += static_cast<float>(row[i][c]) * x[c];
+      y[r + i] = total;
+    }
+  }
+}
+
+// y = diag(row_scales) W x + bias (row_scales null: no scaling), then ReLU if asked.
 template <typename W>
-void MatrixVectorImpl(std::int64_t rows, std::int64_t cols, const W* weights, const float* x, const float* bias,
-                      bool relu, float* y, const ParallelOptions& parallel) {
+void MatrixVectorImpl(std::int64_t rows, std::int64_t cols, const W* weights, const float* row_scales, const float* x,
+                      const float* bias, bool relu, float* y, const ParallelOptions& parallel) {
   ParallelOptions blocks = parallel;
   blocks.grain = 1;
   const bool avx512 = GemmUsesAvx512();
@@ -146,6 +177,8 @@ void MatrixVectorImpl(std::int64_t rows, std::int64_t cols, const W* weights, co
     const std::int64_t end = std::min(rows, task_end * kRowsPerTask);
     if constexpr (std::is_same_v<W, std::uint16_t>) {
       if (avx512) RowsAvx512Bf16(begin, end, cols, weights, x, even, odd, y);
+    } else if constexpr (std::is_same_v<W, std::int8_t>) {
+      if (avx512) RowsAvx512Int8(begin, end, cols, weights, x, y);
     } else {
       if (avx512) RowsAvx512(begin, end, cols, weights, x, y);
     }
@@ -153,7 +186,8 @@ void MatrixVectorImpl(std::int64_t rows, std::int64_t cols, const W* weights, co
       RowsGeneric(begin, end, cols, weights, x, y);
     }
     for (std::int64_t r = begin; r < end; ++r) {
-      const float value = y[r] + (bias != nullptr ? bias[r] : 0.0f);
+      const float scaled = row_scales != nullptr ? y[r] * row_scales[r] : y[r];
+      const float value = scaled + (bias != nullptr ? bias[r] : 0.0f);
       y[r] = relu && value < 0 ? 0.0f : value;
     }
   };
@@ -166,12 +200,18 @@ void MatrixVectorImpl(std::int64_t rows, std::int64_t cols, const W* weights, co
 
 void MatrixVector(std::int64_t rows, std::int64_t cols, const float* weights, const float* x, const float* bias,
                   bool relu, float* y, const ParallelOptions& parallel) {
-  MatrixVectorImpl(rows, cols, weights, x, bias, relu, y, parallel);
+  MatrixVectorImpl(rows, cols, weights, nullptr, x, bias, relu, y, parallel);
 }
 
 void MatrixVector(std::int64_t rows, std::int64_t cols, const std::uint16_t* weights, const float* x, const float* bias,
                   bool relu, float* y, const ParallelOptions& parallel) {
-  MatrixVectorImpl(rows, cols, weights, x, bias, relu, y, parallel);
+  MatrixVectorImpl(rows, cols, weights, nullptr, x, bias, relu, y, parallel);
+}
+
+void MatrixVector(const Int8Rows& weights, const float* x, const float* bias, bool relu, float* y,
+                  const ParallelOptions& parallel) {
+  MatrixVectorImpl(weights.rows, weights.cols, weights.values.data(), weights.scales.data(), x, bias, relu, y,
+                   parallel);
 }
 
 }  // namespace handpose

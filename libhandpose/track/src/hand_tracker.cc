@@ -55,7 +55,7 @@ DepthRefinementOptions ScaleRefinementOptions(const HandTrackerOptions& tracker)
 
 HandTrackerOptions::HandTrackerOptions() {
   forest.stride = 4;
-  convnet.fc_precision = WeightPrecision::kBfloat16;
+  convnet.fc_precision = WeightPrecision::kInt8;
   // The IK's real-time configuration (docs/results.md "Inverse kinematics", speed): a small swarm
   // from the previous pose, then a few iterations of the dense LM.
   ik.swarm_size = 16;

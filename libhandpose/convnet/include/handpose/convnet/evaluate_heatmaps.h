@@ -61,7 +61,7 @@ struct HeatmapViewGroup {
 struct HeatmapEvaluation {
   int views = 0;
   int heatmap_size = 0;
-  std::string precision;  // "fp32" or "bf16"
+  std::string precision;  // "fp32", "bf16" or "int8" (WeightPrecisionName)
   HeatmapErrorSummary all;
   // palm, thumb, knuckles, tips (those present), then every keypoint in heat-map order.
   std::vector<HeatmapErrorSummary> feature_types;

@@ -3,7 +3,8 @@
 // allocates nothing. The banks' convolutions are im2col + Gemm split over columns on all cores; the
 // fully connected layers, >75% of the arithmetic and all of the memory traffic at batch 1, are
 // matrix-vector products streaming their weights once (matrix_vector.h), optionally stored as
-// bfloat16 to halve that traffic (accuracy cost measured in docs/results.md); a convolutional head
+// bfloat16 or int8 to halve or quarter that traffic (weight_precision.h; accuracy costs measured in
+// docs/results.md); a convolutional head
 // (conv_head.h) runs in fp32. Results do not depend on the thread count.
 #pragma once
 
@@ -15,12 +16,12 @@
 #include "handpose/convnet/conv2d.h"
 #include "handpose/convnet/conv_head.h"
 #include "handpose/convnet/network_architecture.h"
+#include "handpose/convnet/int8_rows.h"
 #include "handpose/convnet/network_parameters.h"
+#include "handpose/convnet/weight_precision.h"
 #include "handpose/core/parallel_for.h"
 
 namespace handpose {
-
-enum class WeightPrecision { kFloat32, kBfloat16 };
 
 struct InferenceOptions {
   // Storage of the fully connected weights (convolutions always run in fp32).
@@ -53,6 +54,7 @@ class InferenceEngine {
     std::int64_t inputs = 0, outputs = 0;
     std::vector<float> weights, bias;
     std::vector<std::uint16_t> weights_bf16;
+    Int8Rows weights_int8;
     std::vector<float> output;
   };
 

@@ -38,14 +38,15 @@
 
 namespace handpose {
 
-// The defaults are the real-time ones: forest at stride 4, bf16 fully connected weights, the IK's fast
+// The defaults are the real-time ones: forest at stride 4, int8 fully connected weights, the IK's fast
 // configuration.
 struct HandTrackerOptions {
   // Forest inference (the published code evaluates every 4th pixel) and the mask clean-up.
   ForestInferenceOptions forest;
   HandMaskOptions mask;
   HandCenterOptions center;
-  // ConvNet inference: bf16 fully connected weights halve the memory traffic (docs/results.md).
+  // ConvNet inference: int8 fully connected weights (one scale per row) quarter the memory traffic at
+  // no measured accuracy cost (docs/results.md, Tracking, session 31).
   InferenceOptions convnet;
   // Heat maps -> sub-pixel keypoints with confidences, and the depth looked up at each; a keypoint's
   // target lies its sphere's radius behind the skin (surface offset 0, radius factor 1).
@@ -65,9 +66,9 @@ struct HandTrackerOptions {
   // the crop off the hand's keypoint mean, where the network was not trained, and its keypoints then
   // keep the next pose off; centred on its own peaks the network sees a crop nearer its training's.
   // One more network pass a frame (docs/results.md, "Tracking", session 30: with network Q the tuning
-  // sequences' mean of four 9.09 -> 8.64 mm). Only with recenter_crop. Off by default: the second pass
-  // doubles the network's time and a frame then takes 15 ms on 2 cores, the budget.
-  bool recenter_while_tracking = false;
+  // sequences' mean of four 9.09 -> 8.64 mm). Only with recenter_crop. The second pass doubles the
+  // network's time: with int8 weights a frame takes 11.5 ms on 2 cores instead of 8.9 (session 31).
+  bool recenter_while_tracking = true;
   // Test-time crops (beyond the paper): the network's final pass also runs on test_time_crops - 1
   // crops whose centres are moved diagonally by test_time_shift_mm (at the hand's depth), and each
   // keypoint is the confidence-weighted mean of the passes' image positions; the network is not

@@ -166,8 +166,7 @@ int main(int argc, char** argv) {
   app.add_flag("--mask-centred", mask_centred, "Centre the crop on the mask's centroid (no recentring on the keypoints)");
   app.add_flag("--recentre-while-tracking,!--no-recentre-while-tracking", options.recenter_while_tracking,
                "While tracking, run the network again on a crop centred on its first pass's keypoints (the first "
-               "pass is centred on the previous pose's; one more network pass a frame)")
-      ->capture_default_str();
+               "pass is centred on the previous pose's; one more network pass a frame). On by default");
   app.add_option("--keypoints", keypoints_path,
                  "Use these keypoints (joint text, test_predictions.mat, joint_data.mat) instead of the ConvNet's")
       ->check(CLI::ExistingFile);

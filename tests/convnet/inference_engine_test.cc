@@ -101,6 +101,26 @@ TEST(MatrixVector, Int8RowsMatchTheDefinitionOfTheirDequantizedWeights) {
   }
 }
 
+TEST(MatrixVector, EveryPrecisionGivesTheSameBitsForAnyThreadCount) {
+  // 300 rows: several 64-row tasks, so two threads split the rows between them.
+  const int rows = 300, cols = 777;
+  const std::vector<double> w = RandomVector(static_cast<std::size_t>(rows * cols), 7);
+  const std::vector<double> xd = RandomVector(static_cast<std::size_t>(cols), 8);
+  const std::vector<float> wf(w.begin(), w.end()), x(xd.begin(), xd.end()), b(static_cast<std::size_t>(rows), 0.5f);
+  std::vector<std::uint16_t> w16(wf.size());
+  for (std::size_t i = 0; i < wf.size(); ++i) w16[i] = FloatToBfloat16(wf[i]);
+  const Int8Rows q = QuantizeRowsToInt8(rows, cols, wf);
+  const auto products = [&](int threads) {
+    const ParallelOptions parallel{.num_threads = threads, .grain = 0};
+    std::vector<float> y(3 * static_cast<std::size_t>(rows));
+    MatrixVector(rows, cols, wf.data(), x.data(), b.data(), false, y.data(), parallel);
+    MatrixVector(rows, cols, w16.data(), x.data(), b.data(), false, y.data() + rows, parallel);
+    MatrixVector(q, x.data(), b.data(), false, y.data() + 2 * rows, parallel);
+    return y;
+  };
+  EXPECT_EQ(products(1), products(2));
+}
+
 TEST(WeightPrecision, NamesRoundTripAndUnknownNamesAreErrors) {
   for (const WeightPrecision p : {WeightPrecision::kFloat32, WeightPrecision::kBfloat16, WeightPrecision::kInt8}) {
     EXPECT_EQ(ParseWeightPrecision(WeightPrecisionName(p)), p);

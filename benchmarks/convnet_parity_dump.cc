@@ -5,7 +5,7 @@
 //     DIR/gradients.f32 (dL/dw of the L2 loss for every tensor, DescribeParameters order, one after
 //     another) and DIR/manifest.json (batch, loss, sizes). Raw little-endian float32, batch-major.
 //   convnet_parity_dump --time [--arch paper] [--threads 2] [--repeats N]
-//     prints JSON timings of our batch-1 inference (fp32 and bf16 FC weights, median ms) and of
+//     prints JSON timings of our batch-1 inference (fp32, bf16 and int8 FC weights, median ms) and of
 //     training steps at batch 64 (forward, backward, SGD with momentum; images/s of the median step).
 #include <algorithm>
 #include <chrono>
@@ -126,7 +126,8 @@ void Time(const Arguments& a) {
   parallel.num_threads = a.threads;
   nlohmann::json result = {{"arch", a.arch}, {"threads", ResolveThreadCount(a.threads)}};
   const auto single = RandomInputs(arch, 1, a.seed);
-  for (const WeightPrecision precision : {WeightPrecision::kFloat32, WeightPrecision::kBfloat16}) {
+  for (const WeightPrecision precision :
+       {WeightPrecision::kFloat32, WeightPrecision::kBfloat16, WeightPrecision::kInt8}) {
     InferenceOptions options;
     options.fc_precision = precision;
     options.parallel = parallel;
@@ -139,7 +140,7 @@ void Time(const Arguments& a) {
       if (maps.empty()) throw Error("no output");
       if (r >= 3) ms.push_back(elapsed);  // the first runs warm the caches
     }
-    result[precision == WeightPrecision::kFloat32 ? "inference_fp32_ms" : "inference_bf16_ms"] = Median(ms);
+    result["inference_" + WeightPrecisionName(precision) + "_ms"] = Median(ms);
   }
   constexpr int kTrainingBatch = 64;
   NetworkParameters<float> parameters = initial, velocity = ZeroParameters<float>(arch),

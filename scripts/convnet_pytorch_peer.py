@@ -209,7 +209,8 @@ def time_both(helper, arch_name, threads, repeats):
     print(f"\ntiming ({arch_name}, {threads} threads, torch {torch.__version__}, median of {repeats}):")
     print(f"{'measurement':<34}{'handpose':>12}{'PyTorch':>12}{'ratio':>9}")
     for label, key in (("batch-1 inference fp32 (ms)", "inference_fp32_ms"),
-                       ("batch-1 inference bf16 (ms)", "inference_bf16_ms")):
+                       ("batch-1 inference bf16 (ms)", "inference_bf16_ms"),
+                       ("batch-1 inference int8 (ms)", "inference_int8_ms")):
         print(f"{label:<34}{ours[key]:>12.2f}{torch_ms:>12.2f}{torch_ms / ours[key]:>8.2f}x")
     ips = ours["training_images_per_s"]
     print(f"{'training, batch 64 (images/s)':<34}{ips:>12.1f}{torch_ips:>12.1f}{ips / torch_ips:>8.2f}x")

@@ -90,7 +90,7 @@ declare -A recipe=(
   # More new combinations of the pool's digits (session 28).
   [pNx5]="--frames 3500 --users 35 --seed 165 $thick $pool_poses $digits"
   [pNx6]="--frames 3500 --users 35 --seed 166 $thick $pool_poses $digits"
-  # New frames for U (session 31): the pool's poses in any orientation, and more digit combinations.
+  # New frames for V (session 31): the pool's poses in any orientation, and more digit combinations.
   [pNr4]="--frames 3000 --users 30 --seed 154 $thick $pool_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
   [pNr5]="--frames 3000 --users 30 --seed 155 $thick $pool_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
   [pNx7]="--frames 3500 --users 35 --seed 167 $thick $pool_poses $digits"

@@ -5,9 +5,10 @@
 #   -> P (session 26: fine-tuned with NYU's whole-test-set pose pool, 46,000 frames, 10 epochs)
 #   -> Q -> R -> S (session 27: warm restarts, 53,000 frames, 9 epochs each)
 #   -> T (session 28: one more with synth's own poses and more pool digits, 70,000 frames, 9 epochs)
-#   -> U (session 31: one more with the pool in any orientation and more of its digits, 83,000 frames).
-#   scripts/make-experiment-networks.sh OUT_DIR [NETWORK]   (no NETWORK: the chain up to U)
-# NETWORK stops the chain after it (U: all seven). Environment: as
+#   -> V (session 31: one more with the pool in any orientation and more of its digits, 83,000 frames;
+#   session 28's U, one more cycle on T's frames, did not pay and is not in the chain).
+#   scripts/make-experiment-networks.sh OUT_DIR [NETWORK]   (no NETWORK: the chain up to V)
+# NETWORK stops the chain after it (V: all seven). Environment: as
 # scripts/make-experiment-data.sh, which makes each network's datasets into OUT_DIR before it trains; P and after need
 # NYU_FULL_TEST_LABELS. Each network is OUT_DIR/cn<NAME>.bin, marked finished by cn<NAME>.done; an
 # unfinished one resumes from its checkpoint (train-convnet resumes when run again), so the script can
@@ -15,7 +16,7 @@
 # then Jx 106 min, P 36, Q, R and S 42 each, T 51 (docs/results.md, "ConvNet").
 set -euo pipefail
 if [ $# -lt 1 ]; then
-  echo "usage: $0 OUT_DIR [NETWORK]  (networks: Jx P Q R S T U)" >&2
+  echo "usage: $0 OUT_DIR [NETWORK]  (networks: Jx P Q R S T V)" >&2
   exit 2
 fi
 out=$(realpath -m "$1")
@@ -36,8 +37,8 @@ if [ -n "${NYU_FULL_TEST_LABELS:-}" ]; then
   NYU_FULL_TEST_LABELS=$(realpath -m "$NYU_FULL_TEST_LABELS")
   export NYU_FULL_TEST_LABELS
 fi
-chain=(Jx P Q R S T U)
-last=${1:-U}
+chain=(Jx P Q R S T V)
+last=${1:-V}
 case " ${chain[*]} " in
   *" $last "*) ;;
   *) echo "make-experiment-networks: no network named '$last' (known: ${chain[*]})" >&2; exit 2 ;;
@@ -48,11 +49,11 @@ jx_data=(ftN ftD cNr1 cNr2 cNr3 cNr4 cNx1 cDr1 cNx2 cDa)
 p_data=("${jx_data[@]}" pNr1 pNr2 pNr3 pNx1 pNx2 pNa)
 q_data=("${p_data[@]}" pNx3 pNx4)
 t_data=("${q_data[@]}" cDb cDc cDr2 pNx5 pNx6)
-u_data=("${t_data[@]}" pNr4 pNr5 pNx7 pNx8)
+v_data=("${t_data[@]}" pNr4 pNr5 pNx7 pNx8)
 adam="--arch paper --optimizer adam --weight-decay 0"
 restart="$adam --learning-rate 0.0001 --epochs 9 --lr-step-epochs 5 --lr-step-factor 0.2"
 declare -A data=([Jx]="${jx_data[*]}" [P]="${p_data[*]}" [Q]="${q_data[*]}" [R]="${q_data[*]}" [S]="${q_data[*]}"
-                 [T]="${t_data[*]}" [U]="${u_data[*]}")
+                 [T]="${t_data[*]}" [V]="${v_data[*]}")
 declare -A recipe=(
   [Jx]="$adam --learning-rate 0.0001 --lr-patience 3 --lr-factor 0.5 --min-learning-rate 0.000001 --patience 12
         --seed 7 --epochs 46 --lr-step-epochs 36 --lr-step-factor 0.2"
@@ -61,7 +62,7 @@ declare -A recipe=(
   [R]="$restart --init cnQ.bin --seed 12"
   [S]="$restart --init cnR.bin --seed 13"
   [T]="$restart --init cnS.bin --seed 14"
-  [U]="$restart --init cnT.bin --seed 15"
+  [V]="$restart --init cnT.bin --seed 15"
 )
 
 for net in "${chain[@]}"; do

@@ -13,7 +13,7 @@
 # NYU_FULL_TEST_LABELS. Each network is OUT_DIR/cn<NAME>.bin, marked finished by cn<NAME>.done; an
 # unfinished one resumes from its checkpoint (train-convnet resumes when run again), so the script can
 # be stopped and run again at any point. On the 2-core dev machine, idle: about 50 min for the data,
-# then Jx 106 min, P 36, Q, R and S 42 each, T 51 (docs/results.md, "ConvNet").
+# then Jx 106 min, P 36, Q, R and S 42 each, T 51, V's sets 8 and V 39 (docs/results.md, "ConvNet").
 set -euo pipefail
 if [ $# -lt 1 ]; then
   echo "usage: $0 OUT_DIR [NETWORK]  (networks: Jx P Q R S T V)" >&2

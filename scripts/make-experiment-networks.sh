@@ -6,9 +6,11 @@
 #   -> Q -> R -> S (session 27: warm restarts, 53,000 frames, 9 epochs each)
 #   -> T (session 28: one more with synth's own poses and more pool digits, 70,000 frames, 9 epochs)
 #   -> V (session 31: one more with the pool in any orientation and more of its digits, 83,000 frames;
-#   session 28's U, one more cycle on T's frames, did not pay and is not in the chain).
-#   scripts/make-experiment-networks.sh OUT_DIR [NETWORK]   (no NETWORK: the chain up to V)
-# NETWORK stops the chain after it (V: all seven). Environment: as
+#   session 28's U, one more cycle on T's frames, did not pay and is not in the chain)
+#   -> W (started in session 31, not yet measured: V's frames and 12,500 new pool frames, 95,500).
+#   scripts/make-experiment-networks.sh OUT_DIR [NETWORK]   (no NETWORK: the chain up to V, the best
+#   measured; W by name)
+# NETWORK stops the chain after it (W: all eight). Environment: as
 # scripts/make-experiment-data.sh, which makes each network's datasets into OUT_DIR before it trains; P and after need
 # NYU_FULL_TEST_LABELS. Each network is OUT_DIR/cn<NAME>.bin, marked finished by cn<NAME>.done; an
 # unfinished one resumes from its checkpoint (train-convnet resumes when run again), so the script can
@@ -16,7 +18,7 @@
 # then Jx 106 min, P 36, Q, R and S 42 each, T 51, V's sets 8 and V 39 (docs/results.md, "ConvNet").
 set -euo pipefail
 if [ $# -lt 1 ]; then
-  echo "usage: $0 OUT_DIR [NETWORK]  (networks: Jx P Q R S T V)" >&2
+  echo "usage: $0 OUT_DIR [NETWORK]  (networks: Jx P Q R S T V W)" >&2
   exit 2
 fi
 out=$(realpath -m "$1")
@@ -37,7 +39,7 @@ if [ -n "${NYU_FULL_TEST_LABELS:-}" ]; then
   NYU_FULL_TEST_LABELS=$(realpath -m "$NYU_FULL_TEST_LABELS")
   export NYU_FULL_TEST_LABELS
 fi
-chain=(Jx P Q R S T V)
+chain=(Jx P Q R S T V W)
 last=${1:-V}
 case " ${chain[*]} " in
   *" $last "*) ;;
@@ -50,10 +52,12 @@ p_data=("${jx_data[@]}" pNr1 pNr2 pNr3 pNx1 pNx2 pNa)
 q_data=("${p_data[@]}" pNx3 pNx4)
 t_data=("${q_data[@]}" cDb cDc cDr2 pNx5 pNx6)
 v_data=("${t_data[@]}" pNr4 pNr5 pNx7 pNx8)
+w_data=("${v_data[@]}" pNr6 pNr7 pNr8 pNx9)
 adam="--arch paper --optimizer adam --weight-decay 0"
 restart="$adam --learning-rate 0.0001 --epochs 9 --lr-step-epochs 5 --lr-step-factor 0.2"
 declare -A data=([Jx]="${jx_data[*]}" [P]="${p_data[*]}" [Q]="${q_data[*]}" [R]="${q_data[*]}" [S]="${q_data[*]}"
-                 [T]="${t_data[*]}" [V]="${v_data[*]}")
+                 [T]="${t_data[*]}" [V]="${v_data[*]}"
+                 [W]="${w_data[*]}")
 declare -A recipe=(
   [Jx]="$adam --learning-rate 0.0001 --lr-patience 3 --lr-factor 0.5 --min-learning-rate 0.000001 --patience 12
         --seed 7 --epochs 46 --lr-step-epochs 36 --lr-step-factor 0.2"
@@ -63,6 +67,7 @@ declare -A recipe=(
   [S]="$restart --init cnR.bin --seed 13"
   [T]="$restart --init cnS.bin --seed 14"
   [V]="$restart --init cnT.bin --seed 15"
+  [W]="$restart --init cnV.bin --seed 16"
 )
 
 for net in "${chain[@]}"; do

@@ -14,6 +14,7 @@
 #include "handpose/convnet/l2_loss.h"
 #include "handpose/convnet/network_pass.h"
 #include "handpose/convnet/sgd_momentum.h"
+#include "handpose/convnet/weight_precision.h"
 #include "handpose/core/random.h"
 
 namespace handpose {
@@ -50,9 +51,7 @@ const NetworkParameters<float>& PaperWithHeadParameters() {
 // Batch-1 inference; state.range(0): 0 fp32, 1 bf16, 2 int8 fully connected weights.
 void Inference(benchmark::State& state, const NetworkArchitecture& arch, const NetworkParameters<float>& parameters) {
   InferenceOptions options;
-  constexpr WeightPrecision kPrecisions[] = {WeightPrecision::kFloat32, WeightPrecision::kBfloat16,
-                                             WeightPrecision::kInt8};
-  options.fc_precision = kPrecisions[state.range(0)];
+  options.fc_precision = kWeightPrecisions.at(static_cast<std::size_t>(state.range(0)));
   InferenceEngine engine(arch, parameters, options);
   const auto inputs = RandomInputs(arch, 1, 2);
   const std::vector<const float*> pointers = Pointers(inputs);

@@ -22,6 +22,7 @@
 #include "handpose/convnet/make_convnet_model.h"
 #include "handpose/convnet/network_pass.h"
 #include "handpose/convnet/sgd_momentum.h"
+#include "handpose/convnet/weight_precision.h"
 #include "handpose/core/error.h"
 #include "handpose/core/file_io.h"
 #include "handpose/core/random.h"
@@ -126,8 +127,7 @@ void Time(const Arguments& a) {
   parallel.num_threads = a.threads;
   nlohmann::json result = {{"arch", a.arch}, {"threads", ResolveThreadCount(a.threads)}};
   const auto single = RandomInputs(arch, 1, a.seed);
-  for (const WeightPrecision precision :
-       {WeightPrecision::kFloat32, WeightPrecision::kBfloat16, WeightPrecision::kInt8}) {
+  for (const WeightPrecision precision : kWeightPrecisions) {
     InferenceOptions options;
     options.fc_precision = precision;
     options.parallel = parallel;

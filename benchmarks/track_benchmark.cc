@@ -67,9 +67,9 @@ const Inputs& LoadInputs() {
 }
 
 // Arguments: threads, whether the depth refinement runs (1: the defaults, 0: the paper's pipeline
-// without it), the network's passes a frame (HandTrackerOptions::test_time_crops), and whether it
-// runs again while tracking on a crop centred on its first pass's keypoints (recenter_while_tracking),
-// and the storage of its fully connected weights (0 fp32, 1 bf16, 2 int8).
+// without it), the network's passes a frame (HandTrackerOptions::test_time_crops), whether it runs
+// again while tracking on a crop centred on its first pass's keypoints (recenter_while_tracking), and
+// the storage of its fully connected weights (the index in kWeightPrecisions: 0 fp32, 1 bf16, 2 int8).
 void BM_TrackFrame(benchmark::State& state) {
   const Inputs& inputs = LoadInputs();
   if (!inputs.missing.empty()) {
@@ -83,9 +83,7 @@ void BM_TrackFrame(benchmark::State& state) {
   if (state.range(1) == 0) options.refine.point_weight = 0;
   options.test_time_crops = static_cast<int>(state.range(2));
   options.recenter_while_tracking = state.range(3) != 0;
-  constexpr handpose::WeightPrecision kPrecisions[] = {
-      handpose::WeightPrecision::kFloat32, handpose::WeightPrecision::kBfloat16, handpose::WeightPrecision::kInt8};
-  options.convnet.fc_precision = kPrecisions[state.range(4)];
+  options.convnet.fc_precision = handpose::kWeightPrecisions.at(static_cast<std::size_t>(state.range(4)));
   handpose::HandTracker tracker(inputs.forest, inputs.networks, *inputs.model, handpose::NyuCameraIntrinsics(), options);
   std::map<std::string, double> stage_ms;
   std::int64_t frames = 0, found = 0;

@@ -10,6 +10,7 @@
 #include "handpose/convnet/heatmap_ensemble.h"
 #include "handpose/convnet/inference_engine.h"
 #include "handpose/convnet/make_convnet_model.h"
+#include "handpose/convnet/weight_precision.h"
 
 namespace {
 std::atomic<long> allocation_count{0};
@@ -32,8 +33,7 @@ void ExpectRunAllocatesNothingAfterTheFirstFrames(const NetworkArchitecture& arc
   std::vector<const float*> pointers;
   for (const BankArchitecture& bank : arch.banks) inputs.emplace_back(bank.input_size * bank.input_size, 0.25f);
   for (const auto& input : inputs) pointers.push_back(input.data());
-  for (const WeightPrecision precision :
-       {WeightPrecision::kFloat32, WeightPrecision::kBfloat16, WeightPrecision::kInt8}) {
+  for (const WeightPrecision precision : kWeightPrecisions) {
     for (const int threads : {1, 2}) {
       InferenceEngine engine(arch, parameters,
                              {.fc_precision = precision, .parallel = {.num_threads = threads, .grain = 0}});

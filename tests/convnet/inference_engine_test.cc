@@ -10,6 +10,7 @@
 #include "handpose/convnet/int8_rows.h"
 #include "handpose/convnet/matrix_vector.h"
 #include "handpose/convnet/network_pass.h"
+#include "handpose/convnet/weight_precision.h"
 #include "handpose/core/error.h"
 
 namespace handpose {
@@ -122,7 +123,7 @@ TEST(MatrixVector, EveryPrecisionGivesTheSameBitsForAnyThreadCount) {
 }
 
 TEST(WeightPrecision, NamesRoundTripAndUnknownNamesAreErrors) {
-  for (const WeightPrecision p : {WeightPrecision::kFloat32, WeightPrecision::kBfloat16, WeightPrecision::kInt8}) {
+  for (const WeightPrecision p : kWeightPrecisions) {
     EXPECT_EQ(ParseWeightPrecision(WeightPrecisionName(p)), p);
   }
   EXPECT_EQ(WeightPrecisionName(WeightPrecision::kInt8), "int8");

@@ -17,7 +17,7 @@ std::string WeightPrecisionName(WeightPrecision precision) {
 }
 
 WeightPrecision ParseWeightPrecision(std::string_view name) {
-  for (const WeightPrecision precision : {WeightPrecision::kFloat32, WeightPrecision::kBfloat16, WeightPrecision::kInt8}) {
+  for (const WeightPrecision precision : kWeightPrecisions) {
     if (name == WeightPrecisionName(precision)) return precision;
   }
   CheckInput(false, "weight precision", "'" + std::string(name) + "' is not one of fp32, bf16, int8");

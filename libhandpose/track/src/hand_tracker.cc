@@ -63,15 +63,20 @@ HandTrackerOptions::HandTrackerOptions() {
   ik.lm.backend = IkLevenbergMarquardtBackend::kDense;
   ik.lm.max_iterations = 8;
   // The targets' depth is the skin's (plus an offset), and a keypoint may be hidden behind a nearer
-  // finger: lying behind a target costs at most ~40 mm (docs/results.md, "Tracking").
-  ik.objective.occlusion_tolerance_mm = 40;
+  // finger: lying behind a target costs at most ~25 mm (docs/results.md, "Tracking"; 40 until
+  // session 32, below 20 the fits drift behind their targets).
+  ik.objective.occlusion_tolerance_mm = 25;
   // A depth looked up a few pixels beside a thin finger may be that of what lies behind it: lying in
   // front of a target costs at most ~40 mm too. Then the pose is pulled onto the mask's depth pixels
   // and silhouette, and a fit that contradicts its 3D targets (over 30 mm from them) coasts on the
   // last good fit. Together these lower the tuning sequences' mean from 14.4 to 12.5 mm
   // (docs/results.md, "Tracking", session 22).
   ik.objective.front_tolerance_mm = 40;
-  refine.point_weight = 200;
+  // The depth pixels' total weight: 100 against 200 until session 32, and with the occlusion
+  // tolerance at 25 mm network V's tuning sequences go from 7.72 to 7.16 mm (mean of four) and 17.41
+  // to 16.12 (tu21), the true keypoints' tsN from 5.75 to 4.77 (docs/results.md, "Tracking",
+  // session 32).
+  refine.point_weight = 100;
   refine.point_tolerance_mm = 20;
   refine.silhouette_weight = 100;
   coast_residual_mm = 30;

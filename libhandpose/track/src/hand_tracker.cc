@@ -67,7 +67,7 @@ HandTrackerOptions::HandTrackerOptions() {
   // session 32, below 20 the fits drift behind their targets).
   ik.objective.occlusion_tolerance_mm = 25;
   // A depth looked up a few pixels beside a thin finger may be that of what lies behind it: lying in
-  // front of a target costs at most ~40 mm too. Then the pose is pulled onto the mask's depth pixels
+  // front of a target costs at most ~40 mm. Then the pose is pulled onto the mask's depth pixels
   // and silhouette, and a fit that contradicts its 3D targets (over 30 mm from them) coasts on the
   // last good fit. Together these lower the tuning sequences' mean from 14.4 to 12.5 mm
   // (docs/results.md, "Tracking", session 22).

@@ -95,8 +95,8 @@ declare -A recipe=(
   [pNr5]="--frames 3000 --users 30 --seed 155 $thick $pool_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
   [pNx7]="--frames 3500 --users 35 --seed 167 $thick $pool_poses $digits"
   [pNx8]="--frames 3500 --users 35 --seed 168 $thick $pool_poses $digits"
-  # New frames for W (started in session 31, not yet measured): more of the pool in any orientation
-  # (side views are V's weakest) and more digit combinations.
+  # New frames for W (session 32: level with V, not the side views' gain hoped for): more of the
+  # pool in any orientation (side views are V's weakest) and more digit combinations.
   [pNr6]="--frames 3000 --users 30 --seed 156 $thick $pool_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
   [pNr7]="--frames 3000 --users 30 --seed 157 $thick $pool_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
   [pNr8]="--frames 3000 --users 30 --seed 158 $thick $pool_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"

@@ -7,7 +7,8 @@
 #   -> T (session 28: one more with synth's own poses and more pool digits, 70,000 frames, 9 epochs)
 #   -> V (session 31: one more with the pool in any orientation and more of its digits, 83,000 frames;
 #   session 28's U, one more cycle on T's frames, did not pay and is not in the chain)
-#   -> W (started in session 31, not yet measured: V's frames and 12,500 new pool frames, 95,500).
+#   -> W (session 32: V's frames and 12,500 new pool frames, 95,500; level with V, behind it on the
+#   tracking tuning sequences).
 #   scripts/make-experiment-networks.sh OUT_DIR [NETWORK]   (no NETWORK: the chain up to V, the best
 #   measured; W by name)
 # NETWORK stops the chain after it (W: all eight). Environment: as
@@ -15,7 +16,7 @@
 # NYU_FULL_TEST_LABELS. Each network is OUT_DIR/cn<NAME>.bin, marked finished by cn<NAME>.done; an
 # unfinished one resumes from its checkpoint (train-convnet resumes when run again), so the script can
 # be stopped and run again at any point. On the 2-core dev machine, idle: about 50 min for the data,
-# then Jx 106 min, P 36, Q, R and S 42 each, T 51, V's sets 8 and V 39 (docs/results.md, "ConvNet").
+# then Jx 106 min, P 36, Q, R and S 42 each, T 51, V's sets 8 and V 39, W's sets 10 and W 82 with tracking runs beside it (docs/results.md, "ConvNet").
 set -euo pipefail
 if [ $# -lt 1 ]; then
   echo "usage: $0 OUT_DIR [NETWORK]  (networks: Jx P Q R S T V W)" >&2
@@ -56,8 +57,7 @@ w_data=("${v_data[@]}" pNr6 pNr7 pNr8 pNx9)
 adam="--arch paper --optimizer adam --weight-decay 0"
 restart="$adam --learning-rate 0.0001 --epochs 9 --lr-step-epochs 5 --lr-step-factor 0.2"
 declare -A data=([Jx]="${jx_data[*]}" [P]="${p_data[*]}" [Q]="${q_data[*]}" [R]="${q_data[*]}" [S]="${q_data[*]}"
-                 [T]="${t_data[*]}" [V]="${v_data[*]}"
-                 [W]="${w_data[*]}")
+                 [T]="${t_data[*]}" [V]="${v_data[*]}" [W]="${w_data[*]}")
 declare -A recipe=(
   [Jx]="$adam --learning-rate 0.0001 --lr-patience 3 --lr-factor 0.5 --min-learning-rate 0.000001 --patience 12
         --seed 7 --epochs 46 --lr-step-epochs 36 --lr-step-factor 0.2"

@@ -24,6 +24,7 @@ handpose_add_module(NAME convnet
     src/network_parameters.cc
     src/network_pass.cc
     src/palm_facing.cc
+    src/peak_spread_weight.cc
     src/preprocess_hand.cc
     src/preprocess_options.cc
     src/sgd_momentum.cc

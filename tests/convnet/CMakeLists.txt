@@ -14,6 +14,7 @@ handpose_add_test(NAME convnet_tests
     network_architecture_test.cc
     network_pass_test.cc
     palm_facing_test.cc
+    peak_spread_weight_test.cc
     preprocess_test.cc
     sgd_momentum_test.cc
     train_convnet_test.cc

@@ -170,6 +170,26 @@ TEST(IkSolver, TwoDimensionalTargetsWithPalmDepthFitTheImage) {
   EXPECT_LT((result.coefficients.head<3>() - truth.head<3>()).norm(), 3.0);
 }
 
+// The record's residuals weigh each target as the IK does: a target moved 40 px (and 30 mm deeper)
+// at a quarter of the others' confidence adds a quarter as much to the means.
+TEST(MakePoseRecord, ResidualsAreConfidenceWeightedMeans) {
+  const HandModel& model = testing::DefaultHandModel();
+  const IkObjective objective(model, NyuCameraIntrinsics());
+  const PoseCoefficients truth = KnownPose();
+  std::vector<IkTarget> targets = TargetsOf(objective, truth, 1.0, false);
+  const Eigen::Vector3d moved_xyz_before = UvdToXyz(objective.camera(), targets[0].uvd);
+  targets[0].uvd += Eigen::Vector3d(40, 0, 30);
+  targets[0].confidence = 0.25;
+  const double moved_mm = (UvdToXyz(objective.camera(), targets[0].uvd) - moved_xyz_before).norm();
+  IkResult at_truth;
+  at_truth.coefficients = truth;
+  const PoseRecord record = MakePoseRecord(objective, 1, at_truth, targets);
+  const double total_weight = 0.25 + static_cast<double>(targets.size() - 1);
+  EXPECT_NEAR(record.residual_px, 0.25 * 40 / total_weight, 1e-6);
+  EXPECT_NEAR(record.residual_mm, 0.25 * moved_mm / total_weight, 1e-6);
+  EXPECT_DOUBLE_EQ(record.keypoints[0].confidence, 0.25);
+}
+
 TEST(IkSolver, SameSeedSameResultForAnyThreadCount) {
   const HandModel& model = testing::DefaultHandModel();
   const IkObjective objective(model, NyuCameraIntrinsics());

@@ -197,6 +197,13 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 5))->capture_default_str();
   app.add_option("--test-time-shift", options.test_time_shift_mm, "Shift of the test-time crops, mm each axis")
       ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--spread-reference", options.spread_weight.reference_sigma,
+                 "A heat-map peak wider than this (heat-map px) weighs less in the IK (0: every peak weighs its "
+                 "confidence)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--spread-exponent", options.spread_weight.exponent,
+                 "... by (this width / the peak's)^exponent")
+      ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--fc-precision", fc_precision, "Storage of the network's fully connected weights: fp32, bf16 or int8")
       ->check(CLI::IsMember({"fp32", "bf16", "int8"}))->capture_default_str();
   std::string refiner_path;

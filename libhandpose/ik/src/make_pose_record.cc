@@ -40,18 +40,19 @@ PoseRecord MakePoseRecord(const IkObjective& objective, int frame, const IkResul
     }
     record.keypoints.push_back(keypoint);
   }
-  double sum_px = 0, sum_mm = 0;
-  int count_mm = 0;
+  double sum_px = 0, sum_mm = 0, count_px = 0, count_mm = 0;
   for (const IkTarget& target : targets) {
+    const double w = target.confidence;  // as the IK weighs it
     const Eigen::Vector3d& p = positions[static_cast<std::size_t>(target.keypoint)];
     const Eigen::Vector3d uvd = XyzToUvd(camera, p);
-    sum_px += (uvd.head<2>() - target.uvd.head<2>()).norm();
+    sum_px += w * (uvd.head<2>() - target.uvd.head<2>()).norm();
+    count_px += w;
     if (target.has_depth) {
-      sum_mm += (p - UvdToXyz(camera, target.uvd)).norm();
-      ++count_mm;
+      sum_mm += w * (p - UvdToXyz(camera, target.uvd)).norm();
+      count_mm += w;
     }
   }
-  record.residual_px = targets.empty() ? 0 : sum_px / static_cast<double>(targets.size());
+  record.residual_px = count_px > 0 ? sum_px / count_px : 0;
   if (count_mm > 0) record.residual_mm = sum_mm / count_mm;
   record.timings_ms = {{"swarm", result.swarm_ms}, {"lm", result.lm_ms}};
   return record;

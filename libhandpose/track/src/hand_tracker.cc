@@ -91,6 +91,12 @@ HandTrackerOptions::HandTrackerOptions() {
   // "Tracking", session 29).
   depth_lookup.surface_offset_mm = 0;
   depth_lookup.radius_offset_factor = 1;
+  // A peak wider than 1.2 heat-map px weighs (1.2 / width)^2 of its confidence: with network V the
+  // tuning sequences go from 7.16 to 6.92 mm (four) with tu21 level (16.50 -> 16.56 over six seeds),
+  // the held-out tsN from 9.76 to 9.16 and ts13 from 14.63 to 13.97 (docs/results.md, "Tracking",
+  // session 33).
+  spread_weight.reference_sigma = 1.2;
+  spread_weight.exponent = 2;
 }
 
 void HandTrackerOptions::Check() const {
@@ -99,6 +105,7 @@ void HandTrackerOptions::Check() const {
   center.Check();
   convnet.Check();
   peaks.Check();
+  spread_weight.Check();
   depth_lookup.Check();
   CheckInput(std::isfinite(min_confidence) && min_confidence >= 0 && min_confidence < 1, "HandTrackerOptions",
              "min_confidence must lie in [0, 1)");
@@ -324,7 +331,8 @@ void HandTracker::RunNetwork(const cv::Mat& depth, const Eigen::Vector3d& crop_c
   out.peaks = FitHeatmapPeaks(out.heatmaps, networks_.architecture().heatmaps, size, options_.peaks);
   for (std::size_t k = 0; k < out.peaks.size(); ++k) {
     observations_[k].uv = out.crop.GridToImage(out.peaks[k].uv, size);
-    observations_[k].confidence = out.peaks[k].valid ? out.peaks[k].confidence : 0.0;
+    observations_[k].confidence =
+        out.peaks[k].valid ? out.peaks[k].confidence * PeakSpreadWeight(out.peaks[k], options_.spread_weight) : 0.0;
   }
   peaks_ms += MillisecondsSince(stage);
 }

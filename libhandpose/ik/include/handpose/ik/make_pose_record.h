@@ -1,6 +1,8 @@
 // The poses.jsonl record (pose_record.h) of one solved frame: the coefficients and scale, the 14 NYU
 // evaluation keypoints posed and projected (uvd and xyz), their confidences from the targets, and the
-// residuals of the fit (mean image distance to all targets, mean 3D distance to the 3D ones).
+// residuals of the fit (mean image distance to all targets, mean 3D distance to the 3D ones; both
+// weighted by the targets' confidences, as the IK weighs them, so that a target the tracker trusts
+// little does not make a good fit look bad to its coasting and restart checks).
 #pragma once
 
 #include <vector>

@@ -41,7 +41,8 @@ struct PoseRecord {
   double scale = 1.0;
   std::vector<PoseRecordKeypoint> keypoints;
   // The IK objective at the pose, the mean image distance (px) of the fitted keypoints to all their
-  // targets and the mean 3D distance (mm) to the 3D targets (NaN: none; null in the file).
+  // targets and the mean 3D distance (mm) to the 3D targets (NaN: none; null in the file), both
+  // means weighted by the targets' confidences.
   double objective = 0;
   double residual_px = 0;
   double residual_mm = std::numeric_limits<double>::quiet_NaN();

@@ -24,6 +24,7 @@
 #include "handpose/convnet/hand_crop.h"
 #include "handpose/convnet/heatmap_ensemble.h"
 #include "handpose/convnet/inference_engine.h"
+#include "handpose/convnet/peak_spread_weight.h"
 #include "handpose/core/camera.h"
 #include "handpose/forest/clean_hand_mask.h"
 #include "handpose/forest/decision_forest.h"
@@ -77,7 +78,11 @@ struct HandTrackerOptions {
   // centred pass's.
   int test_time_crops = 1;
   double test_time_shift_mm = 10;
-  // Peaks whose confidence is below this give no target.
+  // Each peak's confidence is scaled down by its width (peak_spread_weight.h; beyond the paper): a
+  // wide peak is the network hesitating, and its keypoint is the likelier to be far off. By default
+  // peaks wider than 1.2 heat-map px weigh (1.2 / width)^2.
+  PeakSpreadWeightOptions spread_weight;
+  // Peaks whose confidence (so scaled) is below this give no target.
   double min_confidence = 0.05;
   // The IK: PrPSO on the 23-DOF reduction, then LM (ik_solver.h); by default its real-time
   // configuration (16 particles, 20 generations, 8 iterations of the dense LM), with the previous

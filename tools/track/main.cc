@@ -197,6 +197,12 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 5))->capture_default_str();
   app.add_option("--test-time-shift", options.test_time_shift_mm, "Shift of the test-time crops, mm each axis")
       ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--peak-threshold", options.peaks.relative_threshold,
+                 "Heat-map values under this fraction of the map's maximum are cleared before the peak fit")
+      ->check(CLI::Range(0.0, 0.99))->capture_default_str();
+  app.add_option("--peak-fit-margin", options.peaks.fit_margin_px,
+                 "Pixels around the peak's lobe that take part in its Gaussian fit as zeros (heat-map px)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--spread-reference", options.spread_weight.reference_sigma,
                  "A heat-map peak wider than this (heat-map px) weighs less in the IK (0: every peak weighs its "
                  "confidence)")

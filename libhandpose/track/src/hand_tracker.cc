@@ -91,11 +91,13 @@ HandTrackerOptions::HandTrackerOptions() {
   // "Tracking", session 29).
   depth_lookup.surface_offset_mm = 0;
   depth_lookup.radius_offset_factor = 1;
-  // A peak wider than 1.2 heat-map px weighs (1.2 / width)^2 of its confidence: with network V the
-  // tuning sequences go from 7.16 to 6.92 mm (four) with tu21 level (16.50 -> 16.56 over six seeds),
-  // the held-out tsN from 9.76 to 9.16 and ts13 from 14.63 to 13.97 (docs/results.md, "Tracking",
-  // session 33).
-  spread_weight.reference_sigma = 1.2;
+  // A peak wider than 1.0 heat-map px weighs (1.0 / width)^2 of its confidence, its Gaussian fitted
+  // to the lobe and a 1 px ring of zeros around it (which keeps a lobe cut off by the threshold from
+  // passing for a wide Gaussian): with network V the tuning sequences go from 7.16 to 6.89 mm (four)
+  // and from 16.50 to 16.01 (tu21, six seeds), the held-out tsN from 9.76 to 9.08 and ts13 from 14.63
+  // to 13.65 (docs/results.md, "Tracking", session 33).
+  peaks.fit_margin_px = 1;
+  spread_weight.reference_sigma = 1.0;
   spread_weight.exponent = 2;
 }
 

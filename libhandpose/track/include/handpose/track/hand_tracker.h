@@ -49,8 +49,9 @@ struct HandTrackerOptions {
   // ConvNet inference: int8 fully connected weights (one scale per row) quarter the memory traffic at
   // no measured accuracy cost (docs/results.md, Tracking, session 31).
   InferenceOptions convnet;
-  // Heat maps -> sub-pixel keypoints with confidences, and the depth looked up at each; a keypoint's
-  // target lies its sphere's radius behind the skin (surface offset 0, radius factor 1).
+  // Heat maps -> sub-pixel keypoints with confidences (each Gaussian fitted with a 1 px margin of
+  // zeros around its lobe), and the depth looked up at each; a keypoint's target lies its sphere's
+  // radius behind the skin (surface offset 0, radius factor 1).
   HeatmapPeakOptions peaks;
   DepthLookupOptions depth_lookup;
   // While tracking, the mask's kept blob is the largest whose centroid lies within mask_region_mm (at
@@ -80,7 +81,7 @@ struct HandTrackerOptions {
   double test_time_shift_mm = 10;
   // Each peak's confidence is scaled down by its width (peak_spread_weight.h; beyond the paper): a
   // wide peak is the network hesitating, and its keypoint is the likelier to be far off. By default
-  // peaks wider than 1.2 heat-map px weigh (1.2 / width)^2.
+  // peaks wider than 1.0 heat-map px weigh (1.0 / width)^2.
   PeakSpreadWeightOptions spread_weight;
   // Peaks whose confidence (so scaled) is below this give no target.
   double min_confidence = 0.05;

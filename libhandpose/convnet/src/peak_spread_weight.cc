@@ -1,6 +1,5 @@
 #include "handpose/convnet/peak_spread_weight.h"
 
-#include <algorithm>
 #include <cmath>
 
 #include "handpose/core/error.h"

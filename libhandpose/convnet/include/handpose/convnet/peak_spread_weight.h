@@ -3,8 +3,8 @@
 // fitted Gaussian's width is not: on the held-out tsN frames the fifth of the peaks with the widest
 // fits (geometric mean deviation over 1.29 heat-map px, fitted to the lobe alone) lie 13.3 image px
 // from the truth on average against 2.5 px for the sharpest fifth (docs/results.md, Tracking,
-// session 33). A wide peak is the
-// network hesitating, so its keypoint should weigh less in the IK; the weight here is
+// session 33). A wide peak is the network hesitating, so its keypoint should weigh less in the IK;
+// the weight here is
 //   min(1, (reference_sigma / sqrt(s_u s_v))^exponent),
 // 1 for peaks at least as sharp as the reference, falling as a power of the width beyond it. The
 // tracker's default (hand_tracker.h) is reference 1.0 px, exponent 2, with peaks fitted with a 1 px

@@ -208,7 +208,7 @@ int main(int argc, char** argv) {
                  "confidence)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   app.add_option("--spread-exponent", options.spread_weight.exponent,
-                 "... by (this width / the peak's)^exponent")
+                 "A peak wider than --spread-reference weighs (reference / its width)^exponent")
       ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--fc-precision", fc_precision, "Storage of the network's fully connected weights: fp32, bf16 or int8")
       ->check(CLI::IsMember({"fp32", "bf16", "int8"}))->capture_default_str();

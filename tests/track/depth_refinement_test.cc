@@ -250,5 +250,42 @@ TEST_F(DepthRefinementTest, FitsTheScaleOfTheObservedHand) {
   EXPECT_EQ(DepthRefiner(objective_, options).Refine(targets, {}, distance, truth_, 1.0).scale, 0.9);
 }
 
+// SurfaceCost: the pose that made the depth explains it best; a pose moved off the surface, or one
+// whose mesh misses some of the points (a finger bent away from its pixels), costs more; a point with
+// no match costs the saturated tau^2; the silhouette term adds only for joints off the mask.
+TEST_F(DepthRefinementTest, SurfaceCostIsLeastAtThePoseThatMadeTheDepth) {
+  DepthRefinementOptions options;
+  options.point_weight = 2;
+  options.point_tolerance_mm = 10;
+  DepthRefiner refiner(objective_, options);
+  EXPECT_EQ(refiner.SurfaceCost({}, cv::Mat(), truth_, 1.0), 0);
+  const double at_truth = refiner.SurfaceCost(points_, cv::Mat(), truth_, 1.0);
+  PoseCoefficients deeper = truth_;
+  deeper[coeff::kPositionZ] += 8;
+  PoseCoefficients turned = truth_;
+  turned[coeff::kOrientationY] += 0.3;
+  const double at_deeper = refiner.SurfaceCost(points_, cv::Mat(), deeper, 1.0);
+  const double at_turned = refiner.SurfaceCost(points_, cv::Mat(), turned, 1.0);
+  // The rendered surface lies within a vertex's spacing of the mesh, well inside tau.
+  EXPECT_LT(at_truth, 0.1 * options.point_weight * 100);
+  EXPECT_GT(at_deeper, 10 * at_truth);  // measured: 1.2 at the truth, 44 deeper, 42 turned
+  EXPECT_GT(at_turned, 10 * at_truth);
+  // Every point beyond max_match_distance_mm (30 mm): each costs tau^2, times the weight.
+  PoseCoefficients far = truth_;
+  far[coeff::kPositionZ] += 200;
+  EXPECT_NEAR(refiner.SurfaceCost(points_, cv::Mat(), far, 1.0), options.point_weight * 100, 1e-9);
+
+  cv::Mat not_hand, distance;
+  cv::bitwise_not(mask_, not_hand);
+  cv::distanceTransform(not_hand, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  options.silhouette_weight = 5;
+  DepthRefiner with_silhouette(objective_, options);
+  EXPECT_NEAR(with_silhouette.SurfaceCost(points_, distance, truth_, 1.0), at_truth, 0.05 * at_truth + 1e-6);
+  PoseCoefficients beside = truth_;
+  beside[coeff::kPositionX] += 40;  // off the mask, and off the points
+  EXPECT_GT(with_silhouette.SurfaceCost(points_, distance, beside, 1.0),
+            refiner.SurfaceCost(points_, cv::Mat(), beside, 1.0) + 1);
+}
+
 }  // namespace
 }  // namespace handpose

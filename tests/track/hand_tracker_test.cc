@@ -91,10 +91,13 @@ class HandTrackerTest : public ::testing::Test {
 
   // The true image positions of the 14 evaluation keypoints in frame f (0-based).
   std::vector<KeypointObservation> TrueKeypoints(std::size_t f, double scale = 1.0) const {
+    return KeypointsOf(HandPose(4.0 * static_cast<double>(f)), scale);
+  }
+  // The same of any pose.
+  std::vector<KeypointObservation> KeypointsOf(const PoseCoefficients& pose, double scale = 1.0) const {
     const HandModel& model = testing::DefaultHandModel();
     const std::vector<int> evaluation = NyuEvaluationKeypoints(model);
-    const std::vector<Eigen::Vector3d> positions =
-        model.KeypointPositions(HandPose(4.0 * static_cast<double>(f)), scale);
+    const std::vector<Eigen::Vector3d> positions = model.KeypointPositions(pose, scale);
     std::vector<KeypointObservation> given(evaluation.size());
     for (std::size_t k = 0; k < evaluation.size(); ++k) {
       given[k].uv = XyzToUvd(camera_, positions[static_cast<std::size_t>(evaluation[k])]).head<2>();
@@ -411,6 +414,53 @@ TEST_F(HandTrackerTest, ACoastedPoseFollowsTheDepthAsARigidBody) {
   EXPECT_GT(moved_error, 10) << "followed " << followed_error;
   // Measured: 12.7 mm moved, 8.2 mm followed (the scrambled targets still pull).
   EXPECT_LT(followed_error, 0.75 * moved_error) << "moved " << moved_error << " mm, followed " << followed_error;
+}
+
+// A fit far from its 3D targets is as often a good fit to wrong targets as a bad fit: with
+// coast_surface_check (the default) it coasts only where the held pose explains the depth pixels and
+// silhouette better. Frame 3's fingers curl: the held pose, straight-fingered, cannot explain them.
+TEST_F(HandTrackerTest, CoastingNeedsAHeldPoseThatExplainsTheSurfaceBetter) {
+  PoseCoefficients curled = HandPose(8.0);
+  for (int f = 0; f < coeff::kFingerCount; ++f) {
+    curled[coeff::FingerTheta(f)] = -0.5;
+    curled[coeff::FingerKnuckleMid(f)] = -0.6;
+    curled[coeff::FingerKnuckleEnd(f)] = -0.6;
+  }
+  cv::Mat curled_frame;
+  renderer_.Render(curled, 1.0, camera_).convertTo(curled_frame, CV_16UC1);
+  HandTrackerOptions options = SmallOptions();
+  options.estimate_scale = false;
+  options.ik.swarm_size = 16;
+  options.ik.generations = 20;
+  const auto third_frame = [&](double coast_bar, bool check, double& good_residual) {
+    options.coast_residual_mm = coast_bar;
+    options.coast_surface_check = check;
+    HandTracker tracker(forest_, network_, testing::DefaultHandModel(), camera_, options);
+    good_residual = tracker.TrackWithKeypoints(frames_[0], 1, TrueKeypoints(0)).record.residual_mm;
+    good_residual = std::max(good_residual, tracker.TrackWithKeypoints(frames_[1], 2, TrueKeypoints(1)).record.residual_mm);
+    return tracker.TrackWithKeypoints(curled_frame, 3, KeypointsOf(curled)).record;
+  };
+  double good_residual = 0;
+  const PoseRecord fit = third_frame(0, false, good_residual);  // never coasts
+  // Measured: 4.0 mm for the straight hands, 25.5 for the curled one (its fingertips are hidden).
+  ASSERT_LT(2 * good_residual, fit.residual_mm);
+  const double bar = 0.5 * (good_residual + fit.residual_mm);
+  const PoseRecord checked = third_frame(bar, true, good_residual);
+  EXPECT_EQ(checked.coefficients, fit.coefficients) << "the fit explains the curled fingers; it is reported";
+  const PoseRecord unchecked = third_frame(bar, false, good_residual);
+  EXPECT_NE(unchecked.coefficients, fit.coefficients) << "without the check, the held pose";
+  const auto error_mm = [&](const PoseRecord& record) {
+    const HandModel& model = testing::DefaultHandModel();
+    const std::vector<Eigen::Vector3d> fitted = model.KeypointPositions(record.coefficients, 1.0);
+    const std::vector<Eigen::Vector3d> truth = model.KeypointPositions(curled, 1.0);
+    double sum = 0;
+    for (int k : NyuEvaluationKeypoints(model)) {
+      sum += (fitted[static_cast<std::size_t>(k)] - truth[static_cast<std::size_t>(k)]).norm();
+    }
+    return sum / 14;
+  };
+  // Measured: 14.2 mm from the fit (the fingers curl by 0.5-0.6 rad in one frame), 19.7 held.
+  EXPECT_LT(error_mm(checked), 0.85 * error_mm(unchecked));
 }
 
 TEST_F(HandTrackerTest, AFitFarFromItsDepthTargetsIsNotTheNextStart) {

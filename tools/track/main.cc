@@ -158,6 +158,9 @@ int main(int argc, char** argv) {
   app.add_flag("--coast-follow-depth,!--no-coast-follow-depth", options.coast_follow_depth,
                "While coasting, move the held pose rigidly onto the mask's depth pixels (with the refinement on; on by "
                "default)");
+  app.add_flag("--coast-surface-check,!--no-coast-surface-check", options.coast_surface_check,
+               "Coast only where the held pose explains the mask's depth pixels and silhouette better than the fit (on by "
+               "default)");
   app.add_option("--mask-region", options.mask_region_mm,
                  "Mask clean-up while tracking: keep the largest blob within this of the previous mask centre (mm at "
                  "the hand's depth; 0: the largest of all)")

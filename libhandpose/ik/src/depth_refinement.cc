@@ -127,6 +127,34 @@ void DepthRefiner::Residuals(const PoseCoefficients& coefficients, double scale,
   }
 }
 
+double DepthRefiner::SurfaceCost(const std::vector<Eigen::Vector3f>& points, const cv::Mat& silhouette_distance,
+                                 const PoseCoefficients& coefficients, double scale) {
+  if (points.empty()) return 0;
+  MatchPoints(points, coefficients, scale);
+  const double tau = options_.point_tolerance_mm;
+  double point_sum = tau * tau * static_cast<double>(points.size() - matches_.size());
+  const HandModel& model = objective_->model();
+  const std::vector<RigidTransform<double>>& joints = workspace_.joints;  // posed by the matching
+  for (const PointMatch& match : matches_) {
+    const RigidTransform<double>& bone = joints[static_cast<std::size_t>(match.joint)];
+    const double distance = (bone.linear * match.local_normal).normalized().dot(bone * match.local_position - match.point);
+    point_sum += Saturate(distance, tau) * Saturate(distance, tau);
+  }
+  double cost = options_.point_weight * point_sum / static_cast<double>(points.size());
+  if (silhouette_distance.empty() || options_.silhouette_weight <= 0) return cost;
+  const CameraIntrinsics& camera = objective_->camera();
+  double silhouette_sum = 0;
+  for (const Keypoint& keypoint : model.keypoints()) {
+    const Eigen::Vector3d p = joints[static_cast<std::size_t>(keypoint.joint)] * keypoint.local;
+    const double z = std::max(p.z(), objective_->options().min_depth_mm);
+    const double distance = Bilinear(silhouette_distance, camera.fx * p.x() / z + camera.cx, camera.fy * p.y() / z + camera.cy);
+    const double radius_px = scale * keypoint.radius_mm * camera.fx / z;
+    const double r = Saturate(std::max(0.0, distance - radius_px), options_.silhouette_tolerance_px);
+    silhouette_sum += r * r;
+  }
+  return cost + options_.silhouette_weight * silhouette_sum / static_cast<double>(model.keypoints().size());
+}
+
 DepthRefinementResult DepthRefiner::Refine(const std::vector<IkTarget>& targets,
                                            const std::vector<Eigen::Vector3f>& points,
                                            const cv::Mat& silhouette_distance, const PoseCoefficients& start,

@@ -68,8 +68,8 @@ HandTrackerOptions::HandTrackerOptions() {
   ik.objective.occlusion_tolerance_mm = 25;
   // A depth looked up a few pixels beside a thin finger may be that of what lies behind it: lying in
   // front of a target costs at most ~40 mm. Then the pose is pulled onto the mask's depth pixels
-  // and silhouette, and a fit that contradicts its 3D targets (over 30 mm from them) coasts on the
-  // last good fit. Together these lower the tuning sequences' mean from 14.4 to 12.5 mm
+  // and silhouette, and a fit that contradicts its 3D targets (then over 30 mm from them) coasts on
+  // the last good fit. Together these lower the tuning sequences' mean from 14.4 to 12.5 mm
   // (docs/results.md, "Tracking", session 22).
   ik.objective.front_tolerance_mm = 40;
   // The depth pixels' total weight: 100 against 200 until session 32, and with the occlusion
@@ -79,7 +79,11 @@ HandTrackerOptions::HandTrackerOptions() {
   refine.point_weight = 100;
   refine.point_tolerance_mm = 20;
   refine.silhouette_weight = 100;
-  coast_residual_mm = 30;
+  // A fit over 15 mm from its 3D targets is held against the last good fit moved onto the surface,
+  // and the one that explains the mask's depth pixels and silhouette better is reported: with network
+  // V the tuning sequences go from 6.89 to 6.65 mm (four) and 16.01 to 14.74 (tu21, six seeds), the
+  // held-out tsN from 9.08 to 8.59 (docs/results.md, "Tracking", session 34).
+  coast_residual_mm = 15;
   // Each joint angle pays 3000 px^2 a rad^2 of change from the previous frame's: a thumb the heat maps
   // lose for a few frames stays put instead of swinging between its bounds (0.1 rad costs as much as
   // 30 px^2 of image residual). The tuning sequences' mean goes from 10.4-10.6 to 10.0-10.1 mm
@@ -284,26 +288,35 @@ const TrackedFrame& HandTracker::TrackFrame(const cv::Mat& depth, int frame,
 
 bool HandTracker::Coast(double residual_mm, const TrackedFrame& out, IkResult& reported) {
   const Eigen::Vector3d center_xyz = UvdToXyz(camera_, previous_mask_center_);  // this frame's
-  if (!(residual_mm > options_.coast_residual_mm)) {  // NaN (no 3D targets) is not a reason to coast
+  const auto keep_fit = [&] {
     have_good_ = true;
     good_ = out.ik.coefficients;
     good_center_xyz_ = center_xyz;
     coasted_ = 0;
     return false;
-  }
+  };
+  if (!(residual_mm > options_.coast_residual_mm)) return keep_fit();  // NaN (no 3D targets) is not a reason to coast
   if (!have_good_ || coasted_ >= options_.coast_frames) return false;
-  ++coasted_;
   // The held pose, moved as the mask's centre moved since the frame it comes from.
   const bool follow_depth = options_.coast_follow_depth && options_.refine.enabled();  // its points are sampled
-  const bool from_coasted = follow_depth && coasted_ > 1;
-  reported.coefficients = from_coasted ? coast_pose_ : good_;
-  reported.coefficients.head<3>() += center_xyz - (from_coasted ? coast_center_xyz_ : good_center_xyz_);  // mm
+  const bool from_coasted = follow_depth && coasted_ > 0;
+  PoseCoefficients held = from_coasted ? coast_pose_ : good_;
+  held.head<3>() += center_xyz - (from_coasted ? coast_center_xyz_ : good_center_xyz_);  // mm
   if (follow_depth) {
-    reported.coefficients =
-        coast_refiner_.Refine(out.targets, points_, silhouette_distance_, reported.coefficients, scale_).coefficients;
-    coast_pose_ = reported.coefficients;
+    held = coast_refiner_.Refine(out.targets, points_, silhouette_distance_, held, scale_).coefficients;
+    // The fit's residual may be large because its targets are wrong (hidden keypoints read the depth
+    // in front of them), not the fit: the observed surface, which both poses can be held against,
+    // decides.
+    if (options_.coast_surface_check &&
+        refiner_.SurfaceCost(points_, silhouette_distance_, out.ik.coefficients, scale_) <=
+            refiner_.SurfaceCost(points_, silhouette_distance_, held, scale_)) {
+      return keep_fit();
+    }
+    coast_pose_ = held;
     coast_center_xyz_ = center_xyz;
   }
+  ++coasted_;
+  reported.coefficients = held;
   reported.value = objective_.Value(reported.coefficients, scale_, out.targets, value_joints_);
   return true;
 }
@@ -387,7 +400,7 @@ void HandTracker::SolvePose(const cv::Mat& depth, TrackedFrame& out) {
     objective_.ClearArticulationPrior();
   }
   out.ik = solver_.Solve(out.targets, start, scale_, static_cast<std::uint64_t>(out.frame));
-  double ik_ms = MillisecondsSince(stage);  // the IK's stage: all of this but the refinement
+  double ik_ms = MillisecondsSince(stage);  // the IK's stage: all of this but the refinement and coasting
   double refine_ms = -1;
   if (options_.refine.enabled()) {
     stage = Clock::now();
@@ -444,7 +457,15 @@ void HandTracker::SolvePose(const cv::Mat& depth, TrackedFrame& out) {
   const auto stage_timings = std::move(out.record.timings_ms);
   out.record = MakePoseRecord(objective_, out.frame, out.ik, out.targets);  // the fit's
   IkResult reported = out.ik;
-  const bool coasting = options_.coast_residual_mm > 0 && Coast(out.record.residual_mm, out, reported);
+  ik_ms += MillisecondsSince(stage);
+  double coast_ms = -1;
+  bool coasting = false;
+  if (options_.coast_residual_mm > 0) {
+    stage = Clock::now();
+    coasting = Coast(out.record.residual_mm, out, reported);
+    coast_ms = MillisecondsSince(stage);
+  }
+  stage = Clock::now();
   if (options_.filter) {
     const PoseCoefficients measured = reported.coefficients;
     filter_.Update(measured, reported.coefficients);
@@ -457,6 +478,7 @@ void HandTracker::SolvePose(const cv::Mat& depth, TrackedFrame& out) {
   ik_ms += MillisecondsSince(stage);
   out.record.timings_ms.emplace_back("ik", ik_ms);
   if (refine_ms >= 0) out.record.timings_ms.emplace_back("refine", refine_ms);
+  if (coast_ms >= 0) out.record.timings_ms.emplace_back("coast", coast_ms);
   out.hand_found = true;
 
   // A poor fit is not a start for the next frame: it would drag the swarm into the same basin.

@@ -86,6 +86,15 @@ class DepthRefiner {
   DepthRefinementResult Refine(const std::vector<IkTarget>& targets, const std::vector<Eigen::Vector3f>& points,
                                const cv::Mat& silhouette_distance, const PoseCoefficients& start, double scale);
 
+  // How badly the pose explains the observed surface: the data terms above at coefficients, without
+  // the keypoint targets, each normalised as in the objective,
+  //   point_weight mean_p rho(n_p . (x_p - p))^2 + silhouette_weight mean_k rho_s(...)^2,
+  // where a point that finds no match counts as fully saturated (tau^2): a pose that leaves part
+  // of the hand unexplained pays for it. Comparable between poses of one frame (the same points and
+  // silhouette), not between frames. 0 when there are no points.
+  double SurfaceCost(const std::vector<Eigen::Vector3f>& points, const cv::Mat& silhouette_distance,
+                     const PoseCoefficients& coefficients, double scale);
+
  private:
   struct PointMatch {
     Eigen::Vector3d point;           // observed, camera frame

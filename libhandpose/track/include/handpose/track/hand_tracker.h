@@ -123,9 +123,11 @@ struct HandTrackerOptions {
   // Coast through fits that contradict their targets (edge-on views, where the heat maps disagree):
   // a fit whose mean 3D distance to its 3D targets exceeds coast_residual_mm is reported as the last
   // fit under that bar moved as the mask's centre moved since, for at most coast_frames frames in a
-  // row, and that pose is the next frame's start. 0: never (the paper); the default 30 mm lies above
-  // the good fits of the tuning sequences (most under 15 mm) and below the lost ones (40-130 mm).
-  double coast_residual_mm = 30;
+  // row, and that pose is the next frame's start. 0: never (the paper). 30 mm until session 34, above
+  // the good fits of the tuning sequences (most under 15 mm) and below the lost ones (40-130 mm); with
+  // coast_surface_check the bar only says which fits to hold against the surface, and 15 mm is best
+  // on the tuning sequences (docs/results.md, Tracking, session 34).
+  double coast_residual_mm = 15;
   int coast_frames = 15;
   // While coasting, follow the mask's depth pixels with the held pose as a rigid body (beyond the
   // paper): the depth refinement with refine's weights (and only while it is on) moves the position
@@ -134,6 +136,12 @@ struct HandTrackerOptions {
   // silhouette to outweigh them. A hand that turns edge-on goes on turning while its heat maps
   // contradict each other (docs/results.md, Tracking, session 27). false: the held pose is only moved.
   bool coast_follow_depth = true;
+  // And coast only where the held pose, so moved, explains the mask's depth pixels and silhouette
+  // better than the fit does (DepthRefiner::SurfaceCost; with coast_follow_depth only): a large
+  // residual is as often the targets' fault (a hidden keypoint reads the depth of the finger in front
+  // of it) as the fit's, and a held pose moved with a mask whose centre jumps is often worse than the
+  // fit (docs/results.md, Tracking, session 34).
+  bool coast_surface_check = true;
   // Smooth the coefficients with a constant-velocity Kalman filter (the paper's future work).
   bool filter = false;
   ConstantVelocityFilterOptions filter_options;
@@ -210,8 +218,8 @@ class HandTracker {
   // filter, the record.
   void SolvePose(const cv::Mat& depth, TrackedFrame& out);
   // Coasting (HandTrackerOptions::coast_residual_mm): replaces reported's pose and returns true when
-  // out's fit, residual_mm from its 3D targets, contradicts them and a recent good fit can stand in;
-  // remembers good fits.
+  // out's fit, residual_mm from its 3D targets, contradicts them and a recent good fit can stand in
+  // (and, with coast_surface_check, explains the surface better); remembers good fits.
   bool Coast(double residual_mm, const TrackedFrame& out, IkResult& reported);
 
   const DecisionForest* forest_;

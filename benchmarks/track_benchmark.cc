@@ -69,7 +69,8 @@ const Inputs& LoadInputs() {
 // Arguments: threads, whether the depth refinement runs (1: the defaults, 0: the paper's pipeline
 // without it), the network's passes a frame (HandTrackerOptions::test_time_crops), whether it runs
 // again while tracking on a crop centred on its first pass's keypoints (recenter_while_tracking), and
-// the storage of its fully connected weights (the index in kWeightPrecisions: 0 fp32, 1 bf16, 2 int8).
+// the storage of its fully connected weights (the index in kWeightPrecisions: 0 fp32, 1 bf16, 2 int8),
+// and the coasting rule (1: the defaults; 0: session 33's, a 30 mm bar without the surface check).
 void BM_TrackFrame(benchmark::State& state) {
   const Inputs& inputs = LoadInputs();
   if (!inputs.missing.empty()) {
@@ -84,6 +85,10 @@ void BM_TrackFrame(benchmark::State& state) {
   options.test_time_crops = static_cast<int>(state.range(2));
   options.recenter_while_tracking = state.range(3) != 0;
   options.convnet.fc_precision = handpose::kWeightPrecisions.at(static_cast<std::size_t>(state.range(4)));
+  if (state.range(5) == 0) {
+    options.coast_residual_mm = 30;
+    options.coast_surface_check = false;
+  }
   handpose::HandTracker tracker(inputs.forest, inputs.networks, *inputs.model, handpose::NyuCameraIntrinsics(), options);
   std::map<std::string, double> stage_ms;
   std::int64_t frames = 0, found = 0;
@@ -98,10 +103,11 @@ void BM_TrackFrame(benchmark::State& state) {
   state.counters["found"] = static_cast<double>(found) / static_cast<double>(frames);
 }
 BENCHMARK(BM_TrackFrame)
-    ->ArgsProduct({{2, 1}, {0, 1}, {1, 3}, {0}, {2}})
-    ->ArgsProduct({{2, 1}, {1}, {1}, {1}, {2}})
-    ->ArgsProduct({{2}, {1}, {1}, {0, 1}, {1}})
-    ->ArgNames({"threads", "refine", "crops", "recentre", "fc"})
+    ->ArgsProduct({{2, 1}, {0, 1}, {1, 3}, {0}, {2}, {1}})
+    ->ArgsProduct({{2, 1}, {1}, {1}, {1}, {2}, {1}})
+    ->ArgsProduct({{2}, {1}, {1}, {0, 1}, {1}, {1}})
+    ->ArgsProduct({{2}, {1}, {1}, {1}, {2}, {0}})
+    ->ArgNames({"threads", "refine", "crops", "recentre", "fc", "coast"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -436,8 +436,8 @@ TEST_F(HandTrackerTest, CoastingNeedsAHeldPoseThatExplainsTheSurfaceBetter) {
     options.coast_residual_mm = coast_bar;
     options.coast_surface_check = check;
     HandTracker tracker(forest_, network_, testing::DefaultHandModel(), camera_, options);
-    good_residual = tracker.TrackWithKeypoints(frames_[0], 1, TrueKeypoints(0)).record.residual_mm;
-    good_residual = std::max(good_residual, tracker.TrackWithKeypoints(frames_[1], 2, TrueKeypoints(1)).record.residual_mm);
+    const double first = tracker.TrackWithKeypoints(frames_[0], 1, TrueKeypoints(0)).record.residual_mm;
+    good_residual = std::max(first, tracker.TrackWithKeypoints(frames_[1], 2, TrueKeypoints(1)).record.residual_mm);
     return tracker.TrackWithKeypoints(curled_frame, 3, KeypointsOf(curled)).record;
   };
   double good_residual = 0;

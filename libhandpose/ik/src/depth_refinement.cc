@@ -117,14 +117,20 @@ void DepthRefiner::Residuals(const PoseCoefficients& coefficients, double scale,
   if (silhouette_distance.empty()) return;
   const std::vector<Keypoint>& keypoints = objective_->model().keypoints();
   const double silhouette_scale = std::sqrt(options_.silhouette_weight / static_cast<double>(keypoints.size()));
-  const CameraIntrinsics& camera = objective_->camera();
   for (const Keypoint& keypoint : keypoints) {
-    const Eigen::Vector3d p = joints_[static_cast<std::size_t>(keypoint.joint)] * keypoint.local;
-    const double z = std::max(p.z(), objective_->options().min_depth_mm);
-    const double distance = Bilinear(silhouette_distance, camera.fx * p.x() / z + camera.cx, camera.fy * p.y() / z + camera.cy);
-    const double radius_px = scale * keypoint.radius_mm * camera.fx / z;
-    *r++ = silhouette_scale * Saturate(std::max(0.0, distance - radius_px), options_.silhouette_tolerance_px);
+    *r++ = silhouette_scale * SilhouetteResidual(keypoint, joints_, silhouette_distance, scale);
   }
+}
+
+double DepthRefiner::SilhouetteResidual(const Keypoint& keypoint, const std::vector<RigidTransform<double>>& joints,
+                                        const cv::Mat& silhouette_distance, double scale) const {
+  const CameraIntrinsics& camera = objective_->camera();
+  const Eigen::Vector3d p = joints[static_cast<std::size_t>(keypoint.joint)] * keypoint.local;
+  const double z = std::max(p.z(), objective_->options().min_depth_mm);
+  const double distance =
+      Bilinear(silhouette_distance, camera.fx * p.x() / z + camera.cx, camera.fy * p.y() / z + camera.cy);
+  const double radius_px = scale * keypoint.radius_mm * camera.fx / z;
+  return Saturate(std::max(0.0, distance - radius_px), options_.silhouette_tolerance_px);
 }
 
 double DepthRefiner::SurfaceCost(const std::vector<Eigen::Vector3f>& points, const cv::Mat& silhouette_distance,
@@ -137,19 +143,15 @@ double DepthRefiner::SurfaceCost(const std::vector<Eigen::Vector3f>& points, con
   const std::vector<RigidTransform<double>>& joints = workspace_.joints;  // posed by the matching
   for (const PointMatch& match : matches_) {
     const RigidTransform<double>& bone = joints[static_cast<std::size_t>(match.joint)];
-    const double distance = (bone.linear * match.local_normal).normalized().dot(bone * match.local_position - match.point);
-    point_sum += Saturate(distance, tau) * Saturate(distance, tau);
+    const Eigen::Vector3d normal = (bone.linear * match.local_normal).normalized();
+    const double distance = Saturate(normal.dot(bone * match.local_position - match.point), tau);
+    point_sum += distance * distance;
   }
   double cost = options_.point_weight * point_sum / static_cast<double>(points.size());
   if (silhouette_distance.empty() || options_.silhouette_weight <= 0) return cost;
-  const CameraIntrinsics& camera = objective_->camera();
   double silhouette_sum = 0;
   for (const Keypoint& keypoint : model.keypoints()) {
-    const Eigen::Vector3d p = joints[static_cast<std::size_t>(keypoint.joint)] * keypoint.local;
-    const double z = std::max(p.z(), objective_->options().min_depth_mm);
-    const double distance = Bilinear(silhouette_distance, camera.fx * p.x() / z + camera.cx, camera.fy * p.y() / z + camera.cy);
-    const double radius_px = scale * keypoint.radius_mm * camera.fx / z;
-    const double r = Saturate(std::max(0.0, distance - radius_px), options_.silhouette_tolerance_px);
+    const double r = SilhouetteResidual(keypoint, joints, silhouette_distance, scale);
     silhouette_sum += r * r;
   }
   return cost + options_.silhouette_weight * silhouette_sum / static_cast<double>(model.keypoints().size());

@@ -84,11 +84,12 @@ HandTrackerOptions::HandTrackerOptions() {
   // V the tuning sequences go from 6.89 to 6.65 mm (four) and 16.01 to 14.74 (tu21, six seeds), the
   // held-out tsN from 9.08 to 8.59 (docs/results.md, "Tracking", session 34).
   coast_residual_mm = 15;
-  // Each joint angle pays 3000 px^2 a rad^2 of change from the previous frame's: a thumb the heat maps
+  // Each joint angle pays 2500 px^2 a rad^2 of change from the previous frame's: a thumb the heat maps
   // lose for a few frames stays put instead of swinging between its bounds (0.1 rad costs as much as
-  // 30 px^2 of image residual). The tuning sequences' mean goes from 10.4-10.6 to 10.0-10.1 mm
-  // (docs/results.md, "Tracking", session 27).
-  ik.objective.articulation_prior_weight = 3000;
+  // 25 px^2 of image residual). At 3000 the tuning sequences' mean went from 10.4-10.6 to 10.0-10.1 mm
+  // (docs/results.md, "Tracking", session 27); with the surface-checked coasting 2500 does a little
+  // better on them (6.65 -> 6.61 mm, four; 14.74 -> 14.38, tu21; session 34).
+  ik.objective.articulation_prior_weight = 2500;
   // A joint lies behind the skin seen at it by about its sphere's radius (5-6 mm at a fingertip, 15 at
   // the palm) rather than one 10 mm for all: with network Jx the tuning sequences go from 11.24 to
   // 10.87 mm (four) and 20.80 to 20.31 (tu21), with the true keypoints from 7.10 to 6.72 (docs/results.md,

@@ -108,6 +108,9 @@ class DepthRefiner {
   // The keypoint residuals, then one residual a match.
   void Residuals(const PoseCoefficients& coefficients, double scale, const std::vector<IkTarget>& targets,
                  const cv::Mat& silhouette_distance, double point_scale, double* residuals);
+  // rho_s of the keypoint's distance outside the silhouette (px), the joints posed.
+  double SilhouetteResidual(const Keypoint& keypoint, const std::vector<RigidTransform<double>>& joints,
+                            const cv::Mat& silhouette_distance, double scale) const;
 
   const IkObjective* objective_;
   DepthRefinementOptions options_;

@@ -250,9 +250,9 @@ TEST_F(DepthRefinementTest, FitsTheScaleOfTheObservedHand) {
   EXPECT_EQ(DepthRefiner(objective_, options).Refine(targets, {}, distance, truth_, 1.0).scale, 0.9);
 }
 
-// SurfaceCost: the pose that made the depth explains it best; a pose moved off the surface, or one
-// whose mesh misses some of the points (a finger bent away from its pixels), costs more; a point with
-// no match costs the saturated tau^2; the silhouette term adds only for joints off the mask.
+// SurfaceCost: the pose that made the depth explains it best; a pose moved deeper or turned costs
+// more; a point with no match costs the saturated tau^2; the silhouette term adds little at the truth
+// and more for a pose beside the mask.
 TEST_F(DepthRefinementTest, SurfaceCostIsLeastAtThePoseThatMadeTheDepth) {
   DepthRefinementOptions options;
   options.point_weight = 2;

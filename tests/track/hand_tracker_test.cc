@@ -93,6 +93,17 @@ class HandTrackerTest : public ::testing::Test {
   std::vector<KeypointObservation> TrueKeypoints(std::size_t f, double scale = 1.0) const {
     return KeypointsOf(HandPose(4.0 * static_cast<double>(f)), scale);
   }
+  // Mean 3D distance (mm) between two poses' 14 evaluation keypoints.
+  static double KeypointErrorMm(const PoseCoefficients& pose, const PoseCoefficients& truth) {
+    const HandModel& model = testing::DefaultHandModel();
+    const std::vector<Eigen::Vector3d> fitted = model.KeypointPositions(pose, 1.0);
+    const std::vector<Eigen::Vector3d> expected = model.KeypointPositions(truth, 1.0);
+    double sum = 0;
+    for (int k : NyuEvaluationKeypoints(model)) {
+      sum += (fitted[static_cast<std::size_t>(k)] - expected[static_cast<std::size_t>(k)]).norm();
+    }
+    return sum / 14;
+  }
   // The same of any pose.
   std::vector<KeypointObservation> KeypointsOf(const PoseCoefficients& pose, double scale = 1.0) const {
     const HandModel& model = testing::DefaultHandModel();
@@ -400,17 +411,8 @@ TEST_F(HandTrackerTest, ACoastedPoseFollowsTheDepthAsARigidBody) {
     return coasted;
   };
   options.coast_residual_mm = 15;  // between the good fits' residual and the scrambled frame's
-  const auto keypoint_error = [&](const PoseCoefficients& pose) {
-    const std::vector<Eigen::Vector3d> fitted = model.KeypointPositions(pose, 1.0);
-    const std::vector<Eigen::Vector3d> truth = model.KeypointPositions(turned, 1.0);
-    double sum = 0;
-    for (int k : NyuEvaluationKeypoints(model)) {
-      sum += (fitted[static_cast<std::size_t>(k)] - truth[static_cast<std::size_t>(k)]).norm();
-    }
-    return sum / 14;
-  };
-  const double moved_error = keypoint_error(coast_on_turned_frame(false));
-  const double followed_error = keypoint_error(coast_on_turned_frame(true));
+  const double moved_error = KeypointErrorMm(coast_on_turned_frame(false), turned);
+  const double followed_error = KeypointErrorMm(coast_on_turned_frame(true), turned);
   EXPECT_GT(moved_error, 10) << "followed " << followed_error;
   // Measured: 12.7 mm moved, 8.2 mm followed (the scrambled targets still pull).
   EXPECT_LT(followed_error, 0.75 * moved_error) << "moved " << moved_error << " mm, followed " << followed_error;
@@ -449,18 +451,8 @@ TEST_F(HandTrackerTest, CoastingNeedsAHeldPoseThatExplainsTheSurfaceBetter) {
   EXPECT_EQ(checked.coefficients, fit.coefficients) << "the fit explains the curled fingers; it is reported";
   const PoseRecord unchecked = third_frame(bar, false, good_residual);
   EXPECT_NE(unchecked.coefficients, fit.coefficients) << "without the check, the held pose";
-  const auto error_mm = [&](const PoseRecord& record) {
-    const HandModel& model = testing::DefaultHandModel();
-    const std::vector<Eigen::Vector3d> fitted = model.KeypointPositions(record.coefficients, 1.0);
-    const std::vector<Eigen::Vector3d> truth = model.KeypointPositions(curled, 1.0);
-    double sum = 0;
-    for (int k : NyuEvaluationKeypoints(model)) {
-      sum += (fitted[static_cast<std::size_t>(k)] - truth[static_cast<std::size_t>(k)]).norm();
-    }
-    return sum / 14;
-  };
   // Measured: 14.2 mm from the fit (the fingers curl by 0.5-0.6 rad in one frame), 19.7 held.
-  EXPECT_LT(error_mm(checked), 0.85 * error_mm(unchecked));
+  EXPECT_LT(KeypointErrorMm(checked.coefficients, curled), 0.85 * KeypointErrorMm(unchecked.coefficients, curled));
 }
 
 TEST_F(HandTrackerTest, AFitFarFromItsDepthTargetsIsNotTheNextStart) {

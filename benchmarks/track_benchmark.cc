@@ -67,7 +67,7 @@ const Inputs& LoadInputs() {
 }
 
 // Arguments: threads, whether the depth refinement runs (1: the defaults, 0: the paper's pipeline
-// without it), the network's passes a frame (HandTrackerOptions::test_time_crops), whether it runs
+// without it, 2: session 34's, 3 LM iterations a round with the pixels and silhouette at 100 each), the network's passes a frame (HandTrackerOptions::test_time_crops), whether it runs
 // again while tracking on a crop centred on its first pass's keypoints (recenter_while_tracking), and
 // the storage of its fully connected weights (the index in kWeightPrecisions: 0 fp32, 1 bf16, 2 int8),
 // and the coasting rule (1: the defaults; 0: session 33's, a 30 mm bar without the surface check).
@@ -82,6 +82,11 @@ void BM_TrackFrame(benchmark::State& state) {
   options.convnet.parallel.num_threads = static_cast<int>(state.range(0));
   options.ik.parallel.num_threads = static_cast<int>(state.range(0));
   if (state.range(1) == 0) options.refine.point_weight = 0;
+  if (state.range(1) == 2) {
+    options.refine.iterations_per_round = 3;
+    options.refine.point_weight = 100;
+    options.refine.silhouette_weight = 100;
+  }
   options.test_time_crops = static_cast<int>(state.range(2));
   options.recenter_while_tracking = state.range(3) != 0;
   options.convnet.fc_precision = handpose::kWeightPrecisions.at(static_cast<std::size_t>(state.range(4)));
@@ -107,6 +112,7 @@ BENCHMARK(BM_TrackFrame)
     ->ArgsProduct({{2, 1}, {1}, {1}, {1}, {2}, {1}})
     ->ArgsProduct({{2}, {1}, {1}, {0, 1}, {1}, {1}})
     ->ArgsProduct({{2}, {1}, {1}, {1}, {2}, {0}})
+    ->ArgsProduct({{2}, {2}, {1}, {1}, {2}, {1}})
     ->ArgNames({"threads", "refine", "crops", "recentre", "fc", "coast"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

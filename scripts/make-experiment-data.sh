@@ -101,6 +101,13 @@ declare -A recipe=(
   [pNr7]="--frames 3000 --users 30 --seed 157 $thick $pool_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
   [pNr8]="--frames 3000 --users 30 --seed 158 $thick $pool_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
   [pNx9]="--frames 3500 --users 35 --seed 169 $thick $pool_poses $digits"
+  # New frames for X (session 35): smooth sequences through the pool's poses, which pass through
+  # poses between them and turn the hand edge-on, as the tracking sequences do (the pool's poses
+  # only: never poses 1-1000).
+  [pNs1]="--frames 3000 --users 30 --sequence --seed 171 $thick $pool_poses"
+  [pNs2]="--frames 3000 --users 30 --sequence --seed 172 $thick $pool_poses"
+  [pNs3]="--frames 3000 --users 30 --sequence --seed 173 $thick $pool_poses"
+  [pNs4]="--frames 3000 --users 30 --sequence --seed 174 $thick $pool_poses"
   # Validation and held-out sets: poses 1-1000 or new seeds, never trained on.
   [cNv]="--frames 300 --users 3 --seed 3 $held_out_poses"
   [fbN]="--frames 300 --users 10 --seed 5 $held_out_poses"
@@ -116,7 +123,7 @@ declare -A recipe=(
   [tuN51]="--frames 200 --sequence --seed 51 $held_out_poses"
   [tu21]="--frames 200 --sequence --seed 21"
 )
-pool_sets=(pNr1 pNr2 pNr3 pNr4 pNr5 pNr6 pNr7 pNr8 pNx1 pNx2 pNx3 pNx4 pNx5 pNx6 pNx7 pNx8 pNx9 pNa)  # only by name, with NYU_FULL_TEST_LABELS
+pool_sets=(pNr1 pNr2 pNr3 pNr4 pNr5 pNr6 pNr7 pNr8 pNx1 pNx2 pNx3 pNx4 pNx5 pNx6 pNx7 pNx8 pNx9 pNa pNs1 pNs2 pNs3 pNs4)  # only by name, with NYU_FULL_TEST_LABELS
 order=(ftN ftD cNv fbN cNt cDh tsN ts13 tuN tuN31 tuN41 tuN51 tu21 cNr1 cNr2 cNa cNb cDa cNm1 cNm2 cDr1 cDr2 cDb cDc cNw cNr3 cNr4 cNx1 cNx2)
 sets=("$@")
 [ ${#sets[@]} -gt 0 ] || sets=("${order[@]}")

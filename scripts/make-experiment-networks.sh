@@ -9,6 +9,7 @@
 #   session 28's U, one more cycle on T's frames, did not pay and is not in the chain)
 #   -> W (session 32: V's frames and 12,500 new pool frames, 95,500; level with V, behind it on the
 #   tracking tuning sequences).
+#   -> X (session 35: W's frames and 12,000 frames of smooth sequences through the pool's poses).
 #   scripts/make-experiment-networks.sh OUT_DIR [NETWORK]   (no NETWORK: the chain up to V, the best
 #   measured; W by name)
 # NETWORK stops the chain after it (W: all eight). Environment: as
@@ -19,7 +20,7 @@
 # then Jx 106 min, P 36, Q, R and S 42 each, T 51, V's sets 8 and V 39, W's sets 10 and W 82 with tracking runs beside it (docs/results.md, "ConvNet").
 set -euo pipefail
 if [ $# -lt 1 ]; then
-  echo "usage: $0 OUT_DIR [NETWORK]  (networks: Jx P Q R S T V W)" >&2
+  echo "usage: $0 OUT_DIR [NETWORK]  (networks: Jx P Q R S T V W X)" >&2
   exit 2
 fi
 out=$(realpath -m "$1")
@@ -40,7 +41,7 @@ if [ -n "${NYU_FULL_TEST_LABELS:-}" ]; then
   NYU_FULL_TEST_LABELS=$(realpath -m "$NYU_FULL_TEST_LABELS")
   export NYU_FULL_TEST_LABELS
 fi
-chain=(Jx P Q R S T V W)
+chain=(Jx P Q R S T V W X)
 last=${1:-V}
 case " ${chain[*]} " in
   *" $last "*) ;;
@@ -54,10 +55,11 @@ q_data=("${p_data[@]}" pNx3 pNx4)
 t_data=("${q_data[@]}" cDb cDc cDr2 pNx5 pNx6)
 v_data=("${t_data[@]}" pNr4 pNr5 pNx7 pNx8)
 w_data=("${v_data[@]}" pNr6 pNr7 pNr8 pNx9)
+x_data=("${w_data[@]}" pNs1 pNs2 pNs3 pNs4)
 adam="--arch paper --optimizer adam --weight-decay 0"
 restart="$adam --learning-rate 0.0001 --epochs 9 --lr-step-epochs 5 --lr-step-factor 0.2"
 declare -A data=([Jx]="${jx_data[*]}" [P]="${p_data[*]}" [Q]="${q_data[*]}" [R]="${q_data[*]}" [S]="${q_data[*]}"
-                 [T]="${t_data[*]}" [V]="${v_data[*]}" [W]="${w_data[*]}")
+                 [T]="${t_data[*]}" [V]="${v_data[*]}" [W]="${w_data[*]}" [X]="${x_data[*]}")
 declare -A recipe=(
   [Jx]="$adam --learning-rate 0.0001 --lr-patience 3 --lr-factor 0.5 --min-learning-rate 0.000001 --patience 12
         --seed 7 --epochs 46 --lr-step-epochs 36 --lr-step-factor 0.2"
@@ -68,6 +70,7 @@ declare -A recipe=(
   [T]="$restart --init cnS.bin --seed 14"
   [V]="$restart --init cnT.bin --seed 15"
   [W]="$restart --init cnV.bin --seed 16"
+  [X]="$restart --init cnW.bin --seed 17"
 )
 
 for net in "${chain[@]}"; do

@@ -72,13 +72,16 @@ HandTrackerOptions::HandTrackerOptions() {
   // the last good fit. Together these lower the tuning sequences' mean from 14.4 to 12.5 mm
   // (docs/results.md, "Tracking", session 22).
   ik.objective.front_tolerance_mm = 40;
-  // The depth pixels' total weight: 100 against 200 until session 32, and with the occlusion
-  // tolerance at 25 mm network V's tuning sequences go from 7.72 to 7.16 mm (mean of four) and 17.41
-  // to 16.12 (tu21), the true keypoints' tsN from 5.75 to 4.77 (docs/results.md, "Tracking",
-  // session 32).
-  refine.point_weight = 100;
+  // The refinement run nearer to convergence: 5 LM iterations a round instead of 3 (until session
+  // 35), and then the depth pixels and the silhouette weigh 200 each (100 from session 32 to 34):
+  // with network V the tuning sequences go from 6.61 to 6.09 mm (mean of four) and 14.38 to 14.08
+  // (tu21, six seeds), the held-out tsN from 8.36 to 7.60 (docs/results.md, "Tracking", session 35).
+  // With 3 iterations the refinement stopped well short of its minimum, and the weights had been
+  // tuned to that.
+  refine.iterations_per_round = 5;
+  refine.point_weight = 200;
   refine.point_tolerance_mm = 20;
-  refine.silhouette_weight = 100;
+  refine.silhouette_weight = 200;
   // A fit over 15 mm from its 3D targets is held against the last good fit moved onto the surface,
   // and the one that explains the mask's depth pixels and silhouette better is reported: with network
   // V the tuning sequences go from 6.89 to 6.65 mm (four) and 16.01 to 14.74 (tu21, six seeds), the

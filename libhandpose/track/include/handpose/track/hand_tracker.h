@@ -91,7 +91,8 @@ struct HandTrackerOptions {
   IkSolverOptions ik;
   // Then pull the pose onto the mask's depth pixels (articulated ICP with the keypoint targets kept,
   // ik/depth_refinement.h; beyond the paper), with at most refine_points of them; on by default
-  // (point weight 100, tolerance 20 mm, silhouette weight 100), off while refine.point_weight is 0.
+  // (point weight 200, tolerance 20 mm, silhouette weight 200, 3 rounds of 5 LM iterations), off while
+  // refine.point_weight is 0.
   DepthRefinementOptions refine;
   int refine_points = 128;
   // Per-user scale: estimated over the first scale_frames frames with a hand, then fixed; or `scale`

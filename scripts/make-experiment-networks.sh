@@ -9,15 +9,16 @@
 #   session 28's U, one more cycle on T's frames, did not pay and is not in the chain)
 #   -> W (session 32: V's frames and 12,500 new pool frames, 95,500; level with V, behind it on the
 #   tracking tuning sequences).
-#   -> X (session 35: W's frames and 12,000 frames of smooth sequences through the pool's poses).
+#   -> X (session 35: W's frames and 12,000 frames of smooth sequences through the pool's poses,
+#   107,500; the best heat maps, behind V in the tracker through one bad cold start).
 #   scripts/make-experiment-networks.sh OUT_DIR [NETWORK]   (no NETWORK: the chain up to V, the best
-#   measured; W by name)
-# NETWORK stops the chain after it (W: all eight). Environment: as
+#   measured in the tracker; W and X by name)
+# NETWORK stops the chain after it (X: all nine). Environment: as
 # scripts/make-experiment-data.sh, which makes each network's datasets into OUT_DIR before it trains; P and after need
 # NYU_FULL_TEST_LABELS. Each network is OUT_DIR/cn<NAME>.bin, marked finished by cn<NAME>.done; an
 # unfinished one resumes from its checkpoint (train-convnet resumes when run again), so the script can
 # be stopped and run again at any point. On the 2-core dev machine, idle: about 50 min for the data,
-# then Jx 106 min, P 36, Q, R and S 42 each, T 51, V's sets 8 and V 39, W's sets 10 and W 82 with tracking runs beside it (docs/results.md, "ConvNet").
+# then Jx 106 min, P 36, Q, R and S 42 each, T 51, V's sets 8 and V 39, W's sets 10 and W 82 with tracking runs beside it, X's sets 12 and X 78 (docs/results.md, "ConvNet").
 set -euo pipefail
 if [ $# -lt 1 ]; then
   echo "usage: $0 OUT_DIR [NETWORK]  (networks: Jx P Q R S T V W X)" >&2

@@ -2,8 +2,9 @@
 // pixel and at stride 4 (160x120, the published code's quarter resolution, then upsampled), all cores,
 // with and without the early exit on clear background; and the mask clean-up that follows it in the
 // tracker (median filter, largest blob, joining, bounded flood fill) on that frame's stride-4 output.
-// The forest comes from HANDPOSE_FOREST_FILE (a train-forest output); the frame is NYU's test frame 1
-// from ../shared/data. Either missing: the benchmark reports the reason and is skipped.
+// The forest comes from HANDPOSE_FOREST_FILE (a train-forest output; default: the shipped forest.bin);
+// the frame is NYU's test frame 1 from ../shared/data. Either missing: the benchmark reports the reason
+// and is skipped.
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
@@ -12,6 +13,8 @@
 
 #include "handpose/core/camera_presets.h"
 #include "handpose/core/depth_png.h"
+#include "handpose/core/error.h"
+#include "handpose/core/find_model_file.h"
 #include "handpose/forest/clean_hand_mask.h"
 #include "handpose/forest/decision_forest.h"
 
@@ -28,12 +31,17 @@ const Inputs& LoadInputs() {
     auto loaded = std::make_unique<Inputs>();
     const char* forest_path = std::getenv("HANDPOSE_FOREST_FILE");
     const std::filesystem::path frame = std::filesystem::path(HANDPOSE_SHARED_DATA_DIR) / "nyu" / "depth_1_0000001.png";
-    if (forest_path == nullptr) {
-      loaded->missing = "set HANDPOSE_FOREST_FILE to a forest file";
-    } else if (!std::filesystem::exists(frame)) {
+    std::filesystem::path forest;
+    try {
+      forest = handpose::FindModelFile(handpose::kDefaultForestFile, "forest", forest_path != nullptr ? forest_path : "");
+    } catch (const handpose::Error& e) {
+      loaded->missing = std::string(e.what()) + " (or set HANDPOSE_FOREST_FILE)";
+      return loaded;
+    }
+    if (!std::filesystem::exists(frame)) {
       loaded->missing = frame.string() + " is missing";
     } else {
-      loaded->forest = handpose::ReadForestFile(forest_path);
+      loaded->forest = handpose::ReadForestFile(forest);
       loaded->depth = handpose::ReadDepthPng(frame, handpose::NyuCameraIntrinsics());
     }
     return loaded;

@@ -1,12 +1,12 @@
 // The whole real-time pipeline per frame (paper Fig. 2 and its 24.9 ms with a GPU): HandTracker on a
 // sequence of depth frames in order, with the stage split as counters (mean ms a frame of forest,
 // mask, preprocess, convnet, targets, ik). Models and frames come from the environment:
-//   HANDPOSE_FOREST_FILE   a train-forest output
+//   HANDPOSE_FOREST_FILE   a train-forest output (default: the shipped forest.bin)
 //   HANDPOSE_CONVNET_FILE  a train-convnet output, or several separated by ':' (an ensemble,
-//                          heatmap_ensemble.h)
+//                          heatmap_ensemble.h; default: the shipped convnet.bin)
 //   HANDPOSE_TRACK_DATA    a dataset folder (depth_1_<frame>.png ...); default: NYU test frame 1
 //   HANDPOSE_HAND_MODEL    the hand model (default: the default hand)
-// Without the models the benchmark reports why and is skipped.
+// Without models the benchmark reports why and is skipped.
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
@@ -20,6 +20,8 @@
 #include "handpose/convnet/weight_precision.h"
 #include "handpose/core/camera_presets.h"
 #include "handpose/core/depth_png.h"
+#include "handpose/core/error.h"
+#include "handpose/core/find_model_file.h"
 #include "handpose/forest/decision_forest.h"
 #include "handpose/model/hand_model.h"
 #include "handpose/track/depth_directory_source.h"
@@ -42,12 +44,16 @@ const Inputs& LoadInputs() {
     const char* forest = std::getenv("HANDPOSE_FOREST_FILE");
     const char* convnet = std::getenv("HANDPOSE_CONVNET_FILE");
     const char* data = std::getenv("HANDPOSE_TRACK_DATA");
-    if (forest == nullptr || convnet == nullptr) {
-      loaded->missing = "set HANDPOSE_FOREST_FILE and HANDPOSE_CONVNET_FILE";
+    std::string convnets;
+    try {
+      loaded->forest = handpose::ReadForestFile(
+          handpose::FindModelFile(handpose::kDefaultForestFile, "forest", forest != nullptr ? forest : ""));
+      convnets = convnet != nullptr ? convnet : handpose::FindModelFile(handpose::kDefaultConvNetFile, "ConvNet").string();
+    } catch (const handpose::Error& e) {
+      loaded->missing = std::string(e.what()) + " (or set HANDPOSE_FOREST_FILE and HANDPOSE_CONVNET_FILE)";
       return loaded;
     }
-    loaded->forest = handpose::ReadForestFile(forest);
-    std::istringstream paths(convnet);
+    std::istringstream paths(convnets);
     for (std::string path; std::getline(paths, path, ':');) loaded->convnets.push_back(handpose::ReadConvNetFile(path));
     for (const handpose::ConvNetModel& network : loaded->convnets) loaded->networks.push_back(&network);
     loaded->model = std::make_unique<handpose::HandModel>(handpose::LoadHandModel(handpose::DefaultHandModelPath()));

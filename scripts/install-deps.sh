@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libmatio-dev libtbb-dev libassimp-dev libpng-dev
   libopenni2-dev
+  jq
 )
 
 missing=()

@@ -20,5 +20,6 @@ handpose_add_tool(NAME segment SOURCES segment/main.cc DEPS handpose::forest han
 handpose_add_tool(NAME calibrate SOURCES calibrate/main.cc DEPS handpose::calib handpose_tool_common)
 handpose_add_tool(NAME label-hands SOURCES label_hands/main.cc DEPS handpose::forest handpose_tool_common nlohmann_json::nlohmann_json)
 handpose_add_tool(NAME fit-keypoints SOURCES fit_keypoints/main.cc DEPS handpose::ik handpose::eval handpose_tool_common)
+handpose_add_tool(NAME convert-convnet SOURCES convert_convnet/main.cc DEPS handpose::convnet handpose_tool_common)
 handpose_add_tool(NAME train-convnet SOURCES train_convnet/main.cc DEPS handpose::convnet handpose_tool_common nlohmann_json::nlohmann_json)
 handpose_add_tool(NAME track SOURCES track/main.cc DEPS handpose::track handpose::eval handpose_tool_forest_options)

@@ -10,6 +10,7 @@ handpose_add_module(NAME core
     src/depth_png.cc
     src/error.cc
     src/file_io.cc
+    src/find_model_file.cc
     src/joints_text.cc
     src/mat_file.cc
     src/nyu_dataset.cc
@@ -22,3 +23,6 @@ handpose_add_module(NAME core
     src/random.cc
   PUBLIC_DEPS Eigen3::Eigen opencv_core nlohmann_json::nlohmann_json
   PRIVATE_DEPS opencv_imgproc TBB::tbb PNG::PNG ZLIB::ZLIB PkgConfig::MATIO Threads::Threads)
+target_compile_definitions(handpose_core PRIVATE
+    HANDPOSE_INSTALLED_MODEL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/handpose/models"
+    HANDPOSE_SOURCE_MODEL_DIR="${PROJECT_SOURCE_DIR}/data/models")

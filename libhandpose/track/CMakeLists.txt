@@ -1,13 +1,16 @@
 set(track_sources
     src/convert_sensor_depth.cc
+    src/depth_agreement.cc
+    src/depth_agreement_scorer.cc
     src/depth_directory_source.cc
     src/draw_tracked_frame.cc
     src/find_hand_center.cc
     src/hand_tracker.cc
     src/keypoint_refiner.cc
     src/sample_hand_points.cc
+    src/tracker_models.cc
     src/tracking_summary.cc)
-set(track_private_deps opencv_imgproc)
+set(track_private_deps opencv_imgproc handpose::render)
 if(HANDPOSE_HAVE_OPENNI2)
   list(APPEND track_sources src/openni2_source.cc)
   list(APPEND track_private_deps PkgConfig::OPENNI2)

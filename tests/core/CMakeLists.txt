@@ -4,6 +4,7 @@ handpose_add_test(NAME core_tests
     camera_test.cc
     depth_png_test.cc
     file_io_test.cc
+    find_model_file_test.cc
     joints_text_test.cc
     mat_file_test.cc
     nyu_dataset_test.cc

@@ -5,6 +5,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "handpose/core/camera_presets.h"
 #include "handpose/core/error.h"
 #include "handpose/forest/decision_forest.h"
 
@@ -108,6 +109,33 @@ TEST(ForestInference, ThePerFrameFormReusesTheCallersBuffer) {
   EXPECT_EQ(cv::norm(probability, forest.HandProbability(depth, options), cv::NORM_INF), 0.0);
 }
 
+// A camera with half NYU's focal length sees the disc's edge at half the pixels: a feature reading
+// 30 px right of the pixel at NYU's camera (an offset of 18,000 pixel-mm at 0.6 m) reads 15 px right
+// with offset_scale 0.5.
+TEST(ForestInference, OffsetsScaleWithTheCamerasFocalLength) {
+  DecisionTree tree;
+  tree.nodes.resize(3);
+  tree.nodes[0].feature.kind = FeatureKind::kDepthDifference;
+  tree.nodes[0].feature.du1 = 18000;
+  tree.nodes[0].feature.threshold = 100;  // f < 100 mm: the pixel 30 (or 15) px right is on the disc too
+  tree.nodes[0].left = 1;
+  tree.nodes[0].right = 2;
+  tree.nodes[1].hand_probability = 1.0f;
+  tree.nodes[2].hand_probability = 0.0f;
+  const DecisionForest forest({tree});
+  const cv::Mat depth = DiscScene();  // disc centre (41, 29), radius 17
+  ForestInferenceOptions options;
+  options.early_exit_trees = 0;
+  // The disc's pixel at u = 36: 30 px right (u = 66) is the wall, 15 px right (u = 51) the disc.
+  EXPECT_EQ(forest.HandProbability(depth, options).at<float>(29, 36), 0.0f);
+  options.offset_scale = 0.5f;
+  EXPECT_EQ(forest.HandProbability(depth, options).at<float>(29, 36), 1.0f);
+  CameraIntrinsics half = NyuCameraIntrinsics();
+  half.fx /= 2;
+  EXPECT_FLOAT_EQ(ForestOffsetScale(half), 0.5f);
+  EXPECT_FLOAT_EQ(ForestOffsetScale(NyuCameraIntrinsics()), 1.0f);
+}
+
 TEST(ForestInference, OptionsOutOfRangeAreRejected) {
   ForestInferenceOptions options;
   options.stride = 2;
@@ -118,6 +146,9 @@ TEST(ForestInference, OptionsOutOfRangeAreRejected) {
   EXPECT_THROW(options.Check(), Error);
   options.early_exit_probability = 0.02f;
   options.early_exit_trees = -1;
+  EXPECT_THROW(options.Check(), Error);
+  options.early_exit_trees = 2;
+  options.offset_scale = 0;
   EXPECT_THROW(options.Check(), Error);
 }
 

@@ -12,6 +12,6 @@ handpose_add_test(NAME track_tests
 
 # The whole pipeline on rendered frames (needs EGL).
 handpose_add_test(NAME track_pipeline_tests
-  SOURCES hand_tracker_test.cc
-  DEPS handpose::track handpose::render handpose::testing_model opencv_imgproc
+  SOURCES hand_tracker_test.cc depth_agreement_test.cc tracker_models_test.cc
+  DEPS handpose::track handpose::render handpose::eval handpose::testing_model opencv_imgproc
   LABELS track)

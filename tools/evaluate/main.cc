@@ -2,11 +2,12 @@
 // stdout, an optional JSON report and an optional success-rate plot.
 //   evaluate joints --truth LABELS --pred PRED [--pred PRED2 ...] (PRED: also poses.jsonl) [--camera nyu|FILE]
 //                   [--plot out.png] [--report out.json]
-//   evaluate segmentation --forest forest.bin --data DIR [--report out.json] [--raw]
+//   evaluate segmentation --data DIR [--forest forest.bin] [--report out.json] [--raw]
 //   evaluate fit --truth DIR --pred DIR [--camera-view K] [--report out.json]
-//   evaluate heatmaps --convnet convnet.bin [--convnet more.bin ...] --data DIR [--precision fp32|bf16|int8]
+//   evaluate heatmaps --data DIR [--convnet convnet.bin ...] [--precision fp32|bf16|int8]
 //                     [--report out.json]
 //                     [--worst-views DIR [--worst-count N]]
+// Without --forest or --convnet the shipped models are used (core/find_model_file.h).
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -24,6 +25,7 @@
 #include "handpose/core/depth_png.h"
 #include "handpose/core/error.h"
 #include "handpose/core/file_io.h"
+#include "handpose/core/find_model_file.h"
 #include "handpose/eval/evaluation_report.h"
 #include "handpose/forest/clean_hand_mask.h"
 #include "handpose/forest/segmentation_dataset.h"
@@ -84,7 +86,8 @@ int main(int argc, char** argv) {
   CLI::App* segmentation = app.add_subcommand("segmentation", "Forest segmentation errors against ground-truth masks");
   std::string forest_path, data_path, segmentation_report;
   bool raw = false;
-  segmentation->add_option("--forest", forest_path, "Forest file")->required()->check(CLI::ExistingFile);
+  segmentation->add_option("--forest", forest_path, "Forest file (default: the shipped forest.bin)")
+      ->check(CLI::ExistingFile);
   segmentation->add_option("--data", data_path, "Dataset with depth and mask PNGs (synth's layout)")->required()
       ->check(CLI::ExistingDirectory);
   segmentation->add_option("--report", segmentation_report, "Write the JSON report to this file");
@@ -108,8 +111,8 @@ int main(int argc, char** argv) {
   std::string heatmap_data, heatmap_report, precision = "fp32", heatmap_camera = "nyu";
   std::vector<int> heatmap_cameras;
   heatmaps->add_option("--convnet", convnet_paths,
-                       "ConvNet model file (train-convnet); repeated: an ensemble, the members' heat maps averaged")
-      ->required();
+                       "ConvNet model file (train-convnet; default: the shipped convnet.bin); repeated: an "
+                       "ensemble, the members' heat maps averaged");
   heatmaps->add_option("--data", heatmap_data, "Dataset folder in NYU's layout with joint_data.mat")->required();
   heatmaps->add_option("--precision", precision, "Fully connected weights: fp32, bf16 or int8")
       ->check(CLI::IsMember({"fp32", "bf16", "int8"}))->capture_default_str();
@@ -126,6 +129,7 @@ int main(int argc, char** argv) {
 
   return handpose::RunTool(app, argc, argv, [&] {
     if (*heatmaps) {
+      if (convnet_paths.empty()) convnet_paths.push_back(handpose::FindModelFile(handpose::kDefaultConvNetFile, "ConvNet").string());
       std::vector<handpose::ConvNetModel> models;
       for (const std::string& path : convnet_paths) models.push_back(handpose::ReadConvNetFile(path));
       std::vector<const handpose::ConvNetModel*> members;
@@ -176,7 +180,8 @@ int main(int argc, char** argv) {
       return;
     }
     if (*segmentation) {
-      const handpose::DecisionForest forest = handpose::ReadForestFile(forest_path);
+      const handpose::DecisionForest forest =
+          handpose::ReadForestFile(handpose::FindModelFile(handpose::kDefaultForestFile, "forest", forest_path));
       const std::vector<handpose::ForestTrainingImage> images = handpose::LoadSegmentationDataset(data_path);
       handpose::SegmentationErrors total;
       nlohmann::json per_frame = nlohmann::json::array();

@@ -1,9 +1,9 @@
 // segment: hand masks of depth frames with a trained forest (and, on request, P(hand) maps).
-//   segment --forest forest.bin --input DIR|FILE --out DIR [--camera nyu|sr305|FILE] [--stride 1]
+//   segment --input DIR|FILE --out DIR [--forest forest.bin] [--camera nyu|sr305|FILE] [--stride 1]
 //           [forest flags: --early-exit-trees --refine-boundaries --refine-stride ...]
 //           [clean-up flags: --threshold --median --flood-threshold --flood-step --flood-max-steps]
 //           [--probability]
-// Reads every *.png depth frame (16-bit grey or NYU packed) of DIR; writes <name>_mask.png (255 =
+// Without --forest the shipped forest (core/find_model_file.h). Reads every *.png depth frame (16-bit grey or NYU packed) of DIR; writes <name>_mask.png (255 =
 // hand) and, with --probability, <name>_probability.png (16-bit, 65535 = 1).
 #include <algorithm>
 #include <cstdio>
@@ -16,6 +16,7 @@
 #include "handpose/core/camera_presets.h"
 #include "handpose/core/depth_png.h"
 #include "handpose/core/error.h"
+#include "handpose/core/find_model_file.h"
 #include "handpose/core/png_io.h"
 #include "handpose/forest/clean_hand_mask.h"
 #include "handpose/forest/decision_forest.h"
@@ -25,17 +26,19 @@ int main(int argc, char** argv) {
   std::string forest_path, input, out, camera_name = "nyu";
   handpose::ForestInferenceOptions inference;
   bool write_probability = false;
-  app.add_option("--forest", forest_path, "Forest file")->required()->check(CLI::ExistingFile);
+  app.add_option("--forest", forest_path, "Forest file (default: the shipped forest.bin)")->check(CLI::ExistingFile);
   app.add_option("--input", input, "A depth PNG or a folder of them")->required()->check(CLI::ExistingPath);
   app.add_option("--out", out, "Output folder")->required();
-  app.add_option("--camera", camera_name, "Camera preset or file (for the depth unit)")->capture_default_str();
+  app.add_option("--camera", camera_name, "Camera preset or file (its depth unit; the forest's offsets are scaled to its focal length)")->capture_default_str();
   handpose::HandMaskOptions mask_options;
   handpose::AddForestInferenceOptions(app, inference);
   handpose::AddHandMaskOptions(app, mask_options);
   app.add_flag("--probability", write_probability, "Also write the P(hand) maps");
   return handpose::RunTool(app, argc, argv, [&] {
-    const handpose::DecisionForest forest = handpose::ReadForestFile(forest_path);
+    const handpose::DecisionForest forest =
+        handpose::ReadForestFile(handpose::FindModelFile(handpose::kDefaultForestFile, "forest", forest_path));
     const handpose::Camera camera = handpose::LoadCamera(camera_name);
+    inference.offset_scale = handpose::ForestOffsetScale(camera.intrinsics);  // offsets in this camera's pixels
     std::vector<std::filesystem::path> frames;
     if (std::filesystem::is_directory(input)) {
       for (const auto& entry : std::filesystem::directory_iterator(input)) {

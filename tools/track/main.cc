@@ -1,8 +1,10 @@
 // track: the real-time pipeline over a stream of depth frames (paper Fig. 2): forest -> mask -> crop
 // -> ConvNet -> heat-map peaks -> IK -> pose, one line of poses.jsonl a frame.
-//   track --forest forest.bin --convnet convnet.bin [--convnet more.bin ...] --input DIR|FILE.oni|openni [--model FILE]
-//         [--camera nyu|FILE] --out poses.jsonl [--viz DIR] [--report out.json]
+//   track --input DIR|FILE.oni|openni --out poses.jsonl [--forest forest.bin] [--convnet convnet.bin ...]
+//         [--model FILE] [--camera nyu|FILE] [--viz DIR] [--report out.json]
 //         [--keypoints FILE [--keypoint-view N]]
+// Without --forest and --convnet the shipped models are used (found as core/find_model_file.h says:
+// HANDPOSE_MODEL_DIR, the installed share/handpose/models, the source tree's data/models).
 // DIR is an NYU dataset directory (depth_<camera>_<frame>.png; --nyu-camera picks the camera) or any
 // folder of depth PNGs; FILE.oni an OpenNI2 recording and `openni` the first live sensor (builds with
 // OpenNI2). A frame that cannot be read or holds no hand gets a line with "hand_found": false and the
@@ -21,6 +23,7 @@
 #include "handpose/convnet/convnet_model_file.h"
 #include "handpose/convnet/weight_precision.h"
 #include "handpose/core/camera_presets.h"
+#include "handpose/core/find_model_file.h"
 #include "handpose/core/depth_png.h"
 #include "handpose/core/error.h"
 #include "handpose/core/file_io.h"
@@ -28,6 +31,7 @@
 #include "handpose/eval/load_joint_file.h"
 #include "handpose/forest/decision_forest.h"
 #include "handpose/model/hand_model.h"
+#include "handpose/track/depth_agreement_scorer.h"
 #include "handpose/track/depth_directory_source.h"
 #include "handpose/track/draw_tracked_frame.h"
 #include "handpose/track/hand_tracker.h"
@@ -81,20 +85,35 @@ int main(int argc, char** argv) {
   double fixed_scale = 0;
   std::string keypoints_path;
   int keypoint_view = 1, dof = 23, lm_dof = 0, refine_dof = 23;
-  app.add_option("--forest", forest_path, "Forest file (train-forest)")->required()->check(CLI::ExistingFile);
+  app.add_option("--forest", forest_path, "Forest file (train-forest; default: the shipped forest.bin)")
+      ->check(CLI::ExistingFile);
   app.add_option("--convnet", convnet_paths,
-                 "ConvNet file (train-convnet); repeated: an ensemble, the networks' heat maps averaged (one pass each)")
-      ->required()->check(CLI::ExistingFile);
+                 "ConvNet file (train-convnet; default: the shipped convnet.bin); repeated: an ensemble, the "
+                 "networks' heat maps averaged (one pass each)")
+      ->check(CLI::ExistingFile);
   app.add_option("--input", input, "Folder of depth PNGs or NYU dataset, an .oni recording, or 'openni'")->required();
   app.add_option("--model", model_path, "Hand model (default: the default hand; LibHand .dae works)");
   app.add_option("--camera", camera_name, "Camera preset (nyu, sr305) or camera file")->capture_default_str();
   app.add_option("--out", out, "poses.jsonl to write")->required();
   app.add_option("--viz", viz, "Write a picture of every frame into this folder (Figure 14)");
-  app.add_option("--report", report_path, "Write a JSON summary (frames, hands found, stage timings)");
+  app.add_option("--report", report_path,
+                 "Write a JSON summary (frames, hands found, stage timings and, unless --no-depth-agreement, how "
+                 "well the fitted model explains each frame's depth)");
+  bool no_depth_agreement = false;
+  handpose::DepthAgreementOptions agreement_options;
+  app.add_flag("--no-depth-agreement", no_depth_agreement,
+               "Leave the depth agreement out of --report (it renders every pose with EGL, on llvmpipe without a GPU)");
+  app.add_option("--agreement-tolerance", agreement_options.tolerance_mm,
+                 "Depth agreement: a mask pixel is explained within this of the model's depth (mm)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--nyu-camera", directory.nyu_camera, "Camera of an NYU dataset folder")->capture_default_str();
   app.add_option("--first", directory.first, "First frame (1-based position)")->capture_default_str();
   app.add_option("--frames", directory.count, "Frames to track (-1: all)")->capture_default_str();
   handpose::AddForestInferenceOptions(app, options.forest);
+  app.add_flag("--forest-offsets-for-camera,!--no-forest-offsets-for-camera", options.forest_offsets_for_camera,
+               "Scale the forest's offsets to the camera's focal length (they are pixels of NYU's camera, which the "
+               "forest was trained on)")
+      ->capture_default_str();
   handpose::AddHandMaskOptions(app, options.mask);
   app.add_option("--ik", method, "IK solver: swarm, lm, swarm+lm, both")->capture_default_str();
   app.add_option("--dof", dof, "IK degrees of freedom: 23 (the paper's reduction) or 42")
@@ -239,6 +258,9 @@ int main(int argc, char** argv) {
       options.scale = fixed_scale;
     }
     options.Check();
+    forest_path = handpose::FindModelFile(handpose::kDefaultForestFile, "forest", forest_path).string();
+    if (convnet_paths.empty()) convnet_paths.push_back(handpose::FindModelFile(handpose::kDefaultConvNetFile, "ConvNet").string());
+    std::fprintf(stderr, "track: forest %s, ConvNet %s\n", forest_path.c_str(), convnet_paths.front().c_str());
     const handpose::DecisionForest forest = handpose::ReadForestFile(forest_path);
     std::vector<handpose::ConvNetModel> convnets;
     for (const std::string& path : convnet_paths) convnets.push_back(handpose::ReadConvNetFile(path));
@@ -249,6 +271,15 @@ int main(int argc, char** argv) {
     const handpose::Camera camera = handpose::LoadCamera(camera_name);
     const std::unique_ptr<handpose::DepthFrameSource> source = OpenSource(input, camera, directory);
     handpose::HandTracker tracker(forest, networks, model, camera.intrinsics, options);
+    std::unique_ptr<handpose::DepthAgreementScorer> scorer;
+    if (!report_path.empty() && !no_depth_agreement) {
+      try {
+        scorer = std::make_unique<handpose::DepthAgreementScorer>(model, camera.intrinsics, agreement_options);
+        std::fprintf(stderr, "track: depth agreement rendered by %s\n", scorer->renderer().c_str());
+      } catch (const handpose::Error& e) {
+        std::fprintf(stderr, "track: no depth agreement in the report: %s\n", e.what());
+      }
+    }
     std::optional<handpose::ConvNetModel> refiner;
     if (!refiner_path.empty()) {
       refiner = handpose::ReadConvNetFile(refiner_path);
@@ -290,6 +321,10 @@ int main(int argc, char** argv) {
       if (tracked.hand_found) {
         lines << handpose::PoseRecordToJsonLine(tracked.record) << '\n' << std::flush;
         summary.AddTracked(tracked.record);
+        if (scorer) {
+          summary.AddDepthAgreement(frame->number, scorer->Score(frame->depth, tracked.mask, tracked.record),
+                                    scorer->options(), scorer->renderer());
+        }
       } else {
         lines << handpose::PoseRecordToJsonLine(handpose::MissingPoseRecord(frame->number, tracked.note)) << '\n' << std::flush;
         summary.AddMissing(frame->number, tracked.note);

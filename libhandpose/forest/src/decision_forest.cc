@@ -1,20 +1,23 @@
 #include "handpose/forest/decision_forest.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "handpose/core/binary_file.h"
+#include "handpose/core/camera_presets.h"
 #include "handpose/core/depth_image.h"
 #include "handpose/core/error.h"
 
 namespace handpose {
 
-float DecisionTree::Classify(const cv::Mat& depth, int u, int v, float d, int max_height) const {
+float DecisionTree::Classify(const cv::Mat& depth, int u, int v, float d, int max_height, float offset_scale) const {
   const ForestNode* node = &nodes[0];
   const int limit = max_height > 0 ? max_height : std::numeric_limits<int>::max();
+  const float inverse = offset_scale / d;
   for (int height = 0; !node->is_leaf() && height < limit; ++height) {
-    node = &nodes[static_cast<std::size_t>(FeatureResponse(node->feature, depth, u, v, d) < node->feature.threshold ? node->left
-                                                                                                                       : node->right)];
+    const bool left = FeatureResponse(node->feature, depth, u, v, d, inverse) < node->feature.threshold;
+    node = &nodes[static_cast<std::size_t>(left ? node->left : node->right)];
   }
   return node->hand_probability;
 }
@@ -33,6 +36,10 @@ int DecisionTree::Height() const {
   return height;
 }
 
+float ForestOffsetScale(const CameraIntrinsics& camera) {
+  return static_cast<float>(camera.fx / NyuCameraIntrinsics().fx);
+}
+
 void ForestInferenceOptions::Check() const {
   CheckInput(stride >= 1 && stride <= 16, "ForestInferenceOptions", "stride must lie in [1, 16]");
   CheckInput(max_height >= 0, "ForestInferenceOptions", "max_height must be >= 0");
@@ -42,6 +49,7 @@ void ForestInferenceOptions::Check() const {
   CheckInput(refine_stride >= 1 && refine_stride <= stride, "ForestInferenceOptions",
              "refine_stride must lie in [1, stride]");
   CheckInput(refine_threshold > 0 && refine_threshold < 1, "ForestInferenceOptions", "refine_threshold must lie in (0, 1)");
+  CheckInput(std::isfinite(offset_scale) && offset_scale > 0, "ForestInferenceOptions", "offset_scale must be > 0");
   parallel.Check();
 }
 
@@ -55,7 +63,8 @@ float DecisionForest::PixelHandProbability(const cv::Mat& depth, int u, int v, f
   bool clear_background = true;
   int evaluated = 0;
   while (evaluated < tree_count) {
-    const float p = trees_[static_cast<std::size_t>(evaluated)].Classify(depth, u, v, d, options.max_height);
+    const float p =
+        trees_[static_cast<std::size_t>(evaluated)].Classify(depth, u, v, d, options.max_height, options.offset_scale);
     sum += p;
     clear_background = clear_background && p <= options.early_exit_probability;
     if (++evaluated == exit_after && clear_background) break;

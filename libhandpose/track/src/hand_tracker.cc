@@ -169,6 +169,7 @@ HandTracker::HandTracker(const DecisionForest& forest, std::span<const ConvNetMo
   options_.Check();
   camera_.Check();
   CheckInput(!forest.trees().empty(), "HandTracker", "the forest has no trees");
+  if (options_.forest_offsets_for_camera) options_.forest.offset_scale = ForestOffsetScale(camera_);
 }
 
 HandTracker::~HandTracker() = default;

@@ -40,7 +40,45 @@ nlohmann::json TrackingSummary::ToJson(double scale) const {
   }
   json["timings_ms"] = timings;
   json["stage_order"] = stage_order_;
+  if (!agreements_.empty()) {
+    nlohmann::json per_frame = nlohmann::json::array();
+    for (const auto& [frame, agreement] : agreements_) {
+      nlohmann::json item = {{"frame", frame}};
+      item.update(agreement.ToJson(agreement_options_));
+      per_frame.push_back(item);
+    }
+    json["depth_agreement"] = {{"tolerance_mm", agreement_options_.tolerance_mm},
+                               {"renderer", renderer_},
+                               {"frames", agreements_.size()},
+                               {"mean", MeanDepthAgreement().ToJson(agreement_options_)},
+                               {"per_frame", per_frame}};
+  }
   return json;
+}
+
+void TrackingSummary::AddDepthAgreement(int frame, const DepthAgreement& agreement, const DepthAgreementOptions& options,
+                                        const std::string& renderer) {
+  agreements_.emplace_back(frame, agreement);
+  agreement_options_ = options;
+  renderer_ = renderer;
+}
+
+DepthAgreement TrackingSummary::MeanDepthAgreement() const {
+  DepthAgreement mean;
+  if (agreements_.empty()) return mean;
+  double pixels = 0;
+  for (const auto& [frame, agreement] : agreements_) {
+    pixels += agreement.mask_pixels;
+    mean.within_tolerance += agreement.within_tolerance;
+    mean.mean_abs_difference_mm += agreement.mean_abs_difference_mm;
+    mean.silhouette_iou += agreement.silhouette_iou;
+  }
+  const double n = static_cast<double>(agreements_.size());
+  mean.mask_pixels = static_cast<int>(pixels / n + 0.5);
+  mean.within_tolerance /= n;
+  mean.mean_abs_difference_mm /= n;
+  mean.silhouette_iou /= n;
+  return mean;
 }
 
 std::string TrackingSummary::Describe() const {
@@ -52,6 +90,16 @@ std::string TrackingSummary::Describe() const {
     std::snprintf(item, sizeof(item), " %s %.2f", stage.c_str(),
                   std::accumulate(ms.begin(), ms.end(), 0.0) / static_cast<double>(ms.size()));
     text += item;
+  }
+  if (!agreements_.empty()) {
+    const DepthAgreement mean = MeanDepthAgreement();
+    char line[256];
+    std::snprintf(line, sizeof(line),
+                  "\nmodel against the depth (%zu frames, no ground truth): %.1f %% of mask pixels within %g mm, "
+                  "mean |difference| %.1f mm, silhouette IoU %.3f",
+                  agreements_.size(), 100 * mean.within_tolerance, agreement_options_.tolerance_mm,
+                  mean.mean_abs_difference_mm, mean.silhouette_iou);
+    text += line;
   }
   return text;
 }

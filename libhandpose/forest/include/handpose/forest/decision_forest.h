@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core/mat.hpp>
 
+#include "handpose/core/camera.h"
 #include "handpose/core/parallel_for.h"
 #include "handpose/forest/depth_feature.h"
 
@@ -31,7 +32,8 @@ struct DecisionTree {
 
   // P(hand) at pixel (u, v), whose depth d > 0; with max_height > 0, the answer of the node reached
   // at that height (every node keeps the P(hand) of its training pixels), as a shallower tree would.
-  float Classify(const cv::Mat& depth, int u, int v, float d, int max_height = 0) const;
+  // The offsets are multiplied by offset_scale (ForestInferenceOptions::offset_scale).
+  float Classify(const cv::Mat& depth, int u, int v, float d, int max_height = 0, float offset_scale = 1) const;
   int Height() const;
 };
 
@@ -55,6 +57,10 @@ struct ForestInferenceOptions {
   bool refine_boundaries = false;
   int refine_stride = 1;
   float refine_threshold = 0.5f;
+  // The features' offsets are pixels of the camera the forest was trained for at 1 mm (synth renders
+  // with NYU's camera, fx 588.03); a camera with another focal length sees the same hand at the same
+  // distance over ForestOffsetScale(camera) times as many pixels, so the offsets are multiplied by it.
+  float offset_scale = 1;
   ParallelOptions parallel;
 
   void Check() const;
@@ -81,6 +87,10 @@ class DecisionForest {
 
   std::vector<DecisionTree> trees_;
 };
+
+// ForestInferenceOptions::offset_scale for frames of this camera: its fx over NYU's, the camera of
+// the frames handpose's forests are trained on.
+float ForestOffsetScale(const CameraIntrinsics& camera);
 
 // Forest files: versioned binary (kind "forest"), metadata = training settings; docs/formats.md.
 inline constexpr int kForestFileVersion = 1;

@@ -39,13 +39,17 @@ inline float DepthOrBackground(const cv::Mat& depth, int u, int v) {
 // An offset (pixel * mm) at depth 1 / inverse, in whole pixels (rounded half away from zero).
 inline int ScaledOffset(float offset, float inverse) { return static_cast<int>(offset * inverse + (offset >= 0 ? 0.5f : -0.5f)); }
 
-// The response f at pixel (u, v), whose depth d > 0 (the caller only classifies pixels with depth).
-inline float FeatureResponse(const DepthFeature& feature, const cv::Mat& depth, int u, int v, float d) {
-  const float inverse = 1.0f / d;
+// The response f at pixel (u, v), whose depth d > 0 (the caller only classifies pixels with depth),
+// the offsets scaled by inverse (1 / d for the camera the forest was trained for, s / d for a camera
+// whose focal length is s times that one's).
+inline float FeatureResponse(const DepthFeature& feature, const cv::Mat& depth, int u, int v, float d, float inverse) {
   const float first = DepthOrBackground(depth, u + ScaledOffset(feature.du1, inverse), v + ScaledOffset(feature.dv1, inverse));
   if (feature.kind == FeatureKind::kDepthDifference) return first - d;
   const float second = DepthOrBackground(depth, u + ScaledOffset(feature.du2, inverse), v + ScaledOffset(feature.dv2, inverse));
   return first - second;
+}
+inline float FeatureResponse(const DepthFeature& feature, const cv::Mat& depth, int u, int v, float d) {
+  return FeatureResponse(feature, depth, u, v, d, 1.0f / d);
 }
 
 struct FeatureSamplingOptions {

@@ -44,6 +44,10 @@ namespace handpose {
 struct HandTrackerOptions {
   // Forest inference (the published code evaluates every 4th pixel) and the mask clean-up.
   ForestInferenceOptions forest;
+  // Scale the forest's offsets to the camera's focal length (forest.offset_scale =
+  // ForestOffsetScale(camera)), so that a hand at the same distance meets the same features on any
+  // camera; off: forest.offset_scale as given.
+  bool forest_offsets_for_camera = true;
   HandMaskOptions mask;
   HandCenterOptions center;
   // ConvNet inference: int8 fully connected weights (one scale per row) quarter the memory traffic at

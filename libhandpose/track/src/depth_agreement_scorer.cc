@@ -1,0 +1,48 @@
+#include "handpose/track/depth_agreement_scorer.h"
+
+#include "handpose/render/depth_renderer.h"
+#include "handpose/render/egl_context.h"
+
+namespace handpose {
+namespace {
+
+// The forearm stub of handpose's and LibHand's rigs.
+constexpr const char* kForearmJoint = "carpals";
+
+DepthRendererOptions HandOnly(const HandModel& model) {
+  DepthRendererOptions options = FullFrameRendererOptions();
+  if (model.mesh().skeleton.Find(kForearmJoint) >= 0) options.hidden_joints = {kForearmJoint};
+  return options;
+}
+
+}  // namespace
+
+struct DepthAgreementScorer::State {
+  State(const HandModel& model, const CameraIntrinsics& intrinsics, const DepthAgreementOptions& agreement)
+      : renderer(context, model, HandOnly(model)), camera(intrinsics), options(agreement) {}
+  EglContext context;
+  DepthRenderer renderer;
+  CameraIntrinsics camera;
+  DepthAgreementOptions options;
+  cv::Mat rendered;
+};
+
+DepthAgreementScorer::DepthAgreementScorer(const HandModel& model, const CameraIntrinsics& camera,
+                                           const DepthAgreementOptions& options) {
+  options.Check();
+  state_ = std::make_unique<State>(model, camera, options);
+}
+
+DepthAgreementScorer::~DepthAgreementScorer() = default;
+
+DepthAgreement DepthAgreementScorer::Score(const cv::Mat& depth, const cv::Mat& mask, const PoseRecord& record) {
+  state_->context.MakeCurrent();
+  state_->rendered = state_->renderer.Render(record.coefficients, record.scale, state_->camera);
+  return MeasureDepthAgreement(depth, mask, state_->rendered, state_->options);
+}
+
+const cv::Mat& DepthAgreementScorer::rendered() const { return state_->rendered; }
+const std::string& DepthAgreementScorer::renderer() const { return state_->context.renderer(); }
+const DepthAgreementOptions& DepthAgreementScorer::options() const { return state_->options; }
+
+}  // namespace handpose

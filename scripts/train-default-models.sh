@@ -1,0 +1,126 @@
+#!/usr/bin/env bash
+# Remakes the shipped models of data/models/ (their card: data/models/README.md) from nothing but the
+# repository and ../shared/data, every seed fixed:
+#   scripts/train-default-models.sh [WORK_DIR]    (default: $HOME/.cache/handpose/default-models)
+# Steps, in order (each prints its time; about 1.5 h on 2 idle cores):
+#   tools      builds the tools it runs (build/; set HANDPOSE_TOOLS to use others)
+#   data       fits the model to NYU's test labels and makes the synthetic training sets
+#              (scripts/make-experiment-data.sh): poses of NYU frames 1001-2000 and synth's own, never
+#              of frames 1-1000, which stay held out (data-held-out makes those sets)
+#   forest     the hand/background forest
+#   convnet    the paper's ConvNet from random weights
+#   export     the ConvNet with int8 fully connected weights, the forest as it is
+#   evaluate   held-out figures of the exported models (heat maps, tracking, NYU frame 1)
+#   install    copies the models into data/models/
+# A finished step is marked WORK_DIR/<step>.done and skipped when the script runs again; an unfinished
+# one resumes (synth, train-forest and train-convnet go on from what they wrote), so the script can be
+# stopped at any point and run again.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+repo=$PWD
+work=$(realpath -m "${1:-$HOME/.cache/handpose/default-models}")
+shared=$(realpath -m "${HANDPOSE_SHARED_DATA_DIR:-../shared/data}")
+export HANDPOSE_SHARED_DATA_DIR=$shared
+mkdir -p "$work"
+exec 9> "$work/.train-default-models.lock"
+flock -n 9 || { echo "train-default-models: another run is working in $work" >&2; exit 1; }
+[ -f "$shared/nyu/nyu_test_groundtruth_label_0001-2000.txt" ] ||
+  { echo "train-default-models: $shared/nyu holds no NYU labels (set HANDPOSE_SHARED_DATA_DIR)" >&2; exit 1; }
+
+started=$(date +%s)
+elapsed() { local s=$(($(date +%s) - $1)); printf '%dh %02dm %02ds' $((s / 3600)) $((s % 3600 / 60)) $((s % 60)); }
+# step NAME COMMAND...: runs COMMAND unless NAME is done, then marks it done and prints its time.
+step() {
+  local name=$1 t0
+  shift
+  if [ -f "$work/$name.done" ]; then
+    echo "== $name: done in an earlier run"
+    return 0
+  fi
+  t0=$(date +%s)
+  echo "== $name ($(date +%H:%M:%S))"
+  "$@"
+  touch "$work/$name.done"
+  echo "== $name took $(elapsed "$t0")"
+}
+
+build_tools() {
+  if [ -n "${HANDPOSE_TOOLS:-}" ]; then return 0; fi
+  bash scripts/install-deps.sh
+  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > /dev/null
+  cmake --build build -j"$(nproc)" --target synth fit-keypoints train-forest train-convnet convert-convnet \
+    evaluate track
+}
+# The tools step always runs: a source change since the last run must reach the tools.
+echo "== tools ($(date +%H:%M:%S))"
+build_tools
+tools=$(realpath "${HANDPOSE_TOOLS:-build/tools}")
+export HANDPOSE_TOOLS=$tools
+
+# The sets, by their recipes in scripts/make-experiment-data.sh. The order of --data fixes the shuffles.
+forest_data=(ftN ftD)
+base_data=(ftN ftD cNr1 cNr2 cNr3 cNr4 cNx1 cDr1 cNx2 cDa)
+validation=cNv
+held_out=(tsN ts13 fbN)
+make_sets() { bash "$repo/scripts/make-experiment-data.sh" "$work" "$@"; }
+step data make_sets "${base_data[@]}" "$validation"
+
+cd "$work"
+train_forest() {
+  "$tools/train-forest" "${forest_data[@]/#/--data=}" --out forest.bin --trees 4 --height 25 \
+    --candidates 10000 --pixels-per-image 600 --background-per-hand 5 --seed 1 --max-offset 300000 \
+    --min-samples 50 2>&1 | tee -a forest.log
+}
+step forest train_forest
+
+adam="--arch paper --optimizer adam --weight-decay 0"
+# train_convnet OUT DATA_ARRAY_NAME ARGS...: trains (or resumes) one network; the log gets every epoch.
+train_convnet() {
+  local out=$1 sets=$2[@]
+  shift 2
+  # shellcheck disable=SC2086  # the recipe is a list of words
+  "$tools/train-convnet" "${!sets/#/--data=}" --val "$validation" --out "$out" "$@" --save-every-epoch \
+    --curve "${out%.bin}.csv" 2>&1 | tee -a "${out%.bin}.log"
+}
+# From random weights: the recipe of docs/results.md, "ConvNet" (28,000 frames, 46 epochs).
+# shellcheck disable=SC2086
+step convnet train_convnet convnet-base.bin base_data $adam --learning-rate 0.0001 --lr-patience 3 \
+  --lr-factor 0.5 --min-learning-rate 0.000001 --patience 12 --seed 7 --epochs 46 --lr-step-epochs 36 \
+  --lr-step-factor 0.2
+export_models() {
+  "$tools/convert-convnet" --in convnet-base.bin --out convnet.bin --fc-precision int8
+  cp forest.bin forest.export.bin.part && mv forest.export.bin.part forest.export.bin
+}
+step export export_models
+step data-held-out make_sets "${held_out[@]}"
+
+evaluate_models() {
+  local set
+  for set in "$validation" tsN fbN; do
+    "$tools/evaluate" heatmaps --convnet convnet.bin --data "$set" --report "heatmaps_$set.json" | tail -n 2
+  done
+  "$tools/evaluate" segmentation --forest forest.export.bin --data fbN --report segmentation_fbN.json | tail -n 2
+  for set in tsN ts13; do
+    "$tools/track" --forest forest.export.bin --convnet convnet.bin --input "$set" --out "track_$set.jsonl" \
+      --report "track_$set.json" > /dev/null
+    "$tools/evaluate" joints --truth "$set/joint_data.mat" --pred "track_$set.jsonl" --camera nyu \
+      --report "joints_$set.json" | tail -n 3
+  done
+  "$tools/track" --forest forest.export.bin --convnet convnet.bin --input "$shared/nyu" --out track_nyu1.jsonl \
+    > /dev/null
+  head -n 1 "$shared/nyu/nyu_test_groundtruth_label_0001-2000.txt" > nyu1_label.txt
+  "$tools/evaluate" joints --truth nyu1_label.txt --pred track_nyu1.jsonl --camera nyu \
+    --report joints_nyu1.json | tail -n 3
+}
+step evaluate evaluate_models
+
+install_models() {
+  mkdir -p "$repo/data/models"
+  cp convnet.bin "$repo/data/models/convnet.bin.part" && mv "$repo/data/models/convnet.bin.part" "$repo/data/models/convnet.bin"
+  cp forest.export.bin "$repo/data/models/forest.bin.part" && mv "$repo/data/models/forest.bin.part" "$repo/data/models/forest.bin"
+  ls -l "$repo/data/models"
+}
+# Not marked done: a rerun copies the models again.
+echo "== install ($(date +%H:%M:%S))"
+install_models
+echo "train-default-models: done in $(elapsed "$started") (this run); the work is in $work"

@@ -99,9 +99,10 @@ EOF
       "<tr><th>\($set) \(.frame)</th><td>\(.mask_pixels)</td>" +
       "<td>\(.within_10mm * 1000 | round / 10) %</td><td>\(.mean_abs_difference_mm * 10 | round / 10)</td>" +
       "<td>\(.silhouette_iou * 1000 | round / 1000)</td></tr>"' "$out/$set/track.json"
-    jq -r --arg set "$set" '.depth_agreement.mean? // empty | "<tr><th>\($set), mean</th><td>\(.mask_pixels)</td>" +
-      "<td>\(.within_10mm * 1000 | round / 10) %</td><td>\(.mean_abs_difference_mm * 10 | round / 10)</td>" +
-      "<td>\(.silhouette_iou * 1000 | round / 1000)</td></tr>"' "$out/$set/track.json"
+    jq -r --arg set "$set" '.depth_agreement | select(.frames? > 1) |
+      "<tr><th>\($set), mean of \(.frames)</th><td>\(.mean.mask_pixels)</td>" +
+      "<td>\(.mean.within_10mm * 1000 | round / 10) %</td><td>\(.mean.mean_abs_difference_mm * 10 | round / 10)</td>" +
+      "<td>\(.mean.silhouette_iou * 1000 | round / 1000)</td></tr>"' "$out/$set/track.json"
   done
   echo '</table><h2>Pictures (depth, mask, keypoints, the fitted model)</h2>'
   for picture in "$out"/nyu/viz/*.png "$out"/sr305/viz/*.png; do

@@ -6,4 +6,4 @@ handpose_add_test(NAME tool_tests
   DEPS handpose::forest handpose::ik handpose::convnet nlohmann_json::nlohmann_json opencv_imgproc
   LABELS tools)
 target_compile_definitions(tool_tests PRIVATE HANDPOSE_TOOL_DIR="$<TARGET_FILE_DIR:evaluate>")
-add_dependencies(tool_tests evaluate fit-dataset fit-keypoints hand-model label-hands synth track train-convnet train-forest)
+add_dependencies(tool_tests convert-convnet evaluate fit-dataset fit-keypoints hand-model label-hands synth track train-convnet train-forest)

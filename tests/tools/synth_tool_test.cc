@@ -2,6 +2,9 @@
 
 #include <fstream>
 
+#include "handpose/core/camera_file.h"
+#include "handpose/core/camera_presets.h"
+#include "handpose/core/nyu_mat_files.h"
 #include "handpose/ik/pose_record.h"
 #include "handpose/model/pose_file.h"
 #include "testing/temp_dir.h"
@@ -41,6 +44,27 @@ TEST(SynthTool, ExamplePosesFromACoefficientFileOrPosesJsonl) {
   const auto empty = RunTool("synth", "--out " + (dir / "c").string() + " --example-poses " + (dir / "empty.jsonl").string());
   EXPECT_NE(empty.exit_code, 0);
   EXPECT_NE(empty.stderr_text.find("empty.jsonl: holds no pose"), std::string::npos) << empty.stderr_text;
+}
+
+// synth --camera renders through another camera's intrinsics: its cameras.json says so (depth in mm)
+// and the true keypoints project with them.
+TEST(SynthTool, RendersThroughAnotherCamera) {
+  testing::TempDir dir;
+  const auto result = RunTool("synth", "--out " + (dir / "sr305").string() + " --frames 2 --sequence --seed 5 --camera sr305");
+  ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
+  const std::vector<Camera> cameras = ReadCameraRigFile(dir / "sr305" / "cameras.json");
+  ASSERT_EQ(cameras.size(), 1u);
+  EXPECT_DOUBLE_EQ(cameras[0].intrinsics.fx, Sr305CameraIntrinsics().fx);
+  EXPECT_DOUBLE_EQ(cameras[0].intrinsics.cx, Sr305CameraIntrinsics().cx);
+  EXPECT_DOUBLE_EQ(cameras[0].intrinsics.depth_unit_mm, 1.0);
+  const NyuJointData joints = ReadNyuJointData(dir / "sr305" / "joint_data.mat");
+  ASSERT_EQ(joints.joint_uvd.at(0).size(), 2u);
+  // Keypoint 0's uvd is its xyz projected by the SR305 intrinsics (NYU's xyz has y up).
+  const Eigen::Vector3d xyz = joints.joint_xyz[0][0].row(0).transpose();
+  const Eigen::Vector3d uvd = joints.joint_uvd[0][0].row(0).transpose();
+  EXPECT_NEAR(uvd.x(), Sr305CameraIntrinsics().cx + Sr305CameraIntrinsics().fx * xyz.x() / xyz.z(), 0.01);
+  EXPECT_NEAR(uvd.z(), xyz.z(), 0.01);
+  EXPECT_NE(RunTool("synth", "--out " + (dir / "bad").string() + " --frames 1 --camera nowhere.json").exit_code, 0);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 // and the run goes on; a missing model stops the run before anything is written.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <memory>
 #include <sstream>
 
@@ -79,6 +80,40 @@ TEST_F(TrackToolTest, WritesALinePerFrameThePicturesAndAReportThatEvaluateReads)
   ASSERT_EQ(evaluation.exit_code, 0) << evaluation.stderr_text;
   const nlohmann::json scores = nlohmann::json::parse(ReadFileText(Path("evaluation.json")));
   EXPECT_EQ(scores.at("predictions")[0].at("frames"), 4);
+}
+
+// Without --forest and --convnet, track finds the models in HANDPOSE_MODEL_DIR (core/find_model_file.h);
+// a folder without them is one error line naming it. The report carries the depth agreement.
+TEST_F(TrackToolTest, TheModelFolderReplacesTheFlagsAndTheReportSaysHowWellTheModelExplainsTheDepth) {
+  std::filesystem::create_directories(*dir_ / "models");
+  std::filesystem::copy_file(Path("forest.bin"), *dir_ / "models" / "forest.bin");
+  const auto converted = RunTool("convert-convnet", "--in " + Path("convnet.bin") + " --out " + Path("models/convnet.bin"));
+  ASSERT_EQ(converted.exit_code, 0) << converted.stderr_text;
+  setenv("HANDPOSE_MODEL_DIR", Path("models").c_str(), 1);
+  const auto found = RunTool("track", "--particles 8 --generations 5 --input " + Path("sequence") + " --out " +
+                                          Path("found.jsonl") + " --report " + Path("found.json"));
+  std::filesystem::create_directories(*dir_ / "empty");
+  setenv("HANDPOSE_MODEL_DIR", Path("empty").c_str(), 1);
+  const auto none = RunTool("track", "--input " + Path("sequence") + " --out " + Path("none.jsonl"));
+  unsetenv("HANDPOSE_MODEL_DIR");
+  ASSERT_EQ(found.exit_code, 0) << found.stderr_text;
+  EXPECT_NE(found.stderr_text.find(Path("models/convnet.bin")), std::string::npos) << found.stderr_text;
+  EXPECT_EQ(ReadPoseRecords(Path("found.jsonl")).size(), 4u);
+  const nlohmann::json report = nlohmann::json::parse(ReadFileText(Path("found.json")));
+  // The tiny models find the hand in every frame of this sequence, so every frame is scored.
+  ASSERT_EQ(report.at("tracked"), 4);
+  const nlohmann::json& agreement = report.at("depth_agreement");
+  EXPECT_EQ(agreement.at("frames"), 4);
+  EXPECT_EQ(agreement.at("per_frame").size(), 4u);
+  EXPECT_EQ(agreement.at("tolerance_mm"), 10.0);
+  const double within = agreement.at("mean").at("within_10mm").get<double>();
+  EXPECT_GE(within, 0.0);
+  EXPECT_LE(within, 1.0);
+  EXPECT_NE(found.stdout_text.find("no ground truth"), std::string::npos) << found.stdout_text;
+  EXPECT_NE(none.exit_code, 0);
+  EXPECT_NE(none.stderr_text.find("HANDPOSE_MODEL_DIR=" + Path("empty") + " holds no forest.bin"), std::string::npos)
+      << none.stderr_text;
+  EXPECT_FALSE(std::filesystem::exists(Path("none.jsonl")));
 }
 
 TEST_F(TrackToolTest, TheFullyConnectedWeightsPrecisionIsAnOption) {

@@ -1,6 +1,6 @@
 // synth: synthetic depth datasets with full ground truth (depth, hand masks, keypoints, coefficients)
 // in handpose's NYU-compatible layout.
-//   synth --out DIR --frames N [--cameras 1|2|3] [--seed S] [--model FILE] [--sequence] [--report out.json]
+//   synth --out DIR --frames N [--cameras 1|2|3] [--camera nyu|sr305|FILE] [--seed S] [--model FILE] [--sequence] [--report out.json]
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
@@ -11,6 +11,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "handpose/core/camera_presets.h"
 #include "handpose/core/dataset_layout.h"
 #include "handpose/core/depth_png.h"
 #include "handpose/core/file_io.h"
@@ -32,6 +33,11 @@ int main(int argc, char** argv) {
   app.add_option("--frames", options.frames, "Frames to render")->capture_default_str();
   app.add_option("--cameras", options.cameras, "Cameras (1-3, 45 degrees apart)")->check(CLI::Range(1, 3))->capture_default_str();
   app.add_option("--seed", options.seed, "Seed of every random step (same seed, same files)")->capture_default_str();
+  std::string camera_name = "nyu";
+  app.add_option("--camera", camera_name,
+                 "Camera preset (nyu, sr305) or camera file whose intrinsics render the frames (the depth is "
+                 "written in mm whatever its depth unit)")
+      ->capture_default_str();
   app.add_option("--model", model_path, "Hand model (default: the embedded default hand; LibHand .dae works)")
       ->check(CLI::ExistingFile);
   app.add_option("--named-poses", poses_dir, "Folder of LibHand pose files (*.yml) to pass through");
@@ -89,6 +95,8 @@ int main(int argc, char** argv) {
   app.add_option("--preview", preview_path, "Also write a PNG of frame 1 (every camera side by side) with its keypoints");
   return handpose::RunTool(app, argc, argv, [&] {
     options.out = out;
+    options.camera = handpose::LoadCamera(camera_name).intrinsics;
+    options.camera.depth_unit_mm = 1;
     options.hand_in_every_view = !camera_1_view_only;
     if (!poses_dir.empty()) {
       for (const auto& entry : std::filesystem::directory_iterator(poses_dir)) {

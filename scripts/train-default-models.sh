@@ -63,6 +63,12 @@ base_data=(ftN ftD cNr1 cNr2 cNr3 cNr4 cNx1 cDr1 cNx2 cDa)
 validation=cNv
 held_out=(tsN ts13 fbN)
 make_sets() { bash "$repo/scripts/make-experiment-data.sh" "$work" "$@"; }
+# tsN's recipe through the SR305's intrinsics (another camera).
+make_held_out() {
+  make_sets "${held_out[@]}"
+  "$tools/synth" --out "$work/tsN_sr305" --frames 200 --sequence --seed 13 \
+    --example-poses "$work/nyu_poses_0001-1000.jsonl" --camera sr305 > "$work/tsN_sr305.log"
+}
 step data make_sets "${base_data[@]}" "$validation"
 
 cd "$work"
@@ -92,25 +98,52 @@ export_models() {
   cp forest.bin forest.export.bin.part && mv forest.export.bin.part forest.export.bin
 }
 step export export_models
-step data-held-out make_sets "${held_out[@]}"
+step data-held-out make_held_out
 
-evaluate_models() {
-  local set
-  for set in "$validation" tsN fbN; do
-    "$tools/evaluate" heatmaps --convnet convnet.bin --data "$set" --report "heatmaps_$set.json" | tail -n 2
-  done
-  "$tools/evaluate" segmentation --forest forest.export.bin --data fbN --report segmentation_fbN.json | tail -n 2
-  for set in tsN ts13; do
-    "$tools/track" --forest forest.export.bin --convnet convnet.bin --input "$set" --out "track_$set.jsonl" \
-      --report "track_$set.json" > /dev/null
-    "$tools/evaluate" joints --truth "$set/joint_data.mat" --pred "track_$set.jsonl" --camera nyu \
-      --report "joints_$set.json" | tail -n 3
-  done
-  "$tools/track" --forest forest.export.bin --convnet convnet.bin --input "$shared/nyu" --out track_nyu1.jsonl \
+# figure NAME VALUE: one line of figures.txt (and the terminal).
+figure() { printf '%-66s %s\n' "$1" "$2" | tee -a figures.txt; }
+# mean_of FILE...: the mean of one number a file.
+mean_of() { cat "$@" | awk '{ sum += $1 } END { printf "%.2f", sum / NR }'; }
+# track_and_score INPUT TRUTH NAME SEED [TRACK ARGS...]: tracks INPUT with the exported models and
+# writes NAME.mm / NAME.px (the mean 3D and 2D errors against TRUTH).
+track_and_score() {
+  local input=$1 truth=$2 name=$3 seed=$4
+  shift 4
+  "$tools/track" --forest forest.export.bin --convnet convnet.bin --input "$input" --out "$name.jsonl" \
+    --seed "$seed" "$@" > /dev/null 2>&1
+  "$tools/evaluate" joints --truth "$truth" --pred "$name.jsonl" --camera "${camera:-nyu}" --report "$name.json" \
     > /dev/null
+  jq '.predictions[0].mean_error_mm' "$name.json" > "$name.mm"
+  jq '.predictions[0].mean_error_px' "$name.json" > "$name.px"
+}
+evaluate_models() {
+  local set seed
+  rm -f figures.txt
+  for set in "$validation" tsN; do
+    "$tools/evaluate" heatmaps --convnet convnet.bin --data "$set" --precision int8 \
+      --report "heatmaps_$set.json" > /dev/null
+    figure "ConvNet heat maps, $set: mean keypoint error (heat-map px)" "$(jq .mean_uv_error_px "heatmaps_$set.json")"
+  done
+  "$tools/evaluate" segmentation --forest forest.export.bin --data fbN --report segmentation_fbN.json > /dev/null
+  figure "forest, fbN (NYU poses 1-1000, 10 users): error ratio at stride 1" "$(jq .error_ratio segmentation_fbN.json)"
+  # The tracker with the IK swarm's seeds 1-3.
+  for set in tsN ts13; do
+    for seed in 1 2 3; do track_and_score "$set" "$set/joint_data.mat" "track_${set}_$seed" "$seed"; done
+    figure "tracker, $set (seeds 1-3): mean 3D error (mm)" "$(mean_of track_"$set"_?.mm)"
+    figure "tracker, $set (seeds 1-3): mean 2D error (px)" "$(mean_of track_"$set"_?.px)"
+  done
   head -n 1 "$shared/nyu/nyu_test_groundtruth_label_0001-2000.txt" > nyu1_label.txt
-  "$tools/evaluate" joints --truth nyu1_label.txt --pred track_nyu1.jsonl --camera nyu \
-    --report joints_nyu1.json | tail -n 3
+  track_and_score "$shared/nyu" nyu1_label.txt track_nyu1 1
+  figure "tracker, NYU test frame 1: mean 3D error (mm)" "$(cat track_nyu1.mm)"
+  figure "tracker, NYU test frame 1: mean 2D error (px)" "$(cat track_nyu1.px)"
+  # tsN's poses rendered through the SR305's intrinsics (synth writes mm): the forest's offsets
+  # scaled to the camera's focal length, and as they are.
+  jq '.depth_unit_mm = 1' "$repo/data/cameras/sr305.json" > sr305_mm.json
+  camera=sr305_mm.json track_and_score tsN_sr305 tsN_sr305/joint_data.mat track_tsN_sr305 1 --camera sr305_mm.json
+  camera=sr305_mm.json track_and_score tsN_sr305 tsN_sr305/joint_data.mat track_tsN_sr305_unscaled 1 \
+    --camera sr305_mm.json --offset-scale 1
+  figure "tracker, tsN through SR305's intrinsics (seed 1): mean 3D error (mm)" "$(cat track_tsN_sr305.mm)"
+  figure "  the same, the forest's offsets not scaled to the camera (mm)" "$(cat track_tsN_sr305_unscaled.mm)"
 }
 step evaluate evaluate_models
 

@@ -14,6 +14,9 @@ void AddForestInferenceOptions(CLI::App& app, ForestInferenceOptions& options) {
                "Forest: at a stride, sample the blocks on the hand's boundary again at --refine-stride");
   app.add_option("--refine-stride", options.refine_stride, "Forest: stride within refined blocks")
       ->capture_default_str();
+  app.add_option("--offset-scale", options.offset_scale,
+                 "Forest: multiply the features' offsets by this (the camera's focal length over NYU's; track and "
+                 "segment set it from --camera unless given)");
 }
 
 void AddHandMaskOptions(CLI::App& app, HandMaskOptions& options) {

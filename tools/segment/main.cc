@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
     const handpose::DecisionForest forest =
         handpose::ReadForestFile(handpose::FindModelFile(handpose::kDefaultForestFile, "forest", forest_path));
     const handpose::Camera camera = handpose::LoadCamera(camera_name);
-    inference.offset_scale = handpose::ForestOffsetScale(camera.intrinsics);  // offsets in this camera's pixels
+    if (app.count("--offset-scale") == 0) inference.offset_scale = handpose::ForestOffsetScale(camera.intrinsics);
     std::vector<std::filesystem::path> frames;
     if (std::filesystem::is_directory(input)) {
       for (const auto& entry : std::filesystem::directory_iterator(input)) {

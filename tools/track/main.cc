@@ -110,10 +110,6 @@ int main(int argc, char** argv) {
   app.add_option("--first", directory.first, "First frame (1-based position)")->capture_default_str();
   app.add_option("--frames", directory.count, "Frames to track (-1: all)")->capture_default_str();
   handpose::AddForestInferenceOptions(app, options.forest);
-  app.add_flag("--forest-offsets-for-camera,!--no-forest-offsets-for-camera", options.forest_offsets_for_camera,
-               "Scale the forest's offsets to the camera's focal length (they are pixels of NYU's camera, which the "
-               "forest was trained on)")
-      ->capture_default_str();
   handpose::AddHandMaskOptions(app, options.mask);
   app.add_option("--ik", method, "IK solver: swarm, lm, swarm+lm, both")->capture_default_str();
   app.add_option("--dof", dof, "IK degrees of freedom: 23 (the paper's reduction) or 42")
@@ -253,6 +249,7 @@ int main(int argc, char** argv) {
     options.refine.reduced = refine_dof == 23;
     options.recenter_crop = !mask_centred;
     options.convnet.fc_precision = handpose::ParseWeightPrecision(fc_precision);
+    options.forest_offsets_for_camera = app.count("--offset-scale") == 0;  // else as given
     if (fixed_scale > 0) {
       options.estimate_scale = false;
       options.scale = fixed_scale;

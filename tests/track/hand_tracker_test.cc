@@ -261,6 +261,29 @@ TEST_F(HandTrackerTest, FitsGivenKeypointsWithTheDepthLookedUpInTheFrame) {
   EXPECT_THROW(tracker.TrackWithKeypoints(frames_[0], 4, std::vector<KeypointObservation>(3)), Error);
 }
 
+// Frames are millimetres whatever the sensor's unit (it is applied when they are read): a camera with
+// the SR305's 0.125 mm unit tracks them as one of 1 mm does.
+TEST_F(HandTrackerTest, FramesAreMillimetresWhateverTheCamerasDepthUnit) {
+  HandTrackerOptions options = SmallOptions();
+  options.estimate_scale = false;
+  CameraIntrinsics eighth = camera_;
+  eighth.depth_unit_mm = 0.125;
+  HandTracker millimetres(forest_, network_, testing::DefaultHandModel(), camera_, options);
+  HandTracker sensor_units(forest_, network_, testing::DefaultHandModel(), eighth, options);
+  const TrackedFrame& a = millimetres.TrackWithKeypoints(frames_[0], 1, TrueKeypoints(0));
+  ASSERT_TRUE(a.hand_found) << a.note;
+  const std::vector<IkTarget> targets = a.targets;
+  const PoseCoefficients pose = a.record.coefficients;
+  const TrackedFrame& b = sensor_units.TrackWithKeypoints(frames_[0], 1, TrueKeypoints(0));
+  ASSERT_TRUE(b.hand_found) << b.note;
+  ASSERT_EQ(b.targets.size(), targets.size());
+  for (std::size_t k = 0; k < targets.size(); ++k) {
+    EXPECT_EQ(b.targets[k].has_depth, targets[k].has_depth) << k;
+    EXPECT_DOUBLE_EQ(b.targets[k].uvd.z(), targets[k].uvd.z()) << k;
+  }
+  EXPECT_EQ(b.record.coefficients, pose);
+}
+
 TEST_F(HandTrackerTest, TargetDepthsAddEachKeypointsRadiusAtTheHandsScaleWhenAsked) {
   HandTrackerOptions skin = SmallOptions();
   skin.estimate_scale = false;

@@ -168,6 +168,9 @@ HandTracker::HandTracker(const DecisionForest& forest, std::span<const ConvNetMo
       scale_(options.scale) {
   options_.Check();
   camera_.Check();
+  // Frames arrive in millimetres (the camera's unit was applied when they were read), so the depth
+  // look-ups and the surface points must not apply it again.
+  camera_.depth_unit_mm = 1;
   CheckInput(!forest.trees().empty(), "HandTracker", "the forest has no trees");
   if (options_.forest_offsets_for_camera) options_.forest.offset_scale = ForestOffsetScale(camera_);
 }

@@ -7,5 +7,6 @@ add_test(NAME consumer_build
                  -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/project
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work
                  -DSHARED_DATA_DIR=${HANDPOSE_SHARED_DATA_DIR}
+                 -DHANDPOSE_SOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer_test.cmake)
 set_tests_properties(consumer_build PROPERTIES LABELS consumer TIMEOUT 600)

@@ -89,7 +89,7 @@ TEST(TrackerModels, TheShippedModelsTrackNyuFrameOne) {
     error_px += (frame.record.keypoints[static_cast<std::size_t>(k)].uvd.head<2>() - truth.row(k).head<2>().transpose()).norm();
   }
   error_px /= 14;
-  // docs/results.md, "Tracking": the shipped models' figure on this frame.
+  // docs/results.md, "The shipped models": 5.8 px on this frame.
   EXPECT_LT(error_px, 10.0);
 }
 

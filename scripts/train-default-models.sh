@@ -45,8 +45,8 @@ step() {
 }
 
 build_tools() {
-  if [ -n "${HANDPOSE_TOOLS:-}" ]; then return 0; fi
   bash scripts/install-deps.sh
+  if [ -n "${HANDPOSE_TOOLS:-}" ]; then return 0; fi
   cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > /dev/null
   cmake --build build -j"$(nproc)" --target synth fit-keypoints train-forest train-convnet convert-convnet \
     evaluate track

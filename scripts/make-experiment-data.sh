@@ -78,6 +78,13 @@ declare -A recipe=(
   # Every digit from another training fit (session 24): new combinations of familiar digits.
   [cNx1]="--frames 4000 --users 40 --seed 61 $thick $train_poses $digits"
   [cNx2]="--frames 3000 --users 30 --seed 62 $thick $train_poses $digits"
+  # More frames of the training fits for warm restarts of the shipped network (data/models/README.md):
+  # smooth sequences through them, which turn the hand edge-on as the tracking sequences do, and more
+  # digit combinations.
+  [cNs1]="--frames 3000 --users 30 --sequence --seed 71 $thick $train_poses"
+  [cNs2]="--frames 3000 --users 30 --sequence --seed 72 $thick $train_poses"
+  [cNx3]="--frames 3500 --users 35 --seed 63 $thick $train_poses $digits"
+  [cNx4]="--frames 3500 --users 35 --seed 64 $thick $train_poses $digits"
   # From the pose pool of NYU's whole test set (session 26; needs NYU_FULL_TEST_LABELS, above).
   [pNr1]="--frames 3000 --users 30 --seed 151 $thick $pool_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
   [pNr2]="--frames 3000 --users 30 --seed 152 $thick $pool_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
@@ -124,7 +131,7 @@ declare -A recipe=(
   [tu21]="--frames 200 --sequence --seed 21"
 )
 pool_sets=(pNr1 pNr2 pNr3 pNr4 pNr5 pNr6 pNr7 pNr8 pNx1 pNx2 pNx3 pNx4 pNx5 pNx6 pNx7 pNx8 pNx9 pNa pNs1 pNs2 pNs3 pNs4)  # only by name, with NYU_FULL_TEST_LABELS
-order=(ftN ftD cNv fbN cNt cDh tsN ts13 tuN tuN31 tuN41 tuN51 tu21 cNr1 cNr2 cNa cNb cDa cNm1 cNm2 cDr1 cDr2 cDb cDc cNw cNr3 cNr4 cNx1 cNx2)
+order=(ftN ftD cNv fbN cNt cDh tsN ts13 tuN tuN31 tuN41 tuN51 tu21 cNr1 cNr2 cNa cNb cDa cNm1 cNm2 cDr1 cDr2 cDb cDc cNw cNr3 cNr4 cNx1 cNx2 cNs1 cNs2 cNx3 cNx4)
 sets=("$@")
 [ ${#sets[@]} -gt 0 ] || sets=("${order[@]}")
 for set in "${sets[@]}"; do

@@ -23,10 +23,10 @@
 #include "handpose/convnet/convnet_model_file.h"
 #include "handpose/convnet/weight_precision.h"
 #include "handpose/core/camera_presets.h"
-#include "handpose/core/find_model_file.h"
 #include "handpose/core/depth_png.h"
 #include "handpose/core/error.h"
 #include "handpose/core/file_io.h"
+#include "handpose/core/find_model_file.h"
 #include "handpose/core/png_io.h"
 #include "handpose/eval/load_joint_file.h"
 #include "handpose/forest/decision_forest.h"
@@ -256,7 +256,9 @@ int main(int argc, char** argv) {
     }
     options.Check();
     forest_path = handpose::FindModelFile(handpose::kDefaultForestFile, "forest", forest_path).string();
-    if (convnet_paths.empty()) convnet_paths.push_back(handpose::FindModelFile(handpose::kDefaultConvNetFile, "ConvNet").string());
+    if (convnet_paths.empty()) {
+      convnet_paths.push_back(handpose::FindModelFile(handpose::kDefaultConvNetFile, "ConvNet").string());
+    }
     std::fprintf(stderr, "track: forest %s, ConvNet %s\n", forest_path.c_str(), convnet_paths.front().c_str());
     const handpose::DecisionForest forest = handpose::ReadForestFile(forest_path);
     std::vector<handpose::ConvNetModel> convnets;

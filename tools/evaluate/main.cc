@@ -129,7 +129,9 @@ int main(int argc, char** argv) {
 
   return handpose::RunTool(app, argc, argv, [&] {
     if (*heatmaps) {
-      if (convnet_paths.empty()) convnet_paths.push_back(handpose::FindModelFile(handpose::kDefaultConvNetFile, "ConvNet").string());
+      if (convnet_paths.empty()) {
+        convnet_paths.push_back(handpose::FindModelFile(handpose::kDefaultConvNetFile, "ConvNet").string());
+      }
       std::vector<handpose::ConvNetModel> models;
       for (const std::string& path : convnet_paths) models.push_back(handpose::ReadConvNetFile(path));
       std::vector<const handpose::ConvNetModel*> members;

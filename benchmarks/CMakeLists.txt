@@ -1,5 +1,5 @@
 # Google Benchmark programs: speed is measured here, never in tests. docs/results.md records the
-# figures with the machine. Run: build/benchmarks/<name> [--benchmark_filter=...]
+# figures with the machine, in each stage's section. Run: build/benchmarks/<name> [--benchmark_filter=...]
 find_package(benchmark REQUIRED)
 
 function(handpose_add_benchmark name)
@@ -14,7 +14,7 @@ handpose_add_benchmark(render_benchmark render_benchmark.cc)
 handpose_add_benchmark(forest_benchmark forest_benchmark.cc)
 
 # A plain program (not Google Benchmark): PSO, PrPSO and Nelder-Mead on the standard test functions of
-# tests/testing/optim_test_functions.h; prints the table of docs/results.md "Optimisers".
+# tests/testing/optim_test_functions.h; prints the table of docs/results.md, "Optimisers".
 add_executable(optim_comparison optim_comparison.cc)
 target_link_libraries(optim_comparison PRIVATE handpose::optim)
 target_include_directories(optim_comparison PRIVATE ${PROJECT_SOURCE_DIR}/tests)
@@ -22,7 +22,7 @@ handpose_set_warnings(optim_comparison)
 handpose_add_benchmark(convnet_benchmark convnet_benchmark.cc)
 handpose_add_benchmark(ik_benchmark ik_benchmark.cc)
 
-# A plain program: jitter against lag of the IK's Kalman filter on a synthetic track (docs/results.md
+# A plain program: jitter against lag of the IK's Kalman filter on a synthetic track (docs/results.md,
 # "Inverse kinematics").
 add_executable(ik_filter_comparison ik_filter_comparison.cc)
 target_link_libraries(ik_filter_comparison PRIVATE handpose::ik)

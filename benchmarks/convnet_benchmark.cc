@@ -1,7 +1,8 @@
 // Speed of the ConvNet (paper section 5) with the paper's architecture: batch-1 inference with the
 // fully connected weights in fp32, bfloat16 and int8, and training throughput (batch 64: forward,
-// backward, and the SGD or the Adam step, the latter alone as well). Peer on this machine (PyTorch 1.13 with OpenBLAS, same network): 22.3 ms a
-// frame, 48 training images/s. Figures in docs/results.md. Weights are random (seeded): speed does not
+// backward, and the SGD or the Adam step, the latter alone as well). Peer on this machine (PyTorch
+// 1.13 with OpenBLAS, same network): 22.3 ms a frame, 48 training images/s. Figures in
+// docs/results.md, "ConvNet". Weights are random (seeded): speed does not
 // depend on their values.
 #include <benchmark/benchmark.h>
 
@@ -84,7 +85,8 @@ void BM_PaperWithHeadInference(benchmark::State& state) {
 }
 BENCHMARK(BM_PaperWithHeadInference)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// Arg 0: the paper's SGD with momentum; 1: Adam (the recipes of docs/results.md since session 7).
+// Arg 0: the paper's SGD with momentum; 1: Adam, which trains the networks of docs/results.md,
+// "ConvNet".
 void BM_PaperTrainingStep(benchmark::State& state) {
   const bool adam = state.range(0) == 1;
   const NetworkArchitecture arch = PaperArchitecture();

@@ -5,7 +5,7 @@
 // temporal start). For filter settings q (process noise) it prints: jitter (RMS second difference of
 // the fitted keypoints, mm; the truth's is 0 except at the two turns), error against the truth (mean
 // keypoint distance, mm) and lag (the shift k in 0..8 frames that best aligns the fitted track with
-// the truth k frames earlier). Prints the table of docs/results.md "Inverse kinematics".
+// the truth k frames earlier). Prints the table of docs/results.md, "Inverse kinematics".
 #include <cmath>
 #include <cstdio>
 #include <vector>

@@ -1,5 +1,5 @@
 // PSO, PrPSO and Nelder-Mead on the standard test functions (tests/testing/optim_test_functions.h) at
-// equal budgets; prints the markdown table of docs/results.md "Optimisers". The swarm runs use the
+// equal budgets; prints the markdown table of docs/results.md, "Optimisers". The swarm runs use the
 // paper's settings (64 particles, up to 300 generations, c_p 2.8, c_g 1.3) and are averaged over
 // seeds; Nelder-Mead (Gao-Han coefficients) is deterministic and gets the same number of evaluations.
 // Usage: optim_comparison [seeds (default 10)]

@@ -73,11 +73,11 @@ const Inputs& LoadInputs() {
 }
 
 // Arguments: threads, whether the depth refinement runs (1: the defaults, 0: the paper's pipeline
-// without it, 2: session 34's, 3 LM iterations a round with the pixels and silhouette at 100 each),
+// without it, 2: 3 LM iterations a round with the pixels and silhouette at 100 each),
 // the network's passes a frame (HandTrackerOptions::test_time_crops), whether it runs again while
-// tracking on a crop centred on its first pass's keypoints (recenter_while_tracking), and
+// tracking on a crop centred on its first pass's keypoints (recenter_while_tracking),
 // the storage of its fully connected weights (the index in kWeightPrecisions: 0 fp32, 1 bf16, 2 int8),
-// and the coasting rule (1: the defaults; 0: session 33's, a 30 mm bar without the surface check).
+// and the coasting rule (1: the defaults; 0: a 30 mm bar without the surface check).
 void BM_TrackFrame(benchmark::State& state) {
   const Inputs& inputs = LoadInputs();
   if (!inputs.missing.empty()) {

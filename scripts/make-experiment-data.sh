@@ -1,6 +1,11 @@
 #!/usr/bin/env bash
-# Makes the named datasets of docs/results.md's experiments (forests, ConvNets, tracking) again, with
-# the commands and seeds recorded there, so a session whose /tmp was wiped can rebuild them by name.
+# Makes the synthetic datasets that docs/results.md's figures were measured on (forests, ConvNets,
+# tracking), by name, with the recorded commands and seeds. Each name says what the set holds:
+#   forest-*        the forest's training sets          convnet-validation  the ConvNet's validation set
+#   nyu-*, synth-*  ConvNet training sets, through NYU poses 1001-2000 or synth's own poses
+#   pool-*          the same through NYU's whole test set's poses (needs NYU_FULL_TEST_LABELS)
+#   *-heldout*      held-out sets (NYU poses 1-1000 or new seeds); *-tuning-* the tracker's tuning sets
+# On the 2 idle cores a 200-frame sequence takes about 1 min, a 3,000-frame training set 5-8 min.
 #   scripts/make-experiment-data.sh OUT_DIR [SET ...]      (no SET: every set in `order` below)
 # Environment: HANDPOSE_TOOLS (default build/tools), HANDPOSE_SHARED_DATA_DIR (default ../shared/data),
 # JOBS (sets made side by side, default the number of cores), NYU_FULL_TEST_LABELS (the pN* sets only).
@@ -58,80 +63,79 @@ held_out_poses="--example-poses nyu_poses_0001-1000.jsonl"
 mix="--example-orientation-mix 0.5 --example-digit-mix 0.5 --example-rotation-spread 0.25 --example-angle-spread 0.08"
 digits="--example-orientation-mix 0.5 --example-digit-mix 1.0 --example-rotation-spread 0.25 --example-angle-spread 0.08"
 declare -A recipe=(
-  # Training sets (results.md: forest session 13, ConvNet sessions 14-16).
-  [ftN]="--frames 1500 --users 50 --seed 1 $thick $train_poses"
-  [ftD]="--frames 1500 --users 50 --seed 1 $thick"
-  [cNa]="--frames 4000 --users 40 --seed 11 $thick $train_poses"
-  [cNb]="--frames 3700 --users 37 --seed 12 $thick $train_poses"
-  [cDa]="--frames 4000 --users 40 --seed 13 $thick"
-  [cNw]="--frames 4000 --users 40 --seed 31 $thick $train_poses --example-angle-spread 0.15"
-  [cDb]="--frames 4000 --users 40 --seed 21 $thick"
-  [cDc]="--frames 4000 --users 40 --seed 22 $thick"
-  [cNm1]="--frames 3000 --users 30 --seed 31 $thick $train_poses $mix"
-  [cNm2]="--frames 3000 --users 30 --seed 32 $thick $train_poses $mix"
-  [cDr1]="--frames 2000 --users 20 --seed 41 $thick --max-rotation 3.14159"
-  [cDr2]="--frames 2000 --users 20 --seed 42 $thick --max-rotation 3.14159"
-  [cNr1]="--frames 3000 --users 30 --seed 51 $thick $train_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
-  [cNr2]="--frames 3000 --users 30 --seed 52 $thick $train_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
-  [cNr3]="--frames 3000 --users 30 --seed 53 $thick $train_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
-  [cNr4]="--frames 3000 --users 30 --seed 54 $thick $train_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
-  # Every digit from another training fit (session 24): new combinations of familiar digits.
-  [cNx1]="--frames 4000 --users 40 --seed 61 $thick $train_poses $digits"
-  [cNx2]="--frames 3000 --users 30 --seed 62 $thick $train_poses $digits"
+  # Training sets of the forest (docs/results.md, "Hand segmentation forest") and the ConvNet.
+  [forest-nyu-poses]="--frames 1500 --users 50 --seed 1 $thick $train_poses"
+  [forest-synth-poses]="--frames 1500 --users 50 --seed 1 $thick"
+  [nyu-poses-1]="--frames 4000 --users 40 --seed 11 $thick $train_poses"
+  [nyu-poses-2]="--frames 3700 --users 37 --seed 12 $thick $train_poses"
+  [synth-poses-1]="--frames 4000 --users 40 --seed 13 $thick"
+  [nyu-poses-wide-angles]="--frames 4000 --users 40 --seed 31 $thick $train_poses --example-angle-spread 0.15"
+  [synth-poses-2]="--frames 4000 --users 40 --seed 21 $thick"
+  [synth-poses-3]="--frames 4000 --users 40 --seed 22 $thick"
+  [nyu-mixed-1]="--frames 3000 --users 30 --seed 31 $thick $train_poses $mix"
+  [nyu-mixed-2]="--frames 3000 --users 30 --seed 32 $thick $train_poses $mix"
+  [synth-any-orientation-1]="--frames 2000 --users 20 --seed 41 $thick --max-rotation 3.14159"
+  [synth-any-orientation-2]="--frames 2000 --users 20 --seed 42 $thick --max-rotation 3.14159"
+  [nyu-any-orientation-1]="--frames 3000 --users 30 --seed 51 $thick $train_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
+  [nyu-any-orientation-2]="--frames 3000 --users 30 --seed 52 $thick $train_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
+  [nyu-any-orientation-3]="--frames 3000 --users 30 --seed 53 $thick $train_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
+  [nyu-any-orientation-4]="--frames 3000 --users 30 --seed 54 $thick $train_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
+  # Every digit from another training fit: new combinations of familiar digits.
+  [nyu-digit-mix-1]="--frames 4000 --users 40 --seed 61 $thick $train_poses $digits"
+  [nyu-digit-mix-2]="--frames 3000 --users 30 --seed 62 $thick $train_poses $digits"
   # More frames of the training fits for warm restarts of the shipped network (data/models/README.md):
   # smooth sequences through them, which turn the hand edge-on as the tracking sequences do, and more
   # digit combinations.
-  [cNs1]="--frames 3000 --users 30 --sequence --seed 71 $thick $train_poses"
-  [cNs2]="--frames 3000 --users 30 --sequence --seed 72 $thick $train_poses"
-  [cNx3]="--frames 3500 --users 35 --seed 63 $thick $train_poses $digits"
-  [cNx4]="--frames 3500 --users 35 --seed 64 $thick $train_poses $digits"
-  # From the pose pool of NYU's whole test set (session 26; needs NYU_FULL_TEST_LABELS, above).
-  [pNr1]="--frames 3000 --users 30 --seed 151 $thick $pool_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
-  [pNr2]="--frames 3000 --users 30 --seed 152 $thick $pool_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
-  [pNr3]="--frames 3000 --users 30 --seed 153 $thick $pool_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
-  [pNx1]="--frames 3500 --users 35 --seed 161 $thick $pool_poses $digits"
-  [pNx2]="--frames 3500 --users 35 --seed 162 $thick $pool_poses $digits"
-  [pNx3]="--frames 3500 --users 35 --seed 163 $thick $pool_poses $digits"
-  [pNx4]="--frames 3500 --users 35 --seed 164 $thick $pool_poses $digits"
-  [pNa]="--frames 2000 --users 20 --seed 111 $thick $pool_poses"
-  # More new combinations of the pool's digits (session 28).
-  [pNx5]="--frames 3500 --users 35 --seed 165 $thick $pool_poses $digits"
-  [pNx6]="--frames 3500 --users 35 --seed 166 $thick $pool_poses $digits"
-  # New frames for V (session 31): the pool's poses in any orientation, and more digit combinations.
-  [pNr4]="--frames 3000 --users 30 --seed 154 $thick $pool_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
-  [pNr5]="--frames 3000 --users 30 --seed 155 $thick $pool_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
-  [pNx7]="--frames 3500 --users 35 --seed 167 $thick $pool_poses $digits"
-  [pNx8]="--frames 3500 --users 35 --seed 168 $thick $pool_poses $digits"
-  # New frames for W (session 32: level with V, not the side views' gain hoped for): more of the
-  # pool in any orientation (side views are V's weakest) and more digit combinations.
-  [pNr6]="--frames 3000 --users 30 --seed 156 $thick $pool_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
-  [pNr7]="--frames 3000 --users 30 --seed 157 $thick $pool_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
-  [pNr8]="--frames 3000 --users 30 --seed 158 $thick $pool_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
-  [pNx9]="--frames 3500 --users 35 --seed 169 $thick $pool_poses $digits"
-  # New frames for X (session 35): smooth sequences through the pool's poses, which pass through
+  [nyu-sequence-1]="--frames 3000 --users 30 --sequence --seed 71 $thick $train_poses"
+  [nyu-sequence-2]="--frames 3000 --users 30 --sequence --seed 72 $thick $train_poses"
+  [nyu-digit-mix-3]="--frames 3500 --users 35 --seed 63 $thick $train_poses $digits"
+  [nyu-digit-mix-4]="--frames 3500 --users 35 --seed 64 $thick $train_poses $digits"
+  # From the pose pool of NYU's whole test set (needs NYU_FULL_TEST_LABELS, above).
+  [pool-any-orientation-1]="--frames 3000 --users 30 --seed 151 $thick $pool_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
+  [pool-any-orientation-2]="--frames 3000 --users 30 --seed 152 $thick $pool_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
+  [pool-any-orientation-3]="--frames 3000 --users 30 --seed 153 $thick $pool_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
+  [pool-digit-mix-1]="--frames 3500 --users 35 --seed 161 $thick $pool_poses $digits"
+  [pool-digit-mix-2]="--frames 3500 --users 35 --seed 162 $thick $pool_poses $digits"
+  [pool-digit-mix-3]="--frames 3500 --users 35 --seed 163 $thick $pool_poses $digits"
+  [pool-digit-mix-4]="--frames 3500 --users 35 --seed 164 $thick $pool_poses $digits"
+  [pool-poses-1]="--frames 2000 --users 20 --seed 111 $thick $pool_poses"
+  # More new combinations of the pool's digits.
+  [pool-digit-mix-5]="--frames 3500 --users 35 --seed 165 $thick $pool_poses $digits"
+  [pool-digit-mix-6]="--frames 3500 --users 35 --seed 166 $thick $pool_poses $digits"
+  # The pool's poses in any orientation, and more digit combinations (pool-restart-5).
+  [pool-any-orientation-4]="--frames 3000 --users 30 --seed 154 $thick $pool_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
+  [pool-any-orientation-5]="--frames 3000 --users 30 --seed 155 $thick $pool_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
+  [pool-digit-mix-7]="--frames 3500 --users 35 --seed 167 $thick $pool_poses $digits"
+  [pool-digit-mix-8]="--frames 3500 --users 35 --seed 168 $thick $pool_poses $digits"
+  # More of the pool in any orientation and more digit combinations (pool-restart-6).
+  [pool-any-orientation-6]="--frames 3000 --users 30 --seed 156 $thick $pool_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
+  [pool-any-orientation-7]="--frames 3000 --users 30 --seed 157 $thick $pool_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
+  [pool-any-orientation-8]="--frames 3000 --users 30 --seed 158 $thick $pool_poses $mix --example-random-orientation 0.7 --max-rotation 3.14159"
+  [pool-digit-mix-9]="--frames 3500 --users 35 --seed 169 $thick $pool_poses $digits"
+  # Smooth sequences through the pool's poses (pool-restart-7), which pass through
   # poses between them and turn the hand edge-on, as the tracking sequences do (the pool's poses
   # only: never poses 1-1000).
-  [pNs1]="--frames 3000 --users 30 --sequence --seed 171 $thick $pool_poses"
-  [pNs2]="--frames 3000 --users 30 --sequence --seed 172 $thick $pool_poses"
-  [pNs3]="--frames 3000 --users 30 --sequence --seed 173 $thick $pool_poses"
-  [pNs4]="--frames 3000 --users 30 --sequence --seed 174 $thick $pool_poses"
+  [pool-sequence-1]="--frames 3000 --users 30 --sequence --seed 171 $thick $pool_poses"
+  [pool-sequence-2]="--frames 3000 --users 30 --sequence --seed 172 $thick $pool_poses"
+  [pool-sequence-3]="--frames 3000 --users 30 --sequence --seed 173 $thick $pool_poses"
+  [pool-sequence-4]="--frames 3000 --users 30 --sequence --seed 174 $thick $pool_poses"
   # Validation and held-out sets: poses 1-1000 or new seeds, never trained on.
-  [cNv]="--frames 300 --users 3 --seed 3 $held_out_poses"
-  [fbN]="--frames 300 --users 10 --seed 5 $held_out_poses"
-  [cNt]="--frames 200 --users 2 --seed 4 $thick $train_poses"
-  [cDh]="--frames 200 --users 2 --seed 2"
-  [tsN]="--frames 200 --sequence --seed 13 $held_out_poses"
-  [ts13]="--frames 200 --sequence --seed 13"
-  # Tracking tuning sequences (results.md, Tracking, sessions 21-22): never trained on nor reported
+  [convnet-validation]="--frames 300 --users 3 --seed 3 $held_out_poses"
+  [forest-heldout]="--frames 300 --users 10 --seed 5 $held_out_poses"
+  [nyu-train-poses-check]="--frames 200 --users 2 --seed 4 $thick $train_poses"
+  [synth-heldout]="--frames 200 --users 2 --seed 2"
+  [nyu-heldout-sequence]="--frames 200 --sequence --seed 13 $held_out_poses"
+  [synth-heldout-sequence]="--frames 200 --sequence --seed 13"
+  # The tracker's tuning sequences (docs/results.md, "Tracking"): never trained on nor reported
   # as held out.
-  [tuN]="--frames 200 --sequence --seed 21 $held_out_poses"
-  [tuN31]="--frames 200 --sequence --seed 31 $held_out_poses"
-  [tuN41]="--frames 200 --sequence --seed 41 $held_out_poses"
-  [tuN51]="--frames 200 --sequence --seed 51 $held_out_poses"
-  [tu21]="--frames 200 --sequence --seed 21"
+  [nyu-tuning-sequence-21]="--frames 200 --sequence --seed 21 $held_out_poses"
+  [nyu-tuning-sequence-31]="--frames 200 --sequence --seed 31 $held_out_poses"
+  [nyu-tuning-sequence-41]="--frames 200 --sequence --seed 41 $held_out_poses"
+  [nyu-tuning-sequence-51]="--frames 200 --sequence --seed 51 $held_out_poses"
+  [synth-tuning-sequence]="--frames 200 --sequence --seed 21"
 )
-pool_sets=(pNr1 pNr2 pNr3 pNr4 pNr5 pNr6 pNr7 pNr8 pNx1 pNx2 pNx3 pNx4 pNx5 pNx6 pNx7 pNx8 pNx9 pNa pNs1 pNs2 pNs3 pNs4)  # only by name, with NYU_FULL_TEST_LABELS
-order=(ftN ftD cNv fbN cNt cDh tsN ts13 tuN tuN31 tuN41 tuN51 tu21 cNr1 cNr2 cNa cNb cDa cNm1 cNm2 cDr1 cDr2 cDb cDc cNw cNr3 cNr4 cNx1 cNx2 cNs1 cNs2 cNx3 cNx4)
+pool_sets=(pool-any-orientation-1 pool-any-orientation-2 pool-any-orientation-3 pool-any-orientation-4 pool-any-orientation-5 pool-any-orientation-6 pool-any-orientation-7 pool-any-orientation-8 pool-digit-mix-1 pool-digit-mix-2 pool-digit-mix-3 pool-digit-mix-4 pool-digit-mix-5 pool-digit-mix-6 pool-digit-mix-7 pool-digit-mix-8 pool-digit-mix-9 pool-poses-1 pool-sequence-1 pool-sequence-2 pool-sequence-3 pool-sequence-4)  # only by name, with NYU_FULL_TEST_LABELS
+order=(forest-nyu-poses forest-synth-poses convnet-validation forest-heldout nyu-train-poses-check synth-heldout nyu-heldout-sequence synth-heldout-sequence nyu-tuning-sequence-21 nyu-tuning-sequence-31 nyu-tuning-sequence-41 nyu-tuning-sequence-51 synth-tuning-sequence nyu-any-orientation-1 nyu-any-orientation-2 nyu-poses-1 nyu-poses-2 synth-poses-1 nyu-mixed-1 nyu-mixed-2 synth-any-orientation-1 synth-any-orientation-2 synth-poses-2 synth-poses-3 nyu-poses-wide-angles nyu-any-orientation-3 nyu-any-orientation-4 nyu-digit-mix-1 nyu-digit-mix-2 nyu-sequence-1 nyu-sequence-2 nyu-digit-mix-3 nyu-digit-mix-4)
 sets=("$@")
 [ ${#sets[@]} -gt 0 ] || sets=("${order[@]}")
 for set in "${sets[@]}"; do

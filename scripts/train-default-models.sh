@@ -2,14 +2,16 @@
 # Remakes the shipped models of data/models/ (their card: data/models/README.md) from nothing but the
 # repository and ../shared/data, every seed fixed:
 #   scripts/train-default-models.sh [WORK_DIR]    (default: $HOME/.cache/handpose/default-models)
-# Steps, in order (each prints its time; about 1.5 h on 2 idle cores):
+# Steps, in order (each prints its time; about 2.5 h on 2 idle cores):
 #   tools      builds the tools it runs (build/; set HANDPOSE_TOOLS to use others)
 #   data       fits the model to NYU's test labels and makes the synthetic training sets
 #              (scripts/make-experiment-data.sh): poses of NYU frames 1001-2000 and synth's own, never
 #              of frames 1-1000, which stay held out (data-held-out makes those sets)
 #   forest     the hand/background forest
 #   convnet    the paper's ConvNet from random weights
-#   export     the ConvNet with int8 fully connected weights, the forest as it is
+#   data-restarts, convnet-restart-1, -2, -3
+#              more synthetic frames of the same poses, then warm restarts of the ConvNet on all of them
+#   export     the last ConvNet with int8 fully connected weights, the forest as it is
 #   evaluate   held-out figures of the exported models (heat maps, tracking, NYU frame 1)
 #   install    copies the models into data/models/
 # A finished step is marked WORK_DIR/<step>.done and skipped when the script runs again; an unfinished
@@ -58,16 +60,22 @@ tools=$(realpath "${HANDPOSE_TOOLS:-build/tools}")
 export HANDPOSE_TOOLS=$tools
 
 # The sets, by their recipes in scripts/make-experiment-data.sh. The order of --data fixes the shuffles.
-forest_data=(ftN ftD)
-base_data=(ftN ftD cNr1 cNr2 cNr3 cNr4 cNx1 cDr1 cNx2 cDa)
-validation=cNv
-held_out=(tsN ts13 fbN)
+forest_data=(forest-nyu-poses forest-synth-poses)
+base_data=(forest-nyu-poses forest-synth-poses nyu-any-orientation-1 nyu-any-orientation-2 nyu-any-orientation-3
+           nyu-any-orientation-4 nyu-digit-mix-1 synth-any-orientation-1 nyu-digit-mix-2 synth-poses-1)
+# The warm restarts' 51,000 frames: the base's and more of the same poses (synth's, sequences through
+# the training fits that turn the hand edge-on as tracking does, more digit combinations).
+restart_data=("${base_data[@]}" synth-poses-2 synth-poses-3 synth-any-orientation-2 nyu-sequence-1 nyu-sequence-2
+              nyu-digit-mix-3 nyu-digit-mix-4)
+restart_seeds=(11 12 13)
+validation=convnet-validation
+held_out=(nyu-heldout-sequence synth-heldout-sequence forest-heldout)
 make_sets() { bash "$repo/scripts/make-experiment-data.sh" "$work" "$@"; }
-# tsN's recipe through the SR305's intrinsics (another camera).
+# nyu-heldout-sequence's recipe through the SR305's intrinsics (another camera).
 make_held_out() {
   make_sets "${held_out[@]}"
-  "$tools/synth" --out "$work/tsN_sr305" --frames 200 --sequence --seed 13 \
-    --example-poses "$work/nyu_poses_0001-1000.jsonl" --camera sr305 > "$work/tsN_sr305.log"
+  "$tools/synth" --out "$work/nyu-heldout-sequence-sr305" --frames 200 --sequence --seed 13 \
+    --example-poses "$work/nyu_poses_0001-1000.jsonl" --camera sr305 > "$work/nyu-heldout-sequence-sr305.log"
 }
 step data make_sets "${base_data[@]}" "$validation"
 
@@ -93,8 +101,20 @@ train_convnet() {
 step convnet train_convnet convnet-base.bin base_data $adam --learning-rate 0.0001 --lr-patience 3 \
   --lr-factor 0.5 --min-learning-rate 0.000001 --patience 12 --seed 7 --epochs 46 --lr-step-epochs 36 \
   --lr-step-factor 0.2
+# Warm restarts (docs/results.md, "The shipped models"): each goes on from the last network for 9
+# epochs of the 51,000 frames, at the base's first rate and a fifth of it after epoch 5, with a shuffle
+# of its own; each lowered the held-out tracking error.
+last=convnet-base.bin
+step data-restarts make_sets "${restart_data[@]}"
+for i in "${!restart_seeds[@]}"; do
+  n=$((i + 1))
+  # shellcheck disable=SC2086
+  step "convnet-restart-$n" train_convnet "convnet-restart-$n.bin" restart_data $adam --init "$last" \
+    --learning-rate 0.0001 --epochs 9 --lr-step-epochs 5 --lr-step-factor 0.2 --seed "${restart_seeds[$i]}"
+  last=convnet-restart-$n.bin
+done
 export_models() {
-  "$tools/convert-convnet" --in convnet-base.bin --out convnet.bin --fc-precision int8
+  "$tools/convert-convnet" --in "$last" --out convnet.bin --fc-precision int8
   cp forest.bin forest.export.bin.part && mv forest.export.bin.part forest.export.bin
 }
 step export export_models
@@ -119,15 +139,15 @@ track_and_score() {
 evaluate_models() {
   local set seed
   rm -f figures.txt
-  for set in "$validation" tsN; do
+  for set in "$validation" nyu-heldout-sequence; do
     "$tools/evaluate" heatmaps --convnet convnet.bin --data "$set" --precision int8 \
       --report "heatmaps_$set.json" > /dev/null
     figure "ConvNet heat maps, $set: mean keypoint error (heat-map px)" "$(jq .mean_uv_error_px "heatmaps_$set.json")"
   done
-  "$tools/evaluate" segmentation --forest forest.export.bin --data fbN --report segmentation_fbN.json > /dev/null
-  figure "forest, fbN (NYU poses 1-1000, 10 users): error ratio at stride 1" "$(jq .error_ratio segmentation_fbN.json)"
+  "$tools/evaluate" segmentation --forest forest.export.bin --data forest-heldout --report segmentation_fbN.json > /dev/null
+  figure "forest, forest-heldout (NYU poses 1-1000, 10 users): error ratio at stride 1" "$(jq .error_ratio segmentation_fbN.json)"
   # The tracker with the IK swarm's seeds 1-3.
-  for set in tsN ts13; do
+  for set in nyu-heldout-sequence synth-heldout-sequence; do
     for seed in 1 2 3; do track_and_score "$set" "$set/joint_data.mat" "track_${set}_$seed" "$seed"; done
     figure "tracker, $set (seeds 1-3): mean 3D error (mm)" "$(mean_of track_"$set"_?.mm)"
     figure "tracker, $set (seeds 1-3): mean 2D error (px)" "$(mean_of track_"$set"_?.px)"
@@ -136,14 +156,16 @@ evaluate_models() {
   track_and_score "$shared/nyu" nyu1_label.txt track_nyu1 1
   figure "tracker, NYU test frame 1: mean 3D error (mm)" "$(cat track_nyu1.mm)"
   figure "tracker, NYU test frame 1: mean 2D error (px)" "$(cat track_nyu1.px)"
-  # tsN's poses rendered through the SR305's intrinsics (synth writes mm): the forest's offsets
+  # nyu-heldout-sequence's poses rendered through the SR305's intrinsics (synth writes mm): the forest's offsets
   # scaled to the camera's focal length, and as they are.
   jq '.depth_unit_mm = 1' "$repo/data/cameras/sr305.json" > sr305_mm.json
-  camera=sr305_mm.json track_and_score tsN_sr305 tsN_sr305/joint_data.mat track_tsN_sr305 1 --camera sr305_mm.json
-  camera=sr305_mm.json track_and_score tsN_sr305 tsN_sr305/joint_data.mat track_tsN_sr305_unscaled 1 \
+  local sr305=nyu-heldout-sequence-sr305
+  camera=sr305_mm.json track_and_score $sr305 $sr305/joint_data.mat track_sr305 1 --camera sr305_mm.json
+  camera=sr305_mm.json track_and_score $sr305 $sr305/joint_data.mat track_sr305_unscaled 1 \
     --camera sr305_mm.json --offset-scale 1
-  figure "tracker, tsN through SR305's intrinsics (seed 1): mean 3D error (mm)" "$(cat track_tsN_sr305.mm)"
-  figure "  the same, the forest's offsets not scaled to the camera (mm)" "$(cat track_tsN_sr305_unscaled.mm)"
+  figure "tracker, nyu-heldout-sequence through SR305's intrinsics (seed 1): mean 3D error (mm)" \
+    "$(cat track_sr305.mm)"
+  figure "  the same, the forest's offsets not scaled to the camera (mm)" "$(cat track_sr305_unscaled.mm)"
 }
 step evaluate evaluate_models
 

@@ -73,7 +73,7 @@ TEST(ParticleSwarm, PartialRandomizationStillConvergesOnTheSphere) {
 
 TEST(ParticleSwarm, PrPsoReachesStatedValuesOnMultimodalFunctions) {
   // Means over 4 seeds at the paper's budget (64 particles, 300 generations); measured: Rastrigin 10-D
-  // about 4, Ackley 23-D about 0.005, Griewank 23-D about 0.015 (docs/results.md).
+  // about 4, Ackley 23-D about 0.005, Griewank 23-D about 0.015 (docs/results.md, "Optimisers").
   EXPECT_LT(MeanBest(testing::RastriginFunction(), 10, {}, 4), 12.0);
   EXPECT_LT(MeanBest(testing::AckleyFunction(), 23, {}, 4), 0.05);
   EXPECT_LT(MeanBest(testing::GriewankFunction(), 23, {}, 4), 0.05);

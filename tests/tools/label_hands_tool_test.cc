@@ -19,7 +19,8 @@ namespace {
 TEST(LabelHandsTool, LabelsASynthCaptureResumesAndRejectsMissingDepth) {
   testing::TempDir dir;
   const std::filesystem::path data = dir / "data", labels = dir / "labels";
-  // The poses of results.md's figure (drawn before synth checked fingers for overlap).
+  // The poses of the figure in docs/results.md, "Hand labels from colour" (--max-sphere-overlap -1:
+  // drawn without synth's check of the fingers for overlap).
   const auto synth = testing::RunTool("synth", "--out " + data.string() + " --frames 2 --seed 5 --color --max-sphere-overlap -1");
   ASSERT_EQ(synth.exit_code, 0) << synth.stderr_text;
   const std::string arguments = "--data " + data.string() + " --out " + labels.string() + " --reference-color 200,30,30 --report " +
@@ -42,7 +43,8 @@ TEST(LabelHandsTool, LabelsASynthCaptureResumesAndRejectsMissingDepth) {
   std::printf("label-hands on 2 synth --color frames: error ratio %.4f over %.0f hand pixels\n", errors.ErrorRatio(), errors.hand_pixels);
   EXPECT_GT(errors.hand_pixels, 2000);
   // Measured 0.175: frame 1's hand is at about 400 mm, where synth's colour registration is 19 px off,
-  // more than the flood fill recovers (docs/results.md); the colour threshold alone is far worse.
+  // more than the flood fill recovers (docs/results.md, "Hand labels from colour"); the colour
+  // threshold alone is far worse.
   EXPECT_LT(errors.ErrorRatio(), 0.25) << "labels from the misaligned colour of a VGA capture";
 
   // A second run keeps the masks (resume); a frame whose depth is missing is an error naming it.

@@ -37,7 +37,7 @@ void UpdateElements(std::int64_t begin, std::int64_t end, const AdamConstants<T>
 // scalar expression's operations in its order, and sqrtps and divps round exactly as sqrtss and divss
 // do, so the bits are the scalar loop's (and do not depend on where a thread's block starts). The
 // scalar loop spent a third of a training step of the paper's network here (sqrtss behind an errno
-// check, one element a time; docs/results.md, ConvNet, session 29).
+// check, one element a time; docs/results.md, "ConvNet").
 void UpdateElements(std::int64_t begin, std::int64_t end, const AdamConstants<float>& c, const float* __restrict g,
                     float* __restrict m, float* __restrict v, float* __restrict w) {
   const __m128 decay = _mm_set1_ps(c.decay), beta1 = _mm_set1_ps(c.beta1), beta2 = _mm_set1_ps(c.beta2);

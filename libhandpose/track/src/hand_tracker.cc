@@ -56,54 +56,51 @@ DepthRefinementOptions ScaleRefinementOptions(const HandTrackerOptions& tracker)
 HandTrackerOptions::HandTrackerOptions() {
   forest.stride = 4;
   convnet.fc_precision = WeightPrecision::kInt8;
-  // The IK's real-time configuration (docs/results.md "Inverse kinematics", speed): a small swarm
-  // from the previous pose, then a few iterations of the dense LM.
+  // The IK's real-time configuration (docs/results.md, "Inverse kinematics"): a small swarm from the
+  // previous pose, then a few iterations of the dense LM.
   ik.swarm_size = 16;
   ik.generations = 20;
   ik.lm.backend = IkLevenbergMarquardtBackend::kDense;
   ik.lm.max_iterations = 8;
   // The targets' depth is the skin's (plus an offset), and a keypoint may be hidden behind a nearer
-  // finger: lying behind a target costs at most ~25 mm (docs/results.md, "Tracking"; 40 until
-  // session 32, below 20 the fits drift behind their targets).
+  // finger: lying behind a target costs at most ~25 mm; below 20 mm the fits drift behind their
+  // targets (docs/results.md, "Tracking").
   ik.objective.occlusion_tolerance_mm = 25;
   // A depth looked up a few pixels beside a thin finger may be that of what lies behind it: lying in
-  // front of a target costs at most ~40 mm. Then the pose is pulled onto the mask's depth pixels
-  // and silhouette, and a fit that contradicts its 3D targets (then over 30 mm from them) coasts on
-  // the last good fit. Together these lower the tuning sequences' mean from 14.4 to 12.5 mm
-  // (docs/results.md, "Tracking", session 22).
+  // front of a target costs at most ~40 mm. With the depth refinement and the coasting below, this
+  // lowers the four NYU tuning sequences' mean from 14.4 to 12.5 mm (docs/results.md, "Tracking").
   ik.objective.front_tolerance_mm = 40;
-  // The refinement run nearer to convergence: 5 LM iterations a round instead of 3 (until session
-  // 35), and then the depth pixels and the silhouette weigh 200 each (100 from session 32 to 34):
-  // with network V the tuning sequences go from 6.61 to 6.09 mm (mean of four) and 14.38 to 14.08
-  // (tu21, six seeds), the held-out tsN from 8.36 to 7.60 (docs/results.md, "Tracking", session 35).
-  // With 3 iterations the refinement stopped well short of its minimum, and the weights had been
-  // tuned to that.
+  // The refinement runs near its minimum (5 LM iterations a round; 3 stop well short of it), with the
+  // depth pixels and the silhouette at 200 each: against 3 iterations at 100 each, pool-restart-5's
+  // four NYU tuning sequences go from 6.61 to 6.09 mm (mean), synth-tuning-sequence from 14.38 to
+  // 14.08 (six seeds) and nyu-heldout-sequence from 8.36 to 7.60 (docs/results.md, "Tracking").
   refine.iterations_per_round = 5;
   refine.point_weight = 200;
   refine.point_tolerance_mm = 20;
   refine.silhouette_weight = 200;
   // A fit over 15 mm from its 3D targets is held against the last good fit moved onto the surface,
-  // and the one that explains the mask's depth pixels and silhouette better is reported: with network
-  // V the tuning sequences go from 6.89 to 6.65 mm (four) and 16.01 to 14.74 (tu21, six seeds), the
-  // held-out tsN from 9.08 to 8.59 (docs/results.md, "Tracking", session 34).
+  // and the one that explains the mask's depth pixels and silhouette better is reported: against a
+  // 30 mm bar without that check, pool-restart-5's four NYU tuning sequences go from 6.89 to 6.65 mm,
+  // synth-tuning-sequence from 16.01 to 14.74 (six seeds) and nyu-heldout-sequence from 9.08 to 8.59
+  // (docs/results.md, "Tracking").
   coast_residual_mm = 15;
   // Each joint angle pays 2500 px^2 a rad^2 of change from the previous frame's: a thumb the heat maps
   // lose for a few frames stays put instead of swinging between its bounds (0.1 rad costs as much as
-  // 25 px^2 of image residual). At 3000 the tuning sequences' mean went from 10.4-10.6 to 10.0-10.1 mm
-  // (docs/results.md, "Tracking", session 27); with the surface-checked coasting 2500 does a little
-  // better on them (6.65 -> 6.61 mm, four; 14.74 -> 14.38, tu21; session 34).
+  // 25 px^2 of image residual). At 3000 the prior took the four NYU tuning sequences' mean from
+  // 10.4-10.6 to 10.0-10.1 mm; with the surface-checked coasting 2500 does a little better on them
+  // (6.65 -> 6.61 mm; synth-tuning-sequence 14.74 -> 14.38; docs/results.md, "Tracking").
   ik.objective.articulation_prior_weight = 2500;
   // A joint lies behind the skin seen at it by about its sphere's radius (5-6 mm at a fingertip, 15 at
-  // the palm) rather than one 10 mm for all: with network Jx the tuning sequences go from 11.24 to
-  // 10.87 mm (four) and 20.80 to 20.31 (tu21), with the true keypoints from 7.10 to 6.72 (docs/results.md,
-  // "Tracking", session 29).
+  // the palm) rather than one 10 mm for all: with convnet-base the four NYU tuning sequences go from
+  // 11.24 to 10.87 mm and synth-tuning-sequence from 20.80 to 20.31, with the true keypoints from 7.10
+  // to 6.72 (docs/results.md, "Tracking").
   depth_lookup.surface_offset_mm = 0;
   depth_lookup.radius_offset_factor = 1;
   // A peak wider than 1.0 heat-map px weighs (1.0 / width)^2 of its confidence, its Gaussian fitted
   // to the lobe and a 1 px ring of zeros around it (which keeps a lobe cut off by the threshold from
-  // passing for a wide Gaussian): with network V the tuning sequences go from 7.16 to 6.89 mm (four)
-  // and from 16.50 to 16.01 (tu21, six seeds), the held-out tsN from 9.76 to 9.08 and ts13 from 14.63
-  // to 13.65 (docs/results.md, "Tracking", session 33).
+  // passing for a wide Gaussian): with pool-restart-5 the four NYU tuning sequences go from 7.16 to
+  // 6.89 mm, synth-tuning-sequence from 16.50 to 16.01 (six seeds), nyu-heldout-sequence from 9.76 to
+  // 9.08 and synth-heldout-sequence from 14.63 to 13.65 (docs/results.md, "Tracking").
   peaks.fit_margin_px = 1;
   spread_weight.reference_sigma = 1.0;
   spread_weight.exponent = 2;

@@ -12,7 +12,7 @@
 //    the views sample the surface at different points, so the nearest sample is not the surface point
 //    the source point saw (worse with the terraces of disparity quantisation), and on large planes
 //    (walls, floors) it slides slowly; on the tests' synthetic rooms it ends 0.1-0.7 degree and
-//    2-85 mm off after 80 iterations (docs/results.md).
+//    2-85 mm off after 80 iterations (docs/results.md, "Camera calibration").
 //  - kProjectedPoint (default): Horn steps on the pairs of the iteration with each target q replaced
 //    by the foot of p on the target's tangent plane at q, p + ((q - p) . n) n, the feet recomputed
 //    after each step (up to projection_steps): every rigid update is still a closed-form absolute

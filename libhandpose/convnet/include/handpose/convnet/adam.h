@@ -1,6 +1,6 @@
 // Adam (Kingma & Ba 2015), offered beside the paper's SGD with momentum (sgd_momentum.h) because the
 // paper's network trained with SGD here stops improving long before its training loss reaches the
-// validation loss's floor (docs/results.md, ConvNet): per parameter, with g the batch gradient plus
+// validation loss's floor (docs/results.md, "ConvNet"): per parameter, with g the batch gradient plus
 // weight_decay * w on weights (L2, as torch.optim.Adam's weight_decay; none on biases),
 //   m <- beta1 m + (1 - beta1) g,   v <- beta2 v + (1 - beta2) g^2,
 //   w <- w - rate * (m / (1 - beta1^t)) / (sqrt(v / (1 - beta2^t)) + epsilon),

@@ -3,7 +3,7 @@
 // zero, so that the expected activation is unchanged and inference needs no rescaling ("inverted"
 // dropout). The paper's network has one hidden layer of 4,536 units fed by 7,776 features and trained
 // on a few tens of thousands of crops; it fits the training poses far better than unseen ones
-// (docs/results.md, ConvNet), and dropout is the usual remedy for such a fully connected layer.
+// (docs/results.md, "ConvNet"), and dropout is the usual remedy for such a fully connected layer.
 //
 // The mask is drawn from a caller's generator, so a training run stays a function of its seed.
 #pragma once

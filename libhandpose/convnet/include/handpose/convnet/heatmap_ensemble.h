@@ -3,7 +3,7 @@
 // partly independent mistakes, so the mean map tends to lie nearer the truth than either; where they
 // disagree on a keypoint, the mean holds one lobe per opinion and the peak fit keeps the stronger.
 // The paper runs one network; the ensemble is beyond it (its cost, one network pass per member, and
-// its accuracy are in docs/results.md).
+// its accuracy are in docs/results.md, "Tracking").
 //
 // Every member must see the same input: the same preprocessing (crop, depth window, pyramid) and the
 // same bank input sides; and produce the same output: as many heat maps of the same side. The

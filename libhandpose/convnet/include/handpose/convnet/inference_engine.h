@@ -3,9 +3,9 @@
 // allocates nothing. The banks' convolutions are im2col + Gemm split over columns on all cores; the
 // fully connected layers, >75% of the arithmetic and all of the memory traffic at batch 1, are
 // matrix-vector products streaming their weights once (matrix_vector.h), optionally stored as
-// bfloat16 or int8 to halve or quarter that traffic (weight_precision.h; accuracy costs measured in
-// docs/results.md); a convolutional head
-// (conv_head.h) runs in fp32. Results do not depend on the thread count.
+// bfloat16 or int8 to halve or quarter that traffic (weight_precision.h; accuracy costs in
+// docs/results.md, "ConvNet"); a convolutional head (conv_head.h) runs in fp32. Results do not depend
+// on the thread count.
 #pragma once
 
 #include <cstdint>

@@ -5,15 +5,15 @@
 // - by a fixed length of training (cosine annealing): the rate falls along half a cosine from the
 //   base rate in epoch 1 to `min_learning_rate` in epoch `cosine_epochs`, and stays there: a rule
 //   for a run whose length the time sets. On the paper's network over 36 epochs it lost to a
-//   constant rate (docs/results.md, ConvNet, session 18): there the run is short of steps, not of
+//   constant rate (docs/results.md, "ConvNet"): there the run is short of steps, not of
 //   quiet ones;
 // - steps (with the plateau rule or a constant rate, not the cosine): after each epoch listed in
 //   `step_epochs` the rate is multiplied by `step_factor`, never below `min_learning_rate`. A long
 //   run at one rate and then a few epochs at a fifth of it gained more on the paper's network than
-//   either rule above (docs/results.md, ConvNet, sessions 19 and 20).
+//   either rule above (docs/results.md, "ConvNet").
 // The paper trained with a constant rate; on the synthetic data here the loss still falls after 90
 // epochs at the largest stable rate, and a lower rate late in training takes it further
-// (docs/results.md, section ConvNet).
+// (docs/results.md, "ConvNet").
 //
 // The rate is a function of the losses so far (their number gives the epoch) and nothing else, so a
 // run resumed from a checkpoint uses the rates an uninterrupted run would have used.

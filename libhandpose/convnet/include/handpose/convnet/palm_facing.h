@@ -5,7 +5,7 @@
 // straight at the camera, -1 the back of the hand, 0 edge-on.
 //
 // Why it matters: a right hand seen from the back has the silhouette of a left hand seen from the
-// front, and a network that has seen few backs returns their mirror image (results.md, session 16);
+// front, and a network that has seen few backs returns their mirror image (docs/results.md, "ConvNet");
 // the heat-map evaluation splits its errors by this figure.
 #pragma once
 

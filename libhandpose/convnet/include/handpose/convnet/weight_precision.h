@@ -1,6 +1,7 @@
 // How the fully connected weights are stored for batch-1 inference, where streaming them from memory
 // is the cost (matrix_vector.h): fp32 (exact), bfloat16 (half the bytes) or int8 with one scale per
-// row (a quarter of the bytes). Convolutions always run in fp32. Accuracy costs in docs/results.md.
+// row (a quarter of the bytes). Convolutions always run in fp32. Accuracy costs in docs/results.md,
+// "ConvNet".
 #pragma once
 
 #include <array>

@@ -54,19 +54,19 @@ struct FitDatasetOptions {
   std::uint64_t seed = 1;
   // Start frame t from frame t-1's pose plus its step from frame t-2 (constant velocity) rather than
   // from frame t-1's pose (the paper). Off by default: on a synthetic sequence it compounded errors
-  // (15 frames: 157 mm mean keypoint error with it, 10.8 mm without; docs/results.md).
+  // (15 frames: 157 mm mean keypoint error with it, 10.8 mm without; docs/results.md, "Model fitting").
   bool predict_motion = false;
   // Seed particles of every swarm with that constant-velocity guess (FitFrame's other_guesses) while
   // the swarms stay centred on frame t-1's pose: a finger moving steadily is searched where it is
   // going, and a wrong guess costs a few particles instead of compounding as predict_motion did. On
   // by default: it lowered the error in all four paired runs on the tuning sequences (2 sequences x
   // 2 seeds, 0.3-0.6 mm) and the held-out mean (3.96 -> 3.66 mm), though not every held-out pair
-  // (docs/results.md).
+  // (docs/results.md, "Model fitting").
   bool motion_guess = true;
   // Move the start's position by the shift of the hand's observed points since the previous frame
   // (hand_points_center.h), so the swarm searches around where the hand is, not where it was. Off by
   // default: on two synthetic sequences it helped one and hurt the other with one camera (13.8 -> 10.8
-  // mm, 8.9 -> 11.1 mm) and changed little with three (docs/results.md).
+  // mm, 8.9 -> 11.1 mm) and changed little with three (docs/results.md, "Model fitting").
   bool follow_hand = false;
   // Refit a frame whose objective exceeds restart_ratio x the previous frame's (0: never), with the
   // search radii and generations scaled by restart_widening.
@@ -79,13 +79,13 @@ struct FitDatasetOptions {
   double finger_restart_max_hidden = 0.2;
   // ... and only where at least this many cameras see the hand: from one view a finger behind the
   // palm is as free as one behind the forearm (one camera, held out: frames over 10 mm 2.3 % with
-  // them against 0.6 % without, docs/results.md).
+  // them against 0.6 % without; docs/results.md, "Model fitting").
   int finger_restart_min_cameras = 2;
   // How far (mm) an observed reading must lie in front of the model to hide it.
   double occlusion_mm = 20;
   // FitFrameOptions' defaults, with finger restarts of 5 generations (where the hand is seen, above):
   // on the tuning sequences they lowered the 3-camera error from 3.48 to 2.85 mm (1,000-triangle
-  // tiles; docs/results.md).
+  // tiles; docs/results.md, "Model fitting").
   FitFrameOptions frame = SequenceFrameOptions();
   FitObjectiveOptions objective;
   // Hand masks: the dataset's mask files when there, else the forest's (then required).

@@ -6,7 +6,8 @@
 // scale the simplex) are smaller than the paper's published code's (25 mm, 0.4 rad, 0.4 x each
 // angle's range): starting from the previous frame, a swarm scattered that widely over 42 dimensions
 // spends most of its 64 particles on poses far from the hand; on a rendered test frame, 50 generations
-// reach a 4.2 mean objective with these radii and 11.6 with the code's (docs/results.md).
+// reach a 4.2 mean objective with these radii and 11.6 with the code's (docs/results.md,
+// "Model fitting").
 #pragma once
 
 #include <cstdint>

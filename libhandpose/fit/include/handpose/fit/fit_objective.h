@@ -52,10 +52,11 @@ struct FitObjectiveOptions {
   int tile_size = 64;
   // Triangles of the mesh drawn into tiles (0: the model's own). llvmpipe's cost is in the
   // triangles: 1,000 drew 2.7x the poses a second of the full 3,380, 800 another 1.2x (0.39 mm mean,
-  // 2.5 mm worst surface error); 600 was faster still but fitted worse (docs/results.md).
+  // 2.5 mm worst surface error); 600 was faster still but fitted worse (docs/results.md, "Model fitting").
   int triangles = 800;
   // The same for an objective of one camera: from one view 800 triangles fitted worse (held out,
-  // 5.16 mm against 4.50 mm at 1,000, docs/results.md), and one view is fast enough at 1,000.
+  // 5.16 mm against 4.50 mm at 1,000; docs/results.md, "Model fitting"), and one view is fast enough
+  // at 1,000.
   int single_camera_triangles = 1000;
   // The region of interest: the mask's bounding box grown by this fraction of its size on every side.
   double region_margin = 0.3;
@@ -69,11 +70,11 @@ struct FitObjectiveOptions {
   double prior_weight = 1;
   // P(C): per mm of sphere overlap, when two or three cameras see the hand. Chosen at 0.005 when
   // synth's truth overlapped (up to 31 mm a frame), which 0.02 pushed the fingers off; on sequences
-  // whose truth does not overlap (session 11) 0.02 was still no better with three views (four
-  // held-out sequences, seed 1: 3.43 mm against 3.15 mm; docs/results.md).
+  // whose truth does not overlap 0.02 was still no better with three views (four held-out
+  // sequences, seed 1: 3.43 mm against 3.15 mm; docs/results.md, "Model fitting").
   double interpenetration_weight = 0.005;
   // P(C)'s weight when one camera sees the hand: from one view the hidden fingers are held mostly
-  // by P, and 0.005 was worse there (sv42: 11.1 mm against 7.5 mm at 0.02).
+  // by P, and 0.005 was worse there (a held-out sequence: 11.1 mm against 7.5 mm at 0.02).
   double single_view_interpenetration_weight = 0.02;
   // T(C): per squared tenth of each angle's range away from the anchor (0: off).
   double temporal_weight = 0;

@@ -1,7 +1,8 @@
 // Where the hand's observed points are: the per-axis median of every camera's hand-mask readings,
 // back-projected and moved into the reference camera's frame. Its shift from one frame to the next
 // follows the hand's translation, which the fitting uses to move the previous frame's pose on before
-// the swarm searches around it (fast motion otherwise leaves the swarm behind, docs/results.md).
+// the swarm searches around it (fast motion otherwise leaves the swarm behind; docs/results.md,
+// "Model fitting").
 // The median keeps a few stray mask pixels from pulling it.
 #pragma once
 

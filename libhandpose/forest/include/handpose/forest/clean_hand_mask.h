@@ -33,14 +33,15 @@ struct HandMaskOptions {
   // at least flood_threshold, up to flood_max_steps pixels (4-neighbour steps over the surface) from
   // the kept blobs (-1: unbounded). The bound lets the fill recover the hand's borders without running
   // up the forearm, whose P(hand) is moderate too; values tuned on a synthetic tuning set
-  // (docs/results.md).
+  // (docs/results.md, "Hand segmentation forest").
   float flood_depth_step_mm = 10;
   float flood_threshold = 0.2f;
   int flood_max_steps = 40;
   // Confident blobs (8-connected P(hand) > threshold, after the median filter) join the kept blobs,
   // whole, when the flood fill's rule (flood_depth_step_mm, flood_threshold) links one of their pixels
   // to the kept blobs within this many 4-neighbour steps (0: none join; -1: unbounded). With it NYU
-  // frame 1's thumb stays in the mask; synthetic error ratios fall by 0.0013 or less (docs/results.md).
+  // frame 1's thumb stays in the mask; synthetic error ratios fall by 0.0013 or less (docs/results.md,
+  // "Hand segmentation forest").
   int join_max_steps = 20;
 
   void Check() const;

@@ -46,14 +46,15 @@ struct ForestInferenceOptions {
   // early_exit_probability, the pixel takes their mean and the remaining trees are skipped. Most
   // pixels of a frame (room, body) are clear background, so 2 saves about a third of the work with
   // 4 trees and half with 8. Pixels that later trees would call hand lose the moderate P(hand) the
-  // clean-up's flood fill admits; with session 14's clean-up and later forests that costs nothing
+  // clean-up's flood fill admits; with the default clean-up (clean_hand_mask.h) that costs nothing
   // measurable (NYU frame 1 keeps all 14 keypoints in its mask, the tracker is level; docs/results.md,
-  // forest, session 15). 0 evaluates every tree at every pixel.
+  // "Hand segmentation forest"). 0 evaluates every tree at every pixel.
   int early_exit_trees = 2;
   float early_exit_probability = 0.02f;
   // At a stride above 1: sample the blocks on the hand's boundary (a neighbouring block's answer lies
   // on the other side of refine_threshold) again at refine_stride, so that the mask's outline gets a
-  // finer resolution than the interior; docs/results.md has its cost and effect.
+  // finer resolution than the interior; docs/results.md, "Hand segmentation forest", has its cost
+  // and effect.
   bool refine_boundaries = false;
   int refine_stride = 1;
   float refine_threshold = 0.5f;

@@ -5,7 +5,7 @@
 // with the discrete white-noise-acceleration covariance Q = q^2 [1/4 1/2; 1/2 1]. All coordinates share
 // the same model, so they share one 2 x 2 covariance. The ratio q / r trades jitter for lag: a small
 // q smooths more and follows accelerations later. Used on the IK's coefficients or keypoints;
-// docs/results.md measures jitter and lag on a synthetic track.
+// docs/results.md, "Inverse kinematics", measures jitter and lag on a synthetic track.
 #pragma once
 
 #include <Eigen/Core>

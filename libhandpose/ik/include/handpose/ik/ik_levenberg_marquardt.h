@@ -32,7 +32,7 @@ struct IkLevenbergMarquardtOptions {
   int max_iterations = 30;
   // Jacobians by central differences of the double residuals (about 2 x 24 evaluations of the rig)
   // instead of automatic differentiation (one evaluation with 24- or 43-wide Jets, several times
-  // slower here; docs/results.md "Inverse kinematics").
+  // slower here; docs/results.md, "Inverse kinematics").
   bool numeric_derivatives = true;
   double function_tolerance = 1e-8;
 

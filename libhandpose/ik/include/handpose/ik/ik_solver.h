@@ -5,7 +5,7 @@
 // local solver on the same objective (ik_levenberg_marquardt.h), as:
 //   kSwarm                        PrPSO alone (the paper);
 //   kLevenbergMarquardt           LM alone from the start;
-//   kSwarmThenLevenbergMarquardt  PrPSO, then LM from its best (default: docs/results.md measures it);
+//   kSwarmThenLevenbergMarquardt  PrPSO, then LM from its best (default; docs/results.md, "Inverse kinematics");
 //   kBetterOfBoth                 PrPSO and LM from the start, keep the lower objective.
 // The swarm searches the angles within their bounds widened by bound_margin (so Phi acts as a soft
 // term there), positions within position_range_mm of the start and orientations within

@@ -14,7 +14,7 @@
 namespace handpose {
 
 // Homogeneous 4x4 (last row 0 0 0 1): a 4x4 float matrix times a 4-vector is four SIMD multiply-adds,
-// which measured 3x faster than blending 3x4 matrices (docs/results.md).
+// which measured 3x faster than blending 3x4 matrices (docs/results.md, "Hand model").
 using SkinningMatrix = Eigen::Matrix4f;
 
 // M_j = global[j] * inverse_bind_j for every joint.

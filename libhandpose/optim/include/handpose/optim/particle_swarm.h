@@ -25,7 +25,7 @@
 //         s_g falls geometrically from 1 at generation 1 to randomization_final_scale (1e-4) at
 //         generation max_generations: s_g = final_scale^((g - 1) / (max_generations - 1));
 //       kWithinBounds: x_d <- Uniform(lower_d, upper_d), a fresh start of the coordinate (measured
-//         worse than kDecayingRadius on every test function, docs/results.md "Optimisers").
+//         worse than kDecayingRadius on every test function, docs/results.md, "Optimisers").
 //     The velocity is left as it is. Pr = 0 gives the plain swarm. The default, 1/dimension, re-draws
 //     one coordinate a particle a generation on average.
 //   - the run stops after max_generations, or when the spread of the swarm, the Euclidean norm of the

@@ -46,7 +46,7 @@ struct DepthRendererOptions {
   ScoringPath scoring = ScoringPath::kAuto;
   // Triangles of the mesh drawn; 0 draws the model's own. A swarm's 64x64 tiles see a hand at ~4 mm
   // a pixel, where a 1,000-triangle decimation (0.3 mm mean surface error for the default hand)
-  // looks the same and renders ~2.7x faster on llvmpipe (docs/results.md).
+  // looks the same and renders ~2.7x faster on llvmpipe (docs/results.md, "Depth renderer").
   int triangles = 0;
   // Joints whose triangles are not drawn: a triangle whose three vertices all follow one of these
   // most strongly is left out. Fitting hides the forearm stub ("carpals") this way, since the

@@ -12,11 +12,10 @@
 // rasteriser frees a scene's fence while the rasteriser thread that signalled it may still be
 // unlocking the fence's mutex (lp_fence_signalled polls the count without the lock): a write into
 // freed memory that corrupted the heap in about one of 80 sequence fits (docs/results.md,
-// "Session 13: the crash was a Mesa race"). So by default the first context of the process asks
-// llvmpipe for no rasteriser threads (LP_NUM_THREADS=0, unless the environment already sets it):
-// each context then draws entirely on the thread that calls it, and work is spread over the cores
-// by rendering threads of our own (render_thread.h). The screen is made once a process, so the
-// first context's choice holds.
+// "Depth renderer"). So by default the first context of the process asks llvmpipe for no rasteriser
+// threads (LP_NUM_THREADS=0, unless the environment already sets it): each context then draws
+// entirely on the thread that calls it, and work is spread over the cores by rendering threads of
+// our own (render_thread.h). The screen is made once a process, so the first context's choice holds.
 #pragma once
 
 #include <memory>

@@ -51,7 +51,7 @@ struct HandTrackerOptions {
   HandMaskOptions mask;
   HandCenterOptions center;
   // ConvNet inference: int8 fully connected weights (one scale per row) quarter the memory traffic at
-  // no measured accuracy cost (docs/results.md, Tracking, session 31).
+  // no measured accuracy cost (docs/results.md, "Tracking").
   InferenceOptions convnet;
   // Heat maps -> sub-pixel keypoints with confidences (each Gaussian fitted with a 1 px margin of
   // zeros around its lobe), and the depth looked up at each; a keypoint's target lies its sphere's
@@ -61,19 +61,16 @@ struct HandTrackerOptions {
   // While tracking, the mask's kept blob is the largest whose centroid lies within mask_region_mm (at
   // the hand's depth) of the previous frame's mask centre, the largest of all when none does (beyond
   // the paper): a forearm seen end-on or an object beside the hand can be a larger confident blob than
-  // the hand itself (docs/results.md, Tracking, session 28). 0: the largest, every frame (the paper).
+  // the hand itself (docs/results.md, "Tracking"). 0: the largest, every frame (the paper).
   double mask_region_mm = 100;
   // Centre the crop as the network's training crops were (on the mean of the keypoints): from the
   // previous pose while tracking, by a second pass centred on the first pass's peaks on a cold frame.
   // Off: the mask's centroid.
   bool recenter_crop = true;
-  // While tracking too, the crop from the previous pose is only the first pass's: the network runs
-  // again on a crop centred on that pass's peaks (beyond the paper). A previous pose that is off puts
-  // the crop off the hand's keypoint mean, where the network was not trained, and its keypoints then
-  // keep the next pose off; centred on its own peaks the network sees a crop nearer its training's.
-  // One more network pass a frame (docs/results.md, "Tracking", session 30: with network Q the tuning
-  // sequences' mean of four 9.09 -> 8.64 mm). Only with recenter_crop. The second pass doubles the
-  // network's time: with int8 weights a frame takes 11.5 ms on 2 cores instead of 8.9 (session 31).
+  // Run the network a second time on a crop centred on the first pass's keypoints, so that a poor
+  // previous pose does not push the crop off the hand (beyond the paper; needs recenter_crop). Costs a
+  // second network pass: 11.5 ms a frame on 2 cores instead of 8.9 with int8 weights, for 9.09 -> 8.64
+  // mm on the four NYU tuning sequences with pool-restart-1 (docs/results.md, "Tracking").
   bool recenter_while_tracking = true;
   // Test-time crops (beyond the paper): the network's final pass also runs on test_time_crops - 1
   // crops whose centres are moved diagonally by test_time_shift_mm (at the hand's depth), and each
@@ -91,7 +88,7 @@ struct HandTrackerOptions {
   double min_confidence = 0.05;
   // The IK: PrPSO on the 23-DOF reduction, then LM (ik_solver.h); by default its real-time
   // configuration (16 particles, 20 generations, 8 iterations of the dense LM), with the previous
-  // frame's pose as the articulation prior (ik.objective.articulation_prior_weight 3000) while tracking.
+  // frame's pose as the articulation prior (ik.objective.articulation_prior_weight 2500) while tracking.
   IkSolverOptions ik;
   // Then pull the pose onto the mask's depth pixels (articulated ICP with the keypoint targets kept,
   // ik/depth_refinement.h; beyond the paper), with at most refine_points of them; on by default
@@ -108,9 +105,9 @@ struct HandTrackerOptions {
   // fitted once more to the mask's depth pixels and silhouette with the scale free (the depth
   // refinement with fit_scale, scale_fit_rounds x scale_fit_iterations, in the refinement's DOF), and
   // the scale in use is the median of those fits so far. The surface says how large the hand is far
-  // better than 14 targets whose depth is read at the skin: with network Jx on the tuning sequences
-  // within 2.7 % (one run 6.4 %) where the keypoint fits were up to 19 % off (docs/results.md,
-  // "Tracking", session 30). false: the median of free-scale 42-DOF fits to the frames' keypoint
+  // better than 14 targets whose depth is read at the skin: with convnet-base on the NYU tuning
+  // sequences within 2.7 % (one run 6.4 %) where the keypoint fits were up to 19 % off
+  // (docs/results.md, "Tracking"). false: the median of free-scale 42-DOF fits to the frames' keypoint
   // targets (ik/solve_ik_sequence.h), made once at scale_frames, `scale` until then.
   bool scale_from_depth = true;
   int scale_fit_rounds = 5;
@@ -119,7 +116,7 @@ struct HandTrackerOptions {
   bool temporal_start = true;
   // A fit whose mean image distance to its targets exceeds this (px) is not used as the next start
   // (20 px: with keypoints 18 px off on average, a lower bar restarted good fits cold; 8 px cost 2.8 mm
-  // on a tuning sequence, docs/results.md).
+  // on a tuning sequence, docs/results.md, "Tracking").
   double restart_residual_px = 20;
   // Nor is a fit whose mean 3D distance to its 3D targets exceeds this (mm): hidden keypoints pay a
   // residual that saturates (ik.objective.occlusion_tolerance_mm), so a hand fitted far behind the
@@ -128,10 +125,10 @@ struct HandTrackerOptions {
   // Coast through fits that contradict their targets (edge-on views, where the heat maps disagree):
   // a fit whose mean 3D distance to its 3D targets exceeds coast_residual_mm is reported as the last
   // fit under that bar moved as the mask's centre moved since, for at most coast_frames frames in a
-  // row, and that pose is the next frame's start. 0: never (the paper). 30 mm until session 34, above
-  // the good fits of the tuning sequences (most under 15 mm) and below the lost ones (40-130 mm); with
-  // coast_surface_check the bar only says which fits to hold against the surface, and 15 mm is best
-  // on the tuning sequences (docs/results.md, Tracking, session 34).
+  // row, and that pose is the next frame's start. 0: never (the paper). With coast_surface_check the
+  // bar only says which fits to hold against the surface, and 15 mm is best on the NYU tuning
+  // sequences, where most good fits lie under 15 mm and the lost ones at 40-130 mm (docs/results.md,
+  // "Tracking").
   double coast_residual_mm = 15;
   int coast_frames = 15;
   // While coasting, follow the mask's depth pixels with the held pose as a rigid body (beyond the
@@ -139,13 +136,13 @@ struct HandTrackerOptions {
   // and orientation alone, the articulation held at the last good fit's, from the previous frame's
   // reported pose moved with the mask; the frame's keypoint targets stay in, with the surface and the
   // silhouette to outweigh them. A hand that turns edge-on goes on turning while its heat maps
-  // contradict each other (docs/results.md, Tracking, session 27). false: the held pose is only moved.
+  // contradict each other (docs/results.md, "Tracking"). false: the held pose is only moved.
   bool coast_follow_depth = true;
   // And coast only where the held pose, so moved, explains the mask's depth pixels and silhouette
   // better than the fit does (DepthRefiner::SurfaceCost; with coast_follow_depth only): a large
   // residual is as often the targets' fault (a hidden keypoint reads the depth of the finger in front
   // of it) as the fit's, and a held pose moved with a mask whose centre jumps is often worse than the
-  // fit (docs/results.md, Tracking, session 34).
+  // fit (docs/results.md, "Tracking").
   bool coast_surface_check = true;
   // Smooth the coefficients with a constant-velocity Kalman filter (the paper's future work).
   bool filter = false;

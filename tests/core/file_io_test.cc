@@ -1,6 +1,12 @@
 #include "handpose/core/file_io.h"
 
+#include <sys/stat.h>
+
 #include <gtest/gtest.h>
+
+#include <fstream>
+#include <iterator>
+#include <thread>
 
 #include "handpose/core/error.h"
 #include "testing/temp_dir.h"
@@ -54,6 +60,72 @@ TEST(FileIo, ReadingMissingFilesAndFoldersIsAnError) {
   EXPECT_THROW(ReadFileBytes(dir / "missing"), Error);
   EXPECT_THROW(ReadFileText(dir.path()), Error);
   EXPECT_THROW(WriteFileAtomically(dir.path(), std::string_view("x")), Error) << "a folder cannot be replaced";
+}
+
+TEST(FileIo, ASymbolicLinkIsFollowedAndKept) {
+  TempDir dir;
+  const auto real = dir / "real.txt";
+  const auto link = dir / "link.txt";
+  WriteFileAtomically(real, std::string_view("old"));
+  std::filesystem::create_symlink(real, link);
+  WriteFileAtomically(link, std::string_view("new"));
+  EXPECT_TRUE(std::filesystem::is_symlink(link)) << "the link must not be replaced by a file";
+  EXPECT_EQ(ReadFileText(real), "new");
+  EXPECT_EQ(FilesIn(dir.path()), 2u);
+}
+
+TEST(FileIo, ADeviceIsWrittenThroughNotReplaced) {
+  const std::filesystem::path null_device = "/dev/null";
+  ASSERT_TRUE(std::filesystem::is_character_file(null_device));
+  WriteFileAtomically(null_device, std::string_view("report"));
+  WriteFileThroughTemporary(null_device, [](const std::filesystem::path& temporary) {
+    testing::WriteBytes(temporary, "picture");
+  });
+  EXPECT_TRUE(std::filesystem::is_character_file(null_device));
+  const std::filesystem::path staging = StagingPathFor(null_device, ".partial");
+  EXPECT_NE(staging.parent_path(), null_device.parent_path()) << "never a file in /dev";
+  testing::WriteBytes(staging, "lines");
+  MoveFileOver(staging, null_device);
+  EXPECT_FALSE(std::filesystem::exists(staging));
+  EXPECT_TRUE(std::filesystem::is_character_file(null_device));
+}
+
+TEST(FileIo, AFifoReceivesTheBytes) {
+  TempDir dir;
+  const auto fifo = dir / "pipe";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::string received;
+  std::thread reader([&] {
+    std::ifstream in(fifo, std::ios::binary);
+    received.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  });
+  WriteFileAtomically(fifo, std::string_view("through the pipe"));
+  reader.join();
+  EXPECT_EQ(received, "through the pipe");
+  EXPECT_TRUE(std::filesystem::is_fifo(fifo));
+  EXPECT_EQ(FilesIn(dir.path()), 1u);
+}
+
+TEST(FileIo, StagingBesideARegularFile) {
+  TempDir dir;
+  const auto path = dir / "poses.jsonl";
+  const std::filesystem::path staging = StagingPathFor(path, ".partial");
+  EXPECT_EQ(staging, dir / "poses.jsonl.partial");
+  testing::WriteBytes(staging, "line\n");
+  MoveFileOver(staging, path);
+  EXPECT_EQ(ReadFileText(path), "line\n");
+  EXPECT_EQ(FilesIn(dir.path()), 1u);
+}
+
+TEST(FileIo, OutputPathsAreCheckedBeforeTheWork) {
+  TempDir dir;
+  EXPECT_THROW(CheckOutputPath(dir.path()), Error) << "a folder";
+  EXPECT_THROW(CheckOutputPath(""), Error);
+  CheckOutputPath(dir / "new" / "out.json");
+  EXPECT_TRUE(std::filesystem::is_directory(dir / "new")) << "the folder is made, as a write would";
+  CheckOutputPath("/dev/null");
+  testing::WriteBytes(dir / "file", "x");
+  EXPECT_THROW(CheckOutputPath(dir / "file" / "out.json"), Error) << "a file where a folder must be";
 }
 
 }  // namespace

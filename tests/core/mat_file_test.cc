@@ -95,6 +95,25 @@ TEST(MatFile, TruncatedDamagedAndForeignFilesAreErrors) {
   }
 }
 
+// matio does not check the zlib stream's checksum: a flipped byte inside the compressed data would be
+// read as numbers.
+TEST(MatFile, DamagedCompressedDataIsAnError) {
+  TempDir dir;
+  WriteNyuJointData(dir / "joint_data.mat", SampleJointData(1, 50));
+  const std::vector<std::uint8_t> bytes = ReadFileBytes(dir / "joint_data.mat");
+  for (std::size_t at : {std::size_t{128 + 8 + 40}, bytes.size() / 2, bytes.size() - 6}) {
+    std::vector<std::uint8_t> damaged = bytes;
+    damaged[at] ^= 0x5a;
+    WriteFileAtomically(dir / "damaged.mat", damaged);
+    try {
+      ReadNyuJointData(dir / "damaged.mat");
+      FAIL() << "a byte flipped at " << at << " of " << bytes.size() << " was not found";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("damaged.mat"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(MatFile, WrongShapesAndNonFiniteValuesAreErrors) {
   TempDir dir;
   WriteMatFile(dir / "flat.mat", {{"joint_uvd", {{10, 3}, std::vector<double>(30, 1.0)}, {}},

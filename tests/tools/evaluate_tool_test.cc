@@ -46,6 +46,18 @@ TEST(EvaluateTool, NyuFramesReportPlotAndTable) {
   EXPECT_FALSE(ReadPng(dir / "plot.png").empty());
 }
 
+// An output path that is a device is written through, never replaced by a regular file (as root a
+// rename would replace /dev/null).
+TEST(EvaluateTool, AReportToADeviceLeavesTheDevice) {
+  const std::string truth = "nyu/nyu_test_groundtruth_label_0001-2000.txt";
+  if (!testing::SharedDataFile(truth)) GTEST_SKIP() << testing::MissingSharedData(truth);
+  const std::string labels = testing::SharedDataFile(truth)->string();
+  const auto result = RunTool("evaluate", "joints --truth '" + labels + "' --pred '" + labels +
+                                              "' --camera nyu --report /dev/null --plot /dev/null");
+  ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
+  EXPECT_TRUE(std::filesystem::is_character_file("/dev/null"));
+}
+
 TEST(EvaluateTool, BadInputIsOneLineAndNonZeroExit) {
   testing::TempDir dir;
   testing::WriteBytes(dir / "truth.txt", std::string(41, '1') + "\n");

@@ -242,5 +242,29 @@ TEST_F(TrackToolTest, ABadFrameGetsItsOwnLineAndAMissingModelStopsTheRun) {
   EXPECT_NE(wrong.stderr_text.find("convnet.bin"), std::string::npos) << wrong.stderr_text;
 }
 
+// An output that cannot be written is found before any frame is tracked, and an output that is a
+// symbolic link or a device is written through it.
+TEST_F(TrackToolTest, OutputsAreCheckedFirstAndLinksAndDevicesAreWrittenThrough) {
+  std::filesystem::create_directories(*dir_ / "a_folder");
+  const auto folder = RunTool("track", Models() + "--input " + Path("sequence") + " --out " + Path("a_folder"));
+  EXPECT_EQ(folder.exit_code, 1);
+  EXPECT_NE(folder.stderr_text.find("a_folder: is a directory"), std::string::npos) << folder.stderr_text;
+  EXPECT_EQ(folder.stdout_text.find("frames"), std::string::npos) << "no frame may be tracked: " << folder.stdout_text;
+  EXPECT_FALSE(std::filesystem::exists(Path("a_folder.partial")));
+  const auto report = RunTool("track", Models() + "--input " + Path("sequence") + " --out " + Path("r.jsonl") +
+                                           " --report " + Path("a_folder"));
+  EXPECT_EQ(report.exit_code, 1);
+  EXPECT_FALSE(std::filesystem::exists(Path("r.jsonl"))) << "nothing is written when an output is bad";
+
+  testing::WriteBytes(*dir_ / "real.jsonl", "old\n");
+  std::filesystem::create_symlink(*dir_ / "real.jsonl", *dir_ / "link.jsonl");
+  const auto linked = RunTool("track", Models() + "--input " + Path("sequence") + " --out " + Path("link.jsonl") +
+                                           " --report /dev/null --no-depth-agreement");
+  ASSERT_EQ(linked.exit_code, 0) << linked.stderr_text;
+  EXPECT_TRUE(std::filesystem::is_symlink(*dir_ / "link.jsonl"));
+  EXPECT_EQ(ReadPoseRecords(Path("real.jsonl")).size(), 4u);
+  EXPECT_TRUE(std::filesystem::is_character_file("/dev/null"));
+}
+
 }  // namespace
 }  // namespace handpose

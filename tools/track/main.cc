@@ -242,6 +242,9 @@ int main(int argc, char** argv) {
                  "Nor does one further than this from the crop's centre (fraction of its half side)")
       ->capture_default_str();
   return handpose::RunTool(app, argc, argv, [&] {
+    // Outputs that cannot be written are found before the work, not after it.
+    handpose::CheckOutputPath(out);
+    if (!report_path.empty()) handpose::CheckOutputPath(report_path);
     options.ik.method = handpose::ParseIkMethod(method);
     options.temporal_start = !cold;
     options.ik.reduced = dof == 23;
@@ -290,7 +293,7 @@ int main(int argc, char** argv) {
         keypoints_path.empty() ? handpose::JointFile() : handpose::LoadJointFile(keypoints_path, keypoint_view);
     if (!viz.empty()) std::filesystem::create_directories(viz);
 
-    const std::filesystem::path partial = out + ".partial";
+    const std::filesystem::path partial = handpose::StagingPathFor(out, ".partial");
     std::ofstream lines(partial, std::ios::trunc);
     if (!lines) throw handpose::Error(partial.string() + ": cannot write");
     handpose::TrackingSummary summary;
@@ -346,7 +349,7 @@ int main(int argc, char** argv) {
     }
     lines.close();
     if (!lines) throw handpose::Error(partial.string() + ": write failed");
-    std::filesystem::rename(partial, out);
+    handpose::MoveFileOver(partial, out);
     const nlohmann::json report = summary.ToJson(tracker.scale());
     std::printf("%s\n", summary.Describe().c_str());
     if (!report_path.empty()) handpose::WriteFileAtomically(report_path, report.dump(2) + "\n");

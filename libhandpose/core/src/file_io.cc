@@ -47,6 +47,37 @@ std::filesystem::path TemporaryPathBeside(const std::filesystem::path& path) {
          ("." + path.filename().string() + ".tmp." + std::to_string(getpid()) + "." + std::to_string(id));
 }
 
+// The file a write to path replaces: path, or the file its symbolic link names.
+std::filesystem::path FollowLink(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_symlink(std::filesystem::symlink_status(path, ec))) return path;
+  std::filesystem::path target = std::filesystem::weakly_canonical(path, ec);
+  if (ec) ThrowFileError(path, "cannot follow the symbolic link: " + ec.message());
+  return target;
+}
+
+// Whether path is a device, FIFO or socket, which a rename would replace by a regular file.
+bool IsSpecialFile(const std::filesystem::path& path) {
+  std::error_code ec;
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  return std::filesystem::exists(status) && !std::filesystem::is_regular_file(status) &&
+         !std::filesystem::is_directory(status);
+}
+
+void WriteAll(int fd, const std::filesystem::path& path, const std::uint8_t* data, std::size_t size) {
+  std::size_t written = 0;
+  while (written < size) {
+    const ssize_t n = ::write(fd, data + written, size - written);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const std::string reason = ErrnoText();
+      ::close(fd);
+      ThrowFileError(path, "write failed: " + reason);
+    }
+    written += static_cast<std::size_t>(n);
+  }
+}
+
 }  // namespace
 
 std::vector<std::uint8_t> ReadFileBytes(const std::filesystem::path& path) {
@@ -64,17 +95,7 @@ void WriteFileAtomically(const std::filesystem::path& path, std::initializer_lis
     const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     if (fd < 0) ThrowFileError(path, "cannot create temporary file: " + ErrnoText());
     for (const std::string_view bytes : pieces) {
-      std::size_t written = 0;
-      while (written < bytes.size()) {
-        const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) {
-          const std::string reason = ErrnoText();
-          ::close(fd);
-          ThrowFileError(path, "write failed: " + reason);
-        }
-        written += static_cast<std::size_t>(n);
-      }
+      WriteAll(fd, path, reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
     }
     if (::close(fd) != 0) ThrowFileError(path, "write failed: " + ErrnoText());
   });
@@ -84,14 +105,56 @@ void WriteFileAtomically(const std::filesystem::path& path, const std::vector<st
   WriteFileAtomically(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
+void CheckOutputPath(const std::filesystem::path& path) {
+  if (path.empty()) throw Error("cannot write a file with an empty path");
+  const std::filesystem::path target = FollowLink(path);
+  std::error_code ec;
+  if (std::filesystem::is_directory(target, ec)) ThrowFileError(path, "is a directory, expected a file");
+  if (IsSpecialFile(target)) return;
+  const std::filesystem::path parent = target.has_parent_path() ? target.parent_path() : ".";
+  std::filesystem::create_directories(parent, ec);
+  if (ec) ThrowFileError(path, "cannot create folder " + parent.string() + ": " + ec.message());
+  if (::access(parent.c_str(), W_OK) != 0) ThrowFileError(path, "cannot write into folder " + parent.string() + ": " + ErrnoText());
+}
+
+std::filesystem::path StagingPathFor(const std::filesystem::path& path, const std::string& suffix) {
+  if (path.empty()) throw Error("cannot write a file with an empty path");
+  const std::filesystem::path target = FollowLink(path);
+  if (IsSpecialFile(target)) {
+    std::error_code ec;
+    return TemporaryPathBeside(std::filesystem::temp_directory_path(ec) / (target.filename().string() + suffix));
+  }
+  return target.string() + suffix;
+}
+
+void MoveFileOver(const std::filesystem::path& written, const std::filesystem::path& path) {
+  const std::filesystem::path target = FollowLink(path);
+  std::error_code ec;
+  if (std::filesystem::is_directory(target, ec)) ThrowFileError(path, "is a directory, expected a file");
+  if (IsSpecialFile(target)) {
+    const std::vector<std::uint8_t> bytes = ReadFileBytes(written);
+    const int out = ::open(target.c_str(), O_WRONLY | O_CLOEXEC);
+    if (out < 0) ThrowFileError(path, "cannot open for writing: " + ErrnoText());
+    WriteAll(out, path, bytes.data(), bytes.size());
+    if (::close(out) != 0) ThrowFileError(path, "write failed: " + ErrnoText());
+    std::filesystem::remove(written, ec);
+    return;
+  }
+  if (::rename(written.c_str(), target.c_str()) != 0) ThrowFileError(path, "cannot replace file: " + ErrnoText());
+}
+
 void WriteFileThroughTemporary(const std::filesystem::path& path,
                                const std::function<void(const std::filesystem::path& temporary)>& write) {
   if (path.empty()) throw Error("cannot write a file with an empty path");
   std::error_code ec;
-  const std::filesystem::path parent = path.has_parent_path() ? path.parent_path() : ".";
+  const std::filesystem::path target = FollowLink(path);
+  if (std::filesystem::is_directory(target, ec)) ThrowFileError(path, "is a directory, expected a file");
+  const std::filesystem::path parent = target.has_parent_path() ? target.parent_path() : ".";
   std::filesystem::create_directories(parent, ec);
   if (ec) ThrowFileError(path, "cannot create folder " + parent.string() + ": " + ec.message());
-  const std::filesystem::path temp = TemporaryPathBeside(path.has_parent_path() ? path : "./" / path);
+  const std::filesystem::path temp =
+      IsSpecialFile(target) ? StagingPathFor(target, "")
+                            : TemporaryPathBeside(target.has_parent_path() ? target : "./" / target);
   try {
     write(temp);
     const int fd = ::open(temp.c_str(), O_RDONLY | O_CLOEXEC);
@@ -99,7 +162,7 @@ void WriteFileThroughTemporary(const std::filesystem::path& path,
     const bool synced = ::fsync(fd) == 0;
     ::close(fd);
     if (!synced) ThrowFileError(path, "flush failed: " + ErrnoText());
-    if (::rename(temp.c_str(), path.c_str()) != 0) ThrowFileError(path, "cannot replace file: " + ErrnoText());
+    MoveFileOver(temp, target);
   } catch (...) {
     std::filesystem::remove(temp, ec);
     throw;

@@ -1,6 +1,7 @@
 #include "handpose/core/mat_file.h"
 
 #include <matio.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <fstream>
@@ -25,9 +26,43 @@ struct VarFreer {
 using MatHandle = std::unique_ptr<mat_t, MatCloser>;
 using VarHandle = std::unique_ptr<matvar_t, VarFreer>;
 
-// matio reads a level-5 file whose last compressed variable lost only its zlib trailer without
-// complaint. Walking the top-level element tags (type and byte count, after the 128-byte header) finds
-// any element that runs past the end of the file before matio is asked for data.
+// Inflates the compressed element of `bytes` bytes at the stream's position into a small scratch buffer
+// and checks that its zlib stream ends where the element does with a matching Adler-32 checksum:
+// matio does not verify the checksum, so damaged data would otherwise be read as numbers.
+void CheckCompressedElement(std::ifstream& in, std::uint64_t bytes, const std::filesystem::path& path,
+                            int element) {
+  z_stream stream{};
+  if (inflateInit(&stream) != Z_OK) ThrowFileError(path, "cannot start zlib to check element " + std::to_string(element));
+  std::vector<unsigned char> input(64 * 1024);
+  std::vector<unsigned char> output(256 * 1024);
+  int status = Z_OK;
+  std::uint64_t left = bytes;
+  while (status != Z_STREAM_END && left > 0) {
+    const std::size_t chunk = static_cast<std::size_t>(std::min<std::uint64_t>(left, input.size()));
+    in.read(reinterpret_cast<char*>(input.data()), static_cast<std::streamsize>(chunk));
+    if (!in) break;
+    left -= chunk;
+    stream.next_in = input.data();
+    stream.avail_in = static_cast<uInt>(chunk);
+    do {
+      stream.next_out = output.data();
+      stream.avail_out = static_cast<uInt>(output.size());
+      status = inflate(&stream, Z_NO_FLUSH);
+    } while (status == Z_OK && (stream.avail_in > 0 || stream.avail_out == 0));
+    if (status != Z_OK && status != Z_STREAM_END && status != Z_BUF_ERROR) break;
+  }
+  const bool ended = status == Z_STREAM_END;
+  inflateEnd(&stream);
+  if (!ended) {
+    ThrowFileError(path, "damaged: the compressed data of element " + std::to_string(element) +
+                             " does not inflate to a whole zlib stream with a matching checksum");
+  }
+}
+
+// matio reads a level-5 file whose last compressed variable lost only its zlib trailer, or whose
+// compressed data is damaged, without complaint. Walking the top-level element tags (type and byte
+// count, after the 128-byte header) finds any element that runs past the end of the file, and
+// inflating each compressed one checks its data, before matio is asked for data.
 void CheckLevel5Structure(const std::filesystem::path& path) {
   constexpr std::uint64_t kHeaderSize = 128;
   constexpr std::uint64_t kTagSize = 8;
@@ -53,6 +88,7 @@ void CheckLevel5Structure(const std::filesystem::path& path) {
       ThrowFileError(path, "truncated: element " + std::to_string(element) + " declares " + std::to_string(bytes) +
                                " bytes, the file ends after " + std::to_string(size - offset - kTagSize));
     }
+    if (tag[0] == kMiCompressed) CheckCompressedElement(in, bytes, path, element);
     offset += kTagSize + std::min(padded, size - offset - kTagSize);
   }
 }

@@ -1,6 +1,8 @@
 // Whole-file reads and atomic writes. Every file handpose writes goes through WriteFileAtomically: the
 // bytes land in a temporary file beside the target, are flushed to disk, and replace the target with a
 // rename, so a crash or a full disk never leaves a half-written file and never destroys the old one.
+// A symbolic link is followed (the file it names is replaced, the link stays), and a device or FIFO
+// (/dev/null, a pipe) is written through, never replaced by a regular file.
 #pragma once
 
 #include <cstdint>
@@ -26,6 +28,17 @@ void WriteFileAtomically(const std::filesystem::path& path, std::initializer_lis
 // For libraries that write by path (matio, OpenCV): write(temporary) writes the file at a temporary
 // path beside path, which is then flushed and renamed over path. If write throws, the temporary is
 // removed and path is left as it was.
+// Throws Error naming path when no file can be written there: path is a folder, or its folder cannot
+// be made or written to. For tools, before a long job, so that a bad output is found before the work.
+void CheckOutputPath(const std::filesystem::path& path);
+
+// For writers that stream a file over a long job (track's poses.jsonl): where to write it until it is
+// finished, path + suffix beside the file path names (after a symbolic link), or a temporary file in
+// the system's temporary folder when path is a device or FIFO; then MoveFileOver(written, path)
+// renames it over that file, or copies its bytes into the device or FIFO and removes it.
+std::filesystem::path StagingPathFor(const std::filesystem::path& path, const std::string& suffix);
+void MoveFileOver(const std::filesystem::path& written, const std::filesystem::path& path);
+
 void WriteFileThroughTemporary(const std::filesystem::path& path,
                                const std::function<void(const std::filesystem::path& temporary)>& write);
 

@@ -105,7 +105,7 @@ while IFS= read -r line; do finding "$line"; done < "$help_dir/titles"
 # 5. Diary numbering, people and experiment letters.
 scan=(README.md docs libhandpose tools tests scripts benchmarks data/models/README.md)
 {
-  grep -rnIiE 'sessions? [0-9]|engineer' "${scan[@]}" --exclude="$(basename "$self")" || true
+  grep -rnIiE 'sessions? [0-9]|engin[e]er' "${scan[@]}" --exclude="$(basename "$self")" || true
   grep -rnIE '\b(tsN|ts13|cNv|fbN|ftN|ftD|fND|Jx|cN[a-z][0-9]?|cD[a-z][0-9]?|pN[a-z][0-9]?)\b|\bnetworks? [A-Z]\b' \
     "${scan[@]}" --exclude="$(basename "$self")" || true
 } > "$help_dir/words"

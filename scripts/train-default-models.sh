@@ -152,6 +152,10 @@ evaluate_models() {
     figure "tracker, $set (seeds 1-3): mean 3D error (mm)" "$(mean_of track_"$set"_?.mm)"
     figure "tracker, $set (seeds 1-3): mean 2D error (px)" "$(mean_of track_"$set"_?.px)"
   done
+  # The success curve of docs/results.md, "The shipped models" (seed 1; the file's name is the legend's).
+  cp track_nyu-heldout-sequence_1.jsonl default-models.jsonl
+  "$tools/evaluate" joints --truth nyu-heldout-sequence/joint_data.mat --pred default-models.jsonl \
+    --plot success_nyu-heldout-sequence.png > /dev/null
   head -n 1 "$shared/nyu/nyu_test_groundtruth_label_0001-2000.txt" > nyu1_label.txt
   track_and_score "$shared/nyu" nyu1_label.txt track_nyu1 1
   figure "tracker, NYU test frame 1: mean 3D error (mm)" "$(cat track_nyu1.mm)"

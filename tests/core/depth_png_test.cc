@@ -121,6 +121,21 @@ TEST(DepthPng, RealNyuColourFrameReadsAsBgr) {
   EXPECT_EQ(bgr.at<cv::Vec3b>(240, 320)[0], rgb.at<cv::Vec3b>(240, 320)[2]);
 }
 
+// NYU's packed depth has a red channel of 0; its colour frames beside the depth are not depth.
+TEST(DepthPng, AColourImageIsNotReadAsPackedDepth) {
+  TempDir dir;
+  WriteColorPng(dir / "colour.png", cv::Mat(4, 4, CV_8UC3, cv::Scalar(10, 20, 230)));
+  try {
+    ReadDepthPng(dir / "colour.png");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("colour.png: not NYU's packed depth"), std::string::npos) << e.what();
+  }
+  const auto path = SharedDataFile("nyu/rgb_1_0000001.png");
+  if (!path) GTEST_SKIP() << MissingSharedData("nyu/rgb_1_0000001.png");
+  EXPECT_THROW(ReadDepthPng(*path, NyuCameraIntrinsics()), Error);
+}
+
 // A BGR picture goes out as RGB (what viewers show as drawn) and comes back as the same BGR.
 TEST(DepthPng, ColourPicturesAreWrittenAsRgb) {
   TempDir dir;

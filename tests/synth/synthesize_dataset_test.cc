@@ -100,6 +100,11 @@ TEST(SynthesizeDataset, TheSameSeedGivesIdenticalFilesAndAResumeFillsTheGap) {
   const SynthReport resumed = SynthesizeDataset(testing::DefaultHandModel(), b);
   EXPECT_EQ(resumed.frames_written, 1);
   EXPECT_EQ(ReadFileText(lost), ReadFileText(a.out / lost.filename()));
+  // A frame file damaged after it was written is made again, not kept.
+  const std::filesystem::path cut = b.out / DatasetFrameFileName(FrameKind::kMask, 1, 1);
+  testing::WriteTruncatedCopy(a.out / cut.filename(), cut, 60);
+  EXPECT_EQ(SynthesizeDataset(testing::DefaultHandModel(), b).frames_written, 1);
+  EXPECT_EQ(ReadFileText(cut), ReadFileText(a.out / cut.filename()));
   SynthOptions other = TinyOptions(dir / "c");
   other.seed = 12;
   SynthesizeDataset(testing::DefaultHandModel(), other);

@@ -49,12 +49,12 @@ TEST(FitDatasetTool, FitsASynthSequenceAndEvaluateReadsIt) {
                                                      " --init " + (dir / "init41.txt").string() + budget);
   EXPECT_NE(short_init.exit_code, 0);
   EXPECT_NE(short_init.stderr_text.find("init41.txt"), std::string::npos) << short_init.stderr_text;
-  // A share outside [0, 1].
+  // A share outside [0, 1]: refused at parsing, naming the flag.
   const auto bad_share = RunTool("fit-dataset", "--data " + data.string() + " --out " + (dir / "bad").string() +
                                                     " --init " + (data / "coefficients.txt").string() +
                                                     " --finger-restart-max-hidden 1.5");
-  EXPECT_NE(bad_share.exit_code, 0);
-  EXPECT_NE(bad_share.stderr_text.find("finger_restart_max_hidden"), std::string::npos) << bad_share.stderr_text;
+  EXPECT_EQ(bad_share.exit_code, 1);
+  EXPECT_NE(bad_share.stderr_text.find("--finger-restart-max-hidden"), std::string::npos) << bad_share.stderr_text;
 }
 
 }  // namespace

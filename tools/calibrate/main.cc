@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/option_checks.h"
 #include "common/run_tool.h"
 #include "handpose/calib/calibrate_cameras.h"
 #include "handpose/calib/pivot_rig_pose.h"
@@ -53,23 +54,28 @@ int main(int argc, char** argv) {
   app.add_option("--data", data, "Dataset folder (depth_<k>_<frame>.png)")->required()->check(CLI::ExistingDirectory);
   app.add_option("--out", out, "Rig file to write (cameras.json)")->required();
   app.add_option("--cameras", cameras, "Cameras in the rig (2 or 3); cameras 2.. are calibrated")
-      ->check(CLI::Range(2, 3))
+      ->check(handpose::Count(2, 3))
       ->capture_default_str();
   app.add_option("--frames", frames, "Static frames to use, e.g. 1,2,3 (fused by per-pixel median)")
       ->delimiter(',')
-      ->check(CLI::PositiveNumber)
+      ->check(handpose::Count(1, handpose::kMaxFrames))
       ->capture_default_str();
   app.add_option("--camera", camera_name, "Camera preset or file: the intrinsics of every camera")->capture_default_str();
   auto* init = app.add_option("--init", init_path, "Initial rig file (cameras.json): ICP starts from its camera k")
                    ->check(CLI::ExistingFile);
   app.add_option("--pivot", pivot_mm, "Preset start: cameras 2/3 turned -45/+45 degrees about a point this far (mm) in front of camera 1")
+      ->check(handpose::FiniteNonNegative())
       ->excludes(init);
   app.add_option("--report", report_path, "JSON report to write");
   app.add_option("--stride", options.pixel_stride, "Use every n-th pixel of cameras 2-3 (camera 1: every n/2-th)")
-      ->check(CLI::PositiveNumber)
+      ->check(handpose::Count(1, 1000))
       ->capture_default_str();
-  app.add_option("--min-depth", options.min_depth_mm, "Ignore depth nearer than this (mm, 0: no limit)")->capture_default_str();
-  app.add_option("--max-depth", options.max_depth_mm, "Ignore depth farther than this (mm, 0: no limit)")->capture_default_str();
+  app.add_option("--min-depth", options.min_depth_mm, "Ignore depth nearer than this (mm, 0: no limit)")
+      ->check(handpose::FiniteNonNegative())
+      ->capture_default_str();
+  app.add_option("--max-depth", options.max_depth_mm, "Ignore depth farther than this (mm, 0: no limit)")
+      ->check(handpose::FiniteNonNegative())
+      ->capture_default_str();
   app.add_option("--method", method,
                  "ICP update: projected (Horn steps on tangent-plane feet), point-to-point (Horn), point-to-plane")
       ->check(CLI::IsMember({"projected", "point-to-point", "point-to-plane"}))

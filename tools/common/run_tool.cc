@@ -1,7 +1,9 @@
 #include "common/run_tool.h"
 
+#include <algorithm>
 #include <exception>
 #include <iostream>
+#include <string>
 
 namespace handpose {
 
@@ -9,7 +11,12 @@ int RunTool(CLI::App& app, int argc, char** argv, const std::function<void()>& b
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help (and CLI11's other successful exits) print as CLI11 prints them.
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);
+    std::string what = e.what();
+    std::replace(what.begin(), what.end(), '\n', ' ');
+    std::cerr << app.get_name() << ": error: " << what << std::endl;
+    return 1;
   }
   try {
     body();

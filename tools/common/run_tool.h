@@ -8,8 +8,9 @@
 
 namespace handpose {
 
-// Parses argv into app, then runs body. Returns the process exit status: 0 on success, 1 on an error
-// thrown by body, 2 on bad options (CLI11's usual codes for --help and parse errors).
+// Parses argv into app, then runs body. Returns the process exit status: 0 on success and after
+// --help, 1 on bad options or an error thrown by body. A bad option is one line naming it, in place of
+// CLI11's two (its message and "Run with --help for more information.").
 int RunTool(CLI::App& app, int argc, char** argv, const std::function<void()>& body);
 
 }  // namespace handpose

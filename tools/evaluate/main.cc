@@ -17,6 +17,7 @@
 #include <opencv2/core.hpp>
 
 #include "common/forest_options.h"
+#include "common/option_checks.h"
 #include "common/run_tool.h"
 #include "handpose/convnet/draw_heatmap_view.h"
 #include "handpose/convnet/evaluate_heatmaps.h"
@@ -77,8 +78,11 @@ int main(int argc, char** argv) {
       ->required()->check(CLI::ExistingFile);
   joints->add_option("--camera", camera_name, "Camera preset (nyu, sr305) or camera file for uvd -> xyz")
       ->capture_default_str();
-  joints->add_option("--view", view, "Camera of a joint_data.mat to evaluate (1-based)")->capture_default_str();
+  joints->add_option("--view", view, "Camera of a joint_data.mat to evaluate (1-based)")
+      ->check(handpose::Count(1, handpose::kMaxCamera))
+      ->capture_default_str();
   joints->add_option("--max-threshold-mm", options.max_threshold_mm, "Largest success-rate threshold (mm)")
+      ->check(handpose::FiniteRange(0, 10000, handpose::RangeEnd::kOpen, handpose::RangeEnd::kClosed))
       ->capture_default_str();
   joints->add_option("--plot", plot_path, "Write the success-rate plot to this PNG");
   joints->add_option("--report", report_path, "Write the JSON report to this file");
@@ -103,7 +107,9 @@ int main(int argc, char** argv) {
   fit->add_option("--truth", fit_truth, "Dataset with the true joint_data.mat and coefficients.txt")->required()
       ->check(CLI::ExistingDirectory);
   fit->add_option("--pred", fit_prediction, "fit-dataset's output folder")->required()->check(CLI::ExistingDirectory);
-  fit->add_option("--view", fit_view, "Camera of joint_data.mat compared (1-based)")->capture_default_str();
+  fit->add_option("--view", fit_view, "Camera of joint_data.mat compared (1-based)")
+      ->check(handpose::Count(1, handpose::kMaxCamera))
+      ->capture_default_str();
   fit->add_option("--report", fit_report, "Write the JSON report to this file");
 
   CLI::App* heatmaps = app.add_subcommand("heatmaps", "ConvNet heat-map UV error (peak fits) on a labelled dataset");
@@ -118,14 +124,15 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"fp32", "bf16", "int8"}))->capture_default_str();
   heatmaps->add_option("--camera", heatmap_camera, "Camera preset (nyu, sr305) or camera file of the dataset")
       ->capture_default_str();
-  heatmaps->add_option("--cameras", heatmap_cameras, "Camera views to evaluate, 1-based (default: all)");
+  heatmaps->add_option("--cameras", heatmap_cameras, "Camera views to evaluate, 1-based (default: all)")
+      ->check(handpose::Count(1, handpose::kMaxCamera));
   heatmaps->add_option("--report", heatmap_report, "Write the JSON report to this file");
   std::string worst_views;
   int worst_count = 20;
   heatmaps->add_option("--worst-views", worst_views,
                        "Write a picture of each of the worst views here (crop, true keypoints green, peaks red)");
   heatmaps->add_option("--worst-count", worst_count, "How many of the worst views --worst-views draws")
-      ->check(CLI::Range(1, 1000000))->capture_default_str();
+      ->check(handpose::Count(1, 1000000))->capture_default_str();
 
   return handpose::RunTool(app, argc, argv, [&] {
     if (*heatmaps) {

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/option_checks.h"
 #include "common/run_tool.h"
 #include "handpose/core/error.h"
 #include "handpose/core/file_io.h"
@@ -21,32 +22,48 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
   app.add_option("--out", out, "Output folder (resumable: rerun with the same arguments)")->required();
   app.add_option("--init", init, "Start poses: one line (frame 1) or one per frame")->required()->check(CLI::ExistingFile);
-  app.add_option("--cameras", options.cameras, "Cameras to fit against, e.g. 1,2,3")->delimiter(',')->capture_default_str();
+  app.add_option("--cameras", options.cameras, "Cameras to fit against, e.g. 1,2,3")->delimiter(',')
+      ->check(handpose::Count(1, 3))
+      ->capture_default_str();
   app.add_option("--camera", options.camera, "Camera preset or file when the dataset has no cameras.json")->capture_default_str();
   app.add_option("--model", model_path, "Hand model (default: the project's default hand)")->check(CLI::ExistingFile);
   app.add_option("--forest", forest_path, "Forest for the hand masks when the dataset has none")->check(CLI::ExistingFile);
-  app.add_option("--scale", options.scale, "User's hand scale (0: from the dataset's manifest, else 1)")->capture_default_str();
+  app.add_option("--scale", options.scale, "User's hand scale (0: from the dataset's manifest, else 1)")
+      ->check(handpose::FiniteRange(0, 10))
+      ->capture_default_str();
   app.add_option("--shard", shard, "Part k of N of the sequences, as k/N")->capture_default_str();
-  app.add_option("--frames", options.max_frames, "Fit only the first N frames (0: all)")->capture_default_str();
-  app.add_option("--generations", options.frame.swarm.max_generations, "PrPSO generations a frame")->capture_default_str();
+  app.add_option("--frames", options.max_frames, "Fit only the first N frames (0: all)")
+      ->check(handpose::Count(0, handpose::kMaxFrames))
+      ->capture_default_str();
+  app.add_option("--generations", options.frame.swarm.max_generations, "PrPSO generations a frame")
+      ->check(handpose::Count(1, handpose::kMaxSteps))
+      ->capture_default_str();
   app.add_option("--initial-scatter", options.frame.swarm.initial_scatter,
                  "Initial scatter of every swarm around its start, as a fraction of the search radii")
+      ->check(handpose::FiniteRange(0, 1, handpose::RangeEnd::kOpen, handpose::RangeEnd::kClosed))
       ->capture_default_str();
   app.add_option("--global-generations", options.frame.global_generations,
-                 "Generations of the first swarm over the global pose only (0: none)")->capture_default_str();
+                 "Generations of the first swarm over the global pose only (0: none)")
+      ->check(handpose::Count(0, handpose::kMaxSteps))
+      ->capture_default_str();
   app.add_option("--simplex-evaluations", options.frame.simplex.max_evaluations, "Nelder-Mead budget a frame (0: none)")
+      ->check(handpose::Count(0, 100 * handpose::kMaxSteps))
       ->capture_default_str();
   app.add_option("--finger-generations", options.frame.finger_generations,
                  "Generations of each finger's own restart swarm after the polish (0: none)")
+      ->check(handpose::Count(0, handpose::kMaxSteps))
       ->capture_default_str();
   app.add_option("--finger-restart-max-hidden", options.finger_restart_max_hidden,
                  "Restart fingers only where at most this share of the start pose's model is hidden behind "
                  "something that is not the hand (1: always)")
+      ->check(handpose::FiniteRange(0, 1))
       ->capture_default_str();
   app.add_option("--finger-restart-min-cameras", options.finger_restart_min_cameras,
                  "Restart fingers only where at least this many cameras see the hand")
+      ->check(handpose::Count(1, 3))
       ->capture_default_str();
   app.add_option("--finger-swarm", options.frame.finger_swarm_size, "Particles of a finger's restart swarm")
+      ->check(handpose::Count(2, handpose::kMaxSteps))
       ->capture_default_str();
   app.add_flag("--finger-pairs", options.frame.finger_pairs,
                "Restart neighbouring fingers two at a time (little + ring, ring + middle, middle + index)");
@@ -56,32 +73,45 @@ int main(int argc, char** argv) {
                "Try each finger straight, half curled, curled and in a fist before the full swarm; keep what lowers the objective");
   app.add_option("--curl-refit-generations", options.frame.curl_refit_generations,
                  "After the polish, refine the best curl candidate with a swarm of this many generations and keep it if it ends lower (0: none)")
+      ->check(handpose::Count(0, handpose::kMaxSteps))
       ->capture_default_str();
   app.add_option("--curl-refit-margin", options.frame.curl_refit_margin,
                  "Refine the candidate only if its objective is within this fraction of the fit's")
+      ->check(handpose::FiniteNonNegative())
       ->capture_default_str();
   app.add_option("--finger-radius", options.frame.finger_radius_fraction,
                  "Radius of a finger's restart swarm, as a fraction of each angle's range")
+      ->check(handpose::FinitePositive())
       ->capture_default_str();
-  app.add_option("--tile-size", options.objective.tile_size, "Tile edge (pixels) poses are scored at")->capture_default_str();
+  app.add_option("--tile-size", options.objective.tile_size, "Tile edge (pixels) poses are scored at")
+      ->check(handpose::Count(8, 512))
+      ->capture_default_str();
   app.add_option("--render-threads", options.objective.render_threads,
                  "Threads drawing the poses (0: one a core on a software renderer, one on a GPU)")
+      ->check(handpose::Count(0, 8))
       ->capture_default_str();
   app.add_option("--triangles", options.objective.triangles,
                  "Triangles of the mesh drawn into the tiles (0: the model's own)")
+      ->check(handpose::Count(0, 10000000))
       ->capture_default_str();
   app.add_option("--single-camera-triangles", options.objective.single_camera_triangles,
                  "The same when one camera is fitted")
+      ->check(handpose::Count(0, 10000000))
       ->capture_default_str();
-  app.add_option("--clamp-mm", options.objective.clamp_mm, "d_max of the data term (mm)")->capture_default_str();
+  app.add_option("--clamp-mm", options.objective.clamp_mm, "d_max of the data term (mm)")
+      ->check(handpose::FinitePositive())
+      ->capture_default_str();
   app.add_option("--temporal-weight", options.objective.temporal_weight,
                  "Weight of T(C): joint angles tied to the previous frame's, per squared tenth of a range (0: off)")
+      ->check(handpose::FiniteNonNegative())
       ->capture_default_str();
   app.add_option("--single-view-interpenetration-weight", options.objective.single_view_interpenetration_weight,
                  "Weight of P(C) per mm of overlap when one camera sees the hand")
+      ->check(handpose::FiniteNonNegative())
       ->capture_default_str();
   app.add_option("--interpenetration-weight", options.objective.interpenetration_weight,
                  "Weight of P(C) per mm of overlap when two or three cameras see the hand")
+      ->check(handpose::FiniteNonNegative())
       ->capture_default_str();
   app.add_flag("--follow-hand", options.follow_hand,
                "Move each frame's start with the hand's observed points since the previous frame");
@@ -89,7 +119,9 @@ int main(int argc, char** argv) {
                "Start each frame from the previous pose moved on by its last step (default: the previous pose)");
   app.add_flag("!--no-motion-guess", options.motion_guess,
                "Do not seed particles with the previous pose moved on by its last step (the swarms stay centred on the previous pose)");
-  app.add_option("--seed", options.seed, "Seed")->capture_default_str();
+  app.add_option("--seed", options.seed, "Seed")
+      ->check(handpose::Seed())
+      ->capture_default_str();
   app.add_option("--report", report_path, "Write a JSON summary of this run");
   return handpose::RunTool(app, argc, argv, [&] {
     options.data = data;

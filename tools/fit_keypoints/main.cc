@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/option_checks.h"
 #include "common/run_tool.h"
 #include "handpose/core/camera_presets.h"
 #include "handpose/core/error.h"
@@ -56,7 +57,9 @@ int main(int argc, char** argv) {
   handpose::IkSequenceOptions options;
   app.add_option("--labels", labels_path, "14-joint uvd label text file, joint_data.mat or test_predictions.mat")
       ->required()->check(CLI::ExistingFile);
-  app.add_option("--view", view, "Camera of a joint_data.mat (1-based)")->capture_default_str();
+  app.add_option("--view", view, "Camera of a joint_data.mat (1-based)")
+      ->check(handpose::Count(1, handpose::kMaxCamera))
+      ->capture_default_str();
   app.add_option("--camera", camera_name, "Camera preset (nyu, sr305) or camera file")->capture_default_str();
   app.add_option("--model", model_path, "Hand model (default: the embedded default hand)")->check(CLI::ExistingFile);
   app.add_option("--out", out_path, "Poses, one JSON object a line (docs/formats.md)")->required();
@@ -65,24 +68,36 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({23, 42}))->capture_default_str();
   app.add_option("--targets", targets_kind, "3d: (u, v, d) targets from label depth; 2d: (u, v) only")
       ->check(CLI::IsMember({"3d", "2d"}))->capture_default_str();
-  app.add_option("--frames", frame_count, "Solve only the first N frames (0 = all)")->capture_default_str();
+  app.add_option("--frames", frame_count, "Solve only the first N frames (0 = all)")
+      ->check(handpose::Count(0, handpose::kMaxFrames))
+      ->capture_default_str();
   app.add_option("--palm-depth-from", palm_depth_path,
                  "Labels (text or joint_data.mat) whose palm depths make the palm targets 3D")->check(CLI::ExistingFile);
   app.add_option("--method", method, "swarm, lm, swarm+lm (LM polishes the swarm's best) or both (keep the lower)")
       ->check(CLI::IsMember({"swarm", "lm", "swarm+lm", "both"}))->capture_default_str();
   app.add_flag("--independent", independent, "Solve every frame from a rigid alignment, not from the previous pose");
   app.add_flag("--filter", filter, "Smooth the coefficients with a constant-velocity Kalman filter");
-  app.add_option("--generations", options.solver.generations, "PrPSO generations")->capture_default_str();
-  app.add_option("--swarm-size", options.solver.swarm_size, "PrPSO particles")->capture_default_str();
+  app.add_option("--generations", options.solver.generations, "PrPSO generations")
+      ->check(handpose::Count(1, handpose::kMaxSteps))
+      ->capture_default_str();
+  app.add_option("--swarm-size", options.solver.swarm_size, "PrPSO particles")
+      ->check(handpose::Count(2, handpose::kMaxSteps))
+      ->capture_default_str();
   app.add_option("--lm-iterations", options.solver.lm.max_iterations, "Levenberg-Marquardt iteration budget")
+      ->check(handpose::Count(1, handpose::kMaxSteps))
       ->capture_default_str();
   std::string lm_backend = "ceres";
   app.add_option("--lm-backend", lm_backend, "Levenberg-Marquardt: ceres or dense (a small LM without Ceres' set-up)")
       ->check(CLI::IsMember({"ceres", "dense"}))->capture_default_str();
   app.add_option("--scale-frames", options.scale_frames, "Frames the per-user scale is estimated on")
+      ->check(handpose::Count(1, handpose::kMaxFrames))
       ->capture_default_str();
-  app.add_option("--seed", options.solver.seed, "Seed of the swarm")->capture_default_str();
-  app.add_option("--threads", threads, "Threads scoring the swarm (0 = all cores)")->capture_default_str();
+  app.add_option("--seed", options.solver.seed, "Seed of the swarm")
+      ->check(handpose::Seed())
+      ->capture_default_str();
+  app.add_option("--threads", threads, "Threads scoring the swarm (0 = all cores)")
+      ->check(handpose::Count(0, handpose::kMaxThreads))
+      ->capture_default_str();
 
   return handpose::RunTool(app, argc, argv, [&] {
     const handpose::Camera camera = handpose::LoadCamera(camera_name);

@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/option_checks.h"
 #include "common/run_tool.h"
 #include "handpose/core/camera_presets.h"
 #include "handpose/core/error.h"
@@ -73,8 +74,12 @@ int main(int argc, char** argv) {
   CLI::App* pose = app.add_subcommand("pose", "Poses the mesh with coefficients; writes a PLY and the keypoints");
   pose->add_option("--model", model_path, "Hand model (default: the embedded default hand)")->check(CLI::ExistingFile);
   pose->add_option("--coeffs", coeffs_path, "Coefficient file (42 numbers a line)")->required()->check(CLI::ExistingFile);
-  pose->add_option("--line", line, "Which pose of the file (1-based)")->capture_default_str();
-  pose->add_option("--scale", scale, "Per-user scale")->capture_default_str();
+  pose->add_option("--line", line, "Which pose of the file (1-based)")
+      ->check(handpose::Count(1, handpose::kMaxFrames))
+      ->capture_default_str();
+  pose->add_option("--scale", scale, "Per-user scale")
+      ->check(handpose::FiniteRange(0, 10, handpose::RangeEnd::kOpen, handpose::RangeEnd::kClosed))
+      ->capture_default_str();
   pose->add_option("--out", out_path, "Posed mesh, PLY")->required();
   pose->add_option("--keypoints", keypoints_path, "Posed keypoints (camera frame, mm), JSON");
 
@@ -82,13 +87,17 @@ int main(int argc, char** argv) {
       "overlap", "Sphere overlap P(C) (mm) of every pose of a coefficient file, and the worst pair of spheres");
   overlap->add_option("--model", model_path, "Hand model (default: the embedded default hand)")->check(CLI::ExistingFile);
   overlap->add_option("--coeffs", coeffs_path, "Coefficient file (42 numbers a line)")->required()->check(CLI::ExistingFile);
-  overlap->add_option("--scale", scale, "Per-user scale")->capture_default_str();
+  overlap->add_option("--scale", scale, "Per-user scale")
+      ->check(handpose::FiniteRange(0, 10, handpose::RangeEnd::kOpen, handpose::RangeEnd::kClosed))
+      ->capture_default_str();
   overlap->add_option("--report", report_path, "Write the overlap of every pose as JSON");
 
   int target_triangles = 3381;
   CLI::App* decimate = app.add_subcommand("decimate", "Simplifies the mesh (quadric decimation), keeping skin weights");
   decimate->add_option("--model", model_path, "Hand model (default: the embedded default hand)")->check(CLI::ExistingFile);
-  decimate->add_option("--triangles", target_triangles, "Triangles of the result")->capture_default_str();
+  decimate->add_option("--triangles", target_triangles, "Triangles of the result")
+      ->check(handpose::Count(4, 10000000))
+      ->capture_default_str();
   decimate->add_option("--out", out_path, "Decimated model, handpose .hand file")->required();
   decimate->add_option("--report", report_path, "Write counts and the geometric error as JSON");
 
@@ -98,7 +107,9 @@ int main(int argc, char** argv) {
   fit->add_option("--camera", camera_name, "Camera preset or file for uvd -> xyz")->capture_default_str();
   fit->add_option("--dof", dof, "Degrees of freedom: 42 (all coefficients) or 23 (the IK reduction)")
       ->check(CLI::IsMember({42, 23}))->capture_default_str();
-  fit->add_option("--frames", frame_count, "Fit only the first N frames (0 = all)")->capture_default_str();
+  fit->add_option("--frames", frame_count, "Fit only the first N frames (0 = all)")
+      ->check(handpose::Count(0, handpose::kMaxFrames))
+      ->capture_default_str();
   fit->add_option("--coeffs", coeffs_path, "Write the fitted coefficients (one line a frame)");
   fit->add_option("--report", report_path, "Write residuals as JSON");
 

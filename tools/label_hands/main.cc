@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/option_checks.h"
 #include "common/run_tool.h"
 #include "handpose/core/dataset_layout.h"
 #include "handpose/core/error.h"
@@ -26,16 +27,25 @@ int main(int argc, char** argv) {
   std::vector<int> reference{options.color.reference_rgb[0], options.color.reference_rgb[1], options.color.reference_rgb[2]};
   app.add_option("--data", data, "Dataset folder with rgb_<k>_<f>.png and depth_<k>_<f>.png")->required()->check(CLI::ExistingDirectory);
   app.add_option("--out", out, "Folder for mask_<k>_<f>.png (default: --data)");
-  app.add_option("--camera", camera, "Camera k of the file names")->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--reference-color", reference, "The paint's colour, R,G,B (0-255)")
-      ->delimiter(',')->expected(3)->check(CLI::Range(0, 255))->capture_default_str();
-  app.add_option("--hue-tolerance", options.color.hue_tolerance_deg, "Hue difference (degrees) at colour distance 1")->capture_default_str();
-  app.add_option("--saturation-tolerance", options.color.saturation_tolerance, "Saturation shortfall at colour distance 1")
+  app.add_option("--camera", camera, "Camera k of the file names")
+      ->check(handpose::Count(1, handpose::kMaxCamera))
       ->capture_default_str();
-  app.add_option("--min-value", options.color.min_value, "Darker pixels (HSV value, 0-1) are never hand")->capture_default_str();
+  app.add_option("--reference-color", reference, "The paint's colour, R,G,B (0-255)")
+      ->delimiter(',')->expected(3)->check(handpose::Count(0, 255))->capture_default_str();
+  app.add_option("--hue-tolerance", options.color.hue_tolerance_deg, "Hue difference (degrees) at colour distance 1")
+      ->check(handpose::FiniteRange(0, 180, handpose::RangeEnd::kOpen, handpose::RangeEnd::kClosed))
+      ->capture_default_str();
+  app.add_option("--saturation-tolerance", options.color.saturation_tolerance, "Saturation shortfall at colour distance 1")
+      ->check(handpose::FinitePositive())
+      ->capture_default_str();
+  app.add_option("--min-value", options.color.min_value, "Darker pixels (HSV value, 0-1) are never hand")
+      ->check(handpose::FiniteRange(0, 1, handpose::RangeEnd::kClosed, handpose::RangeEnd::kOpen))
+      ->capture_default_str();
   app.add_option("--depth-band", options.depth_band_mm, "Pixels farther than this (mm) from the hand's depth are background")
+      ->check(handpose::FinitePositive())
       ->capture_default_str();
   app.add_option("--flood-radius", options.flood_radius_px, "Steps the depth flood fill may grow past the graph cut (pixels)")
+      ->check(handpose::Count(0, 10000))
       ->capture_default_str();
   app.add_option("--report", report_path, "Write a JSON report (hand pixels per frame)");
   return handpose::RunTool(app, argc, argv, [&] {

@@ -3,6 +3,7 @@
 //   make-hand-model --out data/default_hand.hand [--voxel-mm 0.8] [--triangles 3381] [--ply preview.ply]
 #include <cstdio>
 
+#include "common/option_checks.h"
 #include "common/run_tool.h"
 #include "handpose/model/generate_default_hand.h"
 #include "handpose/model/hand_model_file.h"
@@ -14,8 +15,12 @@ int main(int argc, char** argv) {
   std::string out_path, ply_path;
   handpose::DefaultHandOptions options;
   app.add_option("--out", out_path, "Output hand model (.hand)")->required();
-  app.add_option("--voxel-mm", options.voxel_mm, "Grid step of the distance field (mm)")->capture_default_str();
-  app.add_option("--triangles", options.target_triangles, "Triangles after decimation")->capture_default_str();
+  app.add_option("--voxel-mm", options.voxel_mm, "Grid step of the distance field (mm)")
+      ->check(handpose::FiniteRange(0.3, 5))
+      ->capture_default_str();
+  app.add_option("--triangles", options.target_triangles, "Triangles after decimation")
+      ->check(handpose::Count(500, 10000000))
+      ->capture_default_str();
   app.add_option("--ply", ply_path, "Also write the rest mesh as PLY, for looking at");
   return handpose::RunTool(app, argc, argv, [&] {
     const handpose::HandModel model = handpose::GenerateDefaultHand(options);

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/option_checks.h"
 #include "common/run_tool.h"
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -30,9 +31,15 @@ int main(int argc, char** argv) {
   handpose::SynthOptions options;
   std::string out, model_path, report_path, poses_dir;
   app.add_option("--out", out, "Output dataset folder")->required();
-  app.add_option("--frames", options.frames, "Frames to render")->capture_default_str();
-  app.add_option("--cameras", options.cameras, "Cameras (1-3, 45 degrees apart)")->check(CLI::Range(1, 3))->capture_default_str();
-  app.add_option("--seed", options.seed, "Seed of every random step (same seed, same files)")->capture_default_str();
+  app.add_option("--frames", options.frames, "Frames to render")
+      ->check(handpose::Count(1, handpose::kMaxFrames))
+      ->capture_default_str();
+  app.add_option("--cameras", options.cameras, "Cameras (1-3, 45 degrees apart)")
+      ->check(handpose::Count(1, 3))
+      ->capture_default_str();
+  app.add_option("--seed", options.seed, "Seed of every random step (same seed, same files)")
+      ->check(handpose::Seed())
+      ->capture_default_str();
   std::string camera_name = "nyu";
   app.add_option("--camera", camera_name,
                  "Camera preset (nyu, sr305) or camera file whose intrinsics render the frames (the depth is "
@@ -48,41 +55,48 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--example-position-spread-mm", options.poses.example_position_spread_mm,
                  "With --example-poses: normal spread of the position on each axis (mm)")
+      ->check(handpose::FiniteNonNegative())
       ->capture_default_str();
   app.add_option("--example-rotation-spread", options.poses.example_rotation_spread,
                  "With --example-poses: normal spread of the orientation (rad, about a random axis)")
+      ->check(handpose::FiniteNonNegative())
       ->capture_default_str();
   app.add_option("--example-angle-spread", options.poses.example_angle_spread,
                  "With --example-poses: normal spread of each joint angle (fraction of its range)")
+      ->check(handpose::FiniteNonNegative())
       ->capture_default_str();
   app.add_option("--example-orientation-mix", options.poses.example_orientation_mix_probability,
                  "With --example-poses: probability that a pose takes another example's orientation")
-      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+      ->check(handpose::FiniteRange(0, 1))->capture_default_str();
   app.add_option("--example-random-orientation", options.poses.example_random_orientation_probability,
                  "With --example-poses: probability that a pose takes a random orientation (up to --max-rotation) "
                  "instead of its example's")
-      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+      ->check(handpose::FiniteRange(0, 1))->capture_default_str();
   app.add_option("--example-digit-mix", options.poses.example_digit_mix_probability,
                  "With --example-poses: probability, for each digit, that it takes another example's angles")
-      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+      ->check(handpose::FiniteRange(0, 1))->capture_default_str();
   app.add_option("--max-rotation", options.poses.max_rotation,
                  "Largest rotation of a random orientation away from the palm facing the camera (rad; pi: "
                  "every orientation, the back of the hand too)")
-      ->check(CLI::Range(0.0, 3.14159))->capture_default_str();
+      ->check(handpose::FiniteRange(0, 3.14159))->capture_default_str();
   app.add_option("--max-sphere-overlap", options.poses.max_sphere_overlap_mm,
                  "Joint angles whose keypoint spheres overlap more than this (mm) are drawn again, fingers "
                  "passing through each other (negative: not checked)")
+      ->check(handpose::Finite())
       ->capture_default_str();
   app.add_option("--users", options.users, "Users (hand and arm shapes), each a contiguous block of frames")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(handpose::Count(1, 10000))->capture_default_str();
   app.add_option("--wrist-margin-mm", options.wrist_margin_mm,
                  "Hand masks end this far past the wrist crease, towards the elbow (mm)")
+      ->check(handpose::FiniteRange(0, 100))
       ->capture_default_str();
   app.add_option("--min-thickness-mm", options.user_shape.min_thickness_offset_mm,
                  "Users' hand thickness offset, least (mm along the surface normals; 0 = the model's own)")
+      ->check(handpose::FiniteRange(-10, 10, handpose::RangeEnd::kOpen, handpose::RangeEnd::kOpen))
       ->capture_default_str();
   app.add_option("--max-thickness-mm", options.user_shape.max_thickness_offset_mm,
                  "Users' hand thickness offset, most (drawn uniformly per user between the two)")
+      ->check(handpose::FiniteRange(-10, 10, handpose::RangeEnd::kOpen, handpose::RangeEnd::kOpen))
       ->capture_default_str();
   bool camera_1_view_only = false;
   app.add_flag("--hand-in-camera-1-view-only", camera_1_view_only,

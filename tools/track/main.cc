@@ -19,6 +19,7 @@
 #include <optional>
 
 #include "common/forest_options.h"
+#include "common/option_checks.h"
 #include "common/run_tool.h"
 #include "handpose/convnet/convnet_model_file.h"
 #include "handpose/convnet/weight_precision.h"
@@ -105,10 +106,16 @@ int main(int argc, char** argv) {
                "Leave the depth agreement out of --report (it renders every pose with EGL, on llvmpipe without a GPU)");
   app.add_option("--agreement-tolerance", agreement_options.tolerance_mm,
                  "Depth agreement: a mask pixel is explained within this of the model's depth (mm)")
-      ->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--nyu-camera", directory.nyu_camera, "Camera of an NYU dataset folder")->capture_default_str();
-  app.add_option("--first", directory.first, "First frame (1-based position)")->capture_default_str();
-  app.add_option("--frames", directory.count, "Frames to track (-1: all)")->capture_default_str();
+      ->check(handpose::FinitePositive())->capture_default_str();
+  app.add_option("--nyu-camera", directory.nyu_camera, "Camera of an NYU dataset folder")
+      ->check(handpose::Count(1, 3))
+      ->capture_default_str();
+  app.add_option("--first", directory.first, "First frame (1-based position)")
+      ->check(handpose::Count(1, 10 * handpose::kMaxFrames))
+      ->capture_default_str();
+  app.add_option("--frames", directory.count, "Frames to track (-1: all)")
+      ->check(handpose::CountOrMinusOne(1, 10 * handpose::kMaxFrames))
+      ->capture_default_str();
   handpose::AddForestInferenceOptions(app, options.forest);
   handpose::AddHandMaskOptions(app, options.mask);
   app.add_option("--ik", method, "IK solver: swarm, lm, swarm+lm, both")->capture_default_str();
@@ -119,56 +126,70 @@ int main(int argc, char** argv) {
                  "(0: as --dof)")
       ->check(CLI::IsMember({0, 42}))->capture_default_str();
   app.add_option("--lm-iterations", options.ik.lm.max_iterations, "Iterations of the local solver")
-      ->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--particles", options.ik.swarm_size, "IK swarm size")->capture_default_str();
-  app.add_option("--generations", options.ik.generations, "IK swarm generations")->capture_default_str();
-  app.add_option("--scale", fixed_scale, "Fix the hand's scale instead of estimating it over the first frames");
+      ->check(handpose::Count(1, handpose::kMaxSteps))->capture_default_str();
+  app.add_option("--particles", options.ik.swarm_size, "IK swarm size")
+      ->check(handpose::Count(2, handpose::kMaxSteps))
+      ->capture_default_str();
+  app.add_option("--generations", options.ik.generations, "IK swarm generations")
+      ->check(handpose::Count(1, handpose::kMaxSteps))
+      ->capture_default_str();
+  app.add_option("--scale", fixed_scale, "Fix the hand's scale instead of estimating it over the first frames")
+      ->check(handpose::FiniteRange(0, 10, handpose::RangeEnd::kOpen, handpose::RangeEnd::kClosed));
   app.add_option("--scale-frames", options.scale_frames, "Frames with a hand the scale is estimated over")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(handpose::Count(1, handpose::kMaxFrames))->capture_default_str();
   app.add_flag("--scale-from-depth,!--scale-from-keypoints", options.scale_from_depth,
                "Estimate the scale by fitting the depth pixels and silhouette (with the depth refinement; the "
                "default), or the keypoint targets alone")
       ->capture_default_str();
   app.add_option("--surface-offset", options.depth_lookup.surface_offset_mm,
                  "Depth of a keypoint behind the skin seen at its position (mm)")
+      ->check(handpose::Finite())
       ->capture_default_str();
   app.add_option("--radius-offset", options.depth_lookup.radius_offset_factor,
                  "Plus this times the keypoint's sphere radius (at the hand's scale) behind the skin")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(handpose::FiniteNonNegative())->capture_default_str();
   app.add_option("--occlusion-tolerance", options.ik.objective.occlusion_tolerance_mm,
                  "IK: a keypoint behind its target pays at most about this (mm; 0: plain L2)")
+      ->check(handpose::FiniteNonNegative())
       ->capture_default_str();
   app.add_option("--front-tolerance", options.ik.objective.front_tolerance_mm,
                  "IK: a keypoint in front of its target pays at most about this (mm; 0: plain L2)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(handpose::FiniteNonNegative())->capture_default_str();
   app.add_option("--image-tolerance", options.ik.objective.image_tolerance_px,
                  "IK: a keypoint far from its target in the image pays at most about this (px; 0: plain L2)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(handpose::FiniteNonNegative())->capture_default_str();
   app.add_option("--articulation-prior", options.ik.objective.articulation_prior_weight,
                  "IK: weight of each joint angle's squared change from the previous frame's (per rad^2, against px^2; 0: none)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(handpose::FiniteNonNegative());
   app.add_option("--depth-weight", options.ik.objective.depth_weight,
                  "IK: weight of a target's depth difference (per mm) against its image difference (per px)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(handpose::FiniteNonNegative())->capture_default_str();
   app.add_option("--lookup-window", options.depth_lookup.window,
                  "Side of the window the depth at a keypoint is the median of (odd, px)")
+      ->check(handpose::Count(1, 15))
       ->capture_default_str();
   app.add_flag("--lookup-in-mask", options.depth_lookup.in_mask,
                "Look the depth at a keypoint up on the hand's mask only");
-  app.add_option("--seed", options.ik.seed, "Seed of the IK swarm")->capture_default_str();
+  app.add_option("--seed", options.ik.seed, "Seed of the IK swarm")
+      ->check(handpose::Seed())
+      ->capture_default_str();
   app.add_flag("--filter", options.filter, "Smooth the coefficients with a constant-velocity Kalman filter");
   app.add_option("--restart-residual", options.restart_residual_px,
                  "A fit further than this from its targets (mean px) is not the next frame's start")
+      ->check(handpose::FinitePositive())
       ->capture_default_str();
   app.add_option("--restart-residual-mm", options.restart_residual_mm,
                  "Nor is a fit further than this from its 3D targets (mean mm)")
+      ->check(handpose::FinitePositive())
       ->capture_default_str();
   app.add_option("--coast-residual", options.coast_residual_mm,
                  "A fit further than this from its 3D targets (mean mm) is reported as the last good fit moved "
                  "with the mask (0: never)")
+      ->check(handpose::FiniteNonNegative())
       ->capture_default_str();
   app.add_option("--coast-frames", options.coast_frames, "Frames in a row that may coast at most")
+      ->check(handpose::Count(0, handpose::kMaxFrames))
       ->capture_default_str();
   app.add_flag("--coast-follow-depth,!--no-coast-follow-depth", options.coast_follow_depth,
                "While coasting, move the held pose rigidly onto the mask's depth pixels (with the refinement on; on by "
@@ -179,7 +200,7 @@ int main(int argc, char** argv) {
   app.add_option("--mask-region", options.mask_region_mm,
                  "Mask clean-up while tracking: keep the largest blob within this of the previous mask centre (mm at "
                  "the hand's depth; 0: the largest of all)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(handpose::FiniteNonNegative())->capture_default_str();
   app.add_flag("--cold", cold, "Solve every frame from scratch (no temporal start)");
   app.add_flag("--mask-centred", mask_centred, "Centre the crop on the mask's centroid (no recentring on the keypoints)");
   app.add_flag("--recentre-while-tracking,!--no-recentre-while-tracking", options.recenter_while_tracking,
@@ -189,45 +210,46 @@ int main(int argc, char** argv) {
                  "Use these keypoints (joint text, test_predictions.mat, joint_data.mat) instead of the ConvNet's")
       ->check(CLI::ExistingFile);
   app.add_option("--keypoint-view", keypoint_view, "Camera of a joint_data.mat given to --keypoints (1-based)")
+      ->check(handpose::Count(1, handpose::kMaxCamera))
       ->capture_default_str();
   app.add_option("--refine-weight", options.refine.point_weight,
                  "Pull the pose onto the mask's depth pixels with this total weight (0: off)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(handpose::FiniteNonNegative())->capture_default_str();
   app.add_option("--refine-points", options.refine_points, "Depth pixels the refinement uses at most")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(handpose::Count(1, 1000000))->capture_default_str();
   app.add_option("--refine-tolerance", options.refine.point_tolerance_mm,
                  "A depth pixel the model cannot explain pulls at most about this (mm)")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(handpose::FinitePositive())->capture_default_str();
   app.add_option("--refine-silhouette", options.refine.silhouette_weight,
                  "Weight that keeps the model's joints within the mask's silhouette (0: none)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(handpose::FiniteNonNegative())->capture_default_str();
   app.add_option("--refine-silhouette-tolerance", options.refine.silhouette_tolerance_px,
                  "A joint outside the silhouette pulls at most about this (px)")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(handpose::FinitePositive())->capture_default_str();
   app.add_option("--refine-rounds", options.refine.rounds, "Rounds of matching the pixels to the mesh")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(handpose::Count(1, handpose::kMaxSteps))->capture_default_str();
   app.add_option("--refine-iterations", options.refine.iterations_per_round, "LM iterations a round")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(handpose::Count(1, handpose::kMaxSteps))->capture_default_str();
   app.add_option("--refine-dof", refine_dof, "Coefficients the refinement moves: 23 or 42")
       ->check(CLI::IsMember({23, 42}))->capture_default_str();
   app.add_option("--test-time-crops", options.test_time_crops,
                  "Network passes a frame: the centred crop and up to 4 diagonally shifted ones, keypoints averaged")
-      ->check(CLI::Range(1, 5))->capture_default_str();
+      ->check(handpose::Count(1, 5))->capture_default_str();
   app.add_option("--test-time-shift", options.test_time_shift_mm, "Shift of the test-time crops, mm each axis")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(handpose::FinitePositive())->capture_default_str();
   app.add_option("--peak-threshold", options.peaks.relative_threshold,
                  "Heat-map values under this fraction of the map's maximum are cleared before the peak fit")
-      ->check(CLI::Range(0.0, 0.99))->capture_default_str();
+      ->check(handpose::FiniteRange(0, 0.99))->capture_default_str();
   app.add_option("--peak-fit-margin", options.peaks.fit_margin_px,
                  "Pixels around the peak's lobe that take part in its Gaussian fit as zeros (heat-map px)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(handpose::Count(0, 1000))->capture_default_str();
   app.add_option("--spread-reference", options.spread_weight.reference_sigma,
                  "A heat-map peak wider than this (heat-map px) weighs less in the IK (0: every peak weighs its "
                  "confidence)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(handpose::FiniteNonNegative())->capture_default_str();
   app.add_option("--spread-exponent", options.spread_weight.exponent,
                  "A peak wider than --spread-reference weighs (reference / its width)^exponent")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(handpose::FinitePositive())->capture_default_str();
   app.add_option("--fc-precision", fc_precision, "Storage of the network's fully connected weights: fp32, bf16 or int8")
       ->check(CLI::IsMember({"fp32", "bf16", "int8"}))->capture_default_str();
   std::string refiner_path;
@@ -237,9 +259,11 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--refiner-min-confidence", refiner_options.min_confidence,
                  "A refined peak holding less than this share of its map leaves the keypoint")
+      ->check(handpose::FiniteRange(0, 1))
       ->capture_default_str();
   app.add_option("--refiner-max-move", refiner_options.max_move,
                  "Nor does one further than this from the crop's centre (fraction of its half side)")
+      ->check(handpose::FiniteRange(0, 2, handpose::RangeEnd::kOpen, handpose::RangeEnd::kClosed))
       ->capture_default_str();
   return handpose::RunTool(app, argc, argv, [&] {
     // Outputs that cannot be written are found before the work, not after it.

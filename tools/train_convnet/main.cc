@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/option_checks.h"
 #include "common/run_tool.h"
 #include "handpose/convnet/evaluate_heatmaps.h"
 #include "handpose/convnet/load_crop_dataset.h"
@@ -79,64 +80,87 @@ int main(int argc, char** argv) {
   double crop_side_mm = 0;
   app.add_option("--crop-side", crop_side_mm,
                  "Side of the crop in mm at the centre's depth (0: 300, the paper's; the refiner: 96)")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(handpose::FiniteNonNegative())->capture_default_str();
   std::string center_name = "hand";
   app.add_option("--center", center_name,
                  "Centre of the crops: hand (the ConvNet's) or keypoint (one drawn per view, the refiner's)")
       ->check(CLI::IsMember({"hand", "keypoint"}))->capture_default_str();
   app.add_option("--crops-per-view", dataset_options.crops_per_view,
                  "With --center keypoint: crops a view, each centred on another keypoint")
+      ->check(handpose::Count(1, 1000))
       ->capture_default_str();
   app.add_option("--max-shift", options.augmentation.max_shift_px,
                  "Augmentation: largest random shift of a crop, crop pixels each axis")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(handpose::FiniteNonNegative())->capture_default_str();
   app.add_option("--dropout", options.dropout,
                  "Dropout rate on the hidden fully connected activations while training, in [0, 1)")
-      ->check(CLI::Range(0.0, 0.99))->capture_default_str();
+      ->check(handpose::FiniteRange(0, 0.99))->capture_default_str();
   app.add_option("--init", init_path,
                  "Start from this model's weights (same architecture); a checkpoint, if any, still wins");
-  app.add_option("--epochs", options.epochs, "Epochs at most")->capture_default_str();
-  app.add_option("--batch", options.batch, "Batch size")->capture_default_str();
-  app.add_option("--seed", options.seed, "Seed of the weights, shuffles and augmentation")->capture_default_str();
+  app.add_option("--epochs", options.epochs, "Epochs at most")
+      ->check(handpose::Count(1, handpose::kMaxSteps))
+      ->capture_default_str();
+  app.add_option("--batch", options.batch, "Batch size")
+      ->check(handpose::Count(1, 10000))
+      ->capture_default_str();
+  app.add_option("--seed", options.seed, "Seed of the weights, shuffles and augmentation")
+      ->check(handpose::Seed())
+      ->capture_default_str();
   std::string optimizer_name = "sgd";
   app.add_option("--optimizer", optimizer_name, "sgd (the paper's SGD with momentum) or adam")
       ->check(CLI::IsMember({"sgd", "adam"}))
       ->capture_default_str();
   double learning_rate = 0;
   app.add_option("--learning-rate", learning_rate, "First epoch's step size (0: the optimiser's default, SGD 0.2, Adam 0.0001)")
+      ->check(handpose::FiniteNonNegative())
       ->capture_default_str();
   app.add_option("--lr-patience", options.learning_rate_schedule.patience,
                  "Lower the rate after this many epochs without a lower validation loss (0: constant rate)")
+      ->check(handpose::Count(0, handpose::kMaxSteps))
       ->capture_default_str();
   app.add_option("--lr-factor", options.learning_rate_schedule.factor, "Multiplier of the rate at each drop")
+      ->check(handpose::FiniteRange(0, 1, handpose::RangeEnd::kOpen, handpose::RangeEnd::kOpen))
       ->capture_default_str();
   app.add_option("--min-learning-rate", options.learning_rate_schedule.min_learning_rate,
                  "The rate never drops below this; with --lr-cosine-epochs, the rate of the last epochs")
+      ->check(handpose::FiniteNonNegative())
       ->capture_default_str();
   app.add_option("--lr-cosine-epochs", options.learning_rate_schedule.cosine_epochs,
                  "Lower the rate along half a cosine to --min-learning-rate over this many epochs (0: off; "
                  "not with --lr-patience)")
+      ->check(handpose::Count(0, handpose::kMaxSteps))
       ->capture_default_str();
   app.add_option("--lr-step-epochs", options.learning_rate_schedule.step_epochs,
                  "Multiply the rate by --lr-step-factor after each of these epochs, e.g. 36,44 (with a constant "
                  "rate or --lr-patience, not with --lr-cosine-epochs)")
-      ->delimiter(',');
+      ->delimiter(',')
+      ->check(handpose::Count(1, handpose::kMaxSteps));
   app.add_option("--lr-step-factor", options.learning_rate_schedule.step_factor, "Multiplier of the rate at each step")
+      ->check(handpose::FiniteRange(0, 1, handpose::RangeEnd::kOpen, handpose::RangeEnd::kOpen))
       ->capture_default_str();
-  app.add_option("--momentum", options.sgd.momentum, "SGD momentum")->capture_default_str();
-  app.add_option("--weight-decay", options.sgd.weight_decay, "L2 factor on the weights (SGD and Adam)")->capture_default_str();
+  app.add_option("--momentum", options.sgd.momentum, "SGD momentum")
+      ->check(handpose::FiniteRange(0, 1, handpose::RangeEnd::kClosed, handpose::RangeEnd::kOpen))
+      ->capture_default_str();
+  app.add_option("--weight-decay", options.sgd.weight_decay, "L2 factor on the weights (SGD and Adam)")
+      ->check(handpose::FiniteNonNegative())
+      ->capture_default_str();
   app.add_option("--patience", options.early_stopping_patience,
                  "Stop after this many epochs without a lower validation loss (0: never)")
+      ->check(handpose::Count(0, handpose::kMaxSteps))
       ->capture_default_str();
   app.add_flag("--no-augment", no_augment, "Train on the crops as they are (no random rotation, scale, shift)");
   app.add_option("--heatmap-sigma", options.heatmap_sigma, "Deviation of the target Gaussians, heat-map pixels")
+      ->check(handpose::FinitePositive())
       ->capture_default_str();
   app.add_option("--camera", camera_name, "Camera preset (nyu, sr305) or camera file of the datasets")
       ->capture_default_str();
-  app.add_option("--cameras", dataset_options.cameras, "Camera views to use, 1-based (default: all)");
+  app.add_option("--cameras", dataset_options.cameras, "Camera views to use, 1-based (default: all)")
+      ->check(handpose::Count(1, handpose::kMaxCamera));
   app.add_option("--checkpoint", checkpoint, "Checkpoint file (default: OUT.ckpt)");
   app.add_flag("--fresh", fresh, "Ignore (overwrite) an existing checkpoint");
-  app.add_option("--threads", options.parallel.num_threads, "Threads (0: all cores)")->capture_default_str();
+  app.add_option("--threads", options.parallel.num_threads, "Threads (0: all cores)")
+      ->check(handpose::Count(0, handpose::kMaxThreads))
+      ->capture_default_str();
   app.add_option("--report", report_path, "Write a JSON report (epochs, validation accuracy)");
   app.add_option("--curve", curve_path, "Write the learning curve as CSV");
   app.add_option("--curve-plot", plot_path, "Write the learning curve as a PNG plot");

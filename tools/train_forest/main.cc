@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/option_checks.h"
 #include "common/run_tool.h"
 #include "handpose/core/file_io.h"
 #include "handpose/forest/forest_training_set.h"
@@ -24,39 +25,56 @@ int main(int argc, char** argv) {
   int pixels_per_image = 1000;
   app.add_option("--data", data, "Training dataset folder (repeatable)")->required()->check(CLI::ExistingDirectory);
   app.add_option("--out", out, "Forest file (also the checkpoint)")->required();
-  app.add_option("--trees", options.trees, "Trees")->capture_default_str();
-  app.add_option("--height", options.max_height, "Largest tree height")->capture_default_str();
-  app.add_option("--candidates", options.candidates, "Random features scored at every node")->capture_default_str();
+  app.add_option("--trees", options.trees, "Trees")
+      ->check(handpose::Count(1, 1000))
+      ->capture_default_str();
+  app.add_option("--height", options.max_height, "Largest tree height")
+      ->check(handpose::Count(1, 60))
+      ->capture_default_str();
+  app.add_option("--candidates", options.candidates, "Random features scored at every node")
+      ->check(handpose::Count(1, 1000000))
+      ->capture_default_str();
   app.add_option("--pixels-per-image", pixels_per_image,
                  "Training pixels drawn per image at --background-per-hand 1 (half hand, half background)")
+      ->check(handpose::Count(2, 1000000))
       ->capture_default_str();
   app.add_option("--background-per-hand", options.background_per_hand, "Background pixels drawn per hand pixel")
+      ->check(handpose::FiniteRange(0, 100, handpose::RangeEnd::kOpen, handpose::RangeEnd::kClosed))
       ->capture_default_str();
   app.add_option("--min-samples", options.min_samples, "A node with fewer training pixels becomes a leaf")
+      ->check(handpose::Count(2, 1000000))
       ->capture_default_str();
   app.add_option("--near-background-share", options.near_background_share,
                  "Share of the background pixels drawn near the hand")
+      ->check(handpose::FiniteRange(0, 1))
       ->capture_default_str();
   app.add_option("--two-offset-share", options.features.two_offset_share,
                  "Share of two-offset features (the rest: depth differences)")
+      ->check(handpose::FiniteRange(0, 1))
       ->capture_default_str();
   app.add_option("--min-offset", options.features.min_offset, "Smallest feature offset (pixel * mm)")
+      ->check(handpose::FinitePositive())
       ->capture_default_str();
   app.add_option("--max-offset", options.features.max_offset, "Largest feature offset (pixel * mm)")
+      ->check(handpose::FinitePositive())
       ->capture_default_str();
   app.add_option("--min-threshold", options.features.min_threshold, "Smallest non-zero feature threshold (mm)")
+      ->check(handpose::FinitePositive())
       ->capture_default_str();
   app.add_option("--max-threshold", options.features.max_threshold, "Largest feature threshold (mm)")
+      ->check(handpose::FinitePositive())
       ->capture_default_str();
   app.add_option("--validation", validation, "Validation dataset folder (repeatable)")->check(CLI::ExistingDirectory);
-  app.add_option("--seed", options.seed, "Seed")->capture_default_str();
+  app.add_option("--seed", options.seed, "Seed")
+      ->check(handpose::Seed())
+      ->capture_default_str();
   app.add_option("--report", report_path, "Write the validation error per tree count and height as JSON");
   double memory_budget_mb = 0;
   std::string cache_dir;
   app.add_option("--memory-budget-mb", memory_budget_mb,
                  "Images larger than this (MB, 3 bytes a pixel) are paged from a cache file, not loaded (0: half the RAM)")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(handpose::FiniteRange(0, 1e9));
   app.add_option("--cache-dir", cache_dir, "Folder of that cache file, on a disk (default: the folder of --out)");
   std::string curve_path, plot_path;
   app.add_option("--curve", curve_path, "Write the learning curve (trees x height) as CSV (needs --validation)");

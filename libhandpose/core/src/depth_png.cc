@@ -18,12 +18,20 @@ std::string Describe(const cv::Mat& image) {
          "-channel";
 }
 
-cv::Mat UnpackNyu(const cv::Mat& rgb) {
+// NYU's packing: depth = G << 8 | B, R always 0. A red channel that is not 0 is a colour image (NYU's
+// rgb_*.png beside its depth_*.png), which would otherwise be read as depth.
+cv::Mat UnpackNyu(const cv::Mat& rgb, const std::filesystem::path& path) {
   cv::Mat depth(rgb.size(), CV_16UC1);
   for (int y = 0; y < rgb.rows; ++y) {
     const cv::Vec3b* in = rgb.ptr<cv::Vec3b>(y);
     auto* out = depth.ptr<std::uint16_t>(y);
-    for (int x = 0; x < rgb.cols; ++x) out[x] = static_cast<std::uint16_t>((in[x][1] << 8) | in[x][2]);
+    for (int x = 0; x < rgb.cols; ++x) {
+      if (in[x][0] != 0) {
+        ThrowFileError(path, "not NYU's packed depth: its red channel is not 0 at pixel (" + std::to_string(x) + ", " +
+                                 std::to_string(y) + "), a colour image?");
+      }
+      out[x] = static_cast<std::uint16_t>((in[x][1] << 8) | in[x][2]);
+    }
   }
   return depth;
 }
@@ -58,7 +66,7 @@ cv::Mat ReadDepthPng(const std::filesystem::path& path, DepthPngEncoding encodin
     return image;
   }
   if (!rgb8) ThrowFileError(path, "expected NYU's packed 8-bit RGB depth PNG, got a " + Describe(image) + " one");
-  return UnpackNyu(image);
+  return UnpackNyu(image, path);
 }
 
 cv::Mat ReadDepthPng(const std::filesystem::path& path, const CameraIntrinsics& camera, DepthPngEncoding encoding) {

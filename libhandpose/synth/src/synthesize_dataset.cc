@@ -24,6 +24,19 @@
 namespace handpose {
 namespace {
 
+// Whether a frame file left by an earlier run decodes whole at the camera's size; one that does not
+// (truncated or damaged after it was written) is made again on resume.
+bool IsWholeFrameFile(const std::filesystem::path& path, const CameraIntrinsics& camera) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return false;
+  try {
+    const cv::Mat image = ReadPng(path);
+    return image.cols == camera.width && image.rows == camera.height;
+  } catch (const Error&) {
+    return false;
+  }
+}
+
 // Streams of the seed (Rng(seed, stream)): one for the poses, one for the room, one for the users, and
 // one per frame and camera for the sensor.
 constexpr std::uint64_t kPoseStream = 0;
@@ -312,8 +325,8 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
       const std::filesystem::path depth_path = options.out / DatasetFrameFileName(FrameKind::kDepth, k, f + 1);
       const std::filesystem::path mask_path = options.out / DatasetFrameFileName(FrameKind::kMask, k, f + 1);
       const std::filesystem::path rgb_path = options.out / DatasetFrameFileName(FrameKind::kRgb, k, f + 1);
-      if (std::filesystem::exists(depth_path, ec) && std::filesystem::exists(mask_path, ec) &&
-          (!options.color || std::filesystem::exists(rgb_path, ec))) {
+      if (IsWholeFrameFile(depth_path, camera.intrinsics) && IsWholeFrameFile(mask_path, camera.intrinsics) &&
+          (!options.color || IsWholeFrameFile(rgb_path, camera.intrinsics))) {
         continue;  // resume
       }
 

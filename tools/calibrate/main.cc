@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/option_checks.h"
+#include "common/output_checks.h"
 #include "common/run_tool.h"
 #include "handpose/calib/calibrate_cameras.h"
 #include "handpose/calib/pivot_rig_pose.h"
@@ -81,6 +82,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"projected", "point-to-point", "point-to-plane"}))
       ->capture_default_str();
   return handpose::RunTool(app, argc, argv, [&] {
+    handpose::CheckOutputs({{"--out", out}, {"--report", report_path}},
+                           {{"--data", data}, {"--init", init_path}, {"--camera", camera_name}});
     const auto start_time = std::chrono::steady_clock::now();
     if (method == "point-to-point") options.icp.method = handpose::IcpMethod::kPointToPoint;
     if (method == "point-to-plane") options.icp.method = handpose::IcpMethod::kPointToPlane;

@@ -5,6 +5,7 @@
 // training.converted_from naming the input.
 #include <cstdio>
 
+#include "common/output_checks.h"
 #include "common/run_tool.h"
 #include "handpose/convnet/convnet_model_file.h"
 #include "handpose/convnet/weight_precision.h"
@@ -16,6 +17,9 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "Model file to write")->required();
   app.add_option("--fc-precision", precision, "Storage of the fully connected weights: int8 or fp32")->capture_default_str();
   return handpose::RunTool(app, argc, argv, [&] {
+    // Converting in place would be read first and written atomically, but the conversion loses
+    // precision (int8) for good, and a failed write must leave the model as it was: refused.
+    handpose::CheckOutputs({{"--out", out}}, {{"--in", in}});
     const handpose::WeightPrecision storage = handpose::ParseWeightPrecision(precision);
     handpose::ConvNetModel model = handpose::ReadConvNetFile(in);
     model.training["converted_from"] = std::filesystem::path(in).filename().string();

@@ -18,6 +18,7 @@
 
 #include "common/forest_options.h"
 #include "common/option_checks.h"
+#include "common/output_checks.h"
 #include "common/run_tool.h"
 #include "handpose/convnet/draw_heatmap_view.h"
 #include "handpose/convnet/evaluate_heatmaps.h"
@@ -136,6 +137,13 @@ int main(int argc, char** argv) {
 
   return handpose::RunTool(app, argc, argv, [&] {
     if (*heatmaps) {
+      std::vector<handpose::FlagPath> inputs = {{"--data", heatmap_data}, {"--camera", heatmap_camera}};
+      for (const std::string& path : convnet_paths) inputs.push_back({"--convnet", path});
+      handpose::CheckOutputs({{"--report", heatmap_report}}, inputs);
+      // --worst-views may be the dataset's folder (<rank>_camera<k>_frame<f>_<error>px.png, no dataset name).
+      std::vector<handpose::FlagPath> files(inputs.begin() + 1, inputs.end());
+      if (!std::filesystem::is_directory(heatmap_data)) files.push_back(inputs.front());
+      handpose::CheckOutputsAreNotInputs({{"--worst-views", worst_views}}, files);
       if (convnet_paths.empty()) {
         convnet_paths.push_back(handpose::FindModelFile(handpose::kDefaultConvNetFile, "ConvNet").string());
       }
@@ -176,6 +184,7 @@ int main(int argc, char** argv) {
       return;
     }
     if (*fit) {
+      handpose::CheckOutputs({{"--report", fit_report}}, {{"--truth", fit_truth}, {"--pred", fit_prediction}});
       const handpose::FitEvaluation evaluation = handpose::EvaluateFit(fit_truth, fit_prediction, fit_view);
       std::printf("%d frames: mean keypoint error %.3f mm (36 keypoints), %.3f mm (14 evaluation keypoints), "
                   "%.1f %% of frames over 10 mm, worst frame %.2f mm; coefficients: position %.2f mm, angles %.4f rad\n",
@@ -189,6 +198,7 @@ int main(int argc, char** argv) {
       return;
     }
     if (*segmentation) {
+      handpose::CheckOutputs({{"--report", segmentation_report}}, {{"--forest", forest_path}, {"--data", data_path}});
       const handpose::DecisionForest forest =
           handpose::ReadForestFile(handpose::FindModelFile(handpose::kDefaultForestFile, "forest", forest_path));
       const std::vector<handpose::ForestTrainingImage> images = handpose::LoadSegmentationDataset(data_path);
@@ -213,6 +223,9 @@ int main(int argc, char** argv) {
       }
       return;
     }
+    std::vector<handpose::FlagPath> inputs = {{"--truth", truth_path}, {"--camera", camera_name}};
+    for (const std::string& path : prediction_paths) inputs.push_back({"--pred", path});
+    handpose::CheckOutputs({{"--report", report_path}, {"--plot", plot_path}}, inputs);
     const handpose::Camera camera = handpose::LoadCamera(camera_name);
     const handpose::JointFile truth = handpose::LoadJointFile(truth_path, view);
     if (!truth.has_depth) throw handpose::Error(truth_path + ": ground truth must have depth (u, v, d)");
@@ -253,9 +266,10 @@ int main(int argc, char** argv) {
                     method.name.c_str(), method.errors.missing_frames, method.errors.frames);
       }
     }
+    // The plot first: drawing it can fail, and a failed run must not have rewritten its report.
+    if (!plot_path.empty()) handpose::WriteSuccessPlot(plot_path, methods);
     if (!report_path.empty()) {
       handpose::WriteFileAtomically(report_path, handpose::EvaluationReport(truth_path, methods).dump(2) + "\n");
     }
-    if (!plot_path.empty()) handpose::WriteSuccessPlot(plot_path, methods);
   });
 }

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/option_checks.h"
+#include "common/output_checks.h"
 #include "common/run_tool.h"
 #include "handpose/core/error.h"
 #include "handpose/core/file_io.h"
@@ -124,6 +125,13 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--report", report_path, "Write a JSON summary of this run");
   return handpose::RunTool(app, argc, argv, [&] {
+    // --out is a folder of fitted files (joint_data.mat, coefficients.txt: a dataset's names), so it
+    // may not be the dataset itself, nor a file given as an input.
+    const std::vector<handpose::FlagPath> inputs = {{"--data", data}, {"--init", init}, {"--model", model_path},
+                                                    {"--forest", forest_path}, {"--camera", options.camera}};
+    handpose::CheckOutputsAreNotInputs({{"--out", out}}, inputs);
+    handpose::CheckOutputs({{"--report", report_path}}, inputs);
+    handpose::CheckOutputsAreNotInputs({{"--report", report_path}, {"--out", out}}, {});
     options.data = data;
     options.out = out;
     options.init = init;

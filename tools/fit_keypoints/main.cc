@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/option_checks.h"
+#include "common/output_checks.h"
 #include "common/run_tool.h"
 #include "handpose/core/camera_presets.h"
 #include "handpose/core/error.h"
@@ -100,6 +101,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
 
   return handpose::RunTool(app, argc, argv, [&] {
+    handpose::CheckOutputs({{"--out", out_path}, {"--report", report_path}},
+                           {{"--labels", labels_path}, {"--camera", camera_name}, {"--model", model_path},
+                            {"--palm-depth-from", palm_depth_path}});
     const handpose::Camera camera = handpose::LoadCamera(camera_name);
     const handpose::HandModel model =
         handpose::LoadHandModel(model_path.empty() ? handpose::DefaultHandModelPath() : std::filesystem::path(model_path));

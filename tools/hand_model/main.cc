@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/option_checks.h"
+#include "common/output_checks.h"
 #include "common/run_tool.h"
 #include "handpose/core/camera_presets.h"
 #include "handpose/core/error.h"
@@ -114,6 +115,17 @@ int main(int argc, char** argv) {
   fit->add_option("--report", report_path, "Write residuals as JSON");
 
   return handpose::RunTool(app, argc, argv, [&] {
+    if (*info) handpose::CheckOutputs({{"--report", report_path}}, {{"--model", model_path}});
+    if (*pose) {
+      handpose::CheckOutputs({{"--out", out_path}, {"--keypoints", keypoints_path}},
+                             {{"--model", model_path}, {"--coeffs", coeffs_path}});
+    }
+    if (*overlap) handpose::CheckOutputs({{"--report", report_path}}, {{"--model", model_path}, {"--coeffs", coeffs_path}});
+    if (*decimate) handpose::CheckOutputs({{"--out", out_path}, {"--report", report_path}}, {{"--model", model_path}});
+    if (*fit) {
+      handpose::CheckOutputs({{"--coeffs", coeffs_path}, {"--report", report_path}},
+                             {{"--model", model_path}, {"--labels", labels_path}, {"--camera", camera_name}});
+    }
     const handpose::HandModel model =
         handpose::LoadHandModel(model_path.empty() ? handpose::DefaultHandModelPath() : std::filesystem::path(model_path));
     if (*info) {

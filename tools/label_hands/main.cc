@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/option_checks.h"
+#include "common/output_checks.h"
 #include "common/run_tool.h"
 #include "handpose/core/dataset_layout.h"
 #include "handpose/core/error.h"
@@ -49,6 +50,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--report", report_path, "Write a JSON report (hand pixels per frame)");
   return handpose::RunTool(app, argc, argv, [&] {
+    // The masks go into --data by default (mask_<k>_<f>.png, a name no input has): only the report is checked.
+    handpose::CheckOutputs({{"--report", report_path}}, {{"--data", data}});
     for (int c = 0; c < 3; ++c) options.color.reference_rgb[c] = static_cast<unsigned char>(reference[static_cast<std::size_t>(c)]);
     const std::filesystem::path out_dir = out.empty() ? std::filesystem::path(data) : std::filesystem::path(out);
     handpose::ProgressPrinter progress("label-hands", std::cerr, handpose::StandardErrorIsTerminal());

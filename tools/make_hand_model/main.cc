@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "common/option_checks.h"
+#include "common/output_checks.h"
 #include "common/run_tool.h"
 #include "handpose/model/generate_default_hand.h"
 #include "handpose/model/hand_model_file.h"
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--ply", ply_path, "Also write the rest mesh as PLY, for looking at");
   return handpose::RunTool(app, argc, argv, [&] {
+    handpose::CheckOutputs({{"--out", out_path}, {"--ply", ply_path}}, {});
     const handpose::HandModel model = handpose::GenerateDefaultHand(options);
     handpose::WriteHandModelFile(out_path, model);
     if (!ply_path.empty()) handpose::WritePly(ply_path, handpose::RestPositions(model.mesh()), handpose::Triangles(model.mesh()));

@@ -12,6 +12,7 @@
 #include <opencv2/core.hpp>
 
 #include "common/forest_options.h"
+#include "common/output_checks.h"
 #include "common/run_tool.h"
 #include "handpose/core/camera_presets.h"
 #include "handpose/core/depth_png.h"
@@ -35,6 +36,11 @@ int main(int argc, char** argv) {
   handpose::AddHandMaskOptions(app, mask_options);
   app.add_flag("--probability", write_probability, "Also write the P(hand) maps");
   return handpose::RunTool(app, argc, argv, [&] {
+    // --out may be the input folder: the masks are <stem>_mask.png, which segment never reads as depth.
+    // It may not be an input file (nor lie in one's place).
+    std::vector<handpose::FlagPath> inputs = {{"--forest", forest_path}, {"--camera", camera_name}};
+    if (!std::filesystem::is_directory(input)) inputs.push_back({"--input", input});
+    handpose::CheckOutputsAreNotInputs({{"--out", out}}, inputs);
     const handpose::DecisionForest forest =
         handpose::ReadForestFile(handpose::FindModelFile(handpose::kDefaultForestFile, "forest", forest_path));
     const handpose::Camera camera = handpose::LoadCamera(camera_name);

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/option_checks.h"
+#include "common/output_checks.h"
 #include "common/run_tool.h"
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -108,6 +109,10 @@ int main(int argc, char** argv) {
   std::string preview_path;
   app.add_option("--preview", preview_path, "Also write a PNG of frame 1 (every camera side by side) with its keypoints");
   return handpose::RunTool(app, argc, argv, [&] {
+    const std::vector<handpose::FlagPath> inputs = {{"--camera", camera_name}, {"--model", model_path},
+                                                    {"--named-poses", poses_dir}, {"--example-poses", examples_path}};
+    handpose::CheckOutputsAreNotInputs({{"--out", out}}, inputs);
+    handpose::CheckOutputs({{"--report", report_path}, {"--preview", preview_path}}, inputs);
     options.out = out;
     options.camera = handpose::LoadCamera(camera_name).intrinsics;
     options.camera.depth_unit_mm = 1;

@@ -20,6 +20,7 @@
 
 #include "common/forest_options.h"
 #include "common/option_checks.h"
+#include "common/output_checks.h"
 #include "common/run_tool.h"
 #include "handpose/convnet/convnet_model_file.h"
 #include "handpose/convnet/weight_precision.h"
@@ -267,8 +268,17 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   return handpose::RunTool(app, argc, argv, [&] {
     // Outputs that cannot be written are found before the work, not after it.
-    handpose::CheckOutputPath(out);
-    if (!report_path.empty()) handpose::CheckOutputPath(report_path);
+    // --viz may be the input folder (track_<frame>.png, a name no input has).
+    std::vector<handpose::FlagPath> inputs = {{"--forest", forest_path},     {"--input", input},
+                                              {"--model", model_path},       {"--camera", camera_name},
+                                              {"--keypoints", keypoints_path}, {"--refiner", refiner_path}};
+    for (const std::string& path : convnet_paths) inputs.push_back({"--convnet", path});
+    handpose::CheckOutputs({{"--out", out}, {"--report", report_path}}, inputs);
+    std::vector<handpose::FlagPath> files = inputs;
+    files.erase(files.begin() + 1);  // a folder --input may hold --viz
+    if (!std::filesystem::is_directory(input)) files.push_back({"--input", input});
+    handpose::CheckOutputsAreNotInputs({{"--viz", viz}}, files);
+    handpose::CheckOutputsAreNotInputs({{"--viz", viz}, {"--out", out}, {"--report", report_path}}, {});
     options.ik.method = handpose::ParseIkMethod(method);
     options.temporal_start = !cold;
     options.ik.reduced = dof == 23;

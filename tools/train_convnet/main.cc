@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/option_checks.h"
+#include "common/output_checks.h"
 #include "common/run_tool.h"
 #include "handpose/convnet/evaluate_heatmaps.h"
 #include "handpose/convnet/load_crop_dataset.h"
@@ -174,6 +175,13 @@ int main(int argc, char** argv) {
     options.adam.weight_decay = options.sgd.weight_decay;
     if (learning_rate > 0) options.sgd.learning_rate = options.adam.learning_rate = learning_rate;
     options.checkpoint = checkpoint.empty() ? out + ".ckpt" : checkpoint;
+    // Outputs that cannot be written, or that are inputs, are found before the training, not after it.
+    std::vector<handpose::FlagPath> inputs = {{"--init", init_path}, {"--camera", camera_name}, {"--arch", arch_name}};
+    for (const std::string& dir : data) inputs.push_back({"--data", dir});
+    for (const std::string& dir : validation) inputs.push_back({"--val", dir});
+    handpose::CheckOutputs({{"--out", out}, {"--checkpoint", options.checkpoint}, {"--report", report_path},
+                            {"--curve", curve_path}, {"--curve-plot", plot_path}},
+                           inputs);
     options.Check();  // before minutes of reading the data
     if (fresh) std::filesystem::remove(options.checkpoint);
     dataset_options.camera = handpose::LoadCamera(camera_name).intrinsics;

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/option_checks.h"
+#include "common/output_checks.h"
 #include "common/run_tool.h"
 #include "handpose/core/file_io.h"
 #include "handpose/forest/forest_training_set.h"
@@ -80,6 +81,12 @@ int main(int argc, char** argv) {
   app.add_option("--curve", curve_path, "Write the learning curve (trees x height) as CSV (needs --validation)");
   app.add_option("--curve-plot", plot_path, "Write the learning curve as a PNG plot (needs --validation)");
   return handpose::RunTool(app, argc, argv, [&] {
+    // --out is also the checkpoint, read back on a rerun: an existing file there is resumed, not an input.
+    std::vector<handpose::FlagPath> inputs;
+    for (const std::string& dir : data) inputs.push_back({"--data", dir});
+    for (const std::string& dir : validation) inputs.push_back({"--validation", dir});
+    handpose::CheckOutputs({{"--out", out}, {"--report", report_path}, {"--curve", curve_path}, {"--curve-plot", plot_path}},
+                           inputs);
     options.pixels_per_class = std::max(1, pixels_per_image / 2);
     handpose::ForestTrainingSetOptions set_options;
     set_options.memory_budget_bytes =

@@ -9,7 +9,7 @@
 #              of frames 1-1000, which stay held out (data-held-out makes those sets)
 #   forest     the hand/background forest
 #   convnet    the paper's ConvNet from random weights
-#   data-restarts, convnet-restart-1, -2, -3
+#   data-restarts, convnet-restart-1 .. -3
 #              more synthetic frames of the same poses, then warm restarts of the ConvNet on all of them
 #   export     the last ConvNet with int8 fully connected weights, the forest as it is
 #   evaluate   held-out figures of the exported models (heat maps, tracking, NYU frame 1)

@@ -54,6 +54,7 @@ TEST(JointsText, BadLinesNameTheFileAndLine) {
   expect_error("1 2 3 4 5 6\n1 2 3 4 5\n", "line 2 has 5 numbers, expected 6");
   expect_error("1 2 3 4 5 nan\n", "line 1: 'nan' is not a finite number");
   expect_error("1 2 3 4 5 6x\n", "'6x'");
+  expect_error("1 2 3 4 5 1e300\n", "line 1: '1e300' is beyond any keypoint's coordinate");
   expect_error("", "no frames");
   expect_error("\n  \n", "no frames");
 }

@@ -102,6 +102,8 @@ TEST(PoseRecord, BadFilesGiveOneLineErrorsNamingFileAndLine) {
   };
   std::string nan_line = second;
   nan_line.replace(nan_line.find("\"scale\":1.0312"), 14, "\"scale\":NaN");
+  std::string absurd = second;
+  absurd.replace(absurd.find("[1.8,"), 5, "[1e300,");
   std::string short_coefficients = second;
   short_coefficients.replace(short_coefficients.find("[1.8,"), 5, "[");
   std::string missing = second;
@@ -113,6 +115,7 @@ TEST(PoseRecord, BadFilesGiveOneLineErrorsNamingFileAndLine) {
       {good + second.substr(0, second.size() / 2) + "\n", "line 2: not a complete JSON object"},
       {good + nan_line + "\n", "line 2: not a complete JSON object"},
       {good + short_coefficients + "\n", "line 2: 'coefficients' must be an array of 42 numbers"},
+      {good + absurd + "\n", "line 2: 'coefficients' holds"},
       {good + missing + "\n", "line 2: missing field 'objective'"},
       {good + thirteen + "\n", "line 2: 'keypoints' must hold 14 keypoints"},
       {good + good, "line 2: frame 1 does not follow frame 1"},

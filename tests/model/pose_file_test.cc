@@ -33,6 +33,13 @@ TEST(PoseFile, BadLinesAreErrorsWithTheirNumbers) {
   }
   testing::WriteBytes(dir / "nan.txt", "nan " + good.substr(2) + "\n");
   EXPECT_THROW(ReadPoseFile(dir / "nan.txt"), Error);
+  testing::WriteBytes(dir / "far.txt", "1e308 " + good.substr(2) + "\n");
+  try {
+    ReadPoseFile(dir / "far.txt");
+    FAIL() << "no error for a start pose at 1e308";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("far.txt: line 1: '1e308' is beyond"), std::string::npos) << e.what();
+  }
   testing::WriteBytes(dir / "empty.txt", "# nothing\n");
   EXPECT_THROW(ReadPoseFile(dir / "empty.txt"), Error);
   std::vector<PoseCoefficients> bad(1, PoseCoefficients::Zero());

@@ -8,6 +8,7 @@
 
 #include "handpose/core/error.h"
 #include "handpose/core/file_io.h"
+#include "handpose/core/plausible_coordinate.h"
 
 namespace handpose {
 
@@ -37,6 +38,10 @@ JointFrames ReadJointsText(const std::filesystem::path& path, int num_joints) {
       if (ec != std::errc() || ptr != line.data() + end || !std::isfinite(value)) {
         ThrowFileError(path, "line " + std::to_string(line_number) + ": '" + std::string(line.substr(pos, end - pos)) +
                                  "' is not a finite number");
+      }
+      if (!IsPlausibleCoordinate(value)) {
+        ThrowFileError(path, "line " + std::to_string(line_number) + ": '" + std::string(line.substr(pos, end - pos)) +
+                                 "' is beyond any keypoint's coordinate (at most 1e6 px or mm)");
       }
       values.push_back(value);
       pos = end;

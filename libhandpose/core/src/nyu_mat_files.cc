@@ -5,6 +5,7 @@
 
 #include "handpose/core/error.h"
 #include "handpose/core/mat_file.h"
+#include "handpose/core/plausible_coordinate.h"
 
 namespace handpose {
 namespace {
@@ -31,8 +32,8 @@ std::vector<JointFrames> SplitJointArray(const MatArray& array, const std::files
       for (std::size_t j = 0; j < dims[2]; ++j) {
         for (std::size_t c = 0; c < 3; ++c) {
           const double value = array.data[shaped.Index({g, f, j, c})];
-          if (!std::isfinite(value)) {
-            ThrowFileError(path, "'" + name + "' has a non-finite value at frame " + std::to_string(f + 1) +
+          if (!IsPlausibleCoordinate(value)) {
+            ThrowFileError(path, "'" + name + "' has a non-finite or absurd value (beyond 1e6) at frame " + std::to_string(f + 1) +
                                      ", joint " + std::to_string(j + 1));
           }
           groups[g][f](static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(c)) = value;

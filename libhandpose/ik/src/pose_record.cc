@@ -10,6 +10,7 @@
 
 #include "handpose/core/error.h"
 #include "handpose/core/file_io.h"
+#include "handpose/core/plausible_coordinate.h"
 
 namespace handpose {
 namespace {
@@ -44,7 +45,10 @@ void NumberArray(const nlohmann::ordered_json& json, const std::string& field, V
   if (!json.is_array() || json.size() != static_cast<std::size_t>(out.size())) {
     fail("'" + field + "' must be an array of " + std::to_string(out.size()) + " numbers");
   }
-  for (Eigen::Index i = 0; i < out.size(); ++i) out[i] = Number(json[static_cast<std::size_t>(i)], field, fail);
+  for (Eigen::Index i = 0; i < out.size(); ++i) {
+    out[i] = Number(json[static_cast<std::size_t>(i)], field, fail);
+    if (!IsPlausibleCoordinate(out[i])) fail("'" + field + "' holds " + std::to_string(out[i]) + ", beyond any pose's (1e6)");
+  }
 }
 
 nlohmann::ordered_json Array(const Eigen::Ref<const Eigen::VectorXd>& values) {
@@ -124,7 +128,7 @@ PoseRecord ParsePoseRecordLine(const std::string& line, const std::filesystem::p
   }
   NumberArray(Field(json, "coefficients", fail), "coefficients", record.coefficients, fail);
   record.scale = Number(Field(json, "scale", fail), "scale", fail);
-  if (record.scale <= 0) fail("'scale' must be positive");
+  if (record.scale <= 0 || record.scale > 100) fail("'scale' must be positive and at most 100");
   const nlohmann::ordered_json& keypoints = Field(json, "keypoints", fail);
   if (!keypoints.is_array() || keypoints.size() != static_cast<std::size_t>(kPoseRecordKeypointCount)) {
     fail("'keypoints' must hold 14 keypoints");

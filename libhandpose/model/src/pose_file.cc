@@ -6,6 +6,7 @@
 
 #include "handpose/core/error.h"
 #include "handpose/core/file_io.h"
+#include "handpose/core/plausible_coordinate.h"
 
 namespace handpose {
 
@@ -25,6 +26,9 @@ std::vector<PoseCoefficients> ReadPoseFile(const std::filesystem::path& path) {
       const double value = std::strtod(field.c_str(), &end);
       if (*end != '\0' || !std::isfinite(value)) {
         ThrowFileError(path, "line " + std::to_string(line_number) + ": '" + field + "' is not a finite number");
+      }
+      if (!IsPlausibleCoordinate(value)) {
+        ThrowFileError(path, "line " + std::to_string(line_number) + ": '" + field + "' is beyond any pose coefficient (1e6)");
       }
       values.push_back(value);
     }

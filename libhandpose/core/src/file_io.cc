@@ -145,13 +145,9 @@ void MoveFileOver(const std::filesystem::path& written, const std::filesystem::p
 
 void WriteFileThroughTemporary(const std::filesystem::path& path,
                                const std::function<void(const std::filesystem::path& temporary)>& write) {
-  if (path.empty()) throw Error("cannot write a file with an empty path");
+  CheckOutputPath(path);
   std::error_code ec;
   const std::filesystem::path target = FollowLink(path);
-  if (std::filesystem::is_directory(target, ec)) ThrowFileError(path, "is a directory, expected a file");
-  const std::filesystem::path parent = target.has_parent_path() ? target.parent_path() : ".";
-  std::filesystem::create_directories(parent, ec);
-  if (ec) ThrowFileError(path, "cannot create folder " + parent.string() + ": " + ec.message());
   const std::filesystem::path temp =
       IsSpecialFile(target) ? StagingPathFor(target, "")
                             : TemporaryPathBeside(target.has_parent_path() ? target : "./" / target);
@@ -162,7 +158,7 @@ void WriteFileThroughTemporary(const std::filesystem::path& path,
     const bool synced = ::fsync(fd) == 0;
     ::close(fd);
     if (!synced) ThrowFileError(path, "flush failed: " + ErrnoText());
-    MoveFileOver(temp, target);
+    MoveFileOver(temp, path);
   } catch (...) {
     std::filesystem::remove(temp, ec);
     throw;

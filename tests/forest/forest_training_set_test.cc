@@ -2,6 +2,15 @@
 
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -85,6 +94,44 @@ TEST(ForestTrainingSet, APagedSetHoldsTheSameImagesLeavesNoFileAndTrainsTheSameF
   ForestTrainingSet target = std::move(moved);
   EXPECT_EQ(cv::norm(first, target.images()[0].depth, cv::NORM_INF), 0);
   EXPECT_TRUE(moved.images().empty());
+}
+
+// The cache file has no name while the frames are written into it, so a training killed then
+// (SIGKILL: no destructor runs) leaves nothing in the cache folder. The load is held in the middle by a
+// frame that is a FIFO: it reads the FIFO once the first frame is in the cache.
+TEST(ForestTrainingSet, ALoadKilledWhileItWritesTheCacheLeavesNoFile) {
+  testing::TempDir dir;
+  WriteToyDataset(dir / "a", 2);
+  std::filesystem::create_directories(dir / "cache");
+  const std::filesystem::path fifo = dir / "a" / DatasetFrameFileName(FrameKind::kDepth, 1, 2);
+  std::filesystem::remove(fifo);
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  ForestTrainingSetOptions paged;
+  paged.memory_budget_bytes = -1;
+  paged.cache_directory = dir / "cache";
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    try {
+      ForestTrainingSet::Load({dir / "a"}, paged);
+    } catch (...) {
+    }
+    _exit(0);
+  }
+  // A writer opens the FIFO only once the load has it open for reading.
+  int writer = -1;
+  for (int attempt = 0; attempt < 3000 && writer < 0; ++attempt) {
+    writer = open(fifo.c_str(), O_WRONLY | O_NONBLOCK);
+    if (writer < 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_GE(writer, 0) << "the load never reached the second frame";
+  EXPECT_TRUE(std::filesystem::is_empty(dir / "cache")) << "the cache file has a name while it is written";
+  kill(child, SIGKILL);
+  int status = 0;
+  waitpid(child, &status, 0);
+  if (writer >= 0) close(writer);
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
+  EXPECT_TRUE(std::filesystem::is_empty(dir / "cache")) << "the killed load left its cache file";
 }
 
 TEST(ForestTrainingSet, BadFoldersAndFilesGiveErrorsNamingThem) {

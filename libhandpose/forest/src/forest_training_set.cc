@@ -26,7 +26,9 @@ std::int64_t HalfThePhysicalMemory() {
   return pages > 0 && page_bytes > 0 ? static_cast<std::int64_t>(pages) * page_bytes / 2 : std::int64_t{1} << 31;
 }
 
-// The cache file while it is written: closed and unlinked on every path out.
+// The cache file while it is written: unlinked as soon as it is made, so that only its descriptor
+// holds it and a run killed while it decodes the frames (SIGKILL: no destructor runs) leaves no file
+// behind; closed on every path out. Its name stays for the error messages.
 class CacheFile {
  public:
   explicit CacheFile(const std::filesystem::path& directory) {
@@ -34,11 +36,14 @@ class CacheFile {
     fd_ = mkstemp(name.data());
     if (fd_ < 0) ThrowFileError(directory, std::string("cannot create the forest training cache here: ") + std::strerror(errno));
     path_ = name;
+    if (unlink(name.c_str()) != 0) {
+      const std::string reason = std::strerror(errno);
+      close(fd_);
+      ThrowFileError(path_, "cannot unlink the forest training cache: " + reason);
+    }
   }
   ~CacheFile() {
     if (fd_ >= 0) close(fd_);
-    std::error_code ec;
-    std::filesystem::remove(path_, ec);
   }
   CacheFile(const CacheFile&) = delete;
   CacheFile& operator=(const CacheFile&) = delete;

@@ -1,8 +1,9 @@
 // The training images of a forest, held in memory or — when their raw size exceeds a memory budget —
 // paged from a cache file, so that a training set larger than RAM can be trained on.
 //
-// The frames are decoded one at a time and written, raw, to a cache file that is then mapped into
-// memory read-only and unlinked at once (nothing is left behind, even after a crash). The images'
+// The frames are decoded one at a time and written, raw, to a cache file that is unlinked as soon as
+// it is made (nothing is left behind, even after a crash or a SIGKILL while it is written), then mapped
+// into memory read-only. The images'
 // cv::Mat headers point into the mapping, so the trainer reads them like loaded images while the
 // operating system pages them in and drops them again as memory requires. The trainer reads a node's
 // pixels in blocks of a few images (train_forest.h), so the pages it needs at one time are few, and

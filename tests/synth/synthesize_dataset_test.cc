@@ -111,6 +111,23 @@ TEST(SynthesizeDataset, TheSameSeedGivesIdenticalFilesAndAResumeFillsTheGap) {
   EXPECT_NE(ReadFileText(other.out / "coefficients.txt"), ReadFileText(a.out / "coefficients.txt"));
 }
 
+// The report of a resumed run is the uninterrupted run's, but for the frames it wrote: the hand
+// pixels are counted over the frames it kept too (a run killed and rerun, or rerun when done).
+TEST(SynthesizeDataset, AResumedRunReportsTheHandPixelsOfEveryFrame) {
+  testing::TempDir dir;
+  SynthOptions options = TinyOptions(dir / "data");
+  options.frames = 3;
+  const SynthReport whole = SynthesizeDataset(testing::DefaultHandModel(), options);
+  ASSERT_GT(whole.mean_hand_pixels, 0);
+  std::filesystem::remove(options.out / DatasetFrameFileName(FrameKind::kMask, 2, 3));
+  const SynthReport resumed = SynthesizeDataset(testing::DefaultHandModel(), options);
+  EXPECT_EQ(resumed.frames_written, 1);
+  EXPECT_EQ(resumed.mean_hand_pixels, whole.mean_hand_pixels);
+  const SynthReport done = SynthesizeDataset(testing::DefaultHandModel(), options);
+  EXPECT_EQ(done.frames_written, 0);
+  EXPECT_EQ(done.mean_hand_pixels, whole.mean_hand_pixels);
+}
+
 TEST(SynthesizeDataset, AResumeIntoAFolderOfOtherSettingsIsRefusedAndLeavesItsFrames) {
   testing::TempDir dir;
   SynthOptions options = TinyOptions(dir / "a");

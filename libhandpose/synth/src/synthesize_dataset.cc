@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
@@ -24,16 +25,17 @@
 namespace handpose {
 namespace {
 
-// Whether a frame file left by an earlier run decodes whole at the camera's size; one that does not
+// A frame file left by an earlier run, decoded, if it is whole at the camera's size; one that is not
 // (truncated or damaged after it was written) is made again on resume.
-bool IsWholeFrameFile(const std::filesystem::path& path, const CameraIntrinsics& camera) {
+std::optional<cv::Mat> ReadWholeFrameFile(const std::filesystem::path& path, const CameraIntrinsics& camera) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) return false;
+  if (!std::filesystem::is_regular_file(path, ec)) return std::nullopt;
   try {
-    const cv::Mat image = ReadPng(path);
-    return image.cols == camera.width && image.rows == camera.height;
+    cv::Mat image = ReadPng(path);
+    if (image.cols != camera.width || image.rows != camera.height) return std::nullopt;
+    return image;
   } catch (const Error&) {
-    return false;
+    return std::nullopt;
   }
 }
 
@@ -325,9 +327,12 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
       const std::filesystem::path depth_path = options.out / DatasetFrameFileName(FrameKind::kDepth, k, f + 1);
       const std::filesystem::path mask_path = options.out / DatasetFrameFileName(FrameKind::kMask, k, f + 1);
       const std::filesystem::path rgb_path = options.out / DatasetFrameFileName(FrameKind::kRgb, k, f + 1);
-      if (IsWholeFrameFile(depth_path, camera.intrinsics) && IsWholeFrameFile(mask_path, camera.intrinsics) &&
-          (!options.color || IsWholeFrameFile(rgb_path, camera.intrinsics))) {
-        continue;  // resume
+      const std::optional<cv::Mat> kept_mask = ReadWholeFrameFile(mask_path, camera.intrinsics);
+      if (kept_mask && ReadWholeFrameFile(depth_path, camera.intrinsics) &&
+          (!options.color || ReadWholeFrameFile(rgb_path, camera.intrinsics))) {
+        // Resume: the frame stays, and counts in the report as it did when it was made.
+        hand_pixels += cv::countNonZero(*kept_mask);
+        continue;
       }
 
       cv::Mat hand_mask;
@@ -382,7 +387,8 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
       {"keypoints", "joint_data.mat"}, {"coefficients", "coefficients.txt"}};
   if (options.color) manifest["color"] = "rgb_<camera>_<frame:07d>.png (8-bit RGB, the hand painted red)";
   WriteFileAtomically(options.out / "manifest.json", manifest.dump(2) + "\n");
-  report.mean_hand_pixels = report.frames_written > 0 ? hand_pixels / report.frames_written : 0;
+  // Over every frame, kept or made: a resumed dataset reports what an uninterrupted run would.
+  report.mean_hand_pixels = hand_pixels / (static_cast<double>(options.frames) * options.cameras);
   return report;
 }
 

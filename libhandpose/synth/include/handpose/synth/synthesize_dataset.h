@@ -65,7 +65,7 @@ struct SynthReport {
   int cameras = 0;
   int frames_written = 0;   // the others were already there (resume)
   std::vector<SynthUser> users;
-  double mean_hand_pixels = 0;  // per frame and camera, after the sensor model
+  double mean_hand_pixels = 0;  // per frame and camera, after the sensor model; kept frames count too
 };
 
 // The user of frame f (0-based) in a dataset of `frames` frames and `users` users.

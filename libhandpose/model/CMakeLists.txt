@@ -8,6 +8,8 @@ handpose_add_module(NAME model
     src/influence_limit_error.cc
     src/libhand_pose.cc
     src/linear_blend_skinning.cc
+    src/check_gltf_structure.cc
+    src/dataset_users.cc
     src/decimate_skinned_mesh.cc
     src/fit_keypoint_sequence.cc
     src/fit_keypoints.cc

@@ -4,6 +4,7 @@
 
 #include "handpose/convnet/network_parameters.h"
 #include "handpose/core/error.h"
+#include "testing/temp_dir.h"
 
 namespace handpose {
 namespace {
@@ -110,6 +111,39 @@ TEST(NetworkArchitecture, JsonRoundTripAndBadJson) {
   json = SmallArchitecture().ToJson();
   json["fc"] = {20, 47};
   EXPECT_THROW(NetworkArchitecture::FromJson(json), Error);
+}
+
+// Every layer within its bounds can still add up to more weights than any memory holds: Check counts
+// them before anything is allocated.
+TEST(NetworkArchitecture, ArchitecturesOfOverAGigaWeightAreRefused) {
+  NetworkArchitecture arch = SmallArchitecture();
+  arch.fc_sizes = {1 << 20, 1 << 20, arch.fc_sizes.back()};
+  try {
+    arch.Check();
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("holds over 2^30 weights"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(PaperArchitecture().Check());
+}
+
+TEST(NetworkArchitecture, FileErrorsNameTheFile) {
+  testing::TempDir dir;
+  testing::WriteBytes(dir / "small.json", SmallArchitecture().ToJson().dump());
+  EXPECT_EQ(ReadNetworkArchitectureFile(dir / "small.json").ToJson(), SmallArchitecture().ToJson());
+  nlohmann::json json = SmallArchitecture().ToJson();
+  json["fc"] = {20, 47};
+  testing::WriteBytes(dir / "mismatch.json", json.dump());
+  testing::WriteBytes(dir / "cut.json", SmallArchitecture().ToJson().dump().substr(0, 30));
+  for (const char* name : {"mismatch.json", "cut.json", "missing.json"}) {
+    try {
+      ReadNetworkArchitectureFile(dir / name);
+      ADD_FAILURE() << name << ": no error";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(NetworkParameters, InitialisationIsSeededAndScaledByFanIn) {

@@ -87,6 +87,16 @@ TEST(CameraFile, BadFilesNameTheFieldAndFile) {
                    "camera_to_reference": {"rotation": [2,0,0,0,1,0,0,0,1], "translation_mm": [0,0,0]}})",
                "orthonormal");
   expect_error(R"({"cameras": []})", "non-empty");
+  // Finite but absurd, and names that are not names.
+  expect_error(R"({"fx": 500, "fy": 500, "cx": 320, "cy": 240, "width": 640000, "height": 480})", "width and height must lie in [1, 16384]");
+  expect_error(R"({"fx": 500, "fy": 500, "cx": 320, "cy": 240, "width": 99999999999, "height": 480})", "'width' must be an integer");
+  expect_error(R"({"fx": 1e300, "fy": 500, "cx": 320, "cy": 240, "width": 640, "height": 480})", "focal");
+  expect_error(R"({"fx": 500, "fy": 500, "cx": 320, "cy": 240, "width": 640, "height": 480, "depth_unit_mm": 1e9})", "depth_unit_mm");
+  expect_error(R"({"fx": 1, "fy": 1, "cx": 1, "cy": 1, "width": 6, "height": 4,
+                   "camera_to_reference": {"rotation": [1,0,0,0,1,0,0,0,1], "translation_mm": [1e300,0,0]}})",
+               "translation within 1e6 mm");
+  expect_error(R"({"name": 7, "fx": 500, "fy": 500, "cx": 320, "cy": 240, "width": 640, "height": 480})", "'name' must be");
+  expect_error(R"({"name": "../x", "fx": 500, "fy": 500, "cx": 320, "cy": 240, "width": 640, "height": 480})", "'name' must be");
 }
 
 TEST(PointCloud, BackProjectsValidPixelsOnly) {

@@ -95,6 +95,28 @@ TEST(MatFile, TruncatedDamagedAndForeignFilesAreErrors) {
   }
 }
 
+// A file whose header is not level 5's is refused before matio sees it: matio reads a v4 file's counts
+// unchecked (a 200-byte file made it allocate 1 GB).
+TEST(MatFile, FilesOtherThanLevel5AreRefused) {
+  TempDir dir;
+  WriteNyuJointData(dir / "joint_data.mat", SampleJointData(1, 5));
+  std::vector<std::uint8_t> bytes = ReadFileBytes(dir / "joint_data.mat");
+  bytes[126] = 'M';  // big-endian marker
+  bytes[127] = 'I';
+  WriteFileAtomically(dir / "big_endian.mat", bytes);
+  bytes = ReadFileBytes(dir / "joint_data.mat");
+  bytes[125] = 2;  // the version of v7.3's (HDF5) header
+  WriteFileAtomically(dir / "v73.mat", bytes);
+  for (const char* name : {"big_endian.mat", "v73.mat"}) {
+    try {
+      ReadNyuJointData(dir / name);
+      FAIL() << name << ": no error";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string(name) + ": not a level-5 MATLAB .mat file"), std::string::npos) << e.what();
+    }
+  }
+}
+
 // matio does not check the zlib stream's checksum: a flipped byte inside the compressed data would be
 // read as numbers.
 TEST(MatFile, DamagedCompressedDataIsAnError) {

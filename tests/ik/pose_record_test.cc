@@ -106,6 +106,10 @@ TEST(PoseRecord, BadFilesGiveOneLineErrorsNamingFileAndLine) {
   absurd.replace(absurd.find("[1.8,"), 5, "[1e300,");
   std::string short_coefficients = second;
   short_coefficients.replace(short_coefficients.find("[1.8,"), 5, "[");
+  std::string overflow = second;
+  overflow.replace(overflow.find("[1.8,"), 5, "[1.8e650,");
+  std::string far_frame = second;
+  far_frame.replace(far_frame.find("\"frame\":2"), 9, "\"frame\":20000000000");
   std::string missing = second;
   missing.replace(missing.find("\"objective\""), 11, "\"objectiv\"");
   std::string thirteen = PoseRecordToJsonLine(Record(2));
@@ -116,6 +120,8 @@ TEST(PoseRecord, BadFilesGiveOneLineErrorsNamingFileAndLine) {
       {good + nan_line + "\n", "line 2: not a complete JSON object"},
       {good + short_coefficients + "\n", "line 2: 'coefficients' must be an array of 42 numbers"},
       {good + absurd + "\n", "line 2: 'coefficients' holds"},
+      {good + overflow + "\n", "line 2: not valid JSON: [json.exception.out_of_range.406] number overflow"},
+      {good + far_frame + "\n", "line 2: 'frame' must be an integer from 1 to 1000000000"},
       {good + missing + "\n", "line 2: missing field 'objective'"},
       {good + thirteen + "\n", "line 2: 'keypoints' must hold 14 keypoints"},
       {good + good, "line 2: frame 1 does not follow frame 1"},

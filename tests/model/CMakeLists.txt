@@ -1,5 +1,7 @@
 handpose_add_test(NAME model_tests
   SOURCES
+    check_gltf_structure_test.cc
+    dataset_users_test.cc
     decimate_skinned_mesh_test.cc
     fit_keypoints_test.cc
     generate_default_hand_test.cc

@@ -72,6 +72,13 @@ TEST(LibHandPose, BadFilesNameTheFileAndJoint) {
   EXPECT_THROW(ReadLibHandPose(dir / "short.yml"), Error);
   testing::WriteBytes(dir / "none.yml", "%YAML:1.0\nrotation: [ 1, 0, 0, 0, 1, 0, 0, 0, 1 ]\n");
   EXPECT_THROW(ReadLibHandPose(dir / "none.yml"), Error);
+  testing::WriteBytes(dir / "scaled.yml", "%YAML:1.0\nrotation: [ 2, 0, 0, 0, 1, 0, 0, 0, 1 ]\nhand_joints:\n   finger1joint1: [ 0.1, 0., 0. ]\n");
+  try {
+    ReadLibHandPose(dir / "scaled.yml");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("scaled.yml: 'rotation' is not a rotation matrix"), std::string::npos) << e.what();
+  }
   testing::WriteBytes(dir / "garbage.yml", "\x01\x02 not yaml {{{");
   EXPECT_THROW(ReadLibHandPose(dir / "garbage.yml"), Error);
   EXPECT_THROW(ReadLibHandPose(dir / "missing.yml"), Error);

@@ -39,13 +39,7 @@ handpose::NetworkArchitecture LoadArchitecture(const std::string& name_or_path) 
                             ": neither an architecture name (paper, paper-head, small, small-head, refiner) nor a file");
     }
   }
-  try {
-    return handpose::NetworkArchitecture::FromJson(nlohmann::json::parse(handpose::ReadFileText(name_or_path)));
-  } catch (const nlohmann::json::exception& e) {
-    handpose::ThrowFileError(name_or_path, std::string("not an architecture JSON file: ") + e.what());
-  } catch (const handpose::Error& e) {
-    handpose::ThrowFileError(name_or_path, e.what());
-  }
+  return handpose::ReadNetworkArchitectureFile(name_or_path);
 }
 
 std::vector<handpose::CropSample> LoadSamples(const std::vector<std::string>& dirs,

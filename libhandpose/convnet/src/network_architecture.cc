@@ -1,6 +1,7 @@
 #include "handpose/convnet/network_architecture.h"
 
 #include "handpose/core/error.h"
+#include "handpose/core/file_io.h"
 
 namespace handpose {
 
@@ -25,12 +26,12 @@ std::int64_t NetworkArchitecture::ConcatenatedSize() const {
 
 void NetworkArchitecture::Check() const {
   const std::string context = "ConvNet architecture";
-  CheckInput(!banks.empty(), context, "needs at least one bank");
+  CheckInput(!banks.empty() && banks.size() <= 16, context, "needs 1 to 16 banks");
   for (std::size_t b = 0; b < banks.size(); ++b) {
     const BankArchitecture& bank = banks[b];
     const std::string where = context + ", bank " + std::to_string(b);
     CheckInput(bank.input_size >= 1 && bank.input_size <= 4096, where, "input_size must lie in [1, 4096]");
-    CheckInput(!bank.stages.empty(), where, "needs at least one stage");
+    CheckInput(!bank.stages.empty() && bank.stages.size() <= 16, where, "needs 1 to 16 stages");
     int side = bank.input_size;
     for (std::size_t s = 0; s < bank.stages.size(); ++s) {
       const ConvStage& stage = bank.stages[s];
@@ -46,12 +47,30 @@ void NetworkArchitecture::Check() const {
       side = conv / stage.pool_size;
     }
   }
-  CheckInput(!fc_sizes.empty(), context, "needs at least one fully connected layer");
+  CheckInput(!fc_sizes.empty() && fc_sizes.size() <= 16, context, "needs 1 to 16 fully connected layers");
   for (std::size_t l = 0; l < fc_sizes.size(); ++l) {
     CheckInput(fc_sizes[l] >= 1 && fc_sizes[l] <= (1 << 20), context + ", fully connected layer " + std::to_string(l),
                "size must lie in [1, 2^20]");
   }
-  CheckInput(heatmaps >= 1 && heatmap_size >= 1, context, "heatmaps and heatmap_size must be >= 1");
+  // The weights, counted before anything is allocated for them: each bound above allows a network
+  // far beyond any memory. kMaxParameters is 18 times the paper's 56 M.
+  constexpr std::int64_t kMaxParameters = std::int64_t{1} << 30;
+  std::int64_t parameters = 0;
+  for (const BankArchitecture& bank : banks) {
+    std::int64_t channels = 1;
+    for (const ConvStage& stage : bank.stages) {
+      parameters += (channels * stage.filter_size * stage.filter_size + 1) * stage.feature_maps;
+      channels = stage.feature_maps;
+    }
+  }
+  std::int64_t inputs = ConcatenatedSize();
+  for (int size : fc_sizes) {
+    parameters += (inputs + 1) * size;
+    inputs = size;
+    CheckInput(parameters <= kMaxParameters, context, "holds over 2^30 weights");
+  }
+  CheckInput(heatmaps >= 1 && heatmaps <= 4096 && heatmap_size >= 1 && heatmap_size <= 4096, context,
+             "heatmaps and heatmap_size must lie in [1, 4096]");
   CheckInput(fc_sizes.back() == OutputSize(), context,
              "the last fully connected layer has " + std::to_string(fc_sizes.back()) + " outputs but " +
                  std::to_string(heatmaps) + " heat maps of " + std::to_string(heatmap_size) + "^2 need " +
@@ -166,6 +185,17 @@ NetworkArchitecture SmallWithHeadArchitecture() {
   arch.heatmap_size = 6;
   arch.head_sizes = {5, 3};
   return arch;
+}
+
+NetworkArchitecture ReadNetworkArchitectureFile(const std::filesystem::path& path) {
+  try {
+    return NetworkArchitecture::FromJson(nlohmann::json::parse(ReadFileText(path)));
+  } catch (const nlohmann::json::exception& e) {
+    ThrowFileError(path, std::string("not an architecture JSON file: ") + e.what());
+  } catch (const Error& e) {
+    if (std::string(e.what()).find(path.string()) != std::string::npos) throw;
+    ThrowFileError(path, e.what());
+  }
 }
 
 NetworkArchitecture ArchitectureByName(const std::string& name) {

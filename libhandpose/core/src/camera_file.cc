@@ -1,5 +1,9 @@
 #include "handpose/core/camera_file.h"
 
+#include <algorithm>
+#include <cctype>
+#include <climits>
+
 #include "handpose/core/error.h"
 #include "handpose/core/file_io.h"
 
@@ -14,7 +18,9 @@ double NumberField(const nlohmann::json& json, const char* field, const std::str
 
 int IntegerField(const nlohmann::json& json, const char* field, const std::string& context) {
   if (!json.contains(field)) throw Error(context + ": missing field '" + field + "'");
-  if (!json[field].is_number_integer()) throw Error(context + ": field '" + field + "' must be an integer");
+  if (!json[field].is_number_integer() || json[field].get<long long>() < INT_MIN || json[field].get<long long>() > INT_MAX) {
+    throw Error(context + ": field '" + field + "' must be an integer");
+  }
   return json[field].get<int>();
 }
 
@@ -58,7 +64,15 @@ nlohmann::json CameraToJson(const Camera& camera) {
 Camera CameraFromJson(const nlohmann::json& json, const std::string& context) {
   if (!json.is_object()) throw Error(context + ": a camera must be a JSON object");
   Camera camera;
-  camera.name = json.value("name", std::string("camera"));
+  camera.name = "camera";
+  if (json.contains("name")) {
+    const auto allowed = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'; };
+    const std::string name = json["name"].is_string() ? json["name"].get<std::string>() : std::string();
+    if (name.empty() || name.size() > 64 || !std::all_of(name.begin(), name.end(), allowed)) {
+      throw Error(context + ": 'name' must be 1-64 letters, digits, '_', '-' or '.'");
+    }
+    camera.name = name;
+  }
   CameraIntrinsics& k = camera.intrinsics;
   k.fx = NumberField(json, "fx", context);
   k.fy = NumberField(json, "fy", context);

@@ -59,7 +59,7 @@ void CheckCompressedElement(std::ifstream& in, std::uint64_t bytes, const std::f
   }
 }
 
-// matio reads a level-5 file whose last compressed variable lost only its zlib trailer, or whose
+// Refuses what is not a little-endian level-5 file. matio reads a level-5 file whose last compressed variable lost only its zlib trailer, or whose
 // compressed data is damaged, without complaint. Walking the top-level element tags (type and byte
 // count, after the 128-byte header) finds any element that runs past the end of the file, and
 // inflating each compressed one checks its data, before matio is asked for data.
@@ -72,8 +72,10 @@ void CheckLevel5Structure(const std::filesystem::path& path) {
   if (size < kHeaderSize) ThrowFileError(path, "too short for a MATLAB .mat file (" + std::to_string(size) + " bytes)");
   char header[kHeaderSize];
   in.read(header, kHeaderSize);
+  // Only little-endian level 5 (MATLAB's -v6 and -v7, NYU's files): matio would size allocations by
+  // the unchecked counts of a v4 file, and its v7.3 files are HDF5, a parser of their own.
   const bool level5 = header[126] == 'I' && header[127] == 'M' && header[124] == 0 && header[125] == 1;
-  if (!level5) return;  // not a little-endian level-5 file: leave it to matio (it may be HDF5-based v7.3)
+  if (!level5) ThrowFileError(path, "not a level-5 MATLAB .mat file (save it with -v7; v4 and v7.3 files are not read)");
   std::uint64_t offset = kHeaderSize;
   int element = 0;
   while (offset < size) {

@@ -21,6 +21,7 @@
 #include "handpose/core/random.h"
 #include "handpose/fit/hand_points_center.h"
 #include "handpose/fit/hand_visibility.h"
+#include "handpose/model/dataset_users.h"
 #include "handpose/model/pose_file.h"
 #include "handpose/model/scale_finger_lengths.h"
 #include "handpose/model/thicken_hand_mesh.h"
@@ -107,22 +108,16 @@ std::vector<Sequence> LoadSequences(const FitDatasetOptions& options, int frames
   std::error_code ec;
   std::vector<Sequence> sequences;
   if (std::filesystem::exists(manifest_path, ec)) {
-    const nlohmann::json manifest = ReadJsonFile(manifest_path);
-    try {
-      for (const nlohmann::json& user : manifest.value("users", nlohmann::json::array())) {
-        Sequence sequence;
-        sequence.first = user.at("first_frame").get<int>();
-        sequence.last = std::min(frames, user.at("last_frame").get<int>());
-        sequence.scale = options.scale > 0 ? options.scale : user.at("scale").get<double>();
-        if (options.scale <= 0) {
-          const auto& lengths = user.at("finger_lengths");
-          for (std::size_t i = 0; i < sequence.finger_lengths.factor.size(); ++i) sequence.finger_lengths.factor[i] = lengths.at(i).get<double>();
-          sequence.thickness_offset_mm = user.value("thickness_offset_mm", 0.0);
-        }
-        if (sequence.first <= sequence.last) sequences.push_back(sequence);
+    for (const DatasetUser& user : ReadDatasetUsers(manifest_path)) {
+      Sequence sequence;
+      sequence.first = user.first_frame;
+      sequence.last = std::min(frames, user.last_frame);
+      sequence.scale = options.scale > 0 ? options.scale : user.scale;
+      if (options.scale <= 0) {
+        sequence.finger_lengths = user.finger_lengths;
+        sequence.thickness_offset_mm = user.thickness_offset_mm;
       }
-    } catch (const nlohmann::json::exception& e) {
-      ThrowFileError(manifest_path, std::string("has a malformed user: ") + e.what());
+      if (sequence.first <= sequence.last) sequences.push_back(sequence);
     }
   }
   if (sequences.empty()) {

@@ -111,11 +111,15 @@ PoseRecord ParsePoseRecordLine(const std::string& line, const std::filesystem::p
     json = nlohmann::ordered_json::parse(line);
   } catch (const nlohmann::ordered_json::parse_error&) {
     fail("not a complete JSON object (truncated?)");
+  } catch (const nlohmann::ordered_json::exception& e) {
+    fail(std::string("not valid JSON: ") + e.what());  // e.g. a number beyond double's range
   }
   if (!json.is_object()) fail("not a JSON object");
   PoseRecord record;
   const nlohmann::ordered_json& frame = Field(json, "frame", fail);
-  if (!frame.is_number_integer() || frame.get<long long>() < 1) fail("'frame' must be a positive integer");
+  if (!frame.is_number_integer() || frame.get<long long>() < 1 || frame.get<long long>() > kMaxPoseRecordFrame) {
+    fail("'frame' must be an integer from 1 to " + std::to_string(kMaxPoseRecordFrame));
+  }
   record.frame = frame.get<int>();
   if (const auto has_pose = json.find("has_pose"); has_pose != json.end()) {
     if (!has_pose->is_boolean()) fail("'has_pose' must be true or false");

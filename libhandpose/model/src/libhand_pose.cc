@@ -4,6 +4,7 @@
 #include <cmath>
 #include <optional>
 
+#include <Eigen/LU>
 #include <opencv2/core.hpp>
 
 #include "handpose/core/error.h"
@@ -44,17 +45,8 @@ std::optional<std::vector<double>> ReadNumbers(const cv::FileNode& node) {
   return values;
 }
 
-}  // namespace
-
-LibHandPose ReadLibHandPose(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) ThrowFileError(path, "no such file");
-  cv::FileStorage storage;
-  try {
-    if (!storage.open(path.string(), cv::FileStorage::READ)) ThrowFileError(path, "not a readable OpenCV YAML/XML file");
-  } catch (const cv::Exception& e) {
-    ThrowFileError(path, std::string("not a readable OpenCV YAML/XML file: ") + e.err);
-  }
+// The pose of an open file; OpenCV's parser may throw from any node access.
+LibHandPose ParsePose(const cv::FileStorage& storage, const std::filesystem::path& path) {
   LibHandPose pose;
   const cv::FileNode joints = storage["hand_joints"];
   if (joints.empty() || !joints.isMap()) ThrowFileError(path, "has no hand_joints section");
@@ -75,8 +67,30 @@ LibHandPose ReadLibHandPose(const std::filesystem::path& path) {
     const auto values = ReadNumbers(rotation);
     if (!values || values->size() != 9) ThrowFileError(path, "'rotation' must hold nine numbers (3x3, row-major)");
     for (int i = 0; i < 9; ++i) pose.rotation(i / 3, i % 3) = (*values)[static_cast<std::size_t>(i)];
+    const bool rotation_matrix = pose.rotation.allFinite() &&
+                                 (pose.rotation.transpose() * pose.rotation - Eigen::Matrix3d::Identity()).norm() < 1e-3 &&
+                                 pose.rotation.determinant() > 0;
+    if (!rotation_matrix) ThrowFileError(path, "'rotation' is not a rotation matrix");
   }
   return pose;
+}
+
+}  // namespace
+
+LibHandPose ReadLibHandPose(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) ThrowFileError(path, "no such file");
+  try {
+    cv::FileStorage storage;
+    if (!storage.open(path.string(), cv::FileStorage::READ)) ThrowFileError(path, "not a readable OpenCV YAML/XML file");
+    return ParsePose(storage, path);
+  } catch (const Error&) {
+    throw;
+  } catch (const cv::Exception& e) {
+    ThrowFileError(path, std::string("not a readable OpenCV YAML/XML file: ") + e.err);
+  } catch (const std::exception& e) {
+    ThrowFileError(path, std::string("not a readable OpenCV YAML/XML file: ") + e.what());
+  }
 }
 
 LibHandPoseCoefficients LibHandPoseToCoefficients(const LibHandPose& pose, const PoseCoefficients& base) {

@@ -13,6 +13,7 @@
 #include <unordered_map>
 
 #include "handpose/core/error.h"
+#include "handpose/model/check_gltf_structure.h"
 
 namespace handpose {
 namespace {
@@ -103,6 +104,7 @@ ImportedSkinnedMesh LoadSkinnedMesh(const std::filesystem::path& path, const Mes
   options.Check();
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) ThrowFileError(path, "no such file");
+  CheckGltfStructure(path);
   Assimp::Importer importer;
   // Keep the file's own vertices and node graph; handpose merges and triangulates itself.
   const aiScene* scene = importer.ReadFile(path.string(), aiProcess_ValidateDataStructure);
@@ -127,7 +129,8 @@ ImportedSkinnedMesh LoadSkinnedMesh(const std::filesystem::path& path, const Mes
   for (unsigned b = 0; b < mesh->mNumBones; ++b) bones[mesh->mBones[b]->mName.C_Str()] = mesh->mBones[b];
   std::vector<const aiNode*> nodes;
   CollectJointNodes(scene->mRootNode, bones, ColladaSkeletonRoot(path), false, nodes);
-  for (const auto& [name, bone] : bones) {
+  for (const auto& entry : bones) {
+    const std::string& name = entry.first;
     if (std::none_of(nodes.begin(), nodes.end(), [&](const aiNode* n) { return name == n->mName.C_Str(); })) {
       ThrowFileError(path, "bone '" + name + "' has no node in the scene");
     }

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -70,6 +71,9 @@ struct NetworkArchitecture {
   nlohmann::json ToJson() const;
   static NetworkArchitecture FromJson(const nlohmann::json& json);
 };
+
+// An architecture JSON file (ToJson's form, docs/formats.md), checked; errors name the file.
+NetworkArchitecture ReadNetworkArchitectureFile(const std::filesystem::path& path);
 
 // The paper's network: banks for 96, 48 and 24 px, each 2 x (conv, ReLU, pool) with 16 then 32 maps
 // (filters 5,6 / 5,5 / 4,4; pools 4,2 / 2,2 / 1,2), every bank ending at 32 x 9 x 9; concatenated 7,776

@@ -11,6 +11,9 @@
 
 namespace handpose {
 
+// The largest image side a camera may have (pixels).
+inline constexpr int kMaxImageSide = 16384;
+
 struct CameraIntrinsics {
   // Focal lengths in pixels. Positive: handpose's y axis points down like v.
   double fx = 0;
@@ -24,7 +27,7 @@ struct CameraIntrinsics {
   // Millimetres per raw depth count of the sensor (1 for NYU/PrimeSense, 0.125 for the SR305).
   double depth_unit_mm = 1.0;
 
-  // Throws Error unless every field is finite and positive.
+  // Throws Error unless every field is finite, positive and within bounds no depth camera reaches.
   void Check() const;
   bool Contains(double u, double v) const { return u >= -0.5 && v >= -0.5 && u < width - 0.5 && v < height - 0.5; }
 };

@@ -52,6 +52,8 @@ struct PoseRecord {
 
 // Keypoints a record must hold (the 14 NYU evaluation joints).
 inline constexpr int kPoseRecordKeypointCount = 14;
+// The largest frame number a record may hold (a billion frames: 385 days at 30 Hz).
+inline constexpr long long kMaxPoseRecordFrame = 1'000'000'000;
 
 // One line of JSON (without the newline). Throws Error on a record with non-finite numbers or the
 // wrong keypoint count.

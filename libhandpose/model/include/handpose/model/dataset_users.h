@@ -1,0 +1,26 @@
+// The users of a dataset's manifest.json (synth writes one; docs/formats.md): each user's run of
+// frames and the hand shape that made them. A run of frames is what a real capture knows too; the
+// shape is the synthetic set's truth, which fit-dataset reads only when asked to (--scale 0).
+#pragma once
+
+#include <filesystem>
+#include <vector>
+
+#include "handpose/model/scale_finger_lengths.h"
+
+namespace handpose {
+
+struct DatasetUser {
+  int first_frame = 1;  // 1-based, inclusive
+  int last_frame = 1;
+  double scale = 1;
+  FingerLengths finger_lengths;
+  double thickness_offset_mm = 0;  // thicken_hand_mesh.h
+};
+
+// The "users" array of a manifest (empty when it has none). Throws Error naming the file for JSON that
+// does not parse, a user without its fields, frames out of order or past 10^6, a scale outside
+// [0.25, 4], finger lengths outside FingerLengths' bounds or a thickness beyond +-50 mm.
+std::vector<DatasetUser> ReadDatasetUsers(const std::filesystem::path& manifest_path);
+
+}  // namespace handpose

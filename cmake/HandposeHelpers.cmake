@@ -4,23 +4,35 @@
 #     libhandpose/<m>/include/handpose/<m>/, exported and installed.
 #   handpose_add_tool(NAME <t> SOURCES ... DEPS ...)   an installed executable.
 #   handpose_add_test(NAME <t> SOURCES ... DEPS ...)   a GoogleTest executable registered with CTest.
+#   handpose_add_fuzzer(NAME <f> SOURCES ... DEPS ...) a libFuzzer harness (with HANDPOSE_FUZZ; else a
+#     GoogleTest of it) and the CTest test fuzz_replay.<f>, which runs the committed inputs of
+#     fuzz/corpus/<f>/ through it.
 
 set(HANDPOSE_MODULES "" CACHE INTERNAL "Modules of libhandpose, bottom up")
 
 function(handpose_set_warnings target)
   # -Wno-restrict: GCC 12 reports false -Wrestrict positives inside libstdc++'s string concatenation
   # at -O2 (GCC bug 105329).
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-restrict)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${target} PRIVATE -Wno-restrict)
+  endif()
   if(HANDPOSE_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
 endfunction()
 
+# ASan and UBSan on a target and everything linking it (HANDPOSE_SANITIZE, which HANDPOSE_FUZZ sets); with
+# HANDPOSE_FUZZ also libFuzzer's coverage instrumentation, so that the harnesses see the library's
+# branches.
 function(handpose_add_sanitizers target)
   if(HANDPOSE_SANITIZE)
     target_compile_options(${target} PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer
                                             -fno-sanitize-recover=undefined)
     target_link_options(${target} PUBLIC -fsanitize=address,undefined)
+  endif()
+  if(HANDPOSE_FUZZ)
+    target_compile_options(${target} PUBLIC -fsanitize=fuzzer-no-link)
   endif()
 endfunction()
 
@@ -62,4 +74,23 @@ function(handpose_add_test)
   handpose_add_sanitizers(${ARG_NAME})
   gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60
                        PROPERTIES LABELS "${ARG_LABELS}")
+endfunction()
+
+function(handpose_add_fuzzer)
+  cmake_parse_arguments(ARG "" "NAME" "SOURCES;DEPS" ${ARGN})
+  set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${ARG_NAME})
+  if(HANDPOSE_FUZZ)
+    add_executable(${ARG_NAME} ${ARG_SOURCES})
+    target_link_options(${ARG_NAME} PRIVATE -fsanitize=fuzzer)
+    add_test(NAME fuzz_replay.${ARG_NAME} COMMAND ${ARG_NAME} -runs=0 ${corpus})
+  else()
+    add_executable(${ARG_NAME} ${ARG_SOURCES} ${PROJECT_SOURCE_DIR}/fuzz/replay_test.cc)
+    target_link_libraries(${ARG_NAME} PRIVATE GTest::gtest GTest::gtest_main)
+    target_compile_definitions(${ARG_NAME} PRIVATE HANDPOSE_FUZZ_CORPUS="${corpus}")
+    add_test(NAME fuzz_replay.${ARG_NAME} COMMAND ${ARG_NAME})
+  endif()
+  target_link_libraries(${ARG_NAME} PRIVATE ${ARG_DEPS})
+  handpose_set_warnings(${ARG_NAME})
+  handpose_add_sanitizers(${ARG_NAME})
+  set_tests_properties(fuzz_replay.${ARG_NAME} PROPERTIES LABELS fuzz)
 endfunction()

@@ -13,7 +13,7 @@
 # every rerun gave the reference's outputs, damaged files seen after the kills, temporaries that
 # the killed runs left behind (not an error: a killed process cannot remove them), the reference's
 # seconds and the job's in all; exits 1 on any failure. Small jobs take 3-10 s each; the whole check
-# about 13 minutes with 20 kills on 2 cores.
+# about 14 minutes with 20 kills on 2 cores.
 # Environment: HANDPOSE_TOOLS (default build/tools); HANDPOSE_KILL_RESUME_DIR, a scratch folder kept
 # afterwards for a look (default: a mktemp folder, removed at the end); HANDPOSE_KILL_RESUME_JOBS, the
 # jobs to run (default "synth train-forest fit-dataset train-convnet").

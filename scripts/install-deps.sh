@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs, with apt-get, exactly the Debian 12 packages handpose needs that are not yet installed.
-# Run as root (or with sudo). Safe to run again: it does nothing when everything is present.
+# Run as root (or with sudo). Safe to run again: it does nothing when everything is present. clang and
+# its runtimes build the sanitized tests and the fuzz harnesses (scripts/run-sanitized-tests.sh).
 set -euo pipefail
 
 packages=(
@@ -10,6 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libmatio-dev libtbb-dev libassimp-dev libpng-dev
   libopenni2-dev
+  clang libclang-rt-14-dev
   jq
 )
 

@@ -182,13 +182,20 @@ void RandomScene(int seed, cv::Size size, cv::Mat* probability, cv::Mat* depth) 
   cv::RNG rng(static_cast<std::uint64_t>(seed));
   *depth = cv::Mat(size, CV_16UC1, cv::Scalar(1500));
   *probability = cv::Mat(size, CV_32FC1, cv::Scalar(0.05));
+  // One draw a statement (y before x), so that the scenes do not depend on the compiler's order of
+  // a call's arguments.
   for (int i = 0; i < 25; ++i) {
-    const cv::Point centre(rng.uniform(0, size.width), rng.uniform(0, size.height));
+    const int y = rng.uniform(0, size.height);
+    const int x = rng.uniform(0, size.width);
     const int radius = rng.uniform(2, 25);
-    cv::circle(*probability, centre, radius, cv::Scalar(rng.uniform(0.1, 1.0)), cv::FILLED);
-    cv::circle(*depth, centre, radius, cv::Scalar(rng.uniform(0, 4) * 6 + 700), cv::FILLED);
+    cv::circle(*probability, cv::Point(x, y), radius, cv::Scalar(rng.uniform(0.1, 1.0)), cv::FILLED);
+    cv::circle(*depth, cv::Point(x, y), radius, cv::Scalar(rng.uniform(0, 4) * 6 + 700), cv::FILLED);
   }
-  for (int i = 0; i < 40; ++i) depth->at<std::uint16_t>(rng.uniform(0, size.height), rng.uniform(0, size.width)) = 0;
+  for (int i = 0; i < 40; ++i) {
+    const int x = rng.uniform(0, size.width);
+    const int y = rng.uniform(0, size.height);
+    depth->at<std::uint16_t>(y, x) = 0;
+  }
 }
 
 TEST(CleanHandMask, TheCleanerGivesTheMasksOfTheStepsItFusesFrameAfterFrame) {

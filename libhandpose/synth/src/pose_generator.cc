@@ -69,10 +69,19 @@ void DrawJointAngles(const PoseGeneratorOptions& options, Rng& rng, PoseCoeffici
   }
 }
 
+// An unnormalised random direction: three normal draws, one a statement and z first, since the order
+// of a call's arguments is the compiler's.
+Eigen::Vector3d RandomDirection(Rng& rng) {
+  const double z = rng.Normal();
+  const double y = rng.Normal();
+  const double x = rng.Normal();
+  return {x, y, z};
+}
+
 // A rotation vector about a random axis through an angle up to max_rotation from the rest pose
 // (palm to the camera).
 Eigen::Vector3d RandomOrientation(const PoseGeneratorOptions& options, Rng& rng) {
-  Eigen::Vector3d axis(rng.Normal(), rng.Normal(), rng.Normal());
+  Eigen::Vector3d axis = RandomDirection(rng);
   axis.normalize();
   return axis * rng.Uniform(0, options.max_rotation);
 }
@@ -112,7 +121,7 @@ PoseCoefficients DrawAroundExample(const PoseGeneratorOptions& options, const Po
   const PoseCoefficients example = MixExamples(options, first_example, rng);
   PoseCoefficients pose = example;
   for (int i = coeff::kPositionX; i < coeff::kPositionX + 3; ++i) pose[i] += rng.Normal(0, options.example_position_spread_mm);
-  Eigen::Vector3d axis(rng.Normal(), rng.Normal(), rng.Normal());
+  Eigen::Vector3d axis = RandomDirection(rng);
   axis.normalize();
   const Eigen::Vector3d rotation = example.segment<3>(coeff::kOrientationX);
   const Eigen::AngleAxisd start = rotation.norm() > 0 ? Eigen::AngleAxisd(rotation.norm(), rotation.normalized())

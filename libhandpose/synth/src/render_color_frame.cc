@@ -158,7 +158,10 @@ cv::Mat RenderColorFrame(const cv::Mat& depth_in, const cv::Mat& hand_mask, cons
   for (int y = 0; y < cells.rows; ++y) {
     for (int x = 0; x < cells.cols; ++x) {
       const double hue = rng.Uniform(options.red_exclusion_deg, 360 - options.red_exclusion_deg);
-      cells.at<cv::Vec3f>(y, x) = HsvToRgb(hue, rng.Uniform(0.1, 0.7), rng.Uniform(0.35, 0.95));
+      // One draw a statement, value first: the order of a call's arguments is the compiler's.
+      const double value = rng.Uniform(0.35, 0.95);
+      const double saturation = rng.Uniform(0.1, 0.7);
+      cells.at<cv::Vec3f>(y, x) = HsvToRgb(hue, saturation, value);
     }
   }
   cv::Mat albedo;
@@ -184,7 +187,10 @@ cv::Mat RenderColorFrame(const cv::Mat& depth_in, const cv::Mat& hand_mask, cons
     if (!far.empty()) {
       const cv::Point centre = far[static_cast<std::size_t>(rng.UniformIndex(far.size()))];
       const int radius = std::max(1, static_cast<int>(std::lround(options.distractor_radius * depth.cols)));
-      const cv::Vec3f red = HsvToRgb(rng.Uniform(-8, 8), rng.Uniform(0.75, 0.9), rng.Uniform(0.6, 0.85));
+      const double value = rng.Uniform(0.6, 0.85);  // one draw a statement, last argument first
+      const double saturation = rng.Uniform(0.75, 0.9);
+      const double hue = rng.Uniform(-8, 8);
+      const cv::Vec3f red = HsvToRgb(hue, saturation, value);
       cv::Mat disc(depth.size(), CV_8UC1, cv::Scalar(0));
       cv::circle(disc, centre, radius, cv::Scalar(255), cv::FILLED);
       albedo.setTo(cv::Scalar(red[0], red[1], red[2]), disc & (surface == kBackground));

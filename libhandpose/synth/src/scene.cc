@@ -133,10 +133,16 @@ Scene RandomRoom(const SceneOptions& options, double nearest_z, Rng& rng) {
   const int boxes = static_cast<int>(rng.UniformIndex(static_cast<std::uint64_t>(options.max_boxes) + 1));
   for (int i = 0; i < boxes; ++i) {
     Box box;
-    box.half_size = Eigen::Vector3d(rng.Uniform(150, 450), rng.Uniform(150, 400), rng.Uniform(150, 400));
-    box.world_from_box = Eigen::Translation3d(rng.Uniform(-1500, 1500), floor - box.half_size.y(),
-                                              rng.Uniform(std::min(nearest_z, wall - box.half_size.z()), wall - box.half_size.z())) *
-                         Eigen::AngleAxisd(rng.Uniform(-0.8, 0.8), Eigen::Vector3d::UnitY());
+    // One draw a statement, last argument first: the order of a call's arguments is the compiler's,
+    // and the scene must not depend on it.
+    const double depth = rng.Uniform(150, 400);
+    const double height = rng.Uniform(150, 400);
+    const double width = rng.Uniform(150, 450);
+    box.half_size = Eigen::Vector3d(width, height, depth);
+    const double yaw = rng.Uniform(-0.8, 0.8);
+    const double z = rng.Uniform(std::min(nearest_z, wall - box.half_size.z()), wall - box.half_size.z());
+    const double x = rng.Uniform(-1500, 1500);
+    box.world_from_box = Eigen::Translation3d(x, floor - box.half_size.y(), z) * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY());
     scene.boxes.push_back(box);
   }
   return scene;

@@ -53,6 +53,10 @@ TEST(CheckGltfStructure, MissingFieldsAndIndicesPastTheirArraysAreErrors) {
       {"/accessors/2/type", "VEC5", "accessors[2] type must be"},
       {"/meshes/0/primitives/0/attributes/POSITION", 11, "attribute POSITION is no accessor"},
       {"/scene", 2, "hand.gltf: glTF scene must index one of 1"},
+      {"/skins/0/inverseBindMatrices", nullptr, "skins[0] has no inverseBindMatrices"},
+      {"/skins/0/inverseBindMatrices", 3, "skins[0] inverseBindMatrices must be float MAT4s, one a joint"},
+      {"/meshes/0/primitives/0/attributes/WEIGHTS_0", 4, "attribute WEIGHTS_0 holds another count than POSITION"},
+      {"/meshes/0/primitives/0/indices", 0, "indices must be unsigned SCALAR integers"},
   };
   for (const Case& c : cases) {
     nlohmann::json gltf = Tetrahedron();

@@ -76,7 +76,19 @@ class GltfChecker {
         for (const auto& [name, value] : attributes.items()) {
           if (!value.is_number_unsigned() || value.get<std::uint64_t>() >= accessors) Fail(where, "attribute " + name + " is no accessor");
         }
-        Index(primitive, "indices", accessors, where, false);
+        // Every attribute holds one element a vertex; the importer reads them by POSITION's count.
+        const std::size_t position = Index(attributes, "POSITION", accessors, where + ".attributes", true);
+        const Json& count = root_["accessors"][position]["count"];
+        for (const auto& [name, value] : attributes.items()) {
+          if (root_["accessors"][value.get<std::size_t>()]["count"] != count) Fail(where, "attribute " + name + " holds another count than POSITION");
+        }
+        if (primitive.contains("indices")) {
+          const Json& indices = root_["accessors"][Index(primitive, "indices", accessors, where, true)];
+          const std::int64_t type = indices["componentType"].get<std::int64_t>();
+          if (indices["type"] != "SCALAR" || (type != 5121 && type != 5123 && type != 5125)) {
+            Fail(where, "indices must be unsigned SCALAR integers");
+          }
+        }
         Index(primitive, "material", materials, where, false);
         if (primitive.contains("targets")) Fail(where, "has morph targets; handpose reads skinned meshes only");
       }
@@ -90,7 +102,12 @@ class GltfChecker {
     });
     ForEach("skins", [&](const Json& skin, const std::string& at) {
       IndexArray(Required(skin, "joints", at), nodes, at + ".joints", true);
-      Index(skin, "inverseBindMatrices", accessors, at, false);
+      // Optional in glTF (identities then), but the importer dereferences them, and a hand's bind
+      // pose is in them.
+      const Json& matrices = root_["accessors"][Index(skin, "inverseBindMatrices", accessors, at, true)];
+      if (matrices["type"] != "MAT4" || matrices["componentType"] != 5126 || matrices["count"] != skin["joints"].size()) {
+        Fail(at, "inverseBindMatrices must be float MAT4s, one a joint");
+      }
       Index(skin, "skeleton", nodes, at, false);
     });
     ForEach("scenes", [&](const Json& scene, const std::string& at) {

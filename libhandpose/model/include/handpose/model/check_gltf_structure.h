@@ -3,7 +3,8 @@
 // index past its array (an accessor without componentType, a skin's joint that is no node) crashes it.
 // This checks what the glTF 2.0 specification requires of the objects a skinned mesh uses: required
 // fields, every index within its array, accessors within their buffer views and buffer views within
-// their buffers. Files of other formats pass through unchecked.
+// their buffers; beyond the specification, a skin's inverse bind matrices (one a joint) and attributes
+// of one count a primitive, which the importer assumes. Files of other formats pass through unchecked.
 #pragma once
 
 #include <filesystem>

@@ -1,6 +1,7 @@
 // The users of a dataset's manifest.json (synth writes one; docs/formats.md): each user's run of
 // frames and the hand shape that made them. A run of frames is what a real capture knows too; the
-// shape is the synthetic set's truth, which fit-dataset reads only when asked to (--scale 0).
+// shape is the synthetic set's truth, which a real capture does not have (fit-dataset takes it when
+// --scale is 0, its default).
 #pragma once
 
 #include <filesystem>

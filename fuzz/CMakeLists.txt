@@ -20,6 +20,7 @@ handpose_add_fuzzer(NAME pose_file_fuzzer SOURCES pose_file_fuzzer.cc DEPS ${fuz
 handpose_add_fuzzer(NAME hand_model_file_fuzzer SOURCES hand_model_file_fuzzer.cc DEPS ${fuzz_deps} handpose::model)
 handpose_add_fuzzer(NAME keypoint_definitions_fuzzer SOURCES keypoint_definitions_fuzzer.cc DEPS ${fuzz_deps} handpose::model)
 handpose_add_fuzzer(NAME dataset_users_fuzzer SOURCES dataset_users_fuzzer.cc DEPS ${fuzz_deps} handpose::model)
+handpose_add_fuzzer(NAME hand_shape_file_fuzzer SOURCES hand_shape_file_fuzzer.cc DEPS ${fuzz_deps} handpose::model)
 handpose_add_fuzzer(NAME libhand_pose_fuzzer SOURCES libhand_pose_fuzzer.cc DEPS ${fuzz_deps} handpose::model)
 handpose_add_fuzzer(NAME skinned_mesh_fuzzer SOURCES skinned_mesh_fuzzer.cc DEPS ${fuzz_deps} handpose::model)
 handpose_add_fuzzer(NAME forest_file_fuzzer SOURCES forest_file_fuzzer.cc DEPS ${fuzz_deps} handpose::forest)

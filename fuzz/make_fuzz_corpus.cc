@@ -21,6 +21,7 @@
 #include "handpose/forest/decision_forest.h"
 #include "handpose/ik/pose_record.h"
 #include "handpose/model/hand_keypoints.h"
+#include "handpose/model/hand_shape_file.h"
 #include "handpose/model/pose_file.h"
 
 namespace handpose {
@@ -163,6 +164,11 @@ void WriteCorpus(const std::filesystem::path& root) {
                   {"thickness_offset_mm", 1.5}},
                  {{"first_frame", 4}, {"last_frame", 6}, {"scale", 1.08}, {"finger_lengths", {1, 1, 1, 1, 1}}}}}};
   WriteFileAtomically(dir("dataset_users_fuzzer") / "manifest.json", manifest.dump(2) + "\n");
+  HandShape shape;
+  shape.scale = 0.93;
+  shape.finger_lengths.factor = {0.95, 1.0, 1.02, 1.07, 0.98};
+  shape.thickness_offset_mm = 1.5;
+  WriteHandShapeFile(dir("hand_shape_file_fuzzer") / "shape.json", shape);
 
   DecisionTree tree;
   tree.nodes.resize(3);

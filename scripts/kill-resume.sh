@@ -207,7 +207,7 @@ job_command() {
                            --trees 6 --height 20 --candidates 8000 --pixels-per-image 6000 --memory-budget-mb 1
                            --report "$o/report.json" --curve "$o/curve.csv" --curve-plot "$o/curve.png") ;;
     fit-dataset) command=("$tools/fit-dataset" --data "$inputs/data" --cameras 1,2 --init "$inputs/data/coefficients.txt"
-                          --generations 30 --global-generations 10 --simplex-evaluations 400 --follow-hand
+                          --dataset-masks --generations 30 --global-generations 10 --simplex-evaluations 400 --follow-hand
                           --out "$o/fit" --report "$o/report.json") ;;
     train-convnet) command=("$tools/train-convnet" --data "$inputs/data" --val "$inputs/val" --arch "$inputs/arch.json"
                             --epochs 30 --batch 4 --dropout 0.2 --lr-patience 2 --save-every-epoch --out "$o/convnet.bin"

@@ -37,7 +37,7 @@ stage "2. forest"
 stage "3. offline model fitting (3 cameras)"
 head -1 "$out/fit_truth/coefficients.txt" > "$out/fit_init.txt"
 "$tools/fit-dataset" --data "$out/fit_truth" --out "$out/fit" --init "$out/fit_init.txt" --cameras 1 2 3 \
-  --report "$out/fit.json"
+  --forest "$out/forest.bin" --report "$out/fit.json"
 "$tools/evaluate" fit --truth "$out/fit_truth" --pred "$out/fit" --report "$out/fit_evaluation.json" | tail -4
 
 stage "4. ConvNet"

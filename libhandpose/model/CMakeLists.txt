@@ -5,6 +5,8 @@ handpose_add_module(NAME model
     src/hand_model.cc
     src/hand_model_file.cc
     src/hand_rig.cc
+    src/hand_shape.cc
+    src/hand_shape_file.cc
     src/influence_limit_error.cc
     src/libhand_pose.cc
     src/linear_blend_skinning.cc

@@ -15,7 +15,7 @@ gcc -O2 -shared -fPIC "$(dirname "$0")/widen_race.c" -o "$work/widen_race.so" -l
 run() {
   local name=$1; shift
   env GLIBC_TUNABLES=glibc.malloc.tcache_count=0:glibc.malloc.mxfast=0 LD_PRELOAD="$work/widen_race.so" "$@" \
-    "$build/tools/fit-dataset" --data "$data" --out "$work/$name" --init "$init" --cameras 1,2,3 --frames 6 \
+    "$build/tools/fit-dataset" --data "$data" --out "$work/$name" --init "$init" --cameras 1,2,3 --frames 6 --dataset-masks \
     > "$work/$name.log" 2>&1
   local status=$?
   echo "$name: exit status $status ($(grep -ho 'corrupted.*\|[0-9]* of [0-9]* frames fitted' "$work/$name.log" | tail -1))"

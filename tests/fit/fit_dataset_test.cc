@@ -11,6 +11,7 @@
 #include "handpose/core/dataset_layout.h"
 #include "handpose/core/depth_png.h"
 #include "handpose/core/error.h"
+#include "handpose/core/file_io.h"
 #include "handpose/core/png_io.h"
 #include "handpose/core/nyu_joints.h"
 #include "handpose/core/nyu_mat_files.h"
@@ -50,6 +51,9 @@ FitDatasetOptions QuickOptions(const std::filesystem::path& data, const std::fil
   options.frame.swarm.max_generations = 4;
   options.frame.simplex.max_evaluations = 60;
   options.restart_ratio = 0;
+  // These tests measure the fitter against synth's truth, so they hand it the true masks and shapes.
+  options.dataset_masks = true;
+  options.oracle_shape = true;
   return options;
 }
 
@@ -264,14 +268,67 @@ TEST_F(FitDatasetTest, BadInputsAreClearErrors) {
   options = QuickOptions(*dir_ / "nowhere", *dir_ / "bad");
   options.init = *data_ / "coefficients.txt";
   EXPECT_THROW(FitDataset(testing::DefaultHandModel(), options), Error);
-  // No masks and no forest.
+  // Masks asked for but missing; neither masks nor a forest; true shapes asked for but no manifest.
   std::filesystem::create_directories(*dir_ / "nomask");
-  for (const char* file : {"depth_1_0000001.png", "coefficients.txt"}) std::filesystem::copy(*data_ / file, *dir_ / "nomask" / file);
+  for (const char* file : {"depth_1_0000001.png", "coefficients.txt", "cameras.json"}) {
+    std::filesystem::copy(*data_ / file, *dir_ / "nomask" / file);
+  }
   options = QuickOptions(*dir_ / "nomask", *dir_ / "bad2");
   options.cameras = {1};
-  options.camera = "nyu";
   options.init = *data_ / "coefficients.txt";
-  EXPECT_THROW(FitDataset(testing::DefaultHandModel(), options), Error);
+  options.oracle_shape = false;
+  const auto expect_error = [&](const std::string& expected) {
+    try {
+      FitDataset(testing::DefaultHandModel(), options);
+      ADD_FAILURE() << "no error, expected " << expected;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  };
+  expect_error("mask_1_0000001.png: is missing (the dataset's masks were asked for)");
+  options.dataset_masks = false;
+  expect_error("a forest is needed to find the hand masks");
+  options.dataset_masks = true;
+  options.oracle_shape = true;
+  expect_error("manifest.json: holds no users, whose true shapes --oracle-shape takes");
+}
+
+// The shapes of fit_report.json, one a sequence.
+nlohmann::json ReportedShapes(const std::filesystem::path& out) {
+  return nlohmann::json::parse(ReadFileText(out / "fit_report.json")).at("shapes");
+}
+
+TEST_F(FitDatasetTest, FitsTheGivenShapeAndTheManifestsOnlyWhenAskedFor) {
+  const nlohmann::json manifest = nlohmann::json::parse(ReadFileText(*data_ / "manifest.json"));
+  const nlohmann::json& users = manifest.at("users");
+  ASSERT_EQ(users.size(), 2u);
+  ASSERT_NE(users[0].at("scale").get<double>(), 1.0);
+  FitDatasetOptions options = QuickOptions(*data_, *dir_ / "given");
+  options.frame.swarm.max_generations = 1;
+  options.frame.simplex.max_evaluations = 0;
+  options.frame.finger_generations = 0;
+  options.oracle_shape = false;
+  options.shape.scale = 1.1;
+  options.shape.finger_lengths.factor = {1, 1, 1.2, 1, 1};
+  ASSERT_TRUE(FitDataset(testing::DefaultHandModel(), options).complete);
+  const nlohmann::json given = ReportedShapes(options.out);
+  ASSERT_EQ(given.size(), users.size());
+  for (std::size_t u = 0; u < users.size(); ++u) {
+    EXPECT_EQ(given[u].at("first_frame"), users[u].at("first_frame"));
+    EXPECT_EQ(given[u].at("scale").get<double>(), 1.1);
+    EXPECT_EQ(given[u].at("finger_lengths")[2].get<double>(), 1.2);
+  }
+  EXPECT_EQ(nlohmann::json::parse(ReadFileText(options.out / "fit_report.json")).at("shape_source"), "given");
+
+  options.out = *dir_ / "oracle";
+  options.oracle_shape = true;
+  ASSERT_TRUE(FitDataset(testing::DefaultHandModel(), options).complete);
+  const nlohmann::json oracle = ReportedShapes(options.out);
+  for (std::size_t u = 0; u < users.size(); ++u) {
+    EXPECT_EQ(oracle[u].at("scale"), users[u].at("scale"));
+    EXPECT_EQ(oracle[u].at("finger_lengths"), users[u].at("finger_lengths"));
+  }
+  EXPECT_EQ(FrameRecord(options.out, 1).at("scale"), users[0].at("scale"));
 }
 
 }  // namespace

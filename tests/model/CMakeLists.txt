@@ -7,6 +7,7 @@ handpose_add_test(NAME model_tests
     generate_default_hand_test.cc
     hand_keypoints_test.cc
     hand_rig_test.cc
+    hand_shape_test.cc
     libhand_pose_test.cc
     load_skinned_mesh_test.cc
     pose_coefficients_test.cc

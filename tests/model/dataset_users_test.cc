@@ -21,11 +21,11 @@ TEST(DatasetUsers, ReadsEachUsersFramesAndShape) {
   ASSERT_EQ(users.size(), 2u);
   EXPECT_EQ(users[0].first_frame, 1);
   EXPECT_EQ(users[0].last_frame, 3);
-  EXPECT_DOUBLE_EQ(users[0].scale, 0.93);
-  EXPECT_DOUBLE_EQ(users[0].finger_lengths.factor[3], 1.07);
-  EXPECT_DOUBLE_EQ(users[0].thickness_offset_mm, 1.5);
+  EXPECT_DOUBLE_EQ(users[0].shape.scale, 0.93);
+  EXPECT_DOUBLE_EQ(users[0].shape.finger_lengths.factor[3], 1.07);
+  EXPECT_DOUBLE_EQ(users[0].shape.thickness_offset_mm, 1.5);
   EXPECT_EQ(users[1].first_frame, 4);
-  EXPECT_DOUBLE_EQ(users[1].thickness_offset_mm, 0);
+  EXPECT_DOUBLE_EQ(users[1].shape.thickness_offset_mm, 0);
   testing::WriteBytes(dir / "none.json", R"({"frames": 6})");
   EXPECT_TRUE(ReadDatasetUsers(dir / "none.json").empty());
 }
@@ -44,7 +44,7 @@ TEST(DatasetUsers, BadManifestsNameTheFileAndTheUser) {
       {"{\"users\": [{\"first_frame\": 0, \"last_frame\": 3, \"scale\": 1, \"finger_lengths\": [1,1,1,1,1]}]}", "user 1: frames 0-3"},
       {"{\"users\": [{\"first_frame\": 1, \"last_frame\": 3, \"scale\": 0, \"finger_lengths\": [1,1,1,1,1]}]}", "user 1: scale must lie"},
       {"{\"users\": [{\"first_frame\": 1, \"last_frame\": 3, \"scale\": 1, \"finger_lengths\": [1,1,1,1]}]}", "user 1: finger_lengths must hold 5"},
-      {"{\"users\": [{\"first_frame\": 1, \"last_frame\": 3, \"scale\": 1, \"finger_lengths\": [1,1,9,1,1]}]}", "user 1: FingerLengths"},
+      {"{\"users\": [{\"first_frame\": 1, \"last_frame\": 3, \"scale\": 1, \"finger_lengths\": [1,1,9,1,1]}]}", "user 1: finger_lengths must lie in [0.5, 2]"},
       {"{\"users\": [{\"first_frame\": 1, \"last_frame\": 3, \"scale\": 1, \"finger_lengths\": [1,1,1,1,1], \"thickness_offset_mm\": 1e9}]}",
        "user 1: thickness_offset_mm must lie"},
       {"{\"users\": [{\"first_frame\": 1, \"last_frame\": 5, \"scale\": 1, \"finger_lengths\": [1,1,1,1,1]}, " + user2 + "]}",

@@ -186,7 +186,7 @@ TEST(KillResumeTool, FitDatasetResumesToTheSameFits) {
   const std::filesystem::path out = dir / "out";
   ExpectResumesAfterKills("fit-dataset",
                           {"--data", (dir / "data").string(), "--cameras", "1,2", "--init",
-                           (dir / "data" / "coefficients.txt").string(), "--generations", "10", "--global-generations",
+                           (dir / "data" / "coefficients.txt").string(), "--dataset-masks", "--generations", "10", "--global-generations",
                            "4", "--simplex-evaluations", "150", "--follow-hand", "--out", (out / "fit").string(),
                            "--report", (out / "report.json").string()},
                           out, 3);

@@ -1,7 +1,9 @@
 // fit-dataset: labels a depth dataset by fitting the hand model to every frame (PrPSO + Nelder-Mead
 // against depth rendered with EGL), resumable and shardable.
 //   fit-dataset --data DIR --out DIR --init FILE [--cameras 1,2,3] [--model FILE] [--forest forest.bin]
-//               [--shard k/N] [--seed S] [--report out.json]
+//               [--scale S | --shape shape.json] [--shard k/N] [--seed S] [--report out.json]
+// Nothing a real capture lacks is read unless asked for by name: the masks come from the forest (the
+// shipped one by default) unless --dataset-masks, and synth's true shapes only with --oracle-shape.
 #include <cstdio>
 #include <iostream>
 
@@ -12,13 +14,15 @@
 #include "common/run_tool.h"
 #include "handpose/core/error.h"
 #include "handpose/core/file_io.h"
+#include "handpose/core/find_model_file.h"
 #include "handpose/core/progress.h"
 #include "handpose/fit/fit_dataset.h"
+#include "handpose/model/hand_shape_file.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Fits the hand model to every frame of a depth dataset (labels like NYU's).", "fit-dataset"};
   handpose::FitDatasetOptions options;
-  std::string data, out, init, model_path, forest_path, shard = "1/1", report_path;
+  std::string data, out, init, model_path, forest_path, shape_path, shard = "1/1", report_path;
   app.add_option("--data", data, "Dataset folder (depth_<camera>_<frame>.png, masks or --forest)")->required()
       ->check(CLI::ExistingDirectory);
   app.add_option("--out", out, "Output folder (resumable: rerun with the same arguments)")->required();
@@ -28,10 +32,20 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--camera", options.camera, "Camera preset or file when the dataset has no cameras.json")->capture_default_str();
   app.add_option("--model", model_path, "Hand model (default: the project's default hand)")->check(CLI::ExistingFile);
-  app.add_option("--forest", forest_path, "Forest for the hand masks when the dataset has none")->check(CLI::ExistingFile);
-  app.add_option("--scale", options.scale, "User's hand scale (0: from the dataset's manifest, else 1)")
-      ->check(handpose::FiniteRange(0, 10))
+  app.add_option("--forest", forest_path, "Forest that finds the hand masks (default: the shipped forest.bin)")->check(CLI::ExistingFile);
+  auto* scale_option = app.add_option("--scale", options.shape.scale, "The user's hand scale, with the model's own finger lengths")
+      ->check(handpose::FiniteRange(0.25, 4))
       ->capture_default_str();
+  auto* shape_option = app.add_option("--shape", shape_path,
+                                      "The user's hand shape: a JSON file of scale, finger_lengths and thickness_offset_mm")
+      ->check(CLI::ExistingFile)
+      ->excludes(scale_option);
+  app.add_flag("--oracle-shape", options.oracle_shape,
+               "Fit each user of a synthetic set with its true shape from manifest.json (for comparisons: a real capture has none)")
+      ->excludes(scale_option)
+      ->excludes(shape_option);
+  app.add_flag("--dataset-masks", options.dataset_masks,
+               "Take the hand masks from the dataset's mask files (synth's true masks, or masks of your own) instead of the forest");
   app.add_option("--shard", shard, "Part k of N of the sequences, as k/N")->capture_default_str();
   app.add_option("--frames", options.max_frames, "Fit only the first N frames (0: all)")
       ->check(handpose::Count(0, handpose::kMaxFrames))
@@ -128,23 +142,29 @@ int main(int argc, char** argv) {
     // --out is a folder of fitted files (joint_data.mat, coefficients.txt: a dataset's names), so it
     // may not be the dataset itself, nor a file given as an input.
     const std::vector<handpose::FlagPath> inputs = {{"--data", data}, {"--init", init}, {"--model", model_path},
-                                                    {"--forest", forest_path}, {"--camera", options.camera}};
+                                                    {"--forest", forest_path}, {"--shape", shape_path},
+                                                    {"--camera", options.camera}};
     handpose::CheckOutputsAreNotInputs({{"--out", out}}, inputs);
     handpose::CheckOutputs({{"--report", report_path}}, inputs);
     handpose::CheckOutputsAreNotInputs({{"--report", report_path}, {"--out", out}}, {});
     options.data = data;
     options.out = out;
     options.init = init;
-    if (std::sscanf(shard.c_str(), "%d/%d", &options.shard, &options.shards) != 2) {
-      throw handpose::Error("--shard must be k/N, e.g. 2/4, not \"" + shard + "\"");
+    int parsed = 0;
+    if (std::sscanf(shard.c_str(), "%d/%d%n", &options.shard, &options.shards, &parsed) != 2 ||
+        parsed != static_cast<int>(shard.size()) || options.shard < 1 || options.shard > options.shards) {
+      throw handpose::Error("--shard must be k/N with 1 <= k <= N, e.g. 2/4, not \"" + shard + "\"");
     }
     const handpose::HandModel model =
         handpose::LoadHandModel(model_path.empty() ? handpose::DefaultHandModelPath() : std::filesystem::path(model_path));
+    if (!shape_path.empty()) options.shape = handpose::ReadHandShapeFile(shape_path);
     handpose::DecisionForest forest;
-    if (!forest_path.empty()) forest = handpose::ReadForestFile(forest_path);
+    if (!options.dataset_masks) {
+      forest = handpose::ReadForestFile(handpose::FindModelFile(handpose::kDefaultForestFile, "forest", forest_path));
+    }
     handpose::ProgressPrinter progress("fit-dataset", std::cerr, handpose::StandardErrorIsTerminal());
     const handpose::FitDatasetReport report =
-        handpose::FitDataset(model, options, forest_path.empty() ? nullptr : &forest, progress.Callback());
+        handpose::FitDataset(model, options, options.dataset_masks ? nullptr : &forest, progress.Callback());
     progress.Finish();
     const double per_frame = report.frames_fitted > 0 ? report.seconds / report.frames_fitted : 0;
     std::printf("%s: %d of %d frames fitted by this run (%d done), %.2f s a frame, %.0f poses/s, mean objective %.3f, "

@@ -22,9 +22,8 @@
 #include "handpose/fit/hand_points_center.h"
 #include "handpose/fit/hand_visibility.h"
 #include "handpose/model/dataset_users.h"
+#include "handpose/model/hand_shape_file.h"
 #include "handpose/model/pose_file.h"
-#include "handpose/model/scale_finger_lengths.h"
-#include "handpose/model/thicken_hand_mesh.h"
 
 namespace handpose {
 namespace {
@@ -32,17 +31,8 @@ namespace {
 // A run of frames fitted one from the next, and the user (hand shape) it shows.
 struct Sequence {
   int first = 1, last = 1;  // 1-based, inclusive
-  double scale = 1;
-  FingerLengths finger_lengths;
-  double thickness_offset_mm = 0;  // thicken_hand_mesh.h
+  HandShape shape;
 };
-
-// The model of a sequence's user: the base model with the user's finger lengths and thickness.
-HandModel UserModel(const HandModel& base_model, const Sequence& sequence) {
-  HandModel model = ScaleFingerLengths(base_model, sequence.finger_lengths);
-  if (sequence.thickness_offset_mm != 0) model = ThickenHandMesh(model, sequence.thickness_offset_mm);
-  return model;
-}
 
 std::filesystem::path FrameResultPath(const std::filesystem::path& out, int frame) {
   char name[32];
@@ -102,7 +92,8 @@ std::vector<Camera> LoadFitCameras(const FitDatasetOptions& options) {
   return cameras;
 }
 
-// Sequences: the users of synth's manifest (one sequence a user), else the whole dataset as one.
+// Sequences: the users of synth's manifest (one sequence a user), else the whole dataset as one; each
+// fitted with options.shape, or with its user's true shape under oracle_shape.
 std::vector<Sequence> LoadSequences(const FitDatasetOptions& options, int frames) {
   const std::filesystem::path manifest_path = options.data / "manifest.json";
   std::error_code ec;
@@ -112,19 +103,18 @@ std::vector<Sequence> LoadSequences(const FitDatasetOptions& options, int frames
       Sequence sequence;
       sequence.first = user.first_frame;
       sequence.last = std::min(frames, user.last_frame);
-      sequence.scale = options.scale > 0 ? options.scale : user.scale;
-      if (options.scale <= 0) {
-        sequence.finger_lengths = user.finger_lengths;
-        sequence.thickness_offset_mm = user.thickness_offset_mm;
-      }
+      sequence.shape = options.oracle_shape ? user.shape : options.shape;
       if (sequence.first <= sequence.last) sequences.push_back(sequence);
     }
+  }
+  if (options.oracle_shape && sequences.empty()) {
+    ThrowFileError(manifest_path, "holds no users, whose true shapes --oracle-shape takes");
   }
   if (sequences.empty()) {
     Sequence whole;
     whole.first = 1;
     whole.last = frames;
-    whole.scale = options.scale > 0 ? options.scale : 1.0;
+    whole.shape = options.shape;
     sequences.push_back(whole);
   }
   return sequences;
@@ -147,22 +137,21 @@ cv::Mat RenderFittedDepth(DepthRenderer& renderer, const PoseCoefficients& pose,
   return depth;
 }
 
-// Frame f's depth and hand mask for every camera: the dataset's mask files, else the forest's.
+// Frame f's depth and hand mask for every camera: the forest's, or the dataset's mask files.
 void LoadFrame(const FitDatasetOptions& options, const std::vector<Camera>& cameras, const DecisionForest* forest,
                int f, std::vector<cv::Mat>& depth, std::vector<cv::Mat>& masks) {
   std::error_code ec;
   for (std::size_t k = 0; k < cameras.size(); ++k) {
     const int camera_number = options.cameras[k];
     depth[k] = ReadDepthPng(options.data / DatasetFrameFileName(FrameKind::kDepth, camera_number, f), cameras[k].intrinsics);
-    const std::filesystem::path mask_path = options.data / DatasetFrameFileName(FrameKind::kMask, camera_number, f);
-    if (std::filesystem::exists(mask_path, ec)) {
+    if (options.dataset_masks) {
+      const std::filesystem::path mask_path = options.data / DatasetFrameFileName(FrameKind::kMask, camera_number, f);
+      if (!std::filesystem::exists(mask_path, ec)) ThrowFileError(mask_path, "is missing (the dataset's masks were asked for)");
       masks[k] = ReadPng(mask_path);
       CheckInput(masks[k].type() == CV_8UC1 && masks[k].size() == depth[k].size(), mask_path.string(),
                  "must be an 8-bit grey mask of the depth's size");
-    } else if (forest != nullptr) {
-      masks[k] = CleanHandMask(forest->HandProbability(depth[k], options.forest_inference), depth[k], options.mask);
     } else {
-      ThrowFileError(mask_path, "is missing and no forest was given to find the hand");
+      masks[k] = CleanHandMask(forest->HandProbability(depth[k], options.forest_inference), depth[k], options.mask);
     }
   }
 }
@@ -180,7 +169,7 @@ void FitDatasetOptions::Check() const {
   CheckInput(!init.empty(), "fit-dataset", "a start pose file (--init) is needed");
   CheckInput(!cameras.empty() && cameras.size() <= 3, "fit-dataset", "1 to 3 cameras are needed");
   for (int k : cameras) CheckInput(k >= 1 && k <= 3, "fit-dataset", "cameras are numbered 1 to 3");
-  CheckInput(scale >= 0, "fit-dataset", "scale must be >= 0 (0: from the manifest)");
+  shape.Check();
   CheckInput(shards >= 1 && shard >= 1 && shard <= shards, "fit-dataset", "the shard must be k/n with 1 <= k <= n");
   CheckInput(max_frames >= 0, "fit-dataset", "max_frames must be >= 0");
   CheckInput(restart_ratio == 0 || restart_ratio > 1, "fit-dataset", "restart_ratio must be 0 or > 1");
@@ -199,6 +188,7 @@ void FitDatasetOptions::Check() const {
 FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions& options, const DecisionForest* forest,
                             const ProgressCallback& progress) {
   options.Check();
+  CheckInput(forest != nullptr || options.dataset_masks, "fit-dataset", "a forest is needed to find the hand masks");
   const std::vector<Camera> cameras = LoadFitCameras(options);
   FitDatasetReport report;
   report.frames = CountFrames(options.data);
@@ -232,7 +222,7 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
   for (std::size_t s = 0; s < sequences.size(); ++s) {
     if (static_cast<int>(s) % options.shards != options.shard - 1) continue;
     const Sequence& sequence = sequences[s];
-    const HandModel model = UserModel(base_model, sequence);
+    const HandModel model = ApplyHandShape(base_model, sequence.shape);
     FitObjective objective(context, model, cameras, options.objective);
     DepthRenderer full_renderer(context, model, FullFrameRendererOptions());
     DepthRendererOptions hand_only = FullFrameRendererOptions();
@@ -243,7 +233,7 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
       HandVisibility visibility;
       for (std::size_t k = 0; k < cameras.size(); ++k) {
         visibility += MeasureHandVisibility(depth[k], masks[k],
-                                            RenderFittedDepth(visibility_renderer, pose, sequence.scale, cameras[k]),
+                                            RenderFittedDepth(visibility_renderer, pose, sequence.shape.scale, cameras[k]),
                                             options.occlusion_mm);
       }
       return visibility.HiddenFraction();
@@ -276,7 +266,7 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
       const std::optional<Eigen::Vector3d> center =
           options.follow_hand ? HandPointsCenter(depth, masks, cameras) : std::nullopt;
       const auto began = std::chrono::steady_clock::now();
-      objective.SetFrame(depth, masks, sequence.scale);
+      objective.SetFrame(depth, masks, sequence.shape.scale);
       if (f > sequence.first) {
         objective.SetTemporalAnchor(previous);
       } else {
@@ -317,13 +307,13 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
       report.evaluations += result.evaluations;
       for (std::size_t k = 0; k < cameras.size(); ++k) {
         WriteDepthPng(options.out / DatasetFrameFileName(FrameKind::kSynthDepth, options.cameras[k], f),
-                      RenderFittedDepth(full_renderer, result.pose, sequence.scale, cameras[k]), DepthPngEncoding::kNyuPacked);
+                      RenderFittedDepth(full_renderer, result.pose, sequence.shape.scale, cameras[k]), DepthPngEncoding::kNyuPacked);
       }
       nlohmann::json coefficients = nlohmann::json::array();
       for (int i = 0; i < kPoseCoefficientCount; ++i) coefficients.push_back(result.pose[i]);
       const nlohmann::json frame_json = {{"frame", f},
                                          {"coefficients", coefficients},
-                                         {"scale", sequence.scale},
+                                         {"scale", sequence.shape.scale},
                                          {"objective", TermsToJson(result.terms)},
                                          {"swarm_objective", result.swarm_value},
                                          {"generations", result.generations},
@@ -359,7 +349,7 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
       const nlohmann::json frame_json = ReadJsonFile(result_path);
       double total = 0;
       poses.push_back(FramePose(frame_json, result_path, &total));
-      scales.push_back(sequence.scale);
+      scales.push_back(sequence.shape.scale);
       per_frame.push_back({{"frame", f},
                            {"objective", total},
                            {"seconds", frame_json.value("seconds", 0.0)},
@@ -374,7 +364,7 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
   joints.joint_xyz.assign(cameras.size(), JointFrames());
   std::size_t index = 0;
   for (const Sequence& sequence : sequences) {
-    const HandModel model = UserModel(base_model, sequence);
+    const HandModel model = ApplyHandShape(base_model, sequence.shape);
     for (int f = sequence.first; f <= sequence.last; ++f, ++index) {
       const std::vector<Eigen::Vector3d> keypoints = model.KeypointPositions(poses[index], scales[index]);
       for (std::size_t k = 0; k < cameras.size(); ++k) {
@@ -393,11 +383,20 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
   WritePoseFile(options.out / "coefficients.txt", poses);
   WriteNyuJointData(options.out / kJointDataFileName, joints);
   WriteCameraRigFile(options.out / "cameras.json", cameras);
+  nlohmann::json shapes = nlohmann::json::array();
+  for (const Sequence& sequence : sequences) {
+    nlohmann::json entry = HandShapeToJson(sequence.shape);
+    entry["first_frame"] = sequence.first;
+    entry["last_frame"] = sequence.last;
+    shapes.push_back(entry);
+  }
   double sum = 0;
   for (const auto& entry : per_frame) sum += entry.at("objective").get<double>();
   const nlohmann::json summary = {{"frames", report.frames},
                                   {"cameras", options.cameras},
                                   {"mean_objective", sum / static_cast<double>(per_frame.size())},
+                                  {"shape_source", options.oracle_shape ? "oracle: the manifest's true shapes" : "given"},
+                                  {"shapes", shapes},
                                   {"per_frame", per_frame}};
   WriteFileAtomically(options.out / "fit_report.json", summary.dump(1) + "\n");
   report.complete = true;

@@ -1,12 +1,12 @@
 #include "handpose/model/dataset_users.h"
 
-#include <cmath>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "handpose/core/error.h"
 #include "handpose/core/file_io.h"
+#include "handpose/model/hand_shape_file.h"
 
 namespace handpose {
 namespace {
@@ -24,22 +24,7 @@ DatasetUser ParseUser(const nlohmann::json& json, const std::filesystem::path& p
   }
   user.first_frame = static_cast<int>(first);
   user.last_frame = static_cast<int>(last);
-  user.scale = json.at("scale").get<double>();
-  if (!std::isfinite(user.scale) || user.scale < 0.25 || user.scale > 4) ThrowFileError(path, where + "scale must lie in [0.25, 4]");
-  const nlohmann::json& lengths = json.at("finger_lengths");
-  if (!lengths.is_array() || lengths.size() != user.finger_lengths.factor.size()) {
-    ThrowFileError(path, where + "finger_lengths must hold " + std::to_string(user.finger_lengths.factor.size()) + " factors");
-  }
-  for (std::size_t i = 0; i < user.finger_lengths.factor.size(); ++i) user.finger_lengths.factor[i] = lengths[i].get<double>();
-  try {
-    user.finger_lengths.Check();
-  } catch (const Error& e) {
-    ThrowFileError(path, where + e.what());
-  }
-  user.thickness_offset_mm = json.value("thickness_offset_mm", 0.0);
-  if (!std::isfinite(user.thickness_offset_mm) || std::abs(user.thickness_offset_mm) > 50) {
-    ThrowFileError(path, where + "thickness_offset_mm must lie in [-50, 50]");
-  }
+  user.shape = ParseHandShape(json, path, where);
   return user;
 }
 

@@ -26,6 +26,7 @@
 #include "handpose/forest/clean_hand_mask.h"
 #include "handpose/forest/decision_forest.h"
 #include "handpose/model/hand_model.h"
+#include "handpose/model/hand_shape.h"
 
 namespace handpose {
 
@@ -43,9 +44,12 @@ struct FitDatasetOptions {
   std::vector<int> cameras = {1};
   // The camera (intrinsics) when the dataset has no cameras.json: a preset name or a camera file.
   std::string camera = "nyu";
-  // Hand scale of the user; 0: the users of the dataset's manifest.json (synth's; their finger
-  // lengths and hand thickness too: the per-user model the paper calibrated by hand), else 1.
-  double scale = 0;
+  // The hand shape every sequence is fitted with (scale, finger lengths, thickness; the per-user model
+  // the paper calibrated by hand). Default: the model's own at scale 1.
+  HandShape shape;
+  // Fit each user of synth's manifest.json with that user's true shape instead: the synthetic set's
+  // truth, which a real capture does not have, so only for comparisons (fit-dataset --oracle-shape).
+  bool oracle_shape = false;
   // Shard k of n (1-based): sequences k, k + n, ...
   int shard = 1;
   int shards = 1;
@@ -88,7 +92,10 @@ struct FitDatasetOptions {
   // tiles; docs/results.md, "Model fitting").
   FitFrameOptions frame = SequenceFrameOptions();
   FitObjectiveOptions objective;
-  // Hand masks: the dataset's mask files when there, else the forest's (then required).
+  // Hand masks from the dataset's mask files (synth's true masks, or masks made for a capture) rather
+  // than from the forest, which FitDataset then needs.
+  bool dataset_masks = false;
+  // The forest's masks.
   HandMaskOptions mask;
   ForestInferenceOptions forest_inference;
 
@@ -106,7 +113,8 @@ struct FitDatasetReport {
   bool complete = false;      // the summary files were written
 };
 
-// forest may be null when the dataset has masks.
+// forest finds the hand masks; it may be null with dataset_masks. The shapes the sequences were fitted
+// with go into fit_report.json.
 FitDatasetReport FitDataset(const HandModel& model, const FitDatasetOptions& options, const DecisionForest* forest = nullptr,
                             const ProgressCallback& progress = {});
 

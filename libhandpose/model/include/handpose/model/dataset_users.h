@@ -1,22 +1,20 @@
 // The users of a dataset's manifest.json (synth writes one; docs/formats.md): each user's run of
 // frames and the hand shape that made them. A run of frames is what a real capture knows too; the
-// shape is the synthetic set's truth, which a real capture does not have (fit-dataset takes it when
-// --scale is 0, its default).
+// shape is the synthetic set's truth, which a real capture does not have: fit-dataset takes it only
+// when asked by name (--oracle-shape), for a comparison.
 #pragma once
 
 #include <filesystem>
 #include <vector>
 
-#include "handpose/model/scale_finger_lengths.h"
+#include "handpose/model/hand_shape.h"
 
 namespace handpose {
 
 struct DatasetUser {
   int first_frame = 1;  // 1-based, inclusive
   int last_frame = 1;
-  double scale = 1;
-  FingerLengths finger_lengths;
-  double thickness_offset_mm = 0;  // thicken_hand_mesh.h
+  HandShape shape;
 };
 
 // The "users" array of a manifest (empty when it has none). Throws Error naming the file for JSON that

@@ -1,7 +1,7 @@
 include(GoogleTest)
 
 # The small library every suite shares: where ../shared/data is, scratch folders, small fixtures.
-add_library(handpose_testing STATIC testing/test_data.cc testing/temp_dir.cc)
+add_library(handpose_testing STATIC testing/test_data.cc testing/temp_dir.cc testing/small_filesystem.cc)
 add_library(handpose::testing ALIAS handpose_testing)
 target_include_directories(handpose_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(handpose_testing PUBLIC handpose::core GTest::gtest)

@@ -1,5 +1,9 @@
 #include "common/output_checks.h"
 
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <system_error>
 
 #include "handpose/core/dataset_layout.h"
@@ -84,6 +88,19 @@ void CheckOutputs(const std::vector<FlagPath>& output_files, const std::vector<F
     if (!output.path.empty()) CheckOutputPath(output.path);
   }
   CheckOutputsAreNotInputs(output_files, inputs);
+}
+
+void CheckOutputFolders(const std::vector<FlagPath>& folders) {
+  for (const FlagPath& folder : folders) {
+    if (folder.path.empty()) continue;
+    std::error_code ec;
+    if (std::filesystem::exists(folder.path, ec) && !std::filesystem::is_directory(folder.path, ec)) {
+      throw Error(Name(folder) + ": is a file, expected a folder");
+    }
+    std::filesystem::create_directories(folder.path, ec);
+    if (ec) throw Error(Name(folder) + ": cannot be created: " + ec.message());
+    if (::access(folder.path.c_str(), W_OK) != 0) throw Error(Name(folder) + ": cannot be written into: " + std::strerror(errno));
+  }
 }
 
 }  // namespace handpose

@@ -147,6 +147,7 @@ int main(int argc, char** argv) {
     handpose::CheckOutputsAreNotInputs({{"--out", out}}, inputs);
     handpose::CheckOutputs({{"--report", report_path}}, inputs);
     handpose::CheckOutputsAreNotInputs({{"--report", report_path}, {"--out", out}}, {});
+    handpose::CheckOutputFolders({{"--out", out}});
     options.data = data;
     options.out = out;
     options.init = init;

@@ -52,6 +52,7 @@ int main(int argc, char** argv) {
   return handpose::RunTool(app, argc, argv, [&] {
     // The masks go into --data by default (mask_<k>_<f>.png, a name no input has): only the report is checked.
     handpose::CheckOutputs({{"--report", report_path}}, {{"--data", data}});
+    handpose::CheckOutputFolders({{out.empty() ? "--data" : "--out", out.empty() ? data : out}});
     for (int c = 0; c < 3; ++c) options.color.reference_rgb[c] = static_cast<unsigned char>(reference[static_cast<std::size_t>(c)]);
     const std::filesystem::path out_dir = out.empty() ? std::filesystem::path(data) : std::filesystem::path(out);
     handpose::ProgressPrinter progress("label-hands", std::cerr, handpose::StandardErrorIsTerminal());

@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
     std::vector<handpose::FlagPath> inputs = {{"--forest", forest_path}, {"--camera", camera_name}};
     if (!std::filesystem::is_directory(input)) inputs.push_back({"--input", input});
     handpose::CheckOutputsAreNotInputs({{"--out", out}}, inputs);
+    handpose::CheckOutputFolders({{"--out", out}});
     const handpose::DecisionForest forest =
         handpose::ReadForestFile(handpose::FindModelFile(handpose::kDefaultForestFile, "forest", forest_path));
     const handpose::Camera camera = handpose::LoadCamera(camera_name);

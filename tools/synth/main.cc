@@ -113,6 +113,7 @@ int main(int argc, char** argv) {
                                                     {"--named-poses", poses_dir}, {"--example-poses", examples_path}};
     handpose::CheckOutputsAreNotInputs({{"--out", out}}, inputs);
     handpose::CheckOutputs({{"--report", report_path}, {"--preview", preview_path}}, inputs);
+    handpose::CheckOutputFolders({{"--out", out}});
     options.out = out;
     options.camera = handpose::LoadCamera(camera_name).intrinsics;
     options.camera.depth_unit_mm = 1;

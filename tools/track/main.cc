@@ -13,7 +13,9 @@
 // renamed to <out> at the end. --keypoints replaces the ConvNet's keypoints by those of a file (joint
 // text, test_predictions.mat or joint_data.mat; entry n for frame n): IK from another detector, or
 // from the truth to see what the depth look-up and the IK alone achieve.
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <memory>
 #include <optional>
@@ -279,6 +281,7 @@ int main(int argc, char** argv) {
     if (!std::filesystem::is_directory(input)) files.push_back({"--input", input});
     handpose::CheckOutputsAreNotInputs({{"--viz", viz}}, files);
     handpose::CheckOutputsAreNotInputs({{"--viz", viz}, {"--out", out}, {"--report", report_path}}, {});
+    handpose::CheckOutputFolders({{"--viz", viz}});
     options.ik.method = handpose::ParseIkMethod(method);
     options.temporal_start = !cold;
     options.ik.reduced = dof == 23;
@@ -327,15 +330,30 @@ int main(int argc, char** argv) {
         keypoints_path.empty() ? handpose::JointFile() : handpose::LoadJointFile(keypoints_path, keypoint_view);
     if (!viz.empty()) std::filesystem::create_directories(viz);
 
+    // The poses are streamed into a staging file, flushed a frame at a time, and moved over --out at
+    // the end; a failed write (a full disk) stops the run at once, and the staging file goes with it.
     const std::filesystem::path partial = handpose::StagingPathFor(out, ".partial");
     std::ofstream lines(partial, std::ios::trunc);
-    if (!lines) throw handpose::Error(partial.string() + ": cannot write");
+    if (!lines) throw handpose::Error(out + ": cannot write " + partial.string() + ": " + std::strerror(errno));
+    struct RemoveUnlessMoved {
+      const std::filesystem::path& path;
+      bool moved = false;
+      ~RemoveUnlessMoved() {
+        std::error_code ec;
+        if (!moved) std::filesystem::remove(path, ec);
+      }
+    } staging{partial};
+    const auto write_line = [&](const std::string& line) {
+      errno = 0;
+      lines << line << '\n' << std::flush;
+      if (!lines) throw handpose::Error(out + ": write failed: " + std::strerror(errno != 0 ? errno : EIO));
+    };
     handpose::TrackingSummary summary;
     Eigen::Matrix3Xf mesh;
     while (const std::optional<handpose::DepthFrame> frame = source->Next()) {
       if (!frame->error.empty()) {
         std::fprintf(stderr, "track: frame %d skipped: %s\n", frame->number, frame->error.c_str());
-        lines << handpose::PoseRecordToJsonLine(handpose::MissingPoseRecord(frame->number, frame->error)) << '\n' << std::flush;
+        write_line(handpose::PoseRecordToJsonLine(handpose::MissingPoseRecord(frame->number, frame->error)));
         summary.AddMissing(frame->number, frame->error);
         tracker.ResetTemporalState();
         continue;
@@ -346,7 +364,7 @@ int main(int argc, char** argv) {
         if (!keypoints) {
           const std::string why = keypoints_path + " has no keypoints for frame " + std::to_string(frame->number);
           std::fprintf(stderr, "track: frame %d skipped: %s\n", frame->number, why.c_str());
-          lines << handpose::PoseRecordToJsonLine(handpose::MissingPoseRecord(frame->number, why)) << '\n' << std::flush;
+          write_line(handpose::PoseRecordToJsonLine(handpose::MissingPoseRecord(frame->number, why)));
           summary.AddMissing(frame->number, why);
           tracker.ResetTemporalState();
           continue;
@@ -355,14 +373,14 @@ int main(int argc, char** argv) {
       const handpose::TrackedFrame& tracked = keypoints ? tracker.TrackWithKeypoints(frame->depth, frame->number, *keypoints)
                                                         : tracker.Track(frame->depth, frame->number);
       if (tracked.hand_found) {
-        lines << handpose::PoseRecordToJsonLine(tracked.record) << '\n' << std::flush;
+        write_line(handpose::PoseRecordToJsonLine(tracked.record));
         summary.AddTracked(tracked.record);
         if (scorer) {
           summary.AddDepthAgreement(frame->number, scorer->Score(frame->depth, tracked.mask, tracked.record),
                                     scorer->options(), scorer->renderer());
         }
       } else {
-        lines << handpose::PoseRecordToJsonLine(handpose::MissingPoseRecord(frame->number, tracked.note)) << '\n' << std::flush;
+        write_line(handpose::PoseRecordToJsonLine(handpose::MissingPoseRecord(frame->number, tracked.note)));
         summary.AddMissing(frame->number, tracked.note);
       }
       if (!viz.empty()) {
@@ -382,8 +400,9 @@ int main(int argc, char** argv) {
       }
     }
     lines.close();
-    if (!lines) throw handpose::Error(partial.string() + ": write failed");
+    if (!lines) throw handpose::Error(out + ": write failed: " + std::strerror(errno != 0 ? errno : EIO));
     handpose::MoveFileOver(partial, out);
+    staging.moved = true;
     const nlohmann::json report = summary.ToJson(tracker.scale());
     std::printf("%s\n", summary.Describe().c_str());
     if (!report_path.empty()) handpose::WriteFileAtomically(report_path, report.dump(2) + "\n");

@@ -121,11 +121,18 @@ TEST(FileIo, OutputPathsAreCheckedBeforeTheWork) {
   TempDir dir;
   EXPECT_THROW(CheckOutputPath(dir.path()), Error) << "a folder";
   EXPECT_THROW(CheckOutputPath(""), Error);
-  CheckOutputPath(dir / "new" / "out.json");
-  EXPECT_TRUE(std::filesystem::is_directory(dir / "new")) << "the folder is made, as a write would";
+  CheckOutputPath(dir / "new" / "deeper" / "out.json");
+  EXPECT_FALSE(std::filesystem::exists(dir / "new")) << "a check makes nothing";
+  WriteFileAtomically(dir / "new" / "deeper" / "out.json", "{}\n");
+  EXPECT_EQ(ReadFileText(dir / "new" / "deeper" / "out.json"), "{}\n") << "the write makes the folders";
   CheckOutputPath("/dev/null");
   testing::WriteBytes(dir / "file", "x");
-  EXPECT_THROW(CheckOutputPath(dir / "file" / "out.json"), Error) << "a file where a folder must be";
+  try {
+    CheckOutputPath(dir / "file" / "sub" / "out.json");
+    ADD_FAILURE() << "a file where a folder must be";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find((dir / "file").string() + " is a file"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -120,7 +120,7 @@ TEST(PoseRecord, BadFilesGiveOneLineErrorsNamingFileAndLine) {
       {good + nan_line + "\n", "line 2: not a complete JSON object"},
       {good + short_coefficients + "\n", "line 2: 'coefficients' must be an array of 42 numbers"},
       {good + absurd + "\n", "line 2: 'coefficients' holds"},
-      {good + overflow + "\n", "line 2: not valid JSON: [json.exception.out_of_range.406] number overflow"},
+      {good + overflow + "\n", "line 2: not valid JSON: number overflow"},
       {good + far_frame + "\n", "line 2: 'frame' must be an integer from 1 to 1000000000"},
       {good + missing + "\n", "line 2: missing field 'objective'"},
       {good + thirteen + "\n", "line 2: 'keypoints' must hold 14 keypoints"},

@@ -1,6 +1,6 @@
 # Tests that run the built tools as a user would, through their command lines.
 handpose_add_test(NAME tool_tests
-  SOURCES convnet_tool_test.cc evaluate_segmentation_tool_test.cc evaluate_tool_test.cc fit_dataset_tool_test.cc hand_model_tool_test.cc io_faults_tool_test.cc
+  SOURCES bad_input_tool_test.cc convnet_tool_test.cc evaluate_segmentation_tool_test.cc evaluate_tool_test.cc fit_dataset_tool_test.cc hand_model_tool_test.cc io_faults_tool_test.cc
           kill_resume_tool_test.cc label_hands_tool_test.cc long_jobs.cc fit_keypoints_tool_test.cc option_checks_tool_test.cc synth_tool_test.cc
           outputs_tool_test.cc track_tool_test.cc run_command.cc
   DEPS handpose::forest handpose::ik handpose::convnet nlohmann_json::nlohmann_json opencv_imgproc

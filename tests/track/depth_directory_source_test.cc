@@ -87,6 +87,34 @@ TEST(DepthDirectorySource, ABadFrameComesBackWithItsErrorAndTheStreamGoesOn) {
   EXPECT_EQ(frame->depth.at<std::uint16_t>(0, 0), 30);
 }
 
+TEST(DepthDirectorySource, OneDepthPngIsAStreamOfOneFrame) {
+  testing::TempDir dir;
+  WriteDepthPng(dir / DatasetFrameFileName(FrameKind::kDepth, 1, 7), ConstantDepth(6, 8, 70), DepthPngEncoding::kNyuPacked);
+  WriteDepthPng(dir / "plain.png", ConstantDepth(6, 8, 40));
+  DepthDirectorySource nyu(dir / DatasetFrameFileName(FrameKind::kDepth, 1, 7), TinyCamera());
+  EXPECT_TRUE(nyu.is_nyu_dataset());
+  ASSERT_EQ(nyu.FrameCount(), 1);
+  auto frame = nyu.Next();
+  ASSERT_TRUE(frame.has_value());
+  EXPECT_EQ(frame->number, 7);
+  EXPECT_EQ(frame->depth.at<std::uint16_t>(0, 0), 70);
+  EXPECT_FALSE(nyu.Next().has_value());
+  DepthDirectorySource plain(dir / "plain.png", TinyCamera());
+  frame = plain.Next();
+  ASSERT_TRUE(frame.has_value());
+  EXPECT_EQ(frame->number, 1);
+  EXPECT_EQ(frame->depth.at<std::uint16_t>(0, 0), 40);
+  // A file that is not a PNG is neither.
+  testing::WriteBytes(dir / "notes.txt", "no frames here");
+  try {
+    DepthDirectorySource source(dir / "notes.txt", TinyCamera());
+    FAIL() << "no error";
+  } catch (const Error& error) {
+    EXPECT_NE(std::string(error.what()).find("notes.txt: is neither a folder of depth frames nor a depth PNG"), std::string::npos)
+        << error.what();
+  }
+}
+
 TEST(DepthDirectorySource, NamesTheDirectoryWhenItIsMissingOrEmpty) {
   testing::TempDir dir;
   try {

@@ -1,9 +1,5 @@
 #include "common/output_checks.h"
 
-#include <unistd.h>
-
-#include <cerrno>
-#include <cstring>
 #include <system_error>
 
 #include "handpose/core/dataset_layout.h"
@@ -97,9 +93,11 @@ void CheckOutputFolders(const std::vector<FlagPath>& folders) {
     if (std::filesystem::exists(folder.path, ec) && !std::filesystem::is_directory(folder.path, ec)) {
       throw Error(Name(folder) + ": is a file, expected a folder");
     }
-    std::filesystem::create_directories(folder.path, ec);
-    if (ec) throw Error(Name(folder) + ": cannot be created: " + ec.message());
-    if (::access(folder.path.c_str(), W_OK) != 0) throw Error(Name(folder) + ": cannot be written into: " + std::strerror(errno));
+    try {
+      CheckOutputFolder(folder.path, folder.path);
+    } catch (const Error& e) {
+      throw Error(folder.flag + " " + e.what());
+    }
   }
 }
 

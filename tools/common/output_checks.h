@@ -25,9 +25,8 @@ void CheckOutputsAreNotInputs(const std::vector<FlagPath>& outputs, const std::v
 // CheckOutputPath on each output file (a folder is refused as such), then CheckOutputsAreNotInputs.
 void CheckOutputs(const std::vector<FlagPath>& output_files, const std::vector<FlagPath>& inputs);
 
-// Each output folder made (with its parents) when missing and checked writable: a file in its place,
-// a read-only file system or no permission is one line naming the flag. Called after the other
-// checks, so that a run they refuse makes no folder.
+// Each output folder checked writable, or when missing, that it can be made (nothing is made): a file
+// in its place, a read-only file system or no permission is one line naming the flag.
 void CheckOutputFolders(const std::vector<FlagPath>& folders);
 
 }  // namespace handpose

@@ -1,16 +1,17 @@
 // track: the real-time pipeline over a stream of depth frames (paper Fig. 2): forest -> mask -> crop
 // -> ConvNet -> heat-map peaks -> IK -> pose, one line of poses.jsonl a frame.
-//   track --input DIR|FILE.oni|openni --out poses.jsonl [--forest forest.bin] [--convnet convnet.bin ...]
+//   track --input DIR|FILE.png|FILE.oni|openni --out poses.jsonl [--forest forest.bin] [--convnet convnet.bin ...]
 //         [--model FILE] [--camera nyu|FILE] [--viz DIR] [--report out.json]
 //         [--keypoints FILE [--keypoint-view N]]
 // Without --forest and --convnet the shipped models are used (found as core/find_model_file.h says:
 // HANDPOSE_MODEL_DIR, the installed share/handpose/models, the source tree's data/models).
 // DIR is an NYU dataset directory (depth_<camera>_<frame>.png; --nyu-camera picks the camera) or any
-// folder of depth PNGs; FILE.oni an OpenNI2 recording and `openni` the first live sensor (builds with
-// OpenNI2). A frame that cannot be read or holds no hand gets a line with "hand_found": false and the
-// reason, and the run goes on; a missing model or forest stops it before anything is written. Lines are
-// appended to <out>.partial as frames are done (so an interrupted run keeps them) and the file is
-// renamed to <out> at the end. --keypoints replaces the ConvNet's keypoints by those of a file (joint
+// folder of depth PNGs; FILE.png one depth frame; FILE.oni an OpenNI2 recording and `openni` the first
+// live sensor (builds with OpenNI2). A frame that cannot be read or holds no hand gets a line with
+// "hand_found": false and the reason, and the run goes on (a stream none of whose frames can be read is
+// an error); a missing model or forest stops it before anything is written. Lines are appended to
+// <out>.partial as frames are done (so a killed run keeps them; a run that fails removes it) and the
+// file is renamed to <out> at the end. --keypoints replaces the ConvNet's keypoints by those of a file (joint
 // text, test_predictions.mat or joint_data.mat; entry n for frame n): IK from another detector, or
 // from the truth to see what the depth look-up and the IK alone achieve.
 #include <cerrno>
@@ -95,7 +96,7 @@ int main(int argc, char** argv) {
                  "ConvNet file (train-convnet; default: the shipped convnet.bin); repeated: an ensemble, the "
                  "networks' heat maps averaged (one pass each)")
       ->check(CLI::ExistingFile);
-  app.add_option("--input", input, "Folder of depth PNGs or NYU dataset, an .oni recording, or 'openni'")->required();
+  app.add_option("--input", input, "Folder of depth PNGs or NYU dataset, one depth PNG, an .oni recording, or 'openni'")->required();
   app.add_option("--model", model_path, "Hand model (default: the default hand; LibHand .dae works)");
   app.add_option("--camera", camera_name, "Camera preset (nyu, sr305) or camera file")->capture_default_str();
   app.add_option("--out", out, "poses.jsonl to write")->required();
@@ -332,6 +333,7 @@ int main(int argc, char** argv) {
 
     // The poses are streamed into a staging file, flushed a frame at a time, and moved over --out at
     // the end; a failed write (a full disk) stops the run at once, and the staging file goes with it.
+    handpose::MakeParentFolder(out);
     const std::filesystem::path partial = handpose::StagingPathFor(out, ".partial");
     std::ofstream lines(partial, std::ios::trunc);
     if (!lines) throw handpose::Error(out + ": cannot write " + partial.string() + ": " + std::strerror(errno));
@@ -350,8 +352,12 @@ int main(int argc, char** argv) {
     };
     handpose::TrackingSummary summary;
     Eigen::Matrix3Xf mesh;
+    int frames_seen = 0, unreadable = 0;
+    std::string first_unreadable;
     while (const std::optional<handpose::DepthFrame> frame = source->Next()) {
+      ++frames_seen;
       if (!frame->error.empty()) {
+        if (unreadable++ == 0) first_unreadable = frame->error;
         std::fprintf(stderr, "track: frame %d skipped: %s\n", frame->number, frame->error.c_str());
         write_line(handpose::PoseRecordToJsonLine(handpose::MissingPoseRecord(frame->number, frame->error)));
         summary.AddMissing(frame->number, frame->error);
@@ -399,6 +405,8 @@ int main(int argc, char** argv) {
         handpose::WriteColorPng(std::filesystem::path(viz) / name, handpose::DrawTrackedFrame(frame->depth, tracked.mask, camera.intrinsics, overlay));
       }
     }
+    // A stream none of whose frames could be read is a bad input, not a run without a hand.
+    if (frames_seen > 0 && unreadable == frames_seen) throw handpose::Error(first_unreadable);
     lines.close();
     if (!lines) throw handpose::Error(out + ": write failed: " + std::strerror(errno != 0 ? errno : EIO));
     handpose::MoveFileOver(partial, out);

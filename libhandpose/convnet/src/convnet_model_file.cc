@@ -5,6 +5,7 @@
 #include "handpose/convnet/int8_rows.h"
 #include "handpose/core/binary_file.h"
 #include "handpose/core/error.h"
+#include "handpose/core/json_error_text.h"
 
 namespace handpose {
 namespace {
@@ -71,7 +72,7 @@ ConvNetModel ReadConvNetFile(const std::filesystem::path& path) {
   } catch (const Error& e) {
     ThrowFileError(path, e.what());
   } catch (const nlohmann::json::exception& e) {
-    ThrowFileError(path, std::string("metadata: ") + e.what());
+    ThrowFileError(path, std::string("metadata: ") + JsonErrorText(e));
   }
   model.parameters = ZeroParameters<float>(model.architecture);
   const std::vector<ParameterInfo> infos = DescribeParameters(model.architecture);

@@ -2,6 +2,7 @@
 
 #include "handpose/core/error.h"
 #include "handpose/core/file_io.h"
+#include "handpose/core/json_error_text.h"
 
 namespace handpose {
 
@@ -135,7 +136,7 @@ NetworkArchitecture NetworkArchitecture::FromJson(const nlohmann::json& json) {
     arch.heatmap_size = json.at("heatmap_size").get<int>();
     if (json.contains("head")) arch.head_sizes = json.at("head").get<std::vector<int>>();
   } catch (const nlohmann::json::exception& e) {
-    throw Error(std::string("ConvNet architecture JSON: ") + e.what());
+    throw Error(std::string("ConvNet architecture JSON: ") + JsonErrorText(e));
   }
   arch.Check();
   return arch;
@@ -191,7 +192,7 @@ NetworkArchitecture ReadNetworkArchitectureFile(const std::filesystem::path& pat
   try {
     return NetworkArchitecture::FromJson(nlohmann::json::parse(ReadFileText(path)));
   } catch (const nlohmann::json::exception& e) {
-    ThrowFileError(path, std::string("not an architecture JSON file: ") + e.what());
+    ThrowFileError(path, std::string("not an architecture JSON file: ") + JsonErrorText(e));
   } catch (const Error& e) {
     if (std::string(e.what()).find(path.string()) != std::string::npos) throw;
     ThrowFileError(path, e.what());

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "handpose/core/error.h"
+#include "handpose/core/json_error_text.h"
 
 namespace handpose {
 
@@ -35,7 +36,7 @@ PreprocessOptions PreprocessOptions::FromJson(const nlohmann::json& json) {
     options.lcn_sigma = json.value("lcn_sigma", options.lcn_sigma);
     options.lcn_epsilon = json.value("lcn_epsilon", options.lcn_epsilon);
   } catch (const nlohmann::json::exception& e) {
-    throw Error(std::string("preprocessing JSON: ") + e.what());
+    throw Error(std::string("preprocessing JSON: ") + JsonErrorText(e));
   }
   options.Check();
   return options;

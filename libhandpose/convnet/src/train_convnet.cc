@@ -16,6 +16,7 @@
 #include "handpose/convnet/preprocess_hand.h"
 #include "handpose/core/binary_file.h"
 #include "handpose/core/error.h"
+#include "handpose/core/json_error_text.h"
 
 namespace handpose {
 namespace {
@@ -244,7 +245,7 @@ void ReadCheckpoint(const std::filesystem::path& path, ConvNetModel& model, Conv
                          r.at("validation_loss").get<double>(), r.value("learning_rate", 0.0)});
     }
   } catch (const nlohmann::json::exception& e) {
-    ThrowFileError(path, std::string("reports: ") + e.what());
+    ThrowFileError(path, std::string("reports: ") + JsonErrorText(e));
   }
   model.parameters = ZeroParameters<float>(model.architecture);
   const std::vector<ParameterInfo> infos = DescribeParameters(model.architecture);

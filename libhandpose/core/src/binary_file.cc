@@ -7,6 +7,7 @@
 
 #include "handpose/core/error.h"
 #include "handpose/core/file_io.h"
+#include "handpose/core/json_error_text.h"
 
 namespace handpose {
 
@@ -137,7 +138,7 @@ VersionedFile ReadVersionedFile(const std::filesystem::path& path, std::string_v
   try {
     file.metadata = nlohmann::json::parse(metadata_line);
   } catch (const nlohmann::json::exception& e) {
-    ThrowFileError(path, std::string("malformed metadata line: ") + e.what());
+    ThrowFileError(path, std::string("malformed metadata line: ") + JsonErrorText(e));
   }
   BinaryReader reader(rest, path.string());
   const auto size = reader.Read<std::uint64_t>("payload size");

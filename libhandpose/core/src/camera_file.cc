@@ -6,6 +6,7 @@
 
 #include "handpose/core/error.h"
 #include "handpose/core/file_io.h"
+#include "handpose/core/json_error_text.h"
 
 namespace handpose {
 namespace {
@@ -41,7 +42,7 @@ nlohmann::json ParseJsonFile(const std::filesystem::path& path) {
   try {
     return nlohmann::json::parse(ReadFileText(path));
   } catch (const nlohmann::json::exception& e) {
-    ThrowFileError(path, std::string("not valid JSON: ") + e.what());
+    ThrowFileError(path, std::string("not valid JSON: ") + JsonErrorText(e));
   }
 }
 

@@ -56,7 +56,7 @@ cv::Mat ReadDepthPng(const std::filesystem::path& path, DepthPngEncoding encodin
   const bool rgb8 = image.type() == CV_8UC3;
   if (encoding == DepthPngEncoding::kAuto) {
     if (!grey16 && !rgb8) {
-      ThrowFileError(path, "a " + Describe(image) +
+      ThrowFileError(path, (image.depth() == CV_16U ? "a " : "an ") + Describe(image) +
                                " PNG is not a depth image (expected 16-bit grey or NYU's packed 8-bit RGB)");
     }
     encoding = grey16 ? DepthPngEncoding::kGrey16 : DepthPngEncoding::kNyuPacked;

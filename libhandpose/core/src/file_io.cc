@@ -105,16 +105,38 @@ void WriteFileAtomically(const std::filesystem::path& path, const std::vector<st
   WriteFileAtomically(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
+void CheckOutputFolder(const std::filesystem::path& folder, const std::filesystem::path& named) {
+  std::error_code ec;
+  std::filesystem::path existing = folder.empty() ? "." : folder;
+  while (!std::filesystem::exists(existing, ec) && existing.has_parent_path() && existing.parent_path() != existing) {
+    existing = existing.parent_path();
+  }
+  if (!std::filesystem::exists(existing, ec)) existing = ".";
+  if (!std::filesystem::is_directory(existing, ec)) {
+    ThrowFileError(named, "cannot create folder " + folder.string() + ": " + existing.string() + " is a file");
+  }
+  if (::access(existing.c_str(), W_OK) != 0) {
+    ThrowFileError(named, (existing == folder ? "cannot write into folder " + folder.string()
+                                              : "cannot create folder " + folder.string() + " in " + existing.string()) +
+                              ": " + ErrnoText());
+  }
+}
+
 void CheckOutputPath(const std::filesystem::path& path) {
   if (path.empty()) throw Error("cannot write a file with an empty path");
   const std::filesystem::path target = FollowLink(path);
   std::error_code ec;
   if (std::filesystem::is_directory(target, ec)) ThrowFileError(path, "is a directory, expected a file");
   if (IsSpecialFile(target)) return;
-  const std::filesystem::path parent = target.has_parent_path() ? target.parent_path() : ".";
-  std::filesystem::create_directories(parent, ec);
-  if (ec) ThrowFileError(path, "cannot create folder " + parent.string() + ": " + ec.message());
-  if (::access(parent.c_str(), W_OK) != 0) ThrowFileError(path, "cannot write into folder " + parent.string() + ": " + ErrnoText());
+  CheckOutputFolder(target.has_parent_path() ? target.parent_path() : ".", path);
+}
+
+void MakeParentFolder(const std::filesystem::path& path) {
+  const std::filesystem::path target = FollowLink(path);
+  if (!target.has_parent_path() || IsSpecialFile(target)) return;
+  std::error_code ec;
+  std::filesystem::create_directories(target.parent_path(), ec);
+  if (ec) ThrowFileError(path, "cannot create folder " + target.parent_path().string() + ": " + ec.message());
 }
 
 std::filesystem::path StagingPathFor(const std::filesystem::path& path, const std::string& suffix) {
@@ -146,6 +168,7 @@ void MoveFileOver(const std::filesystem::path& written, const std::filesystem::p
 void WriteFileThroughTemporary(const std::filesystem::path& path,
                                const std::function<void(const std::filesystem::path& temporary)>& write) {
   CheckOutputPath(path);
+  MakeParentFolder(path);
   std::error_code ec;
   const std::filesystem::path target = FollowLink(path);
   const std::filesystem::path temp =

@@ -14,6 +14,7 @@
 #include "handpose/core/depth_png.h"
 #include "handpose/core/error.h"
 #include "handpose/core/file_io.h"
+#include "handpose/core/json_error_text.h"
 #include "handpose/core/nyu_joints.h"
 #include "handpose/core/nyu_mat_files.h"
 #include "handpose/core/png_io.h"
@@ -46,7 +47,7 @@ nlohmann::json ReadJsonFile(const std::filesystem::path& path) {
   try {
     return nlohmann::json::parse(in);
   } catch (const nlohmann::json::exception& e) {
-    ThrowFileError(path, std::string("is not valid JSON: ") + e.what());
+    ThrowFileError(path, std::string("is not valid JSON: ") + JsonErrorText(e));
   }
 }
 
@@ -59,7 +60,7 @@ PoseCoefficients FramePose(const nlohmann::json& json, const std::filesystem::pa
     for (int i = 0; i < kPoseCoefficientCount; ++i) pose[i] = values.at(static_cast<std::size_t>(i)).get<double>();
     if (total != nullptr) *total = json.at("objective").at("total").get<double>();
   } catch (const nlohmann::json::exception& e) {
-    ThrowFileError(path, std::string("is not a frame result: ") + e.what());
+    ThrowFileError(path, std::string("is not a frame result: ") + JsonErrorText(e));
   }
   return pose;
 }
@@ -205,9 +206,7 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
                                        std::to_string(sequence.first) + ": give one pose per frame");
     }
   }
-  std::error_code ec;
-  std::filesystem::create_directories(options.out / "fit", ec);
-  if (ec) ThrowFileError(options.out / "fit", "cannot be created: " + ec.message());
+  std::error_code ec;  // the folders are made by the first frame's writes
 
   int total_to_fit = 0;
   for (std::size_t s = 0; s < sequences.size(); ++s) {

@@ -39,8 +39,11 @@ ForestTrainingImage LoadSegmentationFrame(const SegmentationFrameFiles& files, d
   ForestTrainingImage image;
   image.depth = ConvertDepthUnitsToMillimetres(ReadDepthPng(files.depth), depth_unit_mm);
   image.mask = ReadPng(files.mask);
-  if (image.mask.type() != CV_8UC1 || image.mask.size() != image.depth.size()) {
-    ThrowFileError(files.mask, "must be an 8-bit grey PNG of the depth frame's size");
+  if (image.mask.type() != CV_8UC1) ThrowFileError(files.mask, "must be an 8-bit grey PNG");
+  if (image.mask.size() != image.depth.size()) {
+    ThrowFileError(files.depth, "is " + std::to_string(image.depth.cols) + "x" + std::to_string(image.depth.rows) + " but its mask " +
+                                    files.mask.filename().string() + " is " + std::to_string(image.mask.cols) + "x" +
+                                    std::to_string(image.mask.rows));
   }
   return image;
 }

@@ -10,6 +10,7 @@
 
 #include "handpose/core/error.h"
 #include "handpose/core/file_io.h"
+#include "handpose/core/json_error_text.h"
 #include "handpose/core/plausible_coordinate.h"
 
 namespace handpose {
@@ -112,7 +113,7 @@ PoseRecord ParsePoseRecordLine(const std::string& line, const std::filesystem::p
   } catch (const nlohmann::ordered_json::parse_error&) {
     fail("not a complete JSON object (truncated?)");
   } catch (const nlohmann::ordered_json::exception& e) {
-    fail(std::string("not valid JSON: ") + e.what());  // e.g. a number beyond double's range
+    fail(std::string("not valid JSON: ") + JsonErrorText(e));  // e.g. a number beyond double's range
   }
   if (!json.is_object()) fail("not a JSON object");
   PoseRecord record;

@@ -9,6 +9,7 @@
 
 #include "handpose/core/error.h"
 #include "handpose/core/file_io.h"
+#include "handpose/core/json_error_text.h"
 
 namespace handpose {
 namespace {
@@ -224,12 +225,12 @@ void CheckGltfStructure(const std::filesystem::path& path) {
   try {
     root = Json::parse(text);
   } catch (const nlohmann::json::exception& e) {
-    ThrowFileError(path, std::string("glTF is not valid JSON: ") + e.what());
+    ThrowFileError(path, std::string("glTF is not valid JSON: ") + JsonErrorText(e));
   }
   try {
     GltfChecker(root, path).Check();
   } catch (const nlohmann::json::exception& e) {
-    ThrowFileError(path, std::string("glTF is malformed: ") + e.what());
+    ThrowFileError(path, std::string("glTF is malformed: ") + JsonErrorText(e));
   }
 }
 

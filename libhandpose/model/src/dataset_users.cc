@@ -6,6 +6,7 @@
 
 #include "handpose/core/error.h"
 #include "handpose/core/file_io.h"
+#include "handpose/core/json_error_text.h"
 #include "handpose/model/hand_shape_file.h"
 
 namespace handpose {
@@ -35,7 +36,7 @@ std::vector<DatasetUser> ReadDatasetUsers(const std::filesystem::path& manifest_
   try {
     manifest = nlohmann::json::parse(ReadFileText(manifest_path));
   } catch (const nlohmann::json::exception& e) {
-    ThrowFileError(manifest_path, std::string("is not valid JSON: ") + e.what());
+    ThrowFileError(manifest_path, std::string("is not valid JSON: ") + JsonErrorText(e));
   }
   std::vector<DatasetUser> users;
   if (!manifest.is_object() || !manifest.contains("users")) return users;
@@ -45,7 +46,7 @@ std::vector<DatasetUser> ReadDatasetUsers(const std::filesystem::path& manifest_
     try {
       users.push_back(ParseUser(list[i], manifest_path, i));
     } catch (const nlohmann::json::exception& e) {
-      ThrowFileError(manifest_path, "user " + std::to_string(i + 1) + " is malformed: " + e.what());
+      ThrowFileError(manifest_path, "user " + std::to_string(i + 1) + " is malformed: " + JsonErrorText(e));
     }
     if (i > 0 && users[i].first_frame <= users[i - 1].last_frame) {
       ThrowFileError(manifest_path, "user " + std::to_string(i + 1) + " starts before user " + std::to_string(i) + " ends");

@@ -4,6 +4,7 @@
 
 #include "handpose/core/error.h"
 #include "handpose/core/file_io.h"
+#include "handpose/core/json_error_text.h"
 
 namespace handpose {
 
@@ -19,7 +20,7 @@ HandShape ParseHandShape(const nlohmann::json& json, const std::filesystem::path
     for (std::size_t i = 0; i < shape.finger_lengths.factor.size(); ++i) shape.finger_lengths.factor[i] = lengths[i].get<double>();
     shape.thickness_offset_mm = json.value("thickness_offset_mm", 0.0);
   } catch (const nlohmann::json::exception& e) {
-    ThrowFileError(path, where + "is not a hand shape: " + e.what());
+    ThrowFileError(path, where + "is not a hand shape: " + JsonErrorText(e));
   }
   if (!std::isfinite(shape.scale) || shape.scale < 0.25 || shape.scale > 4) ThrowFileError(path, where + "scale must lie in [0.25, 4]");
   for (double factor : shape.finger_lengths.factor) {
@@ -42,7 +43,7 @@ HandShape ReadHandShapeFile(const std::filesystem::path& path) {
   try {
     json = nlohmann::json::parse(ReadFileText(path));
   } catch (const nlohmann::json::exception& e) {
-    ThrowFileError(path, std::string("is not valid JSON: ") + e.what());
+    ThrowFileError(path, std::string("is not valid JSON: ") + JsonErrorText(e));
   }
   return ParseHandShape(json, path);
 }

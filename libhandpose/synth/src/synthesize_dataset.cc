@@ -14,6 +14,7 @@
 #include "handpose/core/depth_png.h"
 #include "handpose/core/error.h"
 #include "handpose/core/file_io.h"
+#include "handpose/core/json_error_text.h"
 #include "handpose/core/nyu_joints.h"
 #include "handpose/core/nyu_mat_files.h"
 #include "handpose/core/png_io.h"
@@ -118,7 +119,7 @@ void ClaimOutputFolder(const std::filesystem::path& folder, const nlohmann::json
     try {
       existing = nlohmann::json::parse(ReadFileText(recipe_path));
     } catch (const nlohmann::json::exception& e) {
-      ThrowFileError(recipe_path, std::string("is not valid JSON: ") + e.what());
+      ThrowFileError(recipe_path, std::string("is not valid JSON: ") + JsonErrorText(e));
     }
     if (existing != recipe) {
       ThrowFileError(recipe_path, "the folder holds frames of other settings (model, seed, frames, users or switches): "

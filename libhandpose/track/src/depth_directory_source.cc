@@ -31,7 +31,31 @@ DepthDirectorySource::DepthDirectorySource(std::filesystem::path directory, Came
   options.Check();
   camera_.Check();
   std::error_code ec;
-  if (!std::filesystem::is_directory(directory_, ec)) ThrowFileError(directory_, "no such folder of depth frames");
+  if (std::filesystem::is_regular_file(directory_, ec) && directory_.extension() == ".png") {
+    // One depth PNG: a stream of one frame, numbered as its NYU name says (else 1).
+    int camera_number = 0;
+    int frame = 0;
+    nyu_layout_ = ParseNyuDepthName(directory_.filename().string(), &camera_number, &frame);
+    files_.push_back({directory_, nyu_layout_ ? frame : 1});
+  } else if (std::filesystem::is_directory(directory_, ec)) {
+    ListFolder(options);
+  } else {
+    ThrowFileError(directory_, std::filesystem::exists(directory_, ec) ? "is neither a folder of depth frames nor a depth PNG"
+                                                                       : "no such folder of depth frames or depth PNG");
+  }
+  const std::size_t first = static_cast<std::size_t>(options.first - 1);
+  if (first >= files_.size()) {
+    ThrowFileError(directory_, "holds " + std::to_string(files_.size()) + " frames, fewer than the first one asked for (" +
+                                   std::to_string(options.first) + ")");
+  }
+  files_.erase(files_.begin(), files_.begin() + static_cast<std::ptrdiff_t>(first));
+  if (options.count > 0 && files_.size() > static_cast<std::size_t>(options.count)) {
+    files_.resize(static_cast<std::size_t>(options.count));
+  }
+}
+
+void DepthDirectorySource::ListFolder(const DepthDirectoryOptions& options) {
+  std::error_code ec;
   std::vector<FrameFile> nyu;
   std::vector<std::filesystem::path> plain;
   for (const auto& entry : std::filesystem::directory_iterator(directory_)) {
@@ -62,15 +86,6 @@ DepthDirectorySource::DepthDirectorySource(std::filesystem::path directory, Came
   }
   if (files_.empty()) {
     ThrowFileError(directory_, "holds no depth frames (depth_<camera>_<frame>.png or *.png)");
-  }
-  const std::size_t first = static_cast<std::size_t>(options.first - 1);
-  if (first >= files_.size()) {
-    ThrowFileError(directory_, "holds " + std::to_string(files_.size()) + " frames, fewer than the first one asked for (" +
-                                   std::to_string(options.first) + ")");
-  }
-  files_.erase(files_.begin(), files_.begin() + static_cast<std::ptrdiff_t>(first));
-  if (options.count > 0 && files_.size() > static_cast<std::size_t>(options.count)) {
-    files_.resize(static_cast<std::size_t>(options.count));
   }
 }
 

@@ -29,8 +29,14 @@ void WriteFileAtomically(const std::filesystem::path& path, std::initializer_lis
 // path beside path, which is then flushed and renamed over path. If write throws, the temporary is
 // removed and path is left as it was.
 // Throws Error naming path when no file can be written there: path is a folder, or its folder cannot
-// be made or written to. For tools, before a long job, so that a bad output is found before the work.
+// be made or written to. For tools, before a long job, so that a bad output is found before the work;
+// it makes nothing (the writers make missing folders when they write).
 void CheckOutputPath(const std::filesystem::path& path);
+// Throws Error naming `named` when folder cannot be written into, or made in the nearest folder above
+// it that exists (a file in the way, a read-only file system, no permission). Makes nothing.
+void CheckOutputFolder(const std::filesystem::path& folder, const std::filesystem::path& named);
+// Makes path's missing parent folders (after a symbolic link); throws Error naming path.
+void MakeParentFolder(const std::filesystem::path& path);
 
 // For writers that stream a file over a long job (track's poses.jsonl): where to write it until it is
 // finished, path + suffix beside the file path names (after a symbolic link), or a temporary file in

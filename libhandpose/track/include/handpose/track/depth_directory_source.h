@@ -1,7 +1,8 @@
 // Depth frames from a directory, in file-name order. Two layouts are recognised: an NYU dataset
 // directory (depth_<camera>_<frame:07d>.png, dataset_layout.h), from which one camera's frames are
 // taken and numbered as the dataset numbers them; and any other directory of depth PNGs (*.png, 16-bit
-// grey or NYU's packed RGB, told apart per file), numbered 1, 2, ... in name order.
+// grey or NYU's packed RGB, told apart per file), numbered 1, 2, ... in name order. A single depth PNG
+// is a stream of one frame.
 #pragma once
 
 #include <filesystem>
@@ -25,7 +26,8 @@ struct DepthDirectoryOptions {
 
 class DepthDirectorySource : public DepthFrameSource {
  public:
-  // Lists the frames; throws Error naming the directory when it is missing or holds no depth PNG.
+  // Lists the frames of directory (a folder, or one .png); throws Error naming it when it is missing
+  // or holds no depth PNG.
   DepthDirectorySource(std::filesystem::path directory, CameraIntrinsics camera,
                        const DepthDirectoryOptions& options = {});
 
@@ -36,6 +38,9 @@ class DepthDirectorySource : public DepthFrameSource {
   bool is_nyu_dataset() const { return nyu_layout_; }
 
  private:
+  // The frames of a folder, in either layout.
+  void ListFolder(const DepthDirectoryOptions& options);
+
   struct FrameFile {
     std::filesystem::path path;
     int number = 0;

@@ -59,7 +59,9 @@ void Run() {
       IkTarget target;
       target.keypoint = k;
       target.uvd = XyzToUvd(objective.camera(), positions[static_cast<std::size_t>(k)]);
-      target.uvd += Eigen::Vector3d(rng.Normal(0, sigma_uv), rng.Normal(0, sigma_uv), rng.Normal(0, sigma_d));
+      Eigen::Vector3d noise;
+      noise << rng.Normal(0, sigma_uv), rng.Normal(0, sigma_uv), rng.Normal(0, sigma_d);  // drawn in order
+      target.uvd += noise;
       target.has_depth = true;
       targets.push_back(target);
     }

@@ -12,7 +12,7 @@ namespace {
 
 Eigen::Matrix3Xd RandomPoints(int n, Rng& rng) {
   Eigen::Matrix3Xd points(3, n);
-  for (int i = 0; i < n; ++i) points.col(i) = Eigen::Vector3d(rng.Uniform(-300, 300), rng.Uniform(-300, 300), rng.Uniform(500, 1500));
+  for (int i = 0; i < n; ++i) points.col(i) << rng.Uniform(-300, 300), rng.Uniform(-300, 300), rng.Uniform(500, 1500);
   return points;
 }
 
@@ -56,7 +56,11 @@ TEST(AbsoluteOrientation, NoisyCorrespondencesWithinTolerance) {
   const Eigen::Matrix3Xd p = RandomPoints(n, rng);
   const Eigen::Isometry3d truth = KnownTransform();
   Eigen::Matrix3Xd q = (truth.linear() * p).colwise() + truth.translation();
-  for (int i = 0; i < n; ++i) q.col(i) += sigma * Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal());
+  for (int i = 0; i < n; ++i) {
+    Eigen::Vector3d noise;
+    noise << rng.Normal(), rng.Normal(), rng.Normal();
+    q.col(i) += sigma * noise;
+  }
   const AbsoluteOrientationResult result = AbsoluteOrientation(p, q);
   // Rotation error ~ sigma / (spread sqrt(n)) ~ 2 / (200 * 45) rad ~ 0.013 degrees; allow 4x.
   EXPECT_LT(RotationErrorDegrees(result.transform.linear(), truth.linear()), 0.05);

@@ -11,7 +11,11 @@ namespace {
 
 std::vector<Eigen::Vector3d> RandomCloud(int n, Rng& rng) {
   std::vector<Eigen::Vector3d> points;
-  for (int i = 0; i < n; ++i) points.emplace_back(rng.Uniform(-500, 500), rng.Uniform(-500, 500), rng.Uniform(0, 100));
+  for (int i = 0; i < n; ++i) {
+    Eigen::Vector3d p;
+    p << rng.Uniform(-500, 500), rng.Uniform(-500, 500), rng.Uniform(0, 100);  // drawn in order
+    points.push_back(p);
+  }
   return points;
 }
 
@@ -30,7 +34,8 @@ TEST(PointKdTree, NearestMatchesBruteForce) {
   const std::vector<Eigen::Vector3d> points = RandomCloud(3000, rng);
   const PointKdTree tree(points, 5);
   for (int i = 0; i < 300; ++i) {
-    const Eigen::Vector3d q(rng.Uniform(-600, 600), rng.Uniform(-600, 600), rng.Uniform(-50, 150));
+    Eigen::Vector3d q;
+    q << rng.Uniform(-600, 600), rng.Uniform(-600, 600), rng.Uniform(-50, 150);
     const auto found = tree.Nearest(q);
     ASSERT_EQ(found.index, BruteNearest(points, q));
     EXPECT_DOUBLE_EQ(found.squared_distance, (points[static_cast<std::size_t>(found.index)] - q).squaredNorm());
@@ -51,7 +56,8 @@ TEST(PointKdTree, KNearestMatchesSorting) {
   const std::vector<Eigen::Vector3d> points = RandomCloud(2000, rng);
   const PointKdTree tree(points);
   for (int i = 0; i < 50; ++i) {
-    const Eigen::Vector3d q(rng.Uniform(-500, 500), rng.Uniform(-500, 500), rng.Uniform(0, 100));
+    Eigen::Vector3d q;
+    q << rng.Uniform(-500, 500), rng.Uniform(-500, 500), rng.Uniform(0, 100);
     std::vector<double> all;
     for (const auto& p : points) all.push_back((p - q).squaredNorm());
     std::sort(all.begin(), all.end());

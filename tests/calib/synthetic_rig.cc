@@ -30,14 +30,16 @@ Scene CalibrationScene(std::uint64_t seed) {
   // A few boxes standing on the floor and one on a stand, around the pivot (0, 0, 700) and behind it.
   for (int i = 0; i < 4; ++i) {
     Box box;
-    box.half_size = Eigen::Vector3d(rng.Uniform(80, 200), rng.Uniform(80, 250), rng.Uniform(80, 200));
+    box.half_size << rng.Uniform(80, 200), rng.Uniform(80, 250), rng.Uniform(80, 200);  // drawn in order
     const double height = i == 0 ? rng.Uniform(0, 300) : floor - box.half_size.y();
-    box.world_from_box = Eigen::Translation3d(rng.Uniform(-500, 500), i == 0 ? height : floor - box.half_size.y(),
-                                              rng.Uniform(900, 1600)) *
-                         Eigen::AngleAxisd(rng.Uniform(-0.8, 0.8), Eigen::Vector3d::UnitY());
+    const double x = rng.Uniform(-500, 500), z = rng.Uniform(900, 1600), yaw = rng.Uniform(-0.8, 0.8);
+    box.world_from_box = Eigen::Translation3d(x, i == 0 ? height : floor - box.half_size.y(), z) *
+                         Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY());
     scene.boxes.push_back(box);
   }
-  AddBody(scene, Eigen::Vector3d(rng.Uniform(-200, 200), rng.Uniform(-100, 100), rng.Uniform(1100, 1400)));
+  Eigen::Vector3d body;
+  body << rng.Uniform(-200, 200), rng.Uniform(-100, 100), rng.Uniform(1100, 1400);
+  AddBody(scene, body);
   return scene;
 }
 
@@ -56,8 +58,11 @@ cv::Mat RenderSensorDepth(const Scene& scene, const Camera& camera, std::uint64_
 
 Eigen::Isometry3d PerturbPose(const Eigen::Isometry3d& pose, double degrees, double mm, std::uint64_t seed) {
   Rng rng(seed, 99);
-  const Eigen::Vector3d axis = Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()).normalized();
-  const Eigen::Vector3d direction = Eigen::Vector3d(rng.Normal(), rng.Normal(), rng.Normal()).normalized();
+  Eigen::Vector3d axis, direction;
+  axis << rng.Normal(), rng.Normal(), rng.Normal();  // drawn in order, whatever the compiler
+  direction << rng.Normal(), rng.Normal(), rng.Normal();
+  axis.normalize();
+  direction.normalize();
   Eigen::Isometry3d perturbed = pose;
   perturbed.linear() = Eigen::AngleAxisd(degrees * std::numbers::pi / 180, axis).toRotationMatrix() * pose.linear();
   perturbed.translation() += mm * direction;

@@ -42,7 +42,8 @@ TEST(FitHeatmapPeak, RecoversASubPixelCentreUnderNoise) {
   Rng rng(5);
   double worst = 0;
   for (int trial = 0; trial < 20; ++trial) {
-    const Eigen::Vector2d centre(rng.Uniform(3, 14), rng.Uniform(3, 14));
+    const double x = rng.Uniform(3, 14), y = rng.Uniform(3, 14);  // one draw after the other
+    const Eigen::Vector2d centre(x, y);
     std::vector<float> map(kSize * kSize, 0.0f);
     AddGaussian(map, centre, rng.Uniform(0.8, 1.5), 1.0);
     for (float& v : map) v += static_cast<float>(rng.Normal(0, 0.02));

@@ -21,7 +21,8 @@ std::vector<CropSample> BlobSamples(int count, std::uint64_t seed) {
     CropSample sample;
     sample.depth = cv::Mat(16, 16, CV_32FC1, cv::Scalar(1.0f));
     for (int k = 0; k < 3; ++k) {
-      const Eigen::Vector2d p(rng.Uniform(3, 12), rng.Uniform(3, 12));
+      const double x = rng.Uniform(3, 12), y = rng.Uniform(3, 12);  // one draw after the other
+      const Eigen::Vector2d p(x, y);
       cv::circle(sample.depth, cv::Point(static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y()))), 1,
                  cv::Scalar(0.3 + 0.2 * k), cv::FILLED);
       sample.keypoints.push_back(p);

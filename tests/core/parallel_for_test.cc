@@ -39,7 +39,10 @@ TEST(ParallelFor, ExceptionsReachTheCaller) {
 TEST(ParallelReduce, FloatingPointSumIsIdenticalForAnyThreadCount) {
   std::vector<double> values(100000);
   Rng rng(42);
-  for (double& v : values) v = rng.Normal() * std::pow(10.0, rng.Uniform(-8, 8));
+  for (double& v : values) {
+    const double mantissa = rng.Normal();
+    v = mantissa * std::pow(10.0, rng.Uniform(-8, 8));
+  }
   const auto sum_with = [&](int threads) {
     return ParallelReduce(
         std::int64_t{0}, static_cast<std::int64_t>(values.size()), 0.0,

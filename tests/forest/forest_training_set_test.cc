@@ -31,7 +31,8 @@ void WriteToyDataset(const std::filesystem::path& folder, int count) {
   for (int frame = 1; frame <= count; ++frame) {
     cv::Mat depth(48, 64, CV_16UC1, cv::Scalar(1500)), mask(48, 64, CV_8UC1, cv::Scalar(0));
     cv::rectangle(depth, cv::Rect(static_cast<int>(rng.Uniform(0, 40)), 10, 16, 30), cv::Scalar(1100), cv::FILLED);
-    const cv::Point centre(static_cast<int>(rng.Uniform(12, 52)), static_cast<int>(rng.Uniform(12, 36)));
+    const int x = static_cast<int>(rng.Uniform(12, 52)), y = static_cast<int>(rng.Uniform(12, 36));
+    const cv::Point centre(x, y);
     cv::circle(depth, centre, 7, cv::Scalar(rng.Uniform(600, 700)), cv::FILLED);
     cv::circle(mask, centre, 7, cv::Scalar(255), cv::FILLED);
     depth.row(0).setTo(0);

@@ -16,12 +16,14 @@ cv::Mat MessyMask(std::uint64_t seed) {
   Rng rng(seed);
   cv::Mat mask(61, 83, CV_8UC1, cv::Scalar(0));
   for (int i = 0; i < 6; ++i) {
-    cv::circle(mask, cv::Point(static_cast<int>(rng.Uniform(-5, 88)), static_cast<int>(rng.Uniform(-5, 66))),
-               static_cast<int>(rng.Uniform(2, 14)), cv::Scalar(255), cv::FILLED);
+    const int x = static_cast<int>(rng.Uniform(-5, 88)), y = static_cast<int>(rng.Uniform(-5, 66));
+    const int radius = static_cast<int>(rng.Uniform(2, 14));
+    cv::circle(mask, cv::Point(x, y), radius, cv::Scalar(255), cv::FILLED);
   }
   cv::line(mask, cv::Point(0, 30), cv::Point(82, 35), cv::Scalar(255), 1);
   for (int i = 0; i < 400; ++i) {
-    mask.at<std::uint8_t>(static_cast<int>(rng.Uniform(0, 61)), static_cast<int>(rng.Uniform(0, 83))) ^= 255;
+    const int row = static_cast<int>(rng.Uniform(0, 61)), col = static_cast<int>(rng.Uniform(0, 83));
+    mask.at<std::uint8_t>(row, col) ^= 255;
   }
   return mask;
 }

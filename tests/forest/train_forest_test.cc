@@ -21,9 +21,11 @@ std::vector<ForestTrainingImage> ToyImages(int count, std::uint64_t seed) {
   std::vector<ForestTrainingImage> images;
   for (int i = 0; i < count; ++i) {
     ForestTrainingImage image{cv::Mat(60, 80, CV_16UC1, cv::Scalar(1500)), cv::Mat(60, 80, CV_8UC1, cv::Scalar(0))};
-    const cv::Point body(static_cast<int>(rng.Uniform(10, 70)), static_cast<int>(rng.Uniform(10, 50)));
+    const int body_x = static_cast<int>(rng.Uniform(10, 70)), body_y = static_cast<int>(rng.Uniform(10, 50));
+    const cv::Point body(body_x, body_y);
     cv::rectangle(image.depth, cv::Rect(body.x - 10, body.y - 20, 20, 40), cv::Scalar(1100), cv::FILLED);
-    const cv::Point centre(static_cast<int>(rng.Uniform(15, 65)), static_cast<int>(rng.Uniform(15, 45)));
+    const int x = static_cast<int>(rng.Uniform(15, 65)), y = static_cast<int>(rng.Uniform(15, 45));
+    const cv::Point centre(x, y);
     const int radius = static_cast<int>(rng.Uniform(5, 9));
     cv::circle(image.depth, centre, radius, cv::Scalar(rng.Uniform(600, 700)), cv::FILLED);
     cv::circle(image.mask, centre, radius, cv::Scalar(255), cv::FILLED);
@@ -106,7 +108,8 @@ std::vector<ForestTrainingImage> PartlyRandomToyImages(int count, std::uint64_t 
   Rng rng(seed + 100);
   for (ForestTrainingImage& image : images) {
     for (int block = 0; block < 30; ++block) {
-      const cv::Rect box(static_cast<int>(rng.Uniform(0, 72)), static_cast<int>(rng.Uniform(3, 52)), 8, 8);
+      const int x = static_cast<int>(rng.Uniform(0, 72)), y = static_cast<int>(rng.Uniform(3, 52));
+      const cv::Rect box(x, y, 8, 8);
       image.mask(box).setTo(rng.Uniform() < 0.5 ? 0 : 255);
     }
   }

@@ -20,7 +20,8 @@ std::vector<ForestTrainingImage> WriteToyDataset(const std::filesystem::path& di
   std::vector<ForestTrainingImage> images;
   for (int f = 1; f <= frames; ++f) {
     ForestTrainingImage image{cv::Mat(60, 80, CV_16UC1, cv::Scalar(1400)), cv::Mat(60, 80, CV_8UC1, cv::Scalar(0))};
-    const cv::Point centre(static_cast<int>(rng.Uniform(15, 65)), static_cast<int>(rng.Uniform(15, 45)));
+    const int x = static_cast<int>(rng.Uniform(15, 65)), y = static_cast<int>(rng.Uniform(15, 45));
+    const cv::Point centre(x, y);
     cv::circle(image.depth, centre, 8, cv::Scalar(650), cv::FILLED);
     cv::circle(image.mask, centre, 8, cv::Scalar(255), cv::FILLED);
     char name[64];

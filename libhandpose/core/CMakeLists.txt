@@ -4,6 +4,7 @@ handpose_add_module(NAME core
     src/camera.cc
     src/camera_file.cc
     src/json_error_text.cc
+    src/printable_text.cc
     src/camera_presets.cc
     src/dataset_layout.cc
     src/depth_image.cc

@@ -9,6 +9,7 @@ handpose_add_test(NAME core_tests
     mat_file_test.cc
     nyu_dataset_test.cc
     parallel_for_test.cc
+    printable_text_test.cc
     png_io_test.cc
     progress_test.cc
     random_test.cc

@@ -1,6 +1,8 @@
 #include "handpose/core/file_io.h"
 
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 
@@ -133,6 +135,41 @@ TEST(FileIo, OutputPathsAreCheckedBeforeTheWork) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find((dir / "file").string() + " is a file"), std::string::npos) << e.what();
   }
+}
+
+// The temporaries of writers killed mid-write are removed by the next run; those of live writers, of
+// other machines and other files stay.
+TEST(FileIo, TheTemporariesOfDeadWritersOnThisMachineAreRemoved) {
+  TempDir dir;
+  // A temporary's name as this process writes it: .out.json.tmp.HOST.PID.ID.
+  std::string ours;
+  EXPECT_THROW(WriteFileThroughTemporary(dir / "out.json",
+                                         [&](const std::filesystem::path& temporary) {
+                                           ours = temporary.filename().string();
+                                           throw Error("stop");
+                                         }),
+               Error);
+  const std::string pid = std::to_string(::getpid());
+  const std::size_t at = ours.rfind("." + pid + ".");
+  ASSERT_NE(at, std::string::npos) << ours;
+  const std::string prefix = ours.substr(0, at + 1);  // ".out.json.tmp.HOST."
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ASSERT_GT(child, 0);
+  ::waitpid(child, nullptr, 0);  // a process that has ended
+  const std::string dead = prefix + std::to_string(child) + ".42";
+  const std::string live = prefix + std::to_string(::getppid()) + ".43";
+  const std::string mine = prefix + pid + ".44";
+  const std::string other_host = ".out.json.tmp.elsewhere." + std::to_string(child) + ".45";
+  for (const std::string& name : {dead, live, mine, other_host, std::string("out.json"), std::string(".notes.tmp.1.2")}) {
+    testing::WriteBytes(dir / name, "x");
+  }
+  EXPECT_EQ(RemoveDeadWritersTemporaries(dir.path()), 1);
+  EXPECT_FALSE(std::filesystem::exists(dir / dead));
+  for (const std::string& name : {live, mine, other_host, std::string("out.json"), std::string(".notes.tmp.1.2")}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / name)) << name;
+  }
+  EXPECT_EQ(RemoveDeadWritersTemporaries(dir / "missing"), 0);
 }
 
 }  // namespace

@@ -58,6 +58,10 @@ void ExpectResumesAfterKills(const std::string& tool, const std::vector<std::str
     }
     ASSERT_EQ(WaitForTool(StartTool(tool, arguments, log)), 0) << context << "\n" << ReadFileText(log);
     ExpectSameOutputs(tool, reference, out, context);
+    // The rerun removed what the killed writer left.
+    for (const auto& entry : std::filesystem::recursive_directory_iterator(out)) {
+      EXPECT_FALSE(testing::IsTemporary(entry.path().filename().string())) << entry.path() << " left " << context;
+    }
   }
   ::testing::Test::RecordProperty("kills_mid_run", mid_run);
 }

@@ -101,4 +101,10 @@ void CheckOutputFolders(const std::vector<FlagPath>& folders) {
   }
 }
 
+void RemoveDeadWritersTemporariesBeside(const std::vector<FlagPath>& output_files) {
+  for (const FlagPath& output : output_files) {
+    if (!output.path.empty()) RemoveDeadWritersTemporaries(std::filesystem::absolute(output.path).parent_path());
+  }
+}
+
 }  // namespace handpose

@@ -29,4 +29,8 @@ void CheckOutputs(const std::vector<FlagPath>& output_files, const std::vector<F
 // in its place, a read-only file system or no permission is one line naming the flag.
 void CheckOutputFolders(const std::vector<FlagPath>& folders);
 
+// RemoveDeadWritersTemporaries (core/file_io.h) on the folder of each output file: what writers killed
+// mid-write left beside the outputs of an earlier run of a long job, which this run resumes.
+void RemoveDeadWritersTemporariesBeside(const std::vector<FlagPath>& output_files);
+
 }  // namespace handpose

@@ -5,6 +5,8 @@
 #include <iostream>
 #include <string>
 
+#include "handpose/core/printable_text.h"
+
 namespace handpose {
 
 int RunTool(CLI::App& app, int argc, char** argv, const std::function<void()>& body) {
@@ -15,13 +17,13 @@ int RunTool(CLI::App& app, int argc, char** argv, const std::function<void()>& b
     if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);
     std::string what = e.what();
     std::replace(what.begin(), what.end(), '\n', ' ');
-    std::cerr << app.get_name() << ": error: " << what << std::endl;
+    std::cerr << app.get_name() << ": error: " << PrintableText(what) << std::endl;
     return 1;
   }
   try {
     body();
   } catch (const std::exception& e) {
-    std::cerr << app.get_name() << ": error: " << e.what() << std::endl;
+    std::cerr << app.get_name() << ": error: " << PrintableText(e.what()) << std::endl;
     return 1;
   }
   return 0;

@@ -148,6 +148,7 @@ int main(int argc, char** argv) {
     handpose::CheckOutputs({{"--report", report_path}}, inputs);
     handpose::CheckOutputsAreNotInputs({{"--report", report_path}, {"--out", out}}, {});
     handpose::CheckOutputFolders({{"--out", out}});
+    handpose::RemoveDeadWritersTemporariesBeside({{"--report", report_path}});
     options.data = data;
     options.out = out;
     options.init = init;

@@ -114,6 +114,7 @@ int main(int argc, char** argv) {
     handpose::CheckOutputsAreNotInputs({{"--out", out}}, inputs);
     handpose::CheckOutputs({{"--report", report_path}, {"--preview", preview_path}}, inputs);
     handpose::CheckOutputFolders({{"--out", out}});
+    handpose::RemoveDeadWritersTemporariesBeside({{"--report", report_path}, {"--preview", preview_path}});
     options.out = out;
     options.camera = handpose::LoadCamera(camera_name).intrinsics;
     options.camera.depth_unit_mm = 1;

@@ -177,6 +177,8 @@ int main(int argc, char** argv) {
                             {"--curve", curve_path}, {"--curve-plot", plot_path}},
                            inputs);
     options.Check();  // before minutes of reading the data
+    handpose::RemoveDeadWritersTemporariesBeside({{"--out", out}, {"--checkpoint", options.checkpoint}, {"--report", report_path},
+                                                  {"--curve", curve_path}, {"--curve-plot", plot_path}});
     if (fresh) std::filesystem::remove(options.checkpoint);
     dataset_options.camera = handpose::LoadCamera(camera_name).intrinsics;
     dataset_options.parallel = options.parallel;

@@ -87,6 +87,8 @@ int main(int argc, char** argv) {
     for (const std::string& dir : validation) inputs.push_back({"--validation", dir});
     handpose::CheckOutputs({{"--out", out}, {"--report", report_path}, {"--curve", curve_path}, {"--curve-plot", plot_path}},
                            inputs);
+    handpose::RemoveDeadWritersTemporariesBeside({{"--out", out}, {"--report", report_path}, {"--curve", curve_path},
+                                                  {"--curve-plot", plot_path}});
     options.pixels_per_class = std::max(1, pixels_per_image / 2);
     handpose::ForestTrainingSetOptions set_options;
     set_options.memory_budget_bytes =

@@ -1,6 +1,7 @@
 #include "handpose/core/file_io.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -40,11 +41,28 @@ Container ReadWhole(const std::filesystem::path& path) {
 }
 
 // A name beside the target that no other writer (thread or process) picks at the same time.
+// This machine's name as it goes into temporaries' names: letters, digits and '-' only.
+const std::string& HostTag() {
+  static const std::string tag = [] {
+    char name[256] = {};
+    if (::gethostname(name, sizeof(name) - 1) != 0 || name[0] == '\0') return std::string("host");
+    std::string clean;
+    for (const char* c = name; *c != '\0' && clean.size() < 64; ++c) {
+      const bool ok = (*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') || (*c >= '0' && *c <= '9') || *c == '-';
+      clean += ok ? *c : '-';
+    }
+    return clean;
+  }();
+  return tag;
+}
+
+// ".NAME.tmp.HOST.PID.ID": the writer's machine and process, so that a later run can tell a dead
+// writer's temporary from a live one's (RemoveDeadWritersTemporaries).
 std::filesystem::path TemporaryPathBeside(const std::filesystem::path& path) {
   std::random_device entropy;
   const std::uint64_t id = (std::uint64_t{entropy()} << 32) | entropy();
-  return path.parent_path() /
-         ("." + path.filename().string() + ".tmp." + std::to_string(getpid()) + "." + std::to_string(id));
+  return path.parent_path() / ("." + path.filename().string() + ".tmp." + HostTag() + "." + std::to_string(getpid()) +
+                               "." + std::to_string(id));
 }
 
 // The file a write to path replaces: path, or the file its symbolic link names.
@@ -103,6 +121,33 @@ void WriteFileAtomically(const std::filesystem::path& path, std::initializer_lis
 
 void WriteFileAtomically(const std::filesystem::path& path, const std::vector<std::uint8_t>& bytes) {
   WriteFileAtomically(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+}
+
+int RemoveDeadWritersTemporaries(const std::filesystem::path& folder) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(folder, ec)) return 0;
+  const std::string host = "." + HostTag() + ".";
+  int removed = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.empty() || name[0] != '.' || !entry.is_regular_file(ec)) continue;
+    // ".NAME.tmp.HOST.PID.ID", read from its end: NAME and HOST may hold dots.
+    const std::size_t id_dot = name.rfind('.');
+    const std::size_t pid_dot = id_dot == std::string::npos || id_dot == 0 ? std::string::npos : name.rfind('.', id_dot - 1);
+    if (pid_dot == std::string::npos || pid_dot < host.size()) continue;
+    const std::string pid_text = name.substr(pid_dot + 1, id_dot - pid_dot - 1);
+    const std::string id_text = name.substr(id_dot + 1);
+    const auto digits = [](const std::string& text) {
+      return !text.empty() && text.size() <= 20 && text.find_first_not_of("0123456789") == std::string::npos;
+    };
+    if (!digits(pid_text) || !digits(id_text) || pid_text.size() > 9) continue;
+    const std::size_t host_at = pid_dot + 1 - host.size();
+    if (name.compare(host_at, host.size(), host) != 0 || host_at < 5 || name.compare(host_at - 4, 4, ".tmp") != 0) continue;
+    const pid_t pid = static_cast<pid_t>(std::stol(pid_text));
+    if (pid <= 0 || pid == ::getpid() || ::kill(pid, 0) == 0 || errno != ESRCH) continue;  // its writer lives
+    if (std::filesystem::remove(entry.path(), ec)) ++removed;
+  }
+  return removed;
 }
 
 void CheckOutputFolder(const std::filesystem::path& folder, const std::filesystem::path& named) {

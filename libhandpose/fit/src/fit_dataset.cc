@@ -207,6 +207,7 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
     }
   }
   std::error_code ec;  // the folders are made by the first frame's writes
+  for (const std::filesystem::path& folder : {options.out, options.out / "fit"}) RemoveDeadWritersTemporaries(folder);
 
   int total_to_fit = 0;
   for (std::size_t s = 0; s < sequences.size(); ++s) {

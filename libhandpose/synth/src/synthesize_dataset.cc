@@ -217,6 +217,7 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
   std::error_code ec;
   std::filesystem::create_directories(options.out, ec);
   if (ec) ThrowFileError(options.out, "cannot create the output folder: " + ec.message());
+  RemoveDeadWritersTemporaries(options.out);  // of a run killed mid-write
 
   // The users and the poses.
   SynthReport report;

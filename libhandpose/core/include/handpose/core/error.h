@@ -15,7 +15,8 @@ class Error : public std::runtime_error {
   explicit Error(const std::string& message) : std::runtime_error(message) {}
 };
 
-// "path: what", the form of every error about a file.
+// "path: what", the form of every error about a file; what is made printable (printable_text.h), since
+// it may quote the file's bytes.
 [[noreturn]] void ThrowFileError(const std::filesystem::path& path, std::string_view what);
 
 // Throws Error(context + ": " + what) unless condition holds. For checks of input, not of invariants.

@@ -38,6 +38,13 @@ void CheckOutputFolder(const std::filesystem::path& folder, const std::filesyste
 // Makes path's missing parent folders (after a symbolic link); throws Error naming path.
 void MakeParentFolder(const std::filesystem::path& path);
 
+// Removes from folder (not below it) the temporaries that writers on this machine left when they were
+// killed mid-write: the hidden ".NAME.tmp.HOST.PID.ID" files whose HOST is this machine and whose
+// process has ended. Another machine's (a shared folder) and a live process's stay. The long jobs
+// call it on their output folders when they start, so that a resumed job leaves none. Returns how
+// many it removed.
+int RemoveDeadWritersTemporaries(const std::filesystem::path& folder);
+
 // For writers that stream a file over a long job (track's poses.jsonl): where to write it until it is
 // finished, path + suffix beside the file path names (after a symbolic link), or a temporary file in
 // the system's temporary folder when path is a device or FIFO; then MoveFileOver(written, path)

@@ -22,14 +22,18 @@ function(handpose_set_warnings target)
   endif()
 endfunction()
 
-# ASan and UBSan on a target and everything linking it (HANDPOSE_SANITIZE, which HANDPOSE_FUZZ sets); with
-# HANDPOSE_FUZZ also libFuzzer's coverage instrumentation, so that the harnesses see the library's
-# branches.
+# ASan and UBSan on a target and everything linking it (HANDPOSE_SANITIZE, which HANDPOSE_FUZZ sets), or
+# ThreadSanitizer (HANDPOSE_TSAN); with HANDPOSE_FUZZ also libFuzzer's coverage instrumentation, so that
+# the harnesses see the library's branches.
 function(handpose_add_sanitizers target)
   if(HANDPOSE_SANITIZE)
     target_compile_options(${target} PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer
                                             -fno-sanitize-recover=undefined)
     target_link_options(${target} PUBLIC -fsanitize=address,undefined)
+  endif()
+  if(HANDPOSE_TSAN)
+    target_compile_options(${target} PUBLIC -fsanitize=thread -fno-omit-frame-pointer)
+    target_link_options(${target} PUBLIC -fsanitize=thread)
   endif()
   if(HANDPOSE_FUZZ)
     target_compile_options(${target} PUBLIC -fsanitize=fuzzer-no-link)

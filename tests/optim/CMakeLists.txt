@@ -4,8 +4,8 @@ set(optim_test_sources
     nelder_mead_test.cc
     parallel_batch_objective_test.cc
     particle_swarm_test.cc)
-# The allocation counter interposes malloc, which AddressSanitizer owns.
-if(NOT HANDPOSE_SANITIZE)
+# The allocation counter interposes malloc, which AddressSanitizer and ThreadSanitizer own.
+if(NOT HANDPOSE_SANITIZE AND NOT HANDPOSE_TSAN)
   list(APPEND optim_test_sources allocation_test.cc)
 endif()
 handpose_add_test(NAME optim_tests

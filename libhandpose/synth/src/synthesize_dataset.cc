@@ -255,9 +255,10 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
     };
   }
   std::vector<PoseCoefficients> poses;
+  std::vector<int> user_frames(static_cast<std::size_t>(options.users), 0);
+  for (int f = 0; f < options.frames; ++f) ++user_frames[static_cast<std::size_t>(SynthUserOfFrame(f, options.frames, options.users))];
   for (int u = 0; u < options.users; ++u) {
-    int count = 0;
-    for (int f = 0; f < options.frames; ++f) count += SynthUserOfFrame(f, options.frames, options.users) == u ? 1 : 0;
+    const int count = user_frames[static_cast<std::size_t>(u)];
     if (options.sequence) {
       const std::vector<PoseCoefficients> motion = RandomHandMotion(pose_options, options.camera, count, pose_rng);
       poses.insert(poses.end(), motion.begin(), motion.end());
@@ -366,17 +367,18 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
   WriteNyuJointData(options.out / kJointDataFileName, joints);
   WritePoseFile(options.out / "coefficients.txt", poses);
   WriteCameraRigFile(options.out / "cameras.json", cameras);
+  // Each user's run of frames (SynthUserOfFrame rises with the frame), in one pass.
+  std::vector<int> first_frame(static_cast<std::size_t>(options.users), -1), last_frame(first_frame);
+  for (int f = 0; f < options.frames; ++f) {
+    const std::size_t u = static_cast<std::size_t>(SynthUserOfFrame(f, options.frames, options.users));
+    if (first_frame[u] < 0) first_frame[u] = f + 1;
+    last_frame[u] = f + 1;
+  }
   nlohmann::json users_json = nlohmann::json::array();
   for (int u = 0; u < options.users; ++u) {
     nlohmann::json user = SynthUserToJson(report.users[static_cast<std::size_t>(u)]);
-    int first = -1, last = -1;
-    for (int f = 0; f < options.frames; ++f) {
-      if (SynthUserOfFrame(f, options.frames, options.users) != u) continue;
-      if (first < 0) first = f + 1;
-      last = f + 1;
-    }
-    user["first_frame"] = first;
-    user["last_frame"] = last;
+    user["first_frame"] = first_frame[static_cast<std::size_t>(u)];
+    user["last_frame"] = last_frame[static_cast<std::size_t>(u)];
     users_json.push_back(user);
   }
   nlohmann::json manifest = {

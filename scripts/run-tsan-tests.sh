@@ -9,6 +9,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=build-tsan
 jobs=$(nproc)
+# Set before the build too: CTest lists each suite's tests by running it.
+export TSAN_OPTIONS="suppressions=$PWD/scripts/tsan-suppressions.txt:halt_on_error=1:second_deadlock_stack=1"
 began=$SECONDS
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DHANDPOSE_WERROR=ON -DHANDPOSE_TSAN=ON \
   -DHANDPOSE_BUILD_BENCHMARKS=OFF >/dev/null
@@ -16,7 +18,6 @@ suites=(core_tests optim_tests forest_tests convnet_tests render_tests fit_tests
 cmake --build "$build" -j"$jobs" --target "${suites[@]}"
 echo "run-tsan-tests: built in $((SECONDS - began)) s"
 slow=$(grep -v '^#' scripts/sanitizer-slow-tests.txt | sed -e '/^$/d' -e 's/\./\\./g' -e 's/^/^/' -e 's/$/$/' | paste -sd'|')
-export TSAN_OPTIONS="suppressions=$PWD/scripts/tsan-suppressions.txt:halt_on_error=1:second_deadlock_stack=1"
 began=$SECONDS
 ctest --test-dir "$build" --output-on-failure -j"$jobs" -L "core|optim|forest|convnet|render|fit|track" \
   -LE "consumer|docs|tools" -E "$slow"

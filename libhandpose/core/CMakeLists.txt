@@ -28,3 +28,8 @@ handpose_add_module(NAME core
 target_compile_definitions(handpose_core PRIVATE
     HANDPOSE_INSTALLED_MODEL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/handpose/models"
     HANDPOSE_SOURCE_MODEL_DIR="${PROJECT_SOURCE_DIR}/data/models")
+# ThreadSanitizer cannot see inside Debian's uninstrumented TBB: that build runs ParallelFor on
+# std::threads (parallel_for.cc).
+if(HANDPOSE_TSAN)
+  target_compile_definitions(handpose_core PRIVATE HANDPOSE_PARALLEL_STD_THREADS)
+endif()

@@ -1,9 +1,13 @@
 #include "handpose/core/parallel_for.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cstdlib>
+#include <exception>
+#include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -24,6 +28,35 @@ int ThreadsFromEnvironment() {
   }
   return static_cast<int>(value);
 }
+
+#ifdef HANDPOSE_PARALLEL_STD_THREADS
+// The ThreadSanitizer build's ParallelFor: the same blocks of grain indices, handed out by an atomic
+// counter to threads - 1 std::threads and the caller. TSan sees std::thread's start and join, which
+// it cannot see inside Debian's uninstrumented libtbb.so (every body's captures would be reported).
+void RunOnStdThreads(std::int64_t begin, std::int64_t end, std::int64_t grain, int threads,
+                     const std::function<void(std::int64_t, std::int64_t)>& body) {
+  std::atomic<std::int64_t> next{begin};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  const auto work = [&] {
+    try {
+      for (std::int64_t first = next.fetch_add(grain); first < end; first = next.fetch_add(grain)) {
+        body(first, std::min(end, first + grain));
+      }
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(failure_mutex);
+      if (!failure) failure = std::current_exception();
+      next.store(end);
+    }
+  };
+  std::vector<std::thread> workers;
+  workers.reserve(static_cast<std::size_t>(threads - 1));
+  for (int t = 1; t < threads; ++t) workers.emplace_back(work);
+  work();
+  for (std::thread& worker : workers) worker.join();
+  if (failure) std::rethrow_exception(failure);
+}
+#endif
 
 }  // namespace
 
@@ -50,6 +83,9 @@ void ParallelFor(std::int64_t begin, std::int64_t end,
     return;
   }
   const std::int64_t grain = options.grain > 0 ? options.grain : std::max<std::int64_t>(1, count / (4 * threads));
+#ifdef HANDPOSE_PARALLEL_STD_THREADS
+  RunOnStdThreads(begin, end, grain, threads, body);
+#else
   const auto run = [&] {
     tbb::parallel_for(tbb::blocked_range<std::int64_t>(begin, end, static_cast<std::size_t>(grain)),
                       [&](const tbb::blocked_range<std::int64_t>& range) { body(range.begin(), range.end()); });
@@ -60,6 +96,7 @@ void ParallelFor(std::int64_t begin, std::int64_t end,
     tbb::task_arena arena(threads);
     arena.execute(run);
   }
+#endif
 }
 
 }  // namespace handpose

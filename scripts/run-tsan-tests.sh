@@ -9,6 +9,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=build-tsan
 jobs=$(nproc)
+# OpenCV's own parallel loops run on Debian's uninstrumented TBB, as ParallelFor's would (this build
+# runs those on std::threads, parallel_for.cc): OpenCV runs single-threaded here.
+export OPENCV_FOR_THREADS_NUM=1
 # Set before the build too: CTest lists each suite's tests by running it.
 export TSAN_OPTIONS="suppressions=$PWD/scripts/tsan-suppressions.txt:halt_on_error=1:second_deadlock_stack=1"
 began=$SECONDS

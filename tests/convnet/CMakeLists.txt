@@ -1,5 +1,4 @@
-handpose_add_test(NAME convnet_tests
-  SOURCES
+set(convnet_test_sources
     convnet_model_file_test.cc
     adam_test.cc
     crop_dataset_test.cc
@@ -8,7 +7,6 @@ handpose_add_test(NAME convnet_tests
     fit_heatmap_peak_test.cc
     gemm_test.cc
     heatmap_ensemble_test.cc
-    inference_allocation_test.cc
     inference_engine_test.cc
     layers_test.cc
     network_architecture_test.cc
@@ -17,7 +15,13 @@ handpose_add_test(NAME convnet_tests
     peak_spread_weight_test.cc
     preprocess_test.cc
     sgd_momentum_test.cc
-    train_convnet_test.cc
+    train_convnet_test.cc)
+# The TSan build's ParallelFor starts std::threads, which allocate: the allocation count is not its.
+if(NOT HANDPOSE_TSAN)
+  list(APPEND convnet_test_sources inference_allocation_test.cc)
+endif()
+handpose_add_test(NAME convnet_tests
+  SOURCES ${convnet_test_sources}
   DEPS handpose::convnet handpose::testing_model
   LABELS convnet)
 # The same suite on the portable kernels (the AVX-512 ones are what runs above on machines that have it).

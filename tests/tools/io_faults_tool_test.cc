@@ -79,9 +79,7 @@ class DiskFullTool : public ::testing::TestWithParam<std::string> {};
 TEST_P(DiskFullTool, StopsWithOneClearLineAndResumesOnceThereIsRoom) {
   const std::string& tool = GetParam();
   testing::TempDir dir;
-  if (tool != "synth") {
-    ASSERT_NO_FATAL_FAILURE(testing::MakeLongJobInputs(dir.path()));
-  }
+  ASSERT_NO_FATAL_FAILURE(testing::MakeLongJobInputs(tool, dir.path()));
   // Every run writes at the same paths (outputs may name them): the reference's are moved aside.
   const std::filesystem::path disk = dir / "disk", out = disk / "out", reference = dir / "reference", log = dir / "log";
   const std::vector<std::string> arguments = testing::LongJobArguments(tool, dir.path(), out);
@@ -99,10 +97,7 @@ TEST_P(DiskFullTool, StopsWithOneClearLineAndResumesOnceThereIsRoom) {
     const std::string text = ReadFileText(log);
     ASSERT_EQ(status, 1) << context << "\n" << text;
     ExpectOneErrorLine(tool, text, out, "No space left on device", "error_at_" + std::to_string(static_cast<int>(share * 100)));
-    for (const auto& entry : std::filesystem::recursive_directory_iterator(out)) {
-      const std::string name = entry.path().filename().string();
-      EXPECT_FALSE(testing::IsTemporary(name)) << name << " left behind " << context;
-    }
+    testing::ExpectNoTemporaries(out, context);
     for (const std::string& name : testing::FinalFiles(out)) {
       EXPECT_EQ(testing::WholeFileProblem(out / name), "") << name << " is damaged " << context;
     }
@@ -113,13 +108,7 @@ TEST_P(DiskFullTool, StopsWithOneClearLineAndResumesOnceThereIsRoom) {
 }
 
 INSTANTIATE_TEST_SUITE_P(LongJobs, DiskFullTool, ::testing::ValuesIn(testing::LongJobTools()),
-                         [](const ::testing::TestParamInfo<std::string>& info) {
-                           std::string name;
-                           for (char c : info.param) {
-                             if (c != '-') name += c;
-                           }
-                           return name;
-                         });
+                         testing::LongJobTestName);
 
 // Each tool's outputs, one a case, in {RO} (a read-only folder); {IN} is an input file of arbitrary
 // bytes and {DIR} an input folder holding it: the output check comes before any input is read.
@@ -261,9 +250,7 @@ TEST(FullDiskOutputsTool, EveryOutputOnAFullDiskIsOneClearLineAndTheEarlierOutpu
     for (const char* name : {"out.hand", "out.json", "out.ply", "out.png", "out.jsonl"}) {
       EXPECT_EQ(ReadFileText(small.path() / name), earlier) << name;
     }
-    for (const auto& entry : std::filesystem::recursive_directory_iterator(small.path())) {
-      EXPECT_FALSE(testing::IsTemporary(entry.path().filename().string())) << entry.path() << " left behind";
-    }
+    testing::ExpectNoTemporaries(small.path(), c.tool + " " + c.arguments);
   }
 }
 

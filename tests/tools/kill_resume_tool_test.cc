@@ -58,10 +58,7 @@ void ExpectResumesAfterKills(const std::string& tool, const std::vector<std::str
     }
     ASSERT_EQ(WaitForTool(StartTool(tool, arguments, log)), 0) << context << "\n" << ReadFileText(log);
     ExpectSameOutputs(tool, reference, out, context);
-    // The rerun removed what the killed writer left.
-    for (const auto& entry : std::filesystem::recursive_directory_iterator(out)) {
-      EXPECT_FALSE(testing::IsTemporary(entry.path().filename().string())) << entry.path() << " left " << context;
-    }
+    testing::ExpectNoTemporaries(out, context);  // the rerun removed what the killed writer left
   }
   ::testing::Test::RecordProperty("kills_mid_run", mid_run);
 }
@@ -72,9 +69,7 @@ class KillResumeTool : public ::testing::TestWithParam<std::string> {};
 TEST_P(KillResumeTool, ResumesToTheSameOutputs) {
   const std::string& tool = GetParam();
   testing::TempDir dir;
-  if (tool != "synth") {
-    ASSERT_NO_FATAL_FAILURE(testing::MakeLongJobInputs(dir.path()));
-  }
+  ASSERT_NO_FATAL_FAILURE(testing::MakeLongJobInputs(tool, dir.path()));
   const std::filesystem::path out = dir / "out";
   const std::size_t index = static_cast<std::size_t>(
       std::find(testing::LongJobTools().begin(), testing::LongJobTools().end(), tool) - testing::LongJobTools().begin());
@@ -82,13 +77,7 @@ TEST_P(KillResumeTool, ResumesToTheSameOutputs) {
 }
 
 INSTANTIATE_TEST_SUITE_P(LongJobs, KillResumeTool, ::testing::ValuesIn(testing::LongJobTools()),
-                         [](const ::testing::TestParamInfo<std::string>& info) {
-                           std::string name;
-                           for (char c : info.param) {
-                             if (c != '-') name += c;
-                           }
-                           return name;
-                         });
+                         testing::LongJobTestName);
 
 }  // namespace
 }  // namespace handpose

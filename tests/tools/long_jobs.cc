@@ -76,11 +76,26 @@ std::vector<std::string> LongJobArguments(const std::string& tool, const std::fi
   return {};
 }
 
-void MakeLongJobInputs(const std::filesystem::path& dir) {
+void MakeLongJobInputs(const std::string& tool, const std::filesystem::path& dir) {
+  if (tool == "synth") return;
   const auto data = RunTool("synth", "--out " + (dir / "data").string() + " --frames 4 --cameras 2 --users 2 --sequence --seed 1");
   ASSERT_EQ(data.exit_code, 0) << data.stderr_text;
   const auto val = RunTool("synth", "--out " + (dir / "val").string() + " --frames 2 --seed 2");
   ASSERT_EQ(val.exit_code, 0) << val.stderr_text;
+}
+
+std::string LongJobTestName(const ::testing::TestParamInfo<std::string>& info) {
+  std::string name;
+  for (char c : info.param) {
+    if (c != '-') name += c;
+  }
+  return name;
+}
+
+void ExpectNoTemporaries(const std::filesystem::path& folder, const std::string& context) {
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(folder)) {
+    EXPECT_FALSE(IsTemporary(entry.path().filename().string())) << entry.path() << " left " << context;
+  }
 }
 
 bool IsTemporary(const std::string& name) {

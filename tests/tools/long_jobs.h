@@ -3,6 +3,8 @@
 // comparison of a resumed run's outputs with an uninterrupted run's.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -16,9 +18,12 @@ const std::vector<std::string>& LongJobTools();
 std::vector<std::string> LongJobArguments(const std::string& tool, const std::filesystem::path& inputs,
                                           const std::filesystem::path& out);
 
-// The jobs' inputs under dir: data/ (a 4-frame 2-camera sequence of 2 users) and val/ (2 frames).
-// Check with ASSERT_NO_FATAL_FAILURE.
-void MakeLongJobInputs(const std::filesystem::path& dir);
+// Tool's inputs under dir: data/ (a 4-frame 2-camera sequence of 2 users) and val/ (2 frames); none
+// for synth. Check with ASSERT_NO_FATAL_FAILURE.
+void MakeLongJobInputs(const std::string& tool, const std::filesystem::path& dir);
+
+// A parameterised test's name for a long job: the tool's name without its '-'.
+std::string LongJobTestName(const ::testing::TestParamInfo<std::string>& info);
 
 // WriteFileAtomically's temporaries (.NAME.tmp.…) and train-forest's training cache.
 bool IsTemporary(const std::string& name);
@@ -33,5 +38,8 @@ std::string WholeFileProblem(const std::filesystem::path& path);
 // a report that are one run's timings or counts; context goes into every failure.
 void ExpectSameOutputs(const std::string& tool, const std::filesystem::path& reference, const std::filesystem::path& run,
                        const std::string& context);
+
+// Expects no temporary (IsTemporary) anywhere under folder; context goes into every failure.
+void ExpectNoTemporaries(const std::filesystem::path& folder, const std::string& context);
 
 }  // namespace handpose::testing

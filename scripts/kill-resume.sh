@@ -10,8 +10,8 @@
 # forest and the ConvNet load in `evaluate`. After each rerun the outputs must be byte-identical to
 # the reference's, but for the fields that are timings or counts of one run (normalised below, each
 # said why). Prints a line a job: kills, kills that landed before the job ended (mid-run), whether
-# every rerun gave the reference's outputs, damaged files seen after the kills, temporaries that
-# the killed runs left behind (not an error: a killed process cannot remove them), the reference's
+# every rerun gave the reference's outputs, damaged files seen after the kills, temporaries left
+# after the reruns (an error: a rerun removes what its killed predecessor left), the reference's
 # seconds and the job's in all; exits 1 on any failure. Small jobs take 3-10 s each; the whole check
 # about 14 minutes with 20 kills on 2 cores.
 # Environment: HANDPOSE_TOOLS (default build/tools); HANDPOSE_KILL_RESUME_DIR, a scratch folder kept
@@ -41,7 +41,7 @@ checks=$(cat <<'PY'
 import json, os, struct, sys, zlib
 
 def temporary(name):
-    # WriteFileAtomically's temporaries (.NAME.tmp.PID.ID) and train-forest's training cache.
+    # WriteFileAtomically's temporaries (.NAME.tmp.HOST.PID.ID) and train-forest's training cache.
     return (name.startswith(".") and ".tmp." in name) or name.startswith("handpose-forest-cache-")
 
 def final_files(root):
@@ -280,6 +280,6 @@ for job in $jobs; do
   total=$(since "$began")
   printf '%-14s %5d %8d %9s %8d %12d %9.1f %8.0f\n' "$job" "$kills" "$mid_run" "$identical" "$damaged" "$left" \
     "$duration" "$total"
-  if [ "$identical" != yes ] || [ "$damaged" -ne 0 ]; then failed=1; fi
+  if [ "$identical" != yes ] || [ "$damaged" -ne 0 ] || [ "$left" -ne 0 ]; then failed=1; fi
 done
 exit $failed

@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Fits the hand model to every frame of a depth dataset (labels like NYU's).", "fit-dataset"};
   handpose::FitDatasetOptions options;
   std::string data, out, init, model_path, forest_path, shape_path, shard = "1/1", report_path;
-  app.add_option("--data", data, "Dataset folder (depth_<camera>_<frame>.png, masks or --forest)")->required()
+  app.add_option("--data", data, "Dataset folder (depth_<camera>_<frame>.png; mask_<camera>_<frame>.png with --dataset-masks)")->required()
       ->check(CLI::ExistingDirectory);
   app.add_option("--out", out, "Output folder (resumable: rerun with the same arguments)")->required();
   app.add_option("--init", init, "Start poses: one line (frame 1) or one per frame")->required()->check(CLI::ExistingFile);

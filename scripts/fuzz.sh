@@ -6,7 +6,8 @@
 # writes the same table to OUT/summary.tsv. Exits 1 when anything was found.
 #   scripts/fuzz.sh [SECONDS] [RUNS]      defaults: 1200 s, 1000000 executions
 # Environment: BUILD (default build-fuzz, configured here with clang and HANDPOSE_FUZZ=ON when
-# missing), OUT (default $BUILD/fuzz-run), HARNESSES (default: all).
+# missing), OUT (default $BUILD/fuzz-run), HARNESSES (default: all), FUZZ_SEED (libFuzzer's seed,
+# default 1, so that a run is repeatable).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-1200}
@@ -28,7 +29,7 @@ fuzz_one() {
   mkdir -p "$out/corpus/$h"
   # The new inputs go to a scratch corpus; the committed one is read, never written.
   local started=$SECONDS
-  ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS="suppressions=$PWD/scripts/lsan-suppressions.txt" "$build/fuzz/$h" -runs="$runs" -max_total_time="$seconds" -timeout=1 \
+  ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS="suppressions=$PWD/scripts/lsan-suppressions.txt" "$build/fuzz/$h" -seed="${FUZZ_SEED:-1}" -runs="$runs" -max_total_time="$seconds" -timeout=1 \
     -rss_limit_mb=2048 -malloc_limit_mb=512 -max_len=65536 -print_final_stats=1 \
     -artifact_prefix="$out/artifacts/$h-" "$out/corpus/$h" "fuzz/corpus/$h" >"$out/logs/$h.log" 2>&1 || true
   local executions findings

@@ -76,8 +76,12 @@ function(handpose_add_test)
   target_link_libraries(${ARG_NAME} PRIVATE ${ARG_DEPS} handpose::testing GTest::gtest GTest::gtest_main)
   handpose_set_warnings(${ARG_NAME})
   handpose_add_sanitizers(${ARG_NAME})
+  # gtest_discover_tests passes a list of labels on as separate words (the second read as a property
+  # name), so several labels become one, joined by "-": ctest's -L and -LE regular expressions match
+  # each part (the sanitized run's label filters, scripts/run-sanitized-tests.sh).
+  list(JOIN ARG_LABELS "-" labels)
   gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60
-                       PROPERTIES LABELS "${ARG_LABELS}")
+                       PROPERTIES LABELS "${labels}")
 endfunction()
 
 function(handpose_add_fuzzer)

@@ -1,5 +1,6 @@
 handpose_add_module(NAME fit
   SOURCES
+    src/calibrate_hand_shape.cc
     src/evaluate_fit.cc
     src/fit_dataset.cc
     src/fit_frame.cc

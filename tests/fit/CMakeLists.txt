@@ -1,5 +1,6 @@
 handpose_add_test(NAME fit_tests
   SOURCES
+    calibrate_hand_shape_test.cc
     fit_dataset_test.cc
     fit_frame_test.cc
     fit_objective_test.cc

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
@@ -16,6 +17,7 @@
 #include "handpose/core/nyu_joints.h"
 #include "handpose/core/nyu_mat_files.h"
 #include "handpose/fit/evaluate_fit.h"
+#include "handpose/model/hand_shape_file.h"
 #include "handpose/model/pose_file.h"
 #include "handpose/synth/synthesize_dataset.h"
 #include "testing/libhand_model.h"
@@ -308,6 +310,7 @@ TEST_F(FitDatasetTest, FitsTheGivenShapeAndTheManifestsOnlyWhenAskedFor) {
   options.frame.simplex.max_evaluations = 0;
   options.frame.finger_generations = 0;
   options.oracle_shape = false;
+  options.estimate_shape = false;
   options.shape.scale = 1.1;
   options.shape.finger_lengths.factor = {1, 1, 1.2, 1, 1};
   ASSERT_TRUE(FitDataset(testing::DefaultHandModel(), options).complete);
@@ -329,6 +332,69 @@ TEST_F(FitDatasetTest, FitsTheGivenShapeAndTheManifestsOnlyWhenAskedFor) {
     EXPECT_EQ(oracle[u].at("finger_lengths"), users[u].at("finger_lengths"));
   }
   EXPECT_EQ(FrameRecord(options.out, 1).at("scale"), users[0].at("scale"));
+}
+
+// A shape estimate that takes seconds, not minutes: two frames, one round, a short search.
+void QuickCalibration(FitDatasetOptions& options) {
+  options.oracle_shape = false;
+  options.scale_search = {0.9, 1.0, 1.1};
+  options.scale_search_frames = 1;
+  options.calibration_candidates = 2;
+  options.calibration_frames = 2;
+  options.calibration.rounds = 1;
+  options.calibration.scale_steps = {-0.1, 0, 0.1};
+  options.calibration.global_refit_evaluations = 30;
+  options.calibration.shape_evaluations = 12;
+  options.calibration.pose_step.swarm.max_generations = 2;
+  options.calibration.pose_step.simplex.max_evaluations = 50;
+}
+
+TEST_F(FitDatasetTest, EstimatesEachSequencesShapeAndResumesWithIt) {
+  FitDatasetOptions options = QuickOptions(*data_, *dir_ / "estimated");
+  QuickCalibration(options);
+  const FitDatasetReport first = FitDataset(testing::DefaultHandModel(), options);
+  ASSERT_TRUE(first.complete);
+  EXPECT_EQ(first.shapes_estimated, 2);
+  EXPECT_GT(first.calibration_seconds, 0);
+  const nlohmann::json report = nlohmann::json::parse(ReadFileText(options.out / "fit_report.json"));
+  EXPECT_EQ(report.at("shape_source"), "estimated");
+  const nlohmann::json manifest = nlohmann::json::parse(ReadFileText(*data_ / "manifest.json"));
+  const auto shape_path = [&](std::size_t user) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "shape_%07d.json", manifest.at("users")[user].at("first_frame").get<int>());
+    return options.out / "fit" / name;
+  };
+  for (std::size_t u = 0; u < 2; ++u) {
+    const int first_frame = manifest.at("users")[u].at("first_frame");
+    const HandShape shape = ReadHandShapeFile(shape_path(u));
+    EXPECT_EQ(report.at("shapes")[u].at("scale").get<double>(), shape.scale);
+    EXPECT_NE(shape.scale, 1.0) << "user " << u << ": estimated, not the start";
+    EXPECT_EQ(FrameRecord(options.out, first_frame).at("scale").get<double>(), shape.scale);
+  }
+
+  // A rerun after the last frame was lost fits that frame alone with the shape kept beside the
+  // frames, and gets the same numbers; so does one that lost a whole sequence but its shape.
+  const std::vector<PoseCoefficients> poses = ReadPoseFile(options.out / "coefficients.txt");
+  std::filesystem::remove(options.out / "fit" / "frame_0000004.json");
+  std::filesystem::remove(options.out / "coefficients.txt");
+  const FitDatasetReport resumed = FitDataset(testing::DefaultHandModel(), options);
+  EXPECT_EQ(resumed.frames_fitted, 1);
+  EXPECT_EQ(resumed.shapes_estimated, 0);
+  EXPECT_EQ(ReadPoseFile(options.out / "coefficients.txt"), poses);
+  for (int f = 1; f <= 4; ++f) std::filesystem::remove(options.out / "fit" / ("frame_000000" + std::to_string(f) + ".json"));
+  std::filesystem::remove(shape_path(1));
+  const FitDatasetReport again = FitDataset(testing::DefaultHandModel(), options);
+  EXPECT_EQ(again.shapes_estimated, 1);
+  EXPECT_EQ(ReadPoseFile(options.out / "coefficients.txt"), poses);
+
+  // A folder whose frames were fitted without an estimate cannot take one.
+  std::filesystem::remove(shape_path(0));
+  try {
+    FitDataset(testing::DefaultHandModel(), options);
+    ADD_FAILURE() << "a sequence's frames without its shape were accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("was fitted without an estimated shape"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

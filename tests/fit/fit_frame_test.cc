@@ -30,7 +30,7 @@ struct RenderedFitScene {
         truth(pose),
         frame(testing::RenderFrame(renderer, truth, intrinsics)),
         objective(context, model, {CameraWith(intrinsics)}) {
-    objective.SetFrame({frame.depth}, {frame.mask}, 1.0);
+    objective.SetFrame({frame.depth}, {frame.mask});
   }
   const HandModel& model = testing::DefaultHandModel();
   const EglContext context;

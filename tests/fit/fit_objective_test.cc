@@ -37,7 +37,7 @@ TEST_F(FitObjectiveTest, DataTermIsTheMeanClampedErrorPerHandPixel) {
   options.interpenetration_weight = 0;
   options.single_view_interpenetration_weight = 0;
   FitObjective objective(context_, testing::DefaultHandModel(), {camera}, options);
-  objective.SetFrame({shifted}, {frame.mask}, 1.0);
+  objective.SetFrame({shifted}, {frame.mask});
   EXPECT_NEAR(objective.EvaluateTerms(truth).data, 8.0, 0.8);
   // A pose 30 mm to the side is worse, and Evaluate agrees with EvaluateTerms.
   PoseCoefficients moved = truth;
@@ -52,7 +52,7 @@ TEST_F(FitObjectiveTest, DataTermIsTheMeanClampedErrorPerHandPixel) {
 
   options.clamp_mm = 5;
   FitObjective clamped(context_, testing::DefaultHandModel(), {camera}, options);
-  clamped.SetFrame({shifted}, {frame.mask}, 1.0);
+  clamped.SetFrame({shifted}, {frame.mask});
   EXPECT_NEAR(clamped.EvaluateTerms(truth).data, 5.0, 0.5);
 
   // A wall behind the hand: a model drawn over it (in front of it) pays the clamp for every pixel
@@ -60,7 +60,7 @@ TEST_F(FitObjectiveTest, DataTermIsTheMeanClampedErrorPerHandPixel) {
   cv::Mat with_wall = shifted.clone();
   with_wall.setTo(1500, frame.mask == 0);
   FitObjective walled(context_, testing::DefaultHandModel(), {camera}, options);
-  walled.SetFrame({with_wall}, {frame.mask}, 1.0);
+  walled.SetFrame({with_wall}, {frame.mask});
   Eigen::VectorXd walled_values;
   walled.Evaluate(particles, walled_values);
   clamped.Evaluate(particles, values);
@@ -78,7 +78,7 @@ TEST_F(FitObjectiveTest, PriorAndInterpenetrationTermsAreTheModelsWeighted) {
   options.single_view_interpenetration_weight = 0.5;  // one camera sees the hand
   options.interpenetration_weight = 0.1;
   FitObjective objective(context_, testing::DefaultHandModel(), {camera}, options);
-  objective.SetFrame({frame.depth}, {frame.mask}, 1.0);
+  objective.SetFrame({frame.depth}, {frame.mask});
   PoseCoefficients bent = truth;
   bent[coeff::FingerKnuckleMid(2)] = -3.0;  // past its bound
   bent[coeff::FingerRootTheta(2)] = 0.6;    // into the neighbour
@@ -89,11 +89,11 @@ TEST_F(FitObjectiveTest, PriorAndInterpenetrationTermsAreTheModelsWeighted) {
   EXPECT_NEAR(terms.total, terms.data + terms.prior + terms.interpenetration, 1e-9);
   // Two cameras that see the hand: P(C) takes the weight for several views.
   FitObjective two_views(context_, testing::DefaultHandModel(), {camera, camera}, options);
-  two_views.SetFrame({frame.depth, frame.depth}, {frame.mask, frame.mask}, 1.0);
+  two_views.SetFrame({frame.depth, frame.depth}, {frame.mask, frame.mask});
   EXPECT_EQ(two_views.interpenetration_weight(), 0.1);
   EXPECT_NEAR(two_views.EvaluateTerms(bent).interpenetration, 0.1 * testing::DefaultHandModel().InterpenetrationPenalty(bent), 1e-9);
   // ... and one of them with an empty mask leaves a single view.
-  two_views.SetFrame({frame.depth, frame.depth}, {frame.mask, cv::Mat::zeros(frame.mask.size(), CV_8UC1)}, 1.0);
+  two_views.SetFrame({frame.depth, frame.depth}, {frame.mask, cv::Mat::zeros(frame.mask.size(), CV_8UC1)});
   EXPECT_EQ(two_views.interpenetration_weight(), 0.5);
 }
 
@@ -105,7 +105,7 @@ TEST_F(FitObjectiveTest, TheTemporalTermCountsAngleStepsInTenthsOfTheirRange) {
   FitObjectiveOptions options;
   options.temporal_weight = 0.5;
   FitObjective objective(context_, testing::DefaultHandModel(), {camera}, options);
-  objective.SetFrame({frame.depth}, {frame.mask}, 1.0);
+  objective.SetFrame({frame.depth}, {frame.mask});
   PoseCoefficients stepped = truth;
   stepped[coeff::kPositionX] += 20;       // the global pose is free
   stepped[coeff::kOrientationY] += 0.3;
@@ -164,7 +164,7 @@ TEST_F(FitObjectiveTest, TheValuesDoNotDependOnTheNumberOfRenderThreads) {
       options.render_threads = threads;
       FitObjective objective(context_, testing::DefaultHandModel(), {front, side}, options);
       EXPECT_EQ(objective.render_threads(), threads);
-      objective.SetFrame({front_frame.depth, side_frame.depth}, {front_frame.mask, side_frame.mask}, 1.0);
+      objective.SetFrame({front_frame.depth, side_frame.depth}, {front_frame.mask, side_frame.mask});
       ASSERT_EQ(objective.active_cameras(), 2);
       values.emplace_back();
       objective.Evaluate(particles, values.back());
@@ -190,10 +190,10 @@ TEST_F(FitObjectiveTest, BadFramesAreErrors) {
   FitObjective objective(context_, testing::DefaultHandModel(), {camera});
   const cv::Mat depth(camera_.height, camera_.width, CV_16UC1, cv::Scalar(700));
   const cv::Mat empty_mask(camera_.height, camera_.width, CV_8UC1, cv::Scalar(0));
-  EXPECT_THROW(objective.SetFrame({depth}, {empty_mask}, 1.0), Error);  // no hand
-  EXPECT_THROW(objective.SetFrame({depth, depth}, {empty_mask, empty_mask}, 1.0), Error);  // 2 frames, 1 camera
+  EXPECT_THROW(objective.SetFrame({depth}, {empty_mask}), Error);  // no hand
+  EXPECT_THROW(objective.SetFrame({depth, depth}, {empty_mask, empty_mask}), Error);  // 2 frames, 1 camera
   const cv::Mat wrong_size(10, 10, CV_16UC1, cv::Scalar(700));
-  EXPECT_THROW(objective.SetFrame({wrong_size}, {cv::Mat(10, 10, CV_8UC1, cv::Scalar(255))}, 1.0), Error);
+  EXPECT_THROW(objective.SetFrame({wrong_size}, {cv::Mat(10, 10, CV_8UC1, cv::Scalar(255))}), Error);
   Eigen::VectorXd values;
   EXPECT_THROW(objective.Evaluate(Eigen::MatrixXd::Zero(kPoseCoefficientCount, 1), values), Error);  // no frame
 }

@@ -67,7 +67,7 @@ TEST(HandShapeFile, BadFilesNameTheFileAndTheField) {
       {"{\"scale\": 1, \"finger_lengths\": [1,1,1,1]}", "finger_lengths must hold 5 factors"},
       {"{\"scale\": 1, \"finger_lengths\": 1}", "finger_lengths must hold 5 factors"},
       {"{\"scale\": 1, \"finger_lengths\": [1,1,-1,1,1]}", "finger_lengths must lie in [0.5, 2]"},
-      {"{\"scale\": 1, \"finger_lengths\": [1,1,1,1,1], \"thickness_offset_mm\": 51}", "thickness_offset_mm must lie"},
+      {"{\"scale\": 1, \"finger_lengths\": [1,1,1,1,1], \"thickness_offset_mm\": 10}", "thickness_offset_mm must lie"},
   };
   for (const Case& c : cases) {
     testing::WriteBytes(dir / "shape.json", c.text);

@@ -8,6 +8,8 @@
 #include "handpose/core/camera_presets.h"
 #include "handpose/core/error.h"
 #include "handpose/core/random.h"
+#include "handpose/model/decimate_skinned_mesh.h"
+#include "handpose/model/hand_shape.h"
 #include "testing/libhand_model.h"
 #include "testing/reference_rasterizer.h"
 #include "testing/test_data.h"
@@ -237,6 +239,35 @@ TEST(DepthRenderer, ACoarserMeshForTilesRendersNearlyTheSameDepth) {
   const cv::Mat interior = Interior(a, b);
   EXPECT_LT(cv::mean(difference, interior)[0], 1.0) << "mm";
   EXPECT_NEAR(cv::countNonZero(a > 0), cv::countNonZero(b > 0), 0.03 * cv::countNonZero(a > 0));
+}
+
+TEST(DepthRenderer, SetModelDrawsAsARendererMadeWithThatModel) {
+  const EglContext context;
+  const HandModel& model = testing::DefaultHandModel();
+  HandShape shape;
+  shape.finger_lengths.factor = {1.1, 0.9, 1.05, 0.95, 1.08};
+  shape.thickness_offset_mm = 3;
+  const HandModel shaped = ApplyHandShape(model, shape);
+  for (const SkinningPath path : {SkinningPath::kCpu, SkinningPath::kGpu}) {
+    DepthRendererOptions options;
+    options.skinning = path;
+    DepthRenderer made(context, shaped, options), reshaped(context, model, options);
+    const PoseCoefficients pose = SomePose(550, 1);
+    const cv::Mat before = reshaped.Render(pose, 0.9, NyuCameraIntrinsics());
+    reshaped.SetModel(shaped);
+    const cv::Mat expected = made.Render(pose, 0.9, NyuCameraIntrinsics());
+    const cv::Mat after = reshaped.Render(pose, 0.9, NyuCameraIntrinsics());
+    EXPECT_EQ(cv::norm(after, expected, cv::NORM_INF), 0) << "skinning path " << static_cast<int>(path);
+    EXPECT_GT(cv::countNonZero(after != before), 500) << "the shape shows";
+  }
+  // Another mesh, or a renderer that draws a decimation of its model, cannot take a model.
+  DepthRenderer renderer(context, model);
+  const HandModel coarser(DecimateSkinnedMesh(model.mesh(), {1000, 60}), model.keypoints(), model.source());
+  EXPECT_THROW(renderer.SetModel(coarser), Error);
+  DepthRendererOptions coarse;
+  coarse.triangles = 1000;
+  DepthRenderer decimating(context, model, coarse);
+  EXPECT_THROW(decimating.SetModel(shaped), Error);
 }
 
 TEST(DepthRenderer, RejectsBadRequests) {

@@ -63,7 +63,9 @@ std::vector<std::string> LongJobArguments(const std::string& tool, const std::fi
   }
   if (tool == "fit-dataset") {
     return {"--data", data, "--cameras", "1,2", "--init", (inputs / "data" / "coefficients.txt").string(), "--dataset-masks",
-            "--generations", "10", "--global-generations", "4", "--simplex-evaluations", "150", "--follow-hand", "--out",
+            "--generations", "10", "--global-generations", "4", "--simplex-evaluations", "150", "--follow-hand",
+            "--calibration-candidates", "2", "--calibration-frames", "2", "--calibration-rounds", "1",
+            "--calibration-evaluations", "12", "--out",
             (out / "fit").string(), "--report", (out / "report.json").string()};
   }
   if (tool == "train-convnet") {

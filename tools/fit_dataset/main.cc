@@ -1,9 +1,10 @@
 // fit-dataset: labels a depth dataset by fitting the hand model to every frame (PrPSO + Nelder-Mead
 // against depth rendered with EGL), resumable and shardable.
 //   fit-dataset --data DIR --out DIR --init FILE [--cameras 1,2,3] [--model FILE] [--forest forest.bin]
-//               [--scale S | --shape shape.json] [--shard k/N] [--seed S] [--report out.json]
+//               [--scale S | --shape shape.json | --no-shape-estimate] [--shard k/N] [--seed S] [--report out.json]
 // Nothing a real capture lacks is read unless asked for by name: the masks come from the forest (the
 // shipped one by default) unless --dataset-masks, and synth's true shapes only with --oracle-shape.
+// Each sequence's hand shape is estimated from its frames unless --scale or --shape gives it.
 #include <cstdio>
 #include <iostream>
 
@@ -33,17 +34,44 @@ int main(int argc, char** argv) {
   app.add_option("--camera", options.camera, "Camera preset or file when the dataset has no cameras.json")->capture_default_str();
   app.add_option("--model", model_path, "Hand model (default: the project's default hand)")->check(CLI::ExistingFile);
   app.add_option("--forest", forest_path, "Forest that finds the hand masks (default: the shipped forest.bin)")->check(CLI::ExistingFile);
-  auto* scale_option = app.add_option("--scale", options.shape.scale, "The user's hand scale, with the model's own finger lengths")
+  auto* scale_option = app.add_option("--scale", options.shape.scale,
+                                      "The user's hand scale, with the model's own finger lengths (no estimate)")
       ->check(handpose::FiniteRange(0.25, 4))
       ->capture_default_str();
   auto* shape_option = app.add_option("--shape", shape_path,
-                                      "The user's hand shape: a JSON file of scale, finger_lengths and thickness_offset_mm")
+                                      "The user's hand shape: a JSON file of scale, finger_lengths and thickness_offset_mm (no estimate)")
       ->check(CLI::ExistingFile)
       ->excludes(scale_option);
+  bool no_estimate = false;
+  auto* no_estimate_option = app.add_flag("--no-shape-estimate", no_estimate,
+                                          "Fit with the model's own shape at scale 1 instead of estimating each sequence's")
+      ->excludes(scale_option)
+      ->excludes(shape_option);
+  app.add_option("--calibration-candidates", options.calibration_candidates,
+                 "Frames of each sequence fitted before its shape is estimated")
+      ->check(handpose::Count(1, handpose::kMaxFrames))
+      ->capture_default_str();
+  app.add_option("--calibration-frames", options.calibration_frames,
+                 "Of those, how many (spread over their poses) the shape is estimated from")
+      ->check(handpose::Count(1, 1000))
+      ->capture_default_str();
+  app.add_option("--calibration-rounds", options.calibration.rounds,
+                 "Rounds of a scale search and a pose step before the estimate's shape step")
+      ->check(handpose::Count(0, 100))
+      ->capture_default_str();
+  app.add_option("--scale-search-frames", options.scale_search_frames,
+                 "First frames of each sequence fitted at each of a few scales to choose the estimate's scale")
+      ->check(handpose::Count(1, handpose::kMaxFrames))
+      ->capture_default_str();
+  app.add_option("--calibration-evaluations", options.calibration.shape_evaluations,
+                 "Shapes each shape step scores")
+      ->check(handpose::Count(8, handpose::kMaxSteps))
+      ->capture_default_str();
   app.add_flag("--oracle-shape", options.oracle_shape,
                "Fit each user of a synthetic set with its true shape from manifest.json (for comparisons: a real capture has none)")
       ->excludes(scale_option)
-      ->excludes(shape_option);
+      ->excludes(shape_option)
+      ->excludes(no_estimate_option);
   app.add_flag("--dataset-masks", options.dataset_masks,
                "Take the hand masks from the dataset's mask files (synth's true masks, or masks of your own) instead of the forest");
   app.add_option("--shard", shard, "Part k of N of the sequences, as k/N")->capture_default_str();
@@ -160,6 +188,7 @@ int main(int argc, char** argv) {
     const handpose::HandModel model =
         handpose::LoadHandModel(model_path.empty() ? handpose::DefaultHandModelPath() : std::filesystem::path(model_path));
     if (!shape_path.empty()) options.shape = handpose::ReadHandShapeFile(shape_path);
+    options.estimate_shape = shape_path.empty() && scale_option->count() == 0 && !no_estimate;
     handpose::DecisionForest forest;
     if (!options.dataset_masks) {
       forest = handpose::ReadForestFile(handpose::FindModelFile(handpose::kDefaultForestFile, "forest", forest_path));
@@ -168,17 +197,21 @@ int main(int argc, char** argv) {
     const handpose::FitDatasetReport report =
         handpose::FitDataset(model, options, options.dataset_masks ? nullptr : &forest, progress.Callback());
     progress.Finish();
-    const double per_frame = report.frames_fitted > 0 ? report.seconds / report.frames_fitted : 0;
-    std::printf("%s: %d of %d frames fitted by this run (%d done), %.2f s a frame, %.0f poses/s, mean objective %.3f, "
-                "%d restarts%s\n",
-                out.c_str(), report.frames_fitted, report.frames, report.frames_done, per_frame,
-                report.seconds > 0 ? report.evaluations / report.seconds : 0.0, report.mean_objective, report.restarts,
-                report.complete ? "; summary written" : "");
+    // The shape estimates' time is the frames' too.
+    const double seconds = report.seconds + report.calibration_seconds;
+    const double per_frame = report.frames_fitted > 0 ? seconds / report.frames_fitted : 0;
+    std::printf("%s: %d of %d frames fitted by this run (%d done), %.2f s a frame (%d shapes estimated in %.1f s), "
+                "%.0f poses/s, mean objective %.3f, %d restarts%s\n",
+                out.c_str(), report.frames_fitted, report.frames, report.frames_done, per_frame, report.shapes_estimated,
+                report.calibration_seconds, report.seconds > 0 ? report.evaluations / report.seconds : 0.0,
+                report.mean_objective, report.restarts, report.complete ? "; summary written" : "");
     if (!report_path.empty()) {
       const nlohmann::json json = {{"frames", report.frames},
                                    {"frames_fitted", report.frames_fitted},
                                    {"frames_done", report.frames_done},
                                    {"seconds_per_frame", per_frame},
+                                   {"shapes_estimated", report.shapes_estimated},
+                                   {"calibration_seconds", report.calibration_seconds},
                                    {"evaluations", report.evaluations},
                                    {"evaluations_per_second", report.seconds > 0 ? report.evaluations / report.seconds : 0.0},
                                    {"mean_objective", report.mean_objective},

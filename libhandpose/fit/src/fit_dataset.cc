@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
+#include <memory>
 #include <optional>
 
 #include <nlohmann/json.hpp>
@@ -20,6 +23,7 @@
 #include "handpose/core/png_io.h"
 #include "handpose/core/point_cloud.h"
 #include "handpose/core/random.h"
+#include "handpose/fit/calibrate_hand_shape.h"
 #include "handpose/fit/hand_points_center.h"
 #include "handpose/fit/hand_visibility.h"
 #include "handpose/model/dataset_users.h"
@@ -64,6 +68,38 @@ PoseCoefficients FramePose(const nlohmann::json& json, const std::filesystem::pa
   }
   return pose;
 }
+
+// Where a sequence's estimated shape is kept (written before its first frame's result).
+std::filesystem::path SequenceShapePath(const std::filesystem::path& out, int first_frame) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "shape_%07d.json", first_frame);
+  return out / "fit" / name;
+}
+
+bool EstimatesShape(const FitDatasetOptions& options) { return options.estimate_shape && !options.oracle_shape; }
+
+// Frame f's random stream.
+std::uint64_t FrameSeed(std::uint64_t seed, int f) { return seed ^ (static_cast<std::uint64_t>(f) * 0x9E3779B97F4A7C15ull); }
+
+// Where a sequence's fit stands after a frame: the last two poses, the last objective, the hand's
+// observed centre.
+struct SequenceState {
+  PoseCoefficients previous = PoseCoefficients::Zero();
+  PoseCoefficients before_previous = PoseCoefficients::Zero();
+  bool have_velocity = false;
+  double previous_value = 0;
+  // (GCC 12 misreads std::optional of Eigen types as maybe-uninitialised, hence the flag.)
+  Eigen::Vector3d previous_center = Eigen::Vector3d::Zero();
+  bool have_previous_center = false;
+};
+
+// One frame's fit in a sequence.
+struct FrameFit {
+  FitFrameResult result;
+  bool restarted = false;
+  double start_hidden = 0;  // the start pose's hidden share
+  double seconds = 0;
+};
 
 int CountFrames(const std::filesystem::path& data) {
   int frames = 0;
@@ -184,6 +220,12 @@ void FitDatasetOptions::Check() const {
   objective.Check();
   mask.Check();
   forest_inference.Check();
+  CheckInput(calibration_candidates >= 1 && calibration_frames >= 1 && scale_search_frames >= 1, "fit-dataset",
+             "calibration_candidates, calibration_frames and scale_search_frames must be >= 1");
+  CheckInput(std::is_sorted(scale_search.begin(), scale_search.end()) &&
+                 std::all_of(scale_search.begin(), scale_search.end(), [](double f) { return f > 0 && std::isfinite(f); }),
+             "fit-dataset", "scale_search must hold increasing positive factors");
+  calibration.Check();
 }
 
 FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions& options, const DecisionForest* forest,
@@ -209,9 +251,15 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
   std::error_code ec;  // the folders are made by the first frame's writes
   for (const std::filesystem::path& folder : {options.out, options.out / "fit"}) RemoveDeadWritersTemporaries(folder);
 
+  // Progress counts frames: those to fit, and those a shape estimate fits first.
   int total_to_fit = 0;
   for (std::size_t s = 0; s < sequences.size(); ++s) {
-    if (static_cast<int>(s) % options.shards == options.shard - 1) total_to_fit += sequences[s].last - sequences[s].first + 1;
+    if (static_cast<int>(s) % options.shards != options.shard - 1) continue;
+    const int length = sequences[s].last - sequences[s].first + 1;
+    total_to_fit += length;
+    if (EstimatesShape(options) && !std::filesystem::exists(SequenceShapePath(options.out, sequences[s].first), ec)) {
+      total_to_fit += std::min(length, options.calibration_candidates);
+    }
   }
   const EglContext context;
   double objective_sum = 0;
@@ -222,75 +270,70 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
   for (std::size_t s = 0; s < sequences.size(); ++s) {
     if (static_cast<int>(s) % options.shards != options.shard - 1) continue;
     const Sequence& sequence = sequences[s];
-    const HandModel model = ApplyHandShape(base_model, sequence.shape);
-    FitObjective objective(context, model, cameras, options.objective);
-    DepthRenderer full_renderer(context, model, FullFrameRendererOptions());
+    FitObjective objective(context, base_model, cameras, options.objective);
+    DepthRenderer full_renderer(context, base_model, FullFrameRendererOptions());
     DepthRendererOptions hand_only = FullFrameRendererOptions();
     hand_only.hidden_joints = {kForearmJointName};
-    DepthRenderer visibility_renderer(context, model, hand_only);
+    DepthRenderer visibility_renderer(context, base_model, hand_only);
+    // The user's model, which the objective and the two renderers draw.
+    HandShape shape;
+    std::unique_ptr<HandModel> model;
+    const auto set_shape = [&](const HandShape& new_shape) {
+      auto shaped = std::make_unique<HandModel>(ApplyHandShape(base_model, new_shape));
+      objective.SetShape(new_shape);
+      full_renderer.SetModel(*shaped);
+      visibility_renderer.SetModel(*shaped);
+      model = std::move(shaped);
+      shape = new_shape;
+    };
     // The model's share hidden behind something that is not the hand, over every camera of the frame.
     const auto hidden_fraction = [&](const PoseCoefficients& pose) {
       HandVisibility visibility;
       for (std::size_t k = 0; k < cameras.size(); ++k) {
-        visibility += MeasureHandVisibility(depth[k], masks[k],
-                                            RenderFittedDepth(visibility_renderer, pose, sequence.shape.scale, cameras[k]),
+        visibility += MeasureHandVisibility(depth[k], masks[k], RenderFittedDepth(visibility_renderer, pose, shape.scale, cameras[k]),
                                             options.occlusion_mm);
       }
       return visibility.HiddenFraction();
     };
-    PoseCoefficients previous = init[init.size() == 1 ? 0 : static_cast<std::size_t>(sequence.first - 1)];
-    PoseCoefficients before_previous = previous;
-    bool have_velocity = false;
-    double previous_value = 0;
-    // The hand's observed centre in the previous frame (GCC 12 misreads std::optional of Eigen types
-    // as maybe-uninitialised, hence the flag).
-    Eigen::Vector3d previous_center = Eigen::Vector3d::Zero();
-    bool have_previous_center = false;
-    for (int f = sequence.first; f <= sequence.last; ++f, ++visited) {
-      const std::filesystem::path result_path = FrameResultPath(options.out, f);
-      if (std::filesystem::exists(result_path, ec)) {  // resume
-        before_previous = previous;
-        have_velocity = f > sequence.first;
-        previous = FramePose(ReadJsonFile(result_path), result_path, &previous_value);
-        have_previous_center = false;
-        continue;
-      }
+    // Fits frame f from the sequence's state, which it then moves on to frame f.
+    const auto fit_frame = [&](int f, SequenceState& state) {
+      FrameFit fit;
       // The hand's observed centre of frame f - 1, when a resume skipped it.
-      if (options.follow_hand && f > sequence.first && !have_previous_center) {
+      if (options.follow_hand && f > sequence.first && !state.have_previous_center) {
         LoadFrame(options, cameras, forest, f - 1, depth, masks);
         const std::optional<Eigen::Vector3d> before = HandPointsCenter(depth, masks, cameras);
-        have_previous_center = before.has_value();
-        if (before) previous_center = *before;
+        state.have_previous_center = before.has_value();
+        if (before) state.previous_center = *before;
       }
       LoadFrame(options, cameras, forest, f, depth, masks);
       const std::optional<Eigen::Vector3d> center =
           options.follow_hand ? HandPointsCenter(depth, masks, cameras) : std::nullopt;
       const auto began = std::chrono::steady_clock::now();
-      objective.SetFrame(depth, masks, sequence.shape.scale);
+      objective.SetFrame(depth, masks);
       if (f > sequence.first) {
-        objective.SetTemporalAnchor(previous);
+        objective.SetTemporalAnchor(state.previous);
       } else {
         objective.ClearTemporalAnchor();
       }
       FitFrameOptions frame_options = options.frame;
-      frame_options.swarm.seed = options.seed ^ (static_cast<std::uint64_t>(f) * 0x9E3779B97F4A7C15ull);
+      frame_options.swarm.seed = FrameSeed(options.seed, f);
       // The start: the previous frame's pose, moved on by its last step (constant velocity).
-      PoseCoefficients start = previous;
-      if (options.predict_motion && have_velocity) start += previous - before_previous;
+      PoseCoefficients start = state.previous;
+      if (options.predict_motion && state.have_velocity) start += state.previous - state.before_previous;
       // ... and moved as the hand's observed points moved since then.
-      if (f > sequence.first && center && have_previous_center) start.head<3>() += *center - previous_center;
+      if (f > sequence.first && center && state.have_previous_center) start.head<3>() += *center - state.previous_center;
       // The constant-velocity guess (with predict_motion the start is that guess already).
       guesses.clear();
-      if (options.motion_guess && have_velocity && !options.predict_motion) {
-        guesses.push_back(start + (previous - before_previous));
+      if (options.motion_guess && state.have_velocity && !options.predict_motion) {
+        guesses.push_back(start + (state.previous - state.before_previous));
       }
-      const double start_hidden = hidden_fraction(start);
-      if (start_hidden > options.finger_restart_max_hidden || objective.active_cameras() < options.finger_restart_min_cameras) {
+      fit.start_hidden = hidden_fraction(start);
+      if (fit.start_hidden > options.finger_restart_max_hidden ||
+          objective.active_cameras() < options.finger_restart_min_cameras) {
         frame_options.finger_generations = 0;
       }
-      FitFrameResult result = FitFrame(objective, start, frame_options, guesses);
-      bool restarted = false;
-      if (options.restart_ratio > 0 && f > sequence.first && result.terms.total > options.restart_ratio * previous_value) {
+      fit.result = FitFrame(objective, start, frame_options, guesses);
+      if (options.restart_ratio > 0 && f > sequence.first && fit.result.terms.total > options.restart_ratio * state.previous_value) {
         FitFrameOptions wide = frame_options;
         wide.position_radius_mm *= options.restart_widening;
         wide.orientation_radius *= options.restart_widening;
@@ -298,39 +341,146 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
         wide.swarm.max_generations = static_cast<int>(wide.swarm.max_generations * options.restart_widening);
         wide.swarm.seed ^= 0x5bd1e995ull;
         const FitFrameResult retry = FitFrame(objective, start, wide, guesses);
-        restarted = true;
-        ++report.restarts;
-        if (retry.terms.total < result.terms.total) result = retry;
+        fit.restarted = true;
+        if (retry.terms.total < fit.result.terms.total) fit.result = retry;
       }
-      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
-      report.seconds += seconds;
+      fit.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+      state.before_previous = state.previous;
+      state.have_velocity = f > sequence.first;
+      state.previous = fit.result.pose;
+      state.previous_value = fit.result.terms.total;
+      state.have_previous_center = center.has_value();
+      if (center) state.previous_center = *center;
+      return fit;
+    };
+    const PoseCoefficients& first_pose = init[init.size() == 1 ? 0 : static_cast<std::size_t>(sequence.first - 1)];
+
+    if (!EstimatesShape(options)) {
+      set_shape(sequence.shape);
+    } else {
+      const std::filesystem::path shape_path = SequenceShapePath(options.out, sequence.first);
+      if (std::filesystem::exists(shape_path, ec)) {  // resume
+        set_shape(ReadHandShapeFile(shape_path));
+      } else {
+        for (int f = sequence.first; f <= sequence.last; ++f) {
+          if (std::filesystem::exists(FrameResultPath(options.out, f), ec)) {
+            ThrowFileError(FrameResultPath(options.out, f), "was fitted without an estimated shape (" + shape_path.string() +
+                                                                " is missing): fit into an empty folder, or give the shape (--shape)");
+          }
+        }
+        // The first frames fitted from the start pose at each of a few scales, the best scale kept
+        // (fits that start from the same pose, not from poses fitted with one of the scales); the
+        // candidate frames fitted on with it; the shape calibrated on a spread of them.
+        const auto began = std::chrono::steady_clock::now();
+        const int last_candidate = std::min(sequence.last, sequence.first + options.calibration_candidates - 1);
+        const int last_scale_frame = std::min(last_candidate, sequence.first + options.scale_search_frames - 1);
+        // One scale's fit of the first frames: the state after them, their poses, their F.
+        struct ScaleFit {
+          double scale = 1;
+          SequenceState state;
+          std::vector<PoseCoefficients> poses;
+          double value = 0;
+        };
+        const auto fit_first_frames = [&](double scale) {
+          ScaleFit fit;
+          fit.scale = scale;
+          HandShape candidate = sequence.shape;
+          candidate.scale = scale;
+          set_shape(candidate);
+          fit.state.previous = fit.state.before_previous = first_pose;
+          for (int f = sequence.first; f <= last_scale_frame; ++f) {
+            const FrameFit frame = fit_frame(f, fit.state);
+            fit.poses.push_back(frame.result.pose);
+            fit.value += frame.result.terms.total;
+          }
+          return fit;
+        };
+        std::vector<ScaleFit> fits;
+        if (options.scale_search.empty()) {
+          fits.push_back(fit_first_frames(sequence.shape.scale));
+        } else {
+          for (double factor : options.scale_search) fits.push_back(fit_first_frames(sequence.shape.scale * factor));
+        }
+        // The best, refined by a parabola through it and its neighbours.
+        const auto lowest = [&] {
+          return static_cast<std::size_t>(std::min_element(fits.begin(), fits.end(), [](const ScaleFit& a, const ScaleFit& b) {
+                   return a.value < b.value;
+                 }) - fits.begin());
+        };
+        std::size_t best = lowest();
+        if (best > 0 && best + 1 < options.scale_search.size()) {
+          const double a = fits[best - 1].value, b = fits[best].value, c = fits[best + 1].value;
+          const double h = 0.5 * (fits[best + 1].scale - fits[best - 1].scale);
+          if (a - 2 * b + c > 0) {
+            fits.push_back(fit_first_frames(fits[best].scale + 0.5 * h * (a - c) / (a - 2 * b + c)));
+            best = lowest();
+          }
+        }
+        HandShape start_shape = sequence.shape;
+        start_shape.scale = fits[best].scale;
+        set_shape(start_shape);
+        SequenceState state = fits[best].state;
+        std::vector<PoseCoefficients> fitted = fits[best].poses;
+        visited += last_scale_frame - sequence.first + 1;
+        for (int f = last_scale_frame + 1; f <= last_candidate; ++f, ++visited) {
+          fitted.push_back(fit_frame(f, state).result.pose);
+          if (progress) progress(visited + 1, total_to_fit);
+        }
+        std::vector<CalibrationFrame> frames;
+        for (int index : ChooseCalibrationFrames(fitted, options.calibration_frames)) {
+          CalibrationFrame frame;
+          frame.depth.resize(cameras.size());
+          frame.masks.resize(cameras.size());
+          LoadFrame(options, cameras, forest, sequence.first + index, frame.depth, frame.masks);
+          frame.pose = fitted[static_cast<std::size_t>(index)];
+          frames.push_back(std::move(frame));
+        }
+        HandShapeCalibrationOptions calibration = options.calibration;
+        calibration.pose_step.swarm.seed = FrameSeed(options.seed, sequence.first) ^ 0x2545f4914f6cdd1dull;
+        const HandShapeCalibrationResult calibrated = CalibrateHandShape(objective, frames, start_shape, calibration);
+        set_shape(calibrated.shape);
+        WriteHandShapeFile(shape_path, calibrated.shape);
+        report.calibration_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+        ++report.shapes_estimated;
+      }
+    }
+
+    SequenceState state;
+    state.previous = state.before_previous = first_pose;
+    for (int f = sequence.first; f <= sequence.last; ++f, ++visited) {
+      const std::filesystem::path result_path = FrameResultPath(options.out, f);
+      if (std::filesystem::exists(result_path, ec)) {  // resume
+        state.before_previous = state.previous;
+        state.have_velocity = f > sequence.first;
+        state.previous = FramePose(ReadJsonFile(result_path), result_path, &state.previous_value);
+        state.have_previous_center = false;
+        continue;
+      }
+      const FrameFit fit = fit_frame(f, state);
+      const FitFrameResult& result = fit.result;
+      if (fit.restarted) ++report.restarts;
+      report.seconds += fit.seconds;
       report.evaluations += result.evaluations;
       for (std::size_t k = 0; k < cameras.size(); ++k) {
         WriteDepthPng(options.out / DatasetFrameFileName(FrameKind::kSynthDepth, options.cameras[k], f),
-                      RenderFittedDepth(full_renderer, result.pose, sequence.shape.scale, cameras[k]), DepthPngEncoding::kNyuPacked);
+                      RenderFittedDepth(full_renderer, result.pose, shape.scale, cameras[k]), DepthPngEncoding::kNyuPacked);
       }
       nlohmann::json coefficients = nlohmann::json::array();
       for (int i = 0; i < kPoseCoefficientCount; ++i) coefficients.push_back(result.pose[i]);
       const nlohmann::json frame_json = {{"frame", f},
                                          {"coefficients", coefficients},
-                                         {"scale", sequence.shape.scale},
+                                         {"scale", shape.scale},
                                          {"objective", TermsToJson(result.terms)},
                                          {"swarm_objective", result.swarm_value},
                                          {"generations", result.generations},
                                          {"evaluations", result.evaluations},
-                                         {"seconds", seconds},
-                                         {"restarted", restarted},
+                                         {"seconds", fit.seconds},
+                                         {"restarted", fit.restarted},
                                          {"fingers_moved", result.fingers_moved},
-                                         {"start_hidden_fraction", start_hidden},
+                                         {"start_hidden_fraction", fit.start_hidden},
                                          {"hidden_fraction", hidden_fraction(result.pose)}};
       // Written last: its presence means the frame and its pictures are complete.
       WriteFileAtomically(result_path, frame_json.dump(1) + "\n");
-      before_previous = previous;
-      have_velocity = f > sequence.first;
-      previous = result.pose;
-      previous_value = result.terms.total;
-      have_previous_center = center.has_value();
-      if (center) previous_center = *center;
       objective_sum += result.terms.total;
       ++report.frames_fitted;
       if (progress) progress(visited + 1, total_to_fit);
@@ -340,7 +490,6 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
 
   // The summary files, once every frame (of every shard) is there.
   std::vector<PoseCoefficients> poses;
-  std::vector<double> scales;
   nlohmann::json per_frame = nlohmann::json::array();
   for (const Sequence& sequence : sequences) {
     for (int f = sequence.first; f <= sequence.last; ++f) {
@@ -349,7 +498,6 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
       const nlohmann::json frame_json = ReadJsonFile(result_path);
       double total = 0;
       poses.push_back(FramePose(frame_json, result_path, &total));
-      scales.push_back(sequence.shape.scale);
       per_frame.push_back({{"frame", f},
                            {"objective", total},
                            {"seconds", frame_json.value("seconds", 0.0)},
@@ -358,15 +506,20 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
   }
   report.frames_done = static_cast<int>(poses.size());
   if (report.frames_done < report.frames) return report;
+  // Each sequence's shape: given, the truth's, or estimated (and kept beside its frames).
+  std::vector<HandShape> shapes;
+  for (const Sequence& sequence : sequences) {
+    shapes.push_back(EstimatesShape(options) ? ReadHandShapeFile(SequenceShapePath(options.out, sequence.first)) : sequence.shape);
+  }
   NyuJointData joints;
   joints.joint_names = NyuJointNames();
   joints.joint_uvd.assign(cameras.size(), JointFrames());
   joints.joint_xyz.assign(cameras.size(), JointFrames());
   std::size_t index = 0;
-  for (const Sequence& sequence : sequences) {
-    const HandModel model = ApplyHandShape(base_model, sequence.shape);
-    for (int f = sequence.first; f <= sequence.last; ++f, ++index) {
-      const std::vector<Eigen::Vector3d> keypoints = model.KeypointPositions(poses[index], scales[index]);
+  for (std::size_t s = 0; s < sequences.size(); ++s) {
+    const HandModel model = ApplyHandShape(base_model, shapes[s]);
+    for (int f = sequences[s].first; f <= sequences[s].last; ++f, ++index) {
+      const std::vector<Eigen::Vector3d> keypoints = model.KeypointPositions(poses[index], shapes[s].scale);
       for (std::size_t k = 0; k < cameras.size(); ++k) {
         const Eigen::Isometry3d camera_from_reference = cameras[k].camera_to_reference.inverse();
         JointFrame uvd(kNyuJointCount, 3), xyz(kNyuJointCount, 3);
@@ -383,20 +536,22 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
   WritePoseFile(options.out / "coefficients.txt", poses);
   WriteNyuJointData(options.out / kJointDataFileName, joints);
   WriteCameraRigFile(options.out / "cameras.json", cameras);
-  nlohmann::json shapes = nlohmann::json::array();
-  for (const Sequence& sequence : sequences) {
-    nlohmann::json entry = HandShapeToJson(sequence.shape);
-    entry["first_frame"] = sequence.first;
-    entry["last_frame"] = sequence.last;
-    shapes.push_back(entry);
+  nlohmann::json shape_entries = nlohmann::json::array();
+  for (std::size_t s = 0; s < sequences.size(); ++s) {
+    nlohmann::json entry = HandShapeToJson(shapes[s]);
+    entry["first_frame"] = sequences[s].first;
+    entry["last_frame"] = sequences[s].last;
+    shape_entries.push_back(entry);
   }
   double sum = 0;
   for (const auto& entry : per_frame) sum += entry.at("objective").get<double>();
   const nlohmann::json summary = {{"frames", report.frames},
                                   {"cameras", options.cameras},
                                   {"mean_objective", sum / static_cast<double>(per_frame.size())},
-                                  {"shape_source", options.oracle_shape ? "oracle: the manifest's true shapes" : "given"},
-                                  {"shapes", shapes},
+                                  {"shape_source", options.oracle_shape    ? "oracle: the manifest's true shapes"
+                                                   : EstimatesShape(options) ? "estimated"
+                                                                             : "given"},
+                                  {"shapes", shape_entries},
                                   {"per_frame", per_frame}};
   WriteFileAtomically(options.out / "fit_report.json", summary.dump(1) + "\n");
   report.complete = true;

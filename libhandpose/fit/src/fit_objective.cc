@@ -7,6 +7,7 @@
 #include "handpose/core/error.h"
 #include "handpose/core/parallel_for.h"
 #include "handpose/fit/mask_observed_depth.h"
+#include "handpose/model/decimate_skinned_mesh.h"
 #include "handpose/model/pose_coefficients.h"
 #include "handpose/render/render_thread.h"
 
@@ -49,12 +50,18 @@ void FitObjectiveOptions::Check() const {
 
 FitObjective::FitObjective(const EglContext& context, const HandModel& model, std::vector<Camera> cameras,
                            const FitObjectiveOptions& options)
-    : model_(model), cameras_(std::move(cameras)), options_(options), batch_(kPosesPerPass, PoseCoefficients::Zero()) {
+    : base_(model), cameras_(std::move(cameras)), options_(options), batch_(kPosesPerPass, PoseCoefficients::Zero()) {
   options_.Check();
   CheckInput(!cameras_.empty() && cameras_.size() <= 3, "fit", "1 to 3 cameras are needed");
+  // The renderers' 4-influence mesh, decimated here once rather than by each renderer.
+  SkinnedMesh drawn = LimitInfluences(base_.mesh(), kRendererInfluences);
+  const int triangles = cameras_.size() == 1 ? options_.single_camera_triangles : options_.triangles;
+  if (triangles > 0 && triangles < drawn.triangle_count()) drawn = DecimateSkinnedMesh(drawn, {triangles, 60});
+  render_base_ = std::make_unique<HandModel>(std::move(drawn), base_.keypoints(), base_.source());
+  shaped_ = std::make_unique<HandModel>(ApplyHandShape(base_, shape_));
+  render_shaped_ = std::make_unique<HandModel>(ApplyHandShape(*render_base_, shape_));
   DepthRendererOptions render_options;
   render_options.max_poses = kPosesPerPass;
-  render_options.triangles = cameras_.size() == 1 ? options_.single_camera_triangles : options_.triangles;
   if (options_.hide_forearm) render_options.hidden_joints = {kForearmJointName};
   for (const Camera& camera : cameras_) {
     camera.intrinsics.Check();
@@ -76,7 +83,7 @@ FitObjective::FitObjective(const EglContext& context, const HandModel& model, st
     raw->sums.resize(cameras_.size());
     const std::function<void(const EglContext&)> make_renderers = [&](const EglContext& worker_context) {
       for (std::size_t k = 0; k < cameras_.size(); ++k) {
-        raw->renderers.push_back(std::make_unique<DepthRenderer>(worker_context, model_, render_options));
+        raw->renderers.push_back(std::make_unique<DepthRenderer>(worker_context, *render_shaped_, render_options));
       }
     };
     if (w == 0) {
@@ -102,32 +109,68 @@ FitObjective::~FitObjective() {
   }
 }
 
-void FitObjective::SetFrame(const std::vector<cv::Mat>& depth, const std::vector<cv::Mat>& hand_masks, double scale) {
+void FitObjective::SetShape(const HandShape& shape) {
+  shape.Check();
+  if (shape.finger_lengths.factor == shape_.finger_lengths.factor && shape.thickness_offset_mm == shape_.thickness_offset_mm) {
+    shape_.scale = shape.scale;  // the scale is a rendering argument: no new mesh
+    return;
+  }
+  auto shaped = std::make_unique<HandModel>(ApplyHandShape(base_, shape));
+  auto render_shaped = std::make_unique<HandModel>(ApplyHandShape(*render_base_, shape));
+  for (const std::unique_ptr<RenderWorker>& worker : workers_) {
+    const auto set_model = [&] {
+      for (const std::unique_ptr<DepthRenderer>& renderer : worker->renderers) renderer->SetModel(*render_shaped);
+    };
+    if (worker->thread == nullptr) {
+      set_model();
+    } else {
+      worker->thread->Run([&](const EglContext&) { set_model(); });
+    }
+  }
+  shaped_ = std::move(shaped);
+  render_shaped_ = std::move(render_shaped);
+  shape_ = shape;
+}
+
+void FitObjective::SetFrame(const std::vector<cv::Mat>& depth, const std::vector<cv::Mat>& hand_masks) {
+  SetFrame(ObserveFrame(depth, hand_masks));
+}
+
+std::vector<ObservedHand> FitObjective::ObserveFrame(const std::vector<cv::Mat>& depth,
+                                                     const std::vector<cv::Mat>& hand_masks) const {
   CheckInput(depth.size() == cameras_.size() && hand_masks.size() == cameras_.size(), "fit",
              "one depth image and one hand mask per camera are needed");
-  CheckInput(scale > 0, "fit", "the hand scale must be positive");
-  scale_ = scale;
-  int active = 0;
+  std::vector<ObservedHand> observed;
   for (std::size_t k = 0; k < cameras_.size(); ++k) {
     const CameraIntrinsics& intrinsics = cameras_[k].intrinsics;
     CheckInput(depth[k].cols == intrinsics.width && depth[k].rows == intrinsics.height, "fit",
                "camera " + std::to_string(k + 1) + ": the depth image is " + std::to_string(depth[k].cols) + "x" +
                    std::to_string(depth[k].rows) + ", the camera " + std::to_string(intrinsics.width) + "x" +
                    std::to_string(intrinsics.height));
-    const ObservedHand observed =
-        MaskObservedDepth(depth[k], hand_masks[k], intrinsics, options_.mask_margin_mm, options_.region_margin);
+    observed.push_back(MaskObservedDepth(depth[k], hand_masks[k], intrinsics, options_.mask_margin_mm, options_.region_margin));
+  }
+  return observed;
+}
+
+void FitObjective::SetFrame(const std::vector<ObservedHand>& observed) {
+  CheckInput(observed.size() == cameras_.size(), "fit", "one observed view per camera is needed");
+  int active = 0;
+  for (std::size_t k = 0; k < cameras_.size(); ++k) {
+    const ObservedHand& view = observed[k];
+    CheckInput(view.depth.cols == cameras_[k].intrinsics.width && view.depth.rows == cameras_[k].intrinsics.height, "fit",
+               "camera " + std::to_string(k + 1) + ": the observed view does not have the camera's size");
     CameraState& state = states_[k];
-    state.active = observed.hand_pixels > 0 && !observed.region.empty();
+    state.active = view.hand_pixels > 0 && !view.region.empty();
     if (!state.active) continue;
     ++active;
-    state.layout.region = observed.region;
+    state.layout.region = view.region;
     for (const std::unique_ptr<RenderWorker>& worker : workers_) {
       if (worker->thread == nullptr) continue;
-      worker->thread->Run([&](const EglContext&) { worker->renderers[k]->SetObservedDepth(observed.depth); });
+      worker->thread->Run([&](const EglContext&) { worker->renderers[k]->SetObservedDepth(view.depth); });
     }
-    workers_.front()->renderers[k]->SetObservedDepth(observed.depth);
-    const double pixel_area = static_cast<double>(observed.region.area()) / (options_.tile_size * options_.tile_size);
-    state.normaliser = pixel_area / observed.hand_pixels;
+    workers_.front()->renderers[k]->SetObservedDepth(view.depth);
+    const double pixel_area = static_cast<double>(view.region.area()) / (options_.tile_size * options_.tile_size);
+    state.normaliser = pixel_area / view.hand_pixels;
   }
   CheckInput(active > 0, "fit", "no camera sees the hand (every hand mask is empty)");
   for (CameraState& state : states_) state.normaliser /= active;
@@ -166,7 +209,7 @@ void FitObjective::RenderShare(RenderWorker& worker) {
     TileLayout layout = states_[k].layout;
     layout.first_tile = worker.first;
     layout.tile_count = batch_size_;
-    worker.renderers[k]->RenderTiles(share, scale_, layout);
+    worker.renderers[k]->RenderTiles(share, shape_.scale, layout);
   }
   for (std::size_t k = 0; k < states_.size(); ++k) {
     if (states_[k].active) worker.renderers[k]->ScoreTiles(options_.clamp_mm, worker.sums[k]);
@@ -225,7 +268,7 @@ void FitObjective::Evaluate(const Eigen::MatrixXd& particles, Eigen::VectorXd& v
   for (Eigen::Index i = 0; i < particles.cols(); ++i) {
     const PoseCoefficients pose = particles.col(i);
     values[i] += options_.prior_weight * BoundPenalty(pose) +
-                 interpenetration * model_.InterpenetrationPenalty(pose, scale_);
+                 interpenetration * shaped_->InterpenetrationPenalty(pose, shape_.scale);
     if (options_.temporal_weight > 0) values[i] += options_.temporal_weight * TemporalPenalty(pose);
   }
   evaluations_ += particles.cols();
@@ -239,7 +282,7 @@ FitObjectiveTerms FitObjective::EvaluateTerms(const PoseCoefficients& pose) {
   FitObjectiveTerms terms;
   terms.data = data[0];
   terms.prior = options_.prior_weight * BoundPenalty(pose);
-  terms.interpenetration = interpenetration_weight() * model_.InterpenetrationPenalty(pose, scale_);
+  terms.interpenetration = interpenetration_weight() * shaped_->InterpenetrationPenalty(pose, shape_.scale);
   terms.temporal = options_.temporal_weight * TemporalPenalty(pose);
   terms.total = terms.data + terms.prior + terms.interpenetration + terms.temporal;
   return terms;

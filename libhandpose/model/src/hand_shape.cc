@@ -10,8 +10,8 @@ namespace handpose {
 void HandShape::Check() const {
   CheckInput(std::isfinite(scale) && scale >= 0.25 && scale <= 4, "HandShape", "scale must lie in [0.25, 4]");
   finger_lengths.Check();
-  CheckInput(std::isfinite(thickness_offset_mm) && std::abs(thickness_offset_mm) <= 50, "HandShape",
-             "thickness_offset_mm must lie in [-50, 50]");
+  CheckInput(std::isfinite(thickness_offset_mm) && std::abs(thickness_offset_mm) < 10, "HandShape",
+             "thickness_offset_mm must lie in (-10, 10): a larger offset folds the fingers' surfaces into each other");
 }
 
 HandModel ApplyHandShape(const HandModel& model, const HandShape& shape) {

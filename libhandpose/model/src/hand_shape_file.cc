@@ -26,8 +26,8 @@ HandShape ParseHandShape(const nlohmann::json& json, const std::filesystem::path
   for (double factor : shape.finger_lengths.factor) {
     if (!std::isfinite(factor) || factor < 0.5 || factor > 2) ThrowFileError(path, where + "finger_lengths must lie in [0.5, 2]");
   }
-  if (!std::isfinite(shape.thickness_offset_mm) || std::abs(shape.thickness_offset_mm) > 50) {
-    ThrowFileError(path, where + "thickness_offset_mm must lie in [-50, 50]");
+  if (!std::isfinite(shape.thickness_offset_mm) || std::abs(shape.thickness_offset_mm) >= 10) {
+    ThrowFileError(path, where + "thickness_offset_mm must lie in (-10, 10)");
   }
   return shape;
 }

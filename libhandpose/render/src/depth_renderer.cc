@@ -15,7 +15,9 @@
 namespace handpose {
 namespace {
 
-constexpr int kInfluences = 4;
+constexpr int kInfluences = kRendererInfluences;
+// Floats a vertex: position, then the joints and weights of its influences.
+constexpr int kVertexFloats = 3 + 2 * kInfluences;
 
 // Window coordinates of a camera-frame point in tile (col, row):
 //   window_x = (fx x / z + cx + 0.5 - region.x) * sx + col * tile_width   (pixel centres at integers)
@@ -201,17 +203,44 @@ struct DepthRenderer::State {
   bool cpu_skinning = false;
   std::unique_ptr<HandModel> limited;
   int vertex_count = 0;
+  // The triangles drawn (of the 4-influence mesh), and whether they are a decimation of the model's.
+  Eigen::Matrix3Xi triangles;
+  bool decimated = false;
   std::vector<float> skinned;
   GLuint skinned_buffer = 0;
   // The CPU scoring path: the observed depth, its tile-resolution resampling for the current
   // region and tile size, and the read-back rows of the tile grid.
   bool cpu_scoring = false;
+  bool have_observed = false;
   cv::Mat observed_image;
   std::vector<float> observed_tile;
   cv::Rect observed_tile_region;
   cv::Size observed_tile_size;
   std::vector<float> readback;
   bool read_red = false;  // the GL reads float targets back as GL_RED (else RGBA)
+
+  // The vertex buffer (position, joints and weights of the strongest 4 influences a vertex) of
+  // `limited`, the 4-influence mesh of `model`, into buffers[0], which must be bound as the array
+  // buffer; the CPU skinning path keeps limited as a model of its own.
+  void UploadVertices(const SkinnedMesh& limited_mesh, const HandModel& hand) {
+    model = &hand;
+    limited = std::make_unique<HandModel>(limited_mesh, hand.keypoints(), hand.source());
+    const Eigen::Matrix3Xf rest = RestPositions(limited_mesh);
+    std::vector<float> vertices;
+    vertices.reserve(static_cast<std::size_t>(rest.cols()) * kVertexFloats);
+    for (Eigen::Index v = 0; v < rest.cols(); ++v) {
+      for (int c = 0; c < 3; ++c) vertices.push_back(rest(c, v));
+      const auto& influences = limited_mesh.influences[static_cast<std::size_t>(v)];
+      for (int i = 0; i < kInfluences; ++i) {
+        vertices.push_back(i < static_cast<int>(influences.size()) ? static_cast<float>(influences[static_cast<std::size_t>(i)].joint) : 0.0f);
+      }
+      for (int i = 0; i < kInfluences; ++i) {
+        vertices.push_back(i < static_cast<int>(influences.size()) ? influences[static_cast<std::size_t>(i)].weight : 0.0f);
+      }
+    }
+    glBindBuffer(GL_ARRAY_BUFFER, buffers[0]);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(float)), vertices.data(), GL_STATIC_DRAW);
+  }
 
   // ScoreTiles on the CPU (ScoringPath::kCpu): the rows of the grid holding the last RenderTiles'
   // tiles read back at once, each tile summed in row order against the resampled observed depth.
@@ -308,24 +337,10 @@ DepthRenderer::DepthRenderer(const EglContext& context, const HandModel& model, 
   glBindBuffer(GL_SHADER_STORAGE_BUFFER, state_->scores);
   glBufferData(GL_SHADER_STORAGE_BUFFER, static_cast<GLsizeiptr>(options.max_poses * sizeof(float)), nullptr, GL_DYNAMIC_READ);
 
-  // Vertex data: position (3), joints (4, as floats), weights (4) of the strongest 4 influences.
   SkinnedMesh limited = LimitInfluences(model.mesh(), kInfluences);
   if (options.triangles > 0 && options.triangles < limited.triangle_count()) {
     limited = DecimateSkinnedMesh(limited, {options.triangles, 60});
-  }
-  state_->limited = std::make_unique<HandModel>(limited, model.keypoints(), model.source());
-  const Eigen::Matrix3Xf rest = RestPositions(limited);
-  std::vector<float> vertices;
-  vertices.reserve(static_cast<std::size_t>(rest.cols()) * 11);
-  for (Eigen::Index v = 0; v < rest.cols(); ++v) {
-    for (int c = 0; c < 3; ++c) vertices.push_back(rest(c, v));
-    const auto& influences = limited.influences[static_cast<std::size_t>(v)];
-    for (int i = 0; i < kInfluences; ++i) {
-      vertices.push_back(i < static_cast<int>(influences.size()) ? static_cast<float>(influences[static_cast<std::size_t>(i)].joint) : 0.0f);
-    }
-    for (int i = 0; i < kInfluences; ++i) {
-      vertices.push_back(i < static_cast<int>(influences.size()) ? influences[static_cast<std::size_t>(i)].weight : 0.0f);
-    }
+    state_->decimated = true;
   }
   const Eigen::Matrix3Xi triangles = Triangles(limited);
   std::vector<bool> hidden(static_cast<std::size_t>(limited.skeleton.size()), false);
@@ -345,6 +360,7 @@ DepthRenderer::DepthRenderer(const EglContext& context, const HandModel& model, 
   state_->index_count = static_cast<GLsizei>(indices.size());
   state_->joint_count = limited.skeleton.size();
   state_->vertex_count = limited.vertex_count();
+  state_->triangles = triangles;
   if (state_->cpu_skinning) {
     glGenBuffers(1, &state_->skinned_buffer);
     glBindBuffer(GL_SHADER_STORAGE_BUFFER, state_->skinned_buffer);
@@ -355,9 +371,8 @@ DepthRenderer::DepthRenderer(const EglContext& context, const HandModel& model, 
   glGenVertexArrays(1, &state_->vertex_array);
   glBindVertexArray(state_->vertex_array);
   glGenBuffers(2, state_->buffers);
-  glBindBuffer(GL_ARRAY_BUFFER, state_->buffers[0]);
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(float)), vertices.data(), GL_STATIC_DRAW);
-  constexpr GLsizei kStride = 11 * sizeof(float);
+  state_->UploadVertices(limited, model);
+  constexpr GLsizei kStride = kVertexFloats * sizeof(float);
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, kStride, reinterpret_cast<void*>(0));
   glEnableVertexAttribArray(1);
@@ -373,6 +388,18 @@ DepthRenderer::DepthRenderer(const EglContext& context, const HandModel& model, 
   glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA32F, 4 * state_->joint_count, options.max_poses);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  gl::CheckGl("uploading the hand model");
+}
+
+void DepthRenderer::SetModel(const HandModel& model) {
+  State& s = *state_;
+  CheckInput(!s.decimated, "DepthRenderer", "SetModel needs a renderer that draws the model's own triangles (triangles 0)");
+  SkinnedMesh limited = LimitInfluences(model.mesh(), kInfluences);
+  CheckInput(limited.vertex_count() == s.vertex_count && limited.skeleton.size() == s.joint_count &&
+                 Triangles(limited) == s.triangles,
+             "DepthRenderer", "SetModel takes a model of the same mesh (vertices, triangles and joints) as the renderer's");
+  s.context->MakeCurrent();
+  s.UploadVertices(limited, model);
   gl::CheckGl("uploading the hand model");
 }
 
@@ -497,6 +524,13 @@ void DepthRenderer::SetObservedDepth(const cv::Mat& depth) {
   cv::Mat millimetres;
   depth.convertTo(millimetres, CV_32F);
   if (!millimetres.isContinuous()) millimetres = millimetres.clone();
+  s.have_observed = true;
+  if (s.cpu_scoring) {
+    // Scored on the CPU: the GPU never reads it.
+    s.observed_image = millimetres;
+    s.observed_tile_size = cv::Size();  // resampled again at the next ScoreTiles
+    return;
+  }
   s.context->MakeCurrent();
   if (s.observed == 0 || s.observed_width != depth.cols || s.observed_height != depth.rows) {
     if (s.observed != 0) glDeleteTextures(1, &s.observed);
@@ -512,13 +546,7 @@ void DepthRenderer::SetObservedDepth(const cv::Mat& depth) {
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
   glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, depth.cols, depth.rows, GL_RED, GL_FLOAT, millimetres.ptr<float>());
   gl::CheckGl("uploading the observed depth");
-  if (s.cpu_scoring) {
-    s.observed_image = millimetres;
-    s.observed_tile_size = cv::Size();  // resampled again at the next ScoreTiles
-  }
 }
-
-
 
 std::vector<float> DepthRenderer::ScoreTiles(float clamp_mm) {
   std::vector<float> scores;
@@ -529,7 +557,7 @@ std::vector<float> DepthRenderer::ScoreTiles(float clamp_mm) {
 void DepthRenderer::ScoreTiles(float clamp_mm, std::vector<float>& scores) {
   State& s = *state_;
   CheckInput(s.tiles_used > 0, "DepthRenderer", "ScoreTiles needs a RenderTiles first");
-  CheckInput(s.observed != 0, "DepthRenderer", "ScoreTiles needs SetObservedDepth first");
+  CheckInput(s.have_observed, "DepthRenderer", "ScoreTiles needs SetObservedDepth first");
   CheckInput(std::isfinite(clamp_mm) && clamp_mm > 0, "DepthRenderer", "clamp_mm must be positive");
   s.context->MakeCurrent();
   if (s.cpu_scoring) {

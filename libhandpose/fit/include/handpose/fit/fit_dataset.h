@@ -7,10 +7,18 @@
 // behind something else, hand_visibility.h), every finger also gets a restart of its own, which
 // brings back fingers the sequence lost while the forearm hid them or drifted off slowly.
 //
+// The user's hand shape: each sequence's shape is estimated from its frames unless one is given
+// (estimate_shape): its first frames are fitted from the start pose at a few scales and the best
+// scale kept (scale_search), its first calibration_candidates frames fitted with it, the shape
+// calibrated on calibration_frames of them that spread over their poses, jointly with their poses
+// (calibrate_hand_shape.h), and the sequence is then fitted with it from its first frame.
+//
 // Layout (docs/formats.md "Fitted dataset"): every finished frame is written at once and atomically,
 // as fit/frame_<frame:07d>.json (coefficients, objective terms, time) and synthdepth_<camera>_<frame>.png
 // per camera (the fitted model's depth, as NYU's synthdepth); a run that finds those files continues
-// after the last finished frame of each sequence. When every frame is done, coefficients.txt,
+// after the last finished frame of each sequence. An estimated shape is written as
+// fit/shape_<first frame:07d>.json (a hand shape file) before the sequence's first frame, and read
+// back on a resume. When every frame is done, coefficients.txt,
 // joint_data.mat (the 36 keypoints in every camera, NYU's layout) and fit_report.json are written.
 // Sharding: sequences are dealt round-robin to N shards; every frame's random stream derives from
 // (seed, frame), so shards give exactly the frames one run gives.
@@ -21,6 +29,7 @@
 #include <vector>
 
 #include "handpose/core/progress.h"
+#include "handpose/fit/calibrate_hand_shape.h"
 #include "handpose/fit/fit_frame.h"
 #include "handpose/fit/fit_objective.h"
 #include "handpose/forest/clean_hand_mask.h"
@@ -45,10 +54,27 @@ struct FitDatasetOptions {
   // The camera (intrinsics) when the dataset has no cameras.json: a preset name or a camera file.
   std::string camera = "nyu";
   // The hand shape every sequence is fitted with (scale, finger lengths, thickness; the per-user model
-  // the paper calibrated by hand). Default: the model's own at scale 1.
+  // the paper calibrated by hand), or with estimate_shape the start of each sequence's estimate.
+  // Default: the model's own at scale 1.
   HandShape shape;
-  // Fit each user of synth's manifest.json with that user's true shape instead: the synthetic set's
-  // truth, which a real capture does not have, so only for comparisons (fit-dataset --oracle-shape).
+  // Estimate each sequence's shape from its frames (above), starting from `shape`; off: fit with
+  // `shape` as it is (fit-dataset --shape, --scale).
+  bool estimate_shape = true;
+  // The estimate's start scale: the first scale_search_frames frames fitted from the start pose at
+  // the start's scale times each of these (increasing, evenly spaced), the lowest sum of F refined
+  // by a parabola through its neighbours (empty: the start's). Poses fitted with one scale favour
+  // it, so the calibration's rounds move a scale little (docs/results.md, "Model fitting"): fits
+  // that start from the same pose at every scale decide it.
+  std::vector<double> scale_search = {0.88, 0.94, 1.0, 1.06, 1.12};
+  int scale_search_frames = 3;
+  // Frames fitted with the start shape before the estimate, and how many of them it is made from.
+  int calibration_candidates = 6;
+  int calibration_frames = 4;
+  // The estimate (the pose step's seed is derived from seed and the sequence).
+  HandShapeCalibrationOptions calibration;
+  // Fit each user of synth's manifest.json with that user's true shape instead (no estimate): the
+  // synthetic set's truth, which a real capture does not have, so only for comparisons
+  // (fit-dataset --oracle-shape).
   bool oracle_shape = false;
   // Shard k of n (1-based): sequences k, k + n, ...
   int shard = 1;
@@ -107,7 +133,9 @@ struct FitDatasetReport {
   int frames_fitted = 0;    // by this run
   int frames_done = 0;      // finished, by this or earlier runs or other shards
   int restarts = 0;
-  double seconds = 0;       // fitting time of this run
+  double seconds = 0;       // fitting time of this run's frames
+  double calibration_seconds = 0;  // this run's shape estimates, fitting their first frames included
+  int shapes_estimated = 0;
   std::int64_t evaluations = 0;
   double mean_objective = 0;  // over the frames of this run
   bool complete = false;      // the summary files were written

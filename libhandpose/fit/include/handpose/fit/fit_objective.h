@@ -35,7 +35,9 @@
 #include <opencv2/core/mat.hpp>
 
 #include "handpose/core/camera.h"
+#include "handpose/fit/mask_observed_depth.h"
 #include "handpose/model/hand_model.h"
+#include "handpose/model/hand_shape.h"
 #include "handpose/render/depth_renderer.h"
 #include "handpose/render/egl_context.h"
 
@@ -98,7 +100,8 @@ struct FitObjectiveTerms {
 class FitObjective {
  public:
   // cameras[0] is the reference camera (the frame the coefficients' position is in); every camera's
-  // camera_to_reference places it. The context must stay current on this thread.
+  // camera_to_reference places it. model is the base hand, which SetShape shapes (until then: its
+  // own shape at scale 1); it must outlive the objective. The context must stay current on this thread.
   FitObjective(const EglContext& context, const HandModel& model, std::vector<Camera> cameras,
                const FitObjectiveOptions& options = {});
   ~FitObjective();
@@ -106,8 +109,15 @@ class FitObjective {
   FitObjective& operator=(const FitObjective&) = delete;
 
   // A frame to fit: per camera a CV_16UC1 depth image (mm, 0 = no reading) and a CV_8UC1 hand mask
-  // of its size; scale is the user's hand scale. A camera whose mask is empty is left out.
-  void SetFrame(const std::vector<cv::Mat>& depth, const std::vector<cv::Mat>& hand_masks, double scale);
+  // of its size. A camera whose mask is empty is left out.
+  void SetFrame(const std::vector<cv::Mat>& depth, const std::vector<cv::Mat>& hand_masks);
+  // The same in two steps, for frames set again and again (the shape calibration's): what each
+  // camera observed, near the hand (mask_observed_depth.h), and then the frame from it.
+  std::vector<ObservedHand> ObserveFrame(const std::vector<cv::Mat>& depth, const std::vector<cv::Mat>& hand_masks) const;
+  void SetFrame(const std::vector<ObservedHand>& observed);
+  // The user's hand shape the model is drawn and posed with.
+  void SetShape(const HandShape& shape);
+  const HandShape& shape() const { return shape_; }
   // The anchor A of T(C) (the previous frame's pose), or none: T = 0.
   void SetTemporalAnchor(const PoseCoefficients& anchor);
   void ClearTemporalAnchor();
@@ -126,7 +136,8 @@ class FitObjective {
   int render_threads() const { return static_cast<int>(workers_.size()); }
   // Poses scored since construction.
   std::int64_t evaluations() const { return evaluations_; }
-  const HandModel& model() const { return model_; }
+  // The base model with the shape's finger lengths and thickness (its scale is shape().scale).
+  const HandModel& model() const { return *shaped_; }
   const std::vector<Camera>& cameras() const { return cameras_; }
 
  private:
@@ -136,13 +147,16 @@ class FitObjective {
   // Draws and scores the worker's share of batch_ for every active camera (on the worker's thread).
   void RenderShare(RenderWorker& worker);
 
-  const HandModel& model_;
+  const HandModel& base_;
+  std::unique_ptr<HandModel> shaped_;         // base_ with shape_: P(C) and model()
+  std::unique_ptr<HandModel> render_base_;    // base_'s mesh as the tiles draw it (decimated)
+  std::unique_ptr<HandModel> render_shaped_;  // render_base_ with shape_: what the renderers draw
+  HandShape shape_;
   std::vector<Camera> cameras_;
   FitObjectiveOptions options_;
   std::vector<CameraState> states_;
   // workers_[0] draws on the caller's thread with the caller's context; the others on their own.
   std::vector<std::unique_ptr<RenderWorker>> workers_;
-  double scale_ = 1;
   PoseCoefficients anchor_ = PoseCoefficients::Zero();
   bool have_anchor_ = false;
   std::vector<PoseCoefficients> batch_;

@@ -15,7 +15,7 @@ struct HandShape {
   double scale = 1;
   // Each finger's middle and distal phalanges (scale_finger_lengths.h).
   FingerLengths finger_lengths;
-  // The surface moved along its normals, mm at scale 1 (thicken_hand_mesh.h). Within [-50, 50].
+  // The surface moved along its normals, mm at scale 1 (thicken_hand_mesh.h). Within (-10, 10).
   double thickness_offset_mm = 0;
 
   void Check() const;

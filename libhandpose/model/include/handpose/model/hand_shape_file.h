@@ -1,7 +1,7 @@
 // Hand shape files (docs/formats.md "Hand shape file"): one JSON object with a user's "scale",
 // "finger_lengths" (5 factors: little, ring, middle, index, thumb) and "thickness_offset_mm" (may be
 // left out: 0), the fields synth's manifest.json gives each of its users. fit-dataset --shape reads
-// one, and writes the shape it fitted with as its output folder's shape.json.
+// one, and writes each sequence's estimated shape as one (fit/shape_<first frame>.json).
 #pragma once
 
 #include <filesystem>

@@ -22,6 +22,9 @@
 
 namespace handpose {
 
+// Influences a vertex keeps in the mesh drawn (the strongest, renormalised: LimitInfluences).
+inline constexpr int kRendererInfluences = 4;
+
 // Where the mesh is skinned. On a real GPU the vertex shader does it (kGpu). On llvmpipe the vertex
 // shader runs on the CPU anyway, and its 16 texel fetches a vertex cost more than skinning every pose
 // on all cores with the packed CPU skinning and uploading the vertices (kCpu); kAuto picks kCpu for
@@ -85,6 +88,12 @@ class DepthRenderer {
   ~DepthRenderer();
   DepthRenderer(const DepthRenderer&) = delete;
   DepthRenderer& operator=(const DepthRenderer&) = delete;
+
+  // Draws another model of the same mesh from now on: the same vertices, triangles and joints in other
+  // places (a user's finger lengths and thickness: hand_shape.h). One vertex upload; the programs and
+  // framebuffers stay. Needs a renderer that draws the model's own triangles (triangles 0); the model
+  // must outlive the renderer, as the constructor's does.
+  void SetModel(const HandModel& model);
 
   // One pose at the camera's full resolution: CV_32FC1 depth in mm, 0 = no hand.
   cv::Mat Render(const PoseCoefficients& pose, double scale, const CameraIntrinsics& camera);

@@ -1,7 +1,11 @@
 #include "handpose/model/libhand_pose.h"
 
 #include <array>
+#include <cctype>
 #include <cmath>
+#include <fstream>
+#include <iterator>
+#include <string>
 #include <optional>
 
 #include <Eigen/LU>
@@ -33,6 +37,62 @@ const std::map<std::string, std::array<int, 3>>& JointCoefficients() {
     return t;
   }();
   return table;
+}
+
+// Whether text is a YAML pose file of the shape LibHand writes: the "%YAML:1.0" line, then only
+// lines of a name, a colon and either nothing (a section) or a flow sequence of numbers, which may
+// continue over the next lines, and '#' comments. OpenCV 4.6's YAML parser never returns on some
+// malformed files (a flow sequence holding "key: value" over two lines, found by fuzzing), so it is
+// given nothing else. Returns what is wrong, or an empty string.
+std::string LibHandYamlProblem(const std::string& text) {
+  std::size_t line_start = 0, line_number = 0;
+  bool header = false, in_sequence = false;
+  const auto numbers_only = [](const std::string& part) {
+    return part.find_first_not_of("0123456789.,+-eE \t") == std::string::npos;
+  };
+  while (line_start <= text.size()) {
+    std::size_t line_end = text.find('\n', line_start);
+    if (line_end == std::string::npos) line_end = text.size();
+    std::string line = text.substr(line_start, line_end - line_start);
+    line_start = line_end + 1;
+    ++line_number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const std::size_t first = line.find_first_not_of(" \t");
+    if (first == std::string::npos || line[first] == '#') continue;
+    const std::string where = "line " + std::to_string(line_number) + ": ";
+    if (!header) {
+      if (line != "%YAML:1.0" && line != "%YAML 1.0") return where + "the first line must be %YAML:1.0";
+      header = true;
+      continue;
+    }
+    std::string rest;
+    if (in_sequence) {
+      rest = line.substr(first);
+    } else {
+      std::size_t name_end = first;
+      while (name_end < line.size() && (std::isalnum(static_cast<unsigned char>(line[name_end])) != 0 ||
+                                        line[name_end] == '_' || line[name_end] == '.')) {
+        ++name_end;
+      }
+      const std::size_t colon = line.find_first_not_of(" \t", name_end);
+      if (name_end == first || colon == std::string::npos || line[colon] != ':') return where + "expected a name and a colon";
+      const std::size_t value = line.find_first_not_of(" \t", colon + 1);
+      if (value == std::string::npos) continue;  // a section
+      if (line[value] != '[') return where + "a value must be a [ ... ] list of numbers";
+      rest = line.substr(value + 1);
+      in_sequence = true;
+    }
+    const std::size_t close = rest.find(']');
+    if (close != std::string::npos) {
+      if (rest.find_first_not_of(" \t", close + 1) != std::string::npos) return where + "text after ']'";
+      rest.resize(close);
+      in_sequence = false;
+    }
+    if (!numbers_only(rest)) return where + "a list may hold only numbers";
+  }
+  if (!header) return "the first line must be %YAML:1.0";
+  if (in_sequence) return "a [ list is not closed";
+  return "";
 }
 
 std::optional<std::vector<double>> ReadNumbers(const cv::FileNode& node) {
@@ -80,6 +140,16 @@ LibHandPose ParsePose(const cv::FileStorage& storage, const std::filesystem::pat
 LibHandPose ReadLibHandPose(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) ThrowFileError(path, "no such file");
+  std::string text;
+  {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) ThrowFileError(path, "cannot be read");
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  if (text.rfind("<?xml", 0) != 0) {
+    const std::string problem = LibHandYamlProblem(text);
+    if (!problem.empty()) ThrowFileError(path, "not a LibHand pose file: " + problem);
+  }
   try {
     cv::FileStorage storage;
     if (!storage.open(path.string(), cv::FileStorage::READ)) ThrowFileError(path, "not a readable OpenCV YAML/XML file");

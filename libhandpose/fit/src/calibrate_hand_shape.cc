@@ -8,6 +8,7 @@
 #include "handpose/core/parallel_for.h"
 #include "handpose/model/fit_keypoints.h"
 #include "handpose/model/pose_coefficients.h"
+#include "handpose/optim/parabola_vertex.h"
 
 namespace handpose {
 namespace {
@@ -222,10 +223,11 @@ HandShapeCalibrationResult CalibrateHandShape(FitObjective& objective, const std
     for (double step : options.scale_steps) try_scale(current * (1 + step_factor * step));
     std::size_t best = static_cast<std::size_t>(std::min_element(energies.begin(), energies.end()) - energies.begin());
     if (best > 0 && best + 1 < options.scale_steps.size()) {
-      const double a = energies[best - 1], b = energies[best], c = energies[best + 1];
-      const double curvature = a - 2 * b + c;
-      if (curvature > 0) {
-        try_scale(scales[best] + 0.5 * (scales[best + 1] - scales[best]) * (a - c) / curvature);
+      const std::optional<double> vertex =
+          ParabolaVertex(scales[best], 0.5 * (scales[best + 1] - scales[best - 1]), energies[best - 1], energies[best],
+                         energies[best + 1]);
+      if (vertex) {
+        try_scale(*vertex);
         if (energies.back() < energies[best]) best = energies.size() - 1;
       }
     }

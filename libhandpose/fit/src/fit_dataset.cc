@@ -29,6 +29,7 @@
 #include "handpose/model/dataset_users.h"
 #include "handpose/model/hand_shape_file.h"
 #include "handpose/model/pose_file.h"
+#include "handpose/optim/parabola_vertex.h"
 
 namespace handpose {
 namespace {
@@ -409,10 +410,11 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
         };
         std::size_t best = lowest();
         if (best > 0 && best + 1 < options.scale_search.size()) {
-          const double a = fits[best - 1].value, b = fits[best].value, c = fits[best + 1].value;
-          const double h = 0.5 * (fits[best + 1].scale - fits[best - 1].scale);
-          if (a - 2 * b + c > 0) {
-            fits.push_back(fit_first_frames(fits[best].scale + 0.5 * h * (a - c) / (a - 2 * b + c)));
+          const std::optional<double> vertex =
+              ParabolaVertex(fits[best].scale, 0.5 * (fits[best + 1].scale - fits[best - 1].scale), fits[best - 1].value,
+                             fits[best].value, fits[best + 1].value);
+          if (vertex) {
+            fits.push_back(fit_first_frames(*vertex));
             best = lowest();
           }
         }

@@ -11,8 +11,9 @@
 //     the best refined by a parabola;
 //   - a pose step: each frame refitted by a short FitFrame from its pose, with the new scale;
 // then a shape step: Nelder-Mead over the whole shape with the poses moved by inverse kinematics.
-// Poses fitted with one shape favour it, so each round moves the scale only part of the way to the
-// truth (on synthetic sequences about half): the rounds are what carries it there.
+// Poses fitted with one shape favour it, so a round moves the scale only part of the way to the
+// truth (on synthetic sequences about half, and more rounds add little): fit-dataset decides the
+// scale before, from fits that share a start (FitDatasetOptions::scale_search).
 // Frames that show a spread of poses tell the shape best (ChooseCalibrationFrames): an open finger
 // its length, a turned hand its thickness. Deterministic: the pose step's swarms are seeded by
 // options.pose_step.swarm.seed and the frame's index.
@@ -31,8 +32,7 @@
 namespace handpose {
 
 struct HandShapeCalibrationOptions {
-  // Rounds of a scale search and a pose step. Each round's poses are the last round's, fitted with
-  // its scale, so the estimate leaves the start's pull a round at a time.
+  // Rounds of a scale search and a pose step before the shape step (0: none).
   int rounds = 1;
   // The scale search: the current scale times 1 + each step (in increasing order; empty: no
   // search), every frame's global pose refitted by Nelder-Mead with global_refit_evaluations poses;

@@ -133,6 +133,11 @@ declare -A recipe=(
   [nyu-tuning-sequence-41]="--frames 200 --sequence --seed 41 $held_out_poses"
   [nyu-tuning-sequence-51]="--frames 200 --sequence --seed 51 $held_out_poses"
   [synth-tuning-sequence]="--frames 200 --sequence --seed 21"
+  # The tracker's thickness tuning sequences: one user each, thickness offsets drawn in [-2, 6] mm.
+  [thickness-tuning-sequence-21]="--frames 200 --sequence --seed 21 $held_out_poses --min-thickness-mm -2 --max-thickness-mm 6"
+  [thickness-tuning-sequence-22]="--frames 200 --sequence --seed 22 $held_out_poses --min-thickness-mm -2 --max-thickness-mm 6"
+  [thickness-tuning-sequence-23]="--frames 200 --sequence --seed 23 $held_out_poses --min-thickness-mm -2 --max-thickness-mm 6"
+  [thickness-tuning-sequence-24]="--frames 200 --sequence --seed 24 $held_out_poses --min-thickness-mm -2 --max-thickness-mm 6"
 )
 pool_sets=(pool-any-orientation-1 pool-any-orientation-2 pool-any-orientation-3 pool-any-orientation-4 pool-any-orientation-5 pool-any-orientation-6 pool-any-orientation-7 pool-any-orientation-8 pool-digit-mix-1 pool-digit-mix-2 pool-digit-mix-3 pool-digit-mix-4 pool-digit-mix-5 pool-digit-mix-6 pool-digit-mix-7 pool-digit-mix-8 pool-digit-mix-9 pool-poses-1 pool-sequence-1 pool-sequence-2 pool-sequence-3 pool-sequence-4)  # only by name, with NYU_FULL_TEST_LABELS
 order=(forest-nyu-poses forest-synth-poses convnet-validation forest-heldout nyu-train-poses-check synth-heldout nyu-heldout-sequence synth-heldout-sequence nyu-tuning-sequence-21 nyu-tuning-sequence-31 nyu-tuning-sequence-41 nyu-tuning-sequence-51 synth-tuning-sequence nyu-any-orientation-1 nyu-any-orientation-2 nyu-poses-1 nyu-poses-2 synth-poses-1 nyu-mixed-1 nyu-mixed-2 synth-any-orientation-1 synth-any-orientation-2 synth-poses-2 synth-poses-3 nyu-poses-wide-angles nyu-any-orientation-3 nyu-any-orientation-4 nyu-digit-mix-1 nyu-digit-mix-2 nyu-sequence-1 nyu-sequence-2 nyu-digit-mix-3 nyu-digit-mix-4)

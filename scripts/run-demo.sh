@@ -104,7 +104,7 @@ EOF
       "<td>\(.mean.within_10mm * 1000 | round / 10) %</td><td>\(.mean.mean_abs_difference_mm * 10 | round / 10)</td>" +
       "<td>\(.mean.silhouette_iou * 1000 | round / 1000)</td></tr>"' "$out/$set/track.json"
   done
-  echo '</table><h2>Pictures (depth, mask, keypoints, the fitted model)</h2>'
+  echo '</table><h2>Pictures (track_*: depth, mask, keypoints, the fitted model; agreement_*: mask pixels the model explains within 10 mm green, further off orange, missed red, the model outside the mask blue)</h2>'
   for picture in "$out"/nyu/viz/*.png "$out"/sr305/viz/*.png; do
     echo "<img src=\"${picture#"$out"/}\" title=\"${picture#"$out"/}\">"
   done

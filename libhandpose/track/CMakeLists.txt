@@ -3,6 +3,7 @@ set(track_sources
     src/depth_agreement.cc
     src/depth_agreement_scorer.cc
     src/depth_directory_source.cc
+    src/draw_depth_agreement.cc
     src/draw_tracked_frame.cc
     src/find_hand_center.cc
     src/hand_tracker.cc

@@ -76,6 +76,26 @@ TEST(PoseRecord, RoundTrip) {
   EXPECT_EQ(PoseRecordsUvd(read, 7).size(), 7u);
 }
 
+TEST(PoseRecord, TheThicknessIsWrittenWhereItIsNotZero) {
+  testing::TempDir dir;
+  PoseRecord thick = Record(2);
+  thick.thickness_mm = 2.5;
+  EXPECT_EQ(PoseRecordToJsonLine(Record(1)).find("thickness_offset_mm"), std::string::npos);
+  WritePoseRecords(dir / "poses.jsonl", {Record(1), thick});
+  const std::vector<PoseRecord> read = ReadPoseRecords(dir / "poses.jsonl");
+  ASSERT_EQ(read.size(), 2u);
+  EXPECT_EQ(read[0].thickness_mm, 0);
+  EXPECT_EQ(read[1].thickness_mm, 2.5);
+  thick.thickness_mm = 10;
+  EXPECT_THROW(PoseRecordToJsonLine(thick), Error);
+  std::string bad = PoseRecordToJsonLine(Record(1));
+  bad.replace(bad.find("\"keypoints\""), 0, "\"thickness_offset_mm\":-12,");
+  EXPECT_NE(ReadError(dir, bad + "\n").find("line 1: 'thickness_offset_mm' must lie in (-10, 10)"), std::string::npos);
+  bad = PoseRecordToJsonLine(Record(1));
+  bad.replace(bad.find("\"keypoints\""), 0, "\"thickness_offset_mm\":\"thick\",");
+  EXPECT_NE(ReadError(dir, bad + "\n").find("line 1: 'thickness_offset_mm'"), std::string::npos);
+}
+
 TEST(PoseRecord, AFrameWithoutAPoseIsALineOfItsOwn) {
   testing::TempDir dir;
   const std::vector<PoseRecord> records = {Record(1), MissingPoseRecord(2, "no hand: nothing found"), Record(3)};

@@ -77,6 +77,37 @@ TEST(HandModelTool, OverlapMeasuresFingersPassingThroughEachOther) {
   EXPECT_NE(result.stdout_text.find("poses 2, mean overlap"), std::string::npos) << result.stdout_text;
 }
 
+// hand-model shape: the user's model is the default hand with the shape file's finger lengths and
+// thickness (the keypoints move with the lengths alone); a bad shape file is one line and no model.
+TEST(HandModelTool, ShapeWritesTheUsersModel) {
+  testing::TempDir dir;
+  testing::WriteBytes(dir / "shape.json", R"({"scale": 1.05, "finger_lengths": [1, 1, 1.1, 1, 1], "thickness_offset_mm": 3})");
+  const auto result =
+      RunTool("hand-model", "shape --shape " + (dir / "shape.json").string() + " --out " + (dir / "user.hand").string());
+  ASSERT_EQ(result.exit_code, 0) << result.stderr_text;
+  EXPECT_NE(result.stdout_text.find("scale 1.0500 is left to the tools' --scale"), std::string::npos) << result.stdout_text;
+  std::string pose = "0 0 600";
+  for (int i = 3; i < 42; ++i) pose += " 0";
+  testing::WriteBytes(dir / "pose.txt", pose + "\n");
+  const auto keypoints = [&](const std::string& model) {
+    const auto posed = RunTool("hand-model", "pose " + model + " --coeffs " + (dir / "pose.txt").string() + " --out " +
+                                                 (dir / "hand.ply").string() + " --keypoints " + (dir / "k.json").string());
+    EXPECT_EQ(posed.exit_code, 0) << posed.stderr_text;
+    return nlohmann::json::parse(ReadFileText(dir / "k.json"));
+  };
+  const nlohmann::json base = keypoints(""), user = keypoints("--model " + (dir / "user.hand").string());
+  EXPECT_EQ(user["PALM_6"], base["PALM_6"]) << "the bones stay";
+  EXPECT_NE(user["F3_KNU3_A"], base["F3_KNU3_A"]) << "the middle finger is longer";
+  EXPECT_EQ(user["F2_KNU3_A"], base["F2_KNU3_A"]) << "the others are not";
+
+  testing::WriteBytes(dir / "bad.json", R"({"scale": 1, "finger_lengths": [1, 1, 1, 1, 1], "thickness_offset_mm": 12})");
+  const auto bad = RunTool("hand-model", "shape --shape " + (dir / "bad.json").string() + " --out " + (dir / "bad.hand").string());
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_EQ(std::count(bad.stderr_text.begin(), bad.stderr_text.end(), '\n'), 1) << bad.stderr_text;
+  EXPECT_NE(bad.stderr_text.find("bad.json"), std::string::npos) << bad.stderr_text;
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad.hand"));
+}
+
 TEST(HandModelTool, BadCoefficientsAreOneLine) {
   const auto model = testing::SharedDataFile(kModel);
   if (!model) GTEST_SKIP() << testing::MissingSharedData(kModel);

@@ -8,6 +8,7 @@
 #include "handpose/core/error.h"
 #include "handpose/ik/make_pose_record.h"
 #include "handpose/model/reduced_pose.h"
+#include "handpose/model/thicken_hand_mesh.h"
 #include "handpose/track/sample_hand_points.h"
 #include "testing/libhand_model.h"
 #include "testing/reference_rasterizer.h"
@@ -248,6 +249,81 @@ TEST_F(DepthRefinementTest, FitsTheScaleOfTheObservedHand) {
   options.max_scale = 0.9;
   options.min_scale = 0.8;
   EXPECT_EQ(DepthRefiner(objective_, options).Refine(targets, {}, distance, truth_, 1.0).scale, 0.9);
+}
+
+// fit_thickness: a hand whose surface is 4 mm thicker than the model's (ThickenHandMesh), with the
+// pose and scale right, gets the thickness back from the surface (the thickness and the hand's depth
+// are nearly one direction for the front's points: 5 LM iterations a round reach 2.3 mm, 10 reach
+// 3.6); the thickness given is what the surface is matched and scored with.
+TEST_F(DepthRefinementTest, FitsTheThicknessOfTheObservedHand) {
+  constexpr double kTrueThickness = 4;
+  const HandModel thick = ThickenHandMesh(model_, kTrueThickness);
+  cv::Mat depth, mask, not_hand, distance;
+  RenderDepth(thick, truth_, camera_, depth, mask);
+  std::vector<Eigen::Vector3f> points;
+  SampleHandPoints(mask, depth, camera_, 256, points);
+  cv::bitwise_not(mask, not_hand);
+  cv::distanceTransform(not_hand, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  const std::vector<IkTarget> targets = ImageTargets(objective_, truth_);
+  DepthRefinementOptions options;
+  options.point_weight = 200;
+  options.silhouette_weight = 100;
+  options.rounds = 5;
+  options.iterations_per_round = 10;
+  EXPECT_EQ(DepthRefiner(objective_, options).Refine(targets, points, distance, truth_, 1.0, 2.0).thickness_mm, 2.0);
+  options.fit_thickness = true;
+  DepthRefiner refiner(objective_, options);
+  const DepthRefinementResult fitted = refiner.Refine(targets, points, distance, truth_, 1.0);
+  EXPECT_NEAR(fitted.thickness_mm, kTrueThickness, 0.6);  // measured: 3.59
+  EXPECT_NEAR(fitted.scale, 1.0, 1e-12) << "the scale is not fitted";
+  EXPECT_LT(MeanKeypointError(model_, fitted.coefficients, truth_), 3.0);
+  // The surface is explained better at the true thickness than at the model's own.
+  EXPECT_LT(refiner.SurfaceCost(points, distance, truth_, 1.0, kTrueThickness),
+            0.5 * refiner.SurfaceCost(points, distance, truth_, 1.0, 0.0));
+  // Clamped into the bounds; outside (-10, 10) the options and the call are errors.
+  options.max_thickness_mm = 1;
+  EXPECT_EQ(DepthRefiner(objective_, options).Refine(targets, {}, distance, truth_, 1.0, 5.0).thickness_mm, 1.0);
+  options.max_thickness_mm = 10;
+  EXPECT_THROW(DepthRefiner(objective_, options), Error);
+  EXPECT_THROW(refiner.Refine(targets, points, distance, truth_, 1.0, -10.0), Error);
+}
+
+// The outline term: depth 3 mm nearer than the hand that cast the mask, with the keypoints' targets at
+// the hand's true depth (a sensor's offset, or targets read at the wrong depth), is explained in part
+// by a thicker surface; the model's rim kept inside the mask holds the thickness near the hand's own.
+TEST_F(DepthRefinementTest, TheOutlineKeepsTheThicknessToTheHandsWidth) {
+  cv::Mat depth, mask, not_hand, distance;
+  RenderDepth(model_, truth_, camera_, depth, mask);
+  cv::Mat nearer;
+  depth.convertTo(nearer, CV_16UC1, 1.0, -3.0);
+  nearer.setTo(0, mask == 0);
+  std::vector<Eigen::Vector3f> points;
+  SampleHandPoints(mask, nearer, camera_, 256, points);
+  cv::bitwise_not(mask, not_hand);
+  cv::distanceTransform(not_hand, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  // The keypoints' targets hold the hand at its true depth.
+  std::vector<IkTarget> targets = ImageTargets(objective_, truth_);
+  const std::vector<Eigen::Vector3d> positions = model_.KeypointPositions(truth_, 1.0);
+  for (IkTarget& target : targets) {
+    target.uvd.z() = positions[static_cast<std::size_t>(target.keypoint)].z();
+    target.has_depth = true;
+  }
+  DepthRefinementOptions options;
+  options.point_weight = 200;
+  options.silhouette_weight = 200;
+  options.rounds = 5;
+  options.iterations_per_round = 10;
+  options.fit_thickness = true;
+  const double without = DepthRefiner(objective_, options).Refine(targets, points, distance, truth_, 1.0).thickness_mm;
+  options.outline_weight = 200;
+  const double with = DepthRefiner(objective_, options).Refine(targets, points, distance, truth_, 1.0).thickness_mm;
+  EXPECT_GT(without, 0.6);                   // measured: 0.95 mm
+  EXPECT_LT(std::abs(with), 0.3 * without);  // measured: 0.13 mm
+  options.outline_vertices = 0;
+  EXPECT_THROW(options.Check(), Error);
+  options.outline_vertices = 96;
+  options.outline_slack_px = -1;
+  EXPECT_THROW(options.Check(), Error);
 }
 
 // SurfaceCost: the pose that made the depth explains it best; a pose moved deeper or turned costs

@@ -2,9 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <vector>
 
 #include "handpose/core/camera_presets.h"
+#include "handpose/core/error.h"
+#include "handpose/track/draw_depth_agreement.h"
 
 namespace handpose {
 namespace {
@@ -52,6 +55,30 @@ TEST(DrawTrackedFrame, LaysTheHeatMapsOverTheCropAndTheMeshWhereItProjects) {
   EXPECT_FALSE(IsGrey(flat_picture.at<cv::Vec3b>(287, 287))) << "inside the opposite corner";
   EXPECT_TRUE(IsGrey(flat_picture.at<cv::Vec3b>(105, 105))) << "outside the window";
   EXPECT_TRUE(IsGrey(flat_picture.at<cv::Vec3b>(295, 200))) << "outside the window";
+}
+
+TEST(DrawDepthAgreement, ColoursEachPixelByHowTheModelExplainsIt) {
+  // 5 x 1: mask on pixels 0-2 and 4 (pixel 4 without a reading); model on 0, 1 and 3.
+  const cv::Mat depth = (cv::Mat_<std::uint16_t>(1, 5) << 500, 500, 600, 700, 0);
+  const cv::Mat mask = (cv::Mat_<std::uint8_t>(1, 5) << 255, 255, 255, 0, 255);
+  const cv::Mat model = (cv::Mat_<float>(1, 5) << 505.0f, 530.0f, 0.0f, 700.0f, 0.0f);
+  const cv::Mat picture = DrawDepthAgreement(depth, mask, model);
+  ASSERT_EQ(picture.type(), CV_8UC3);
+  ASSERT_EQ(picture.size(), depth.size());
+  const auto at = [&](int x) { return picture.at<cv::Vec3b>(0, x); };
+  EXPECT_GT(at(0)[1], at(0)[2]) << "explained: green";
+  EXPECT_GT(at(0)[1], at(0)[0]);
+  EXPECT_GT(at(1)[2], at(1)[1]) << "covered but 30 mm off: orange";
+  EXPECT_GT(at(1)[1], at(1)[0]);
+  EXPECT_GT(at(2)[2], at(2)[1]) << "not covered: red";
+  EXPECT_GT(at(2)[2], at(2)[0]);
+  EXPECT_GT(at(3)[0], at(3)[2]) << "model outside the mask: blue";
+  EXPECT_TRUE(IsGrey(at(4))) << "a mask pixel without a reading is left as it is";
+  DepthAgreementOptions wide;
+  wide.tolerance_mm = 40;
+  EXPECT_EQ(DrawDepthAgreement(depth, mask, model, wide).at<cv::Vec3b>(0, 1), at(0)) << "within 40 mm: green";
+  EXPECT_THROW(DrawDepthAgreement(depth, mask, cv::Mat::zeros(1, 5, CV_16UC1)), Error);
+  EXPECT_THROW(DrawDepthAgreement(depth, mask, cv::Mat::zeros(2, 5, CV_32FC1)), Error);
 }
 
 }  // namespace

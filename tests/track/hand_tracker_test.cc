@@ -14,6 +14,7 @@
 #include "handpose/convnet/make_convnet_model.h"
 #include "handpose/core/error.h"
 #include "handpose/ik/make_pose_record.h"
+#include "handpose/model/thicken_hand_mesh.h"
 #include "handpose/render/depth_renderer.h"
 #include "handpose/render/egl_context.h"
 #include "testing/libhand_model.h"
@@ -541,6 +542,39 @@ TEST_F(HandTrackerTest, MeasuresTheHandsScaleFromItsDepth) {
   EXPECT_NEAR(tracker.scale(), kTrueScale, 0.03 * kTrueScale);  // measured: 1.094
 
   options.scale_fit_rounds = 0;
+  EXPECT_THROW(options.Check(), Error);
+}
+
+// The thickness from the depth (estimate_thickness, the default): a hand whose surface is 4 mm thicker
+// than the model's (ThickenHandMesh), given its true image keypoints, is measured within 1.5 mm beside
+// its scale; each record carries the scale and thickness its pose is of. With estimate_thickness off
+// the given thickness stays.
+TEST_F(HandTrackerTest, MeasuresTheHandsThicknessFromItsDepth) {
+  constexpr double kTrueThickness = 4;
+  const HandModel thick = ThickenHandMesh(testing::DefaultHandModel(), kTrueThickness);
+  DepthRenderer thick_renderer(context_, thick, HiddenForearm());
+  HandTrackerOptions options = SmallOptions();
+  options.scale_frames = 3;
+  ASSERT_TRUE(options.estimate_thickness);
+  HandTracker tracker(forest_, network_, testing::DefaultHandModel(), camera_, options);
+  HandTrackerOptions fixed_options = options;
+  fixed_options.estimate_thickness = false;
+  fixed_options.thickness_mm = 1.5;
+  HandTracker fixed(forest_, network_, testing::DefaultHandModel(), camera_, fixed_options);
+  for (std::size_t f = 0; f < 3; ++f) {
+    cv::Mat depth;
+    thick_renderer.Render(HandPose(4.0 * static_cast<double>(f)), 1.0, camera_).convertTo(depth, CV_16UC1);
+    const TrackedFrame& result = tracker.TrackWithKeypoints(depth, static_cast<int>(f) + 1, TrueKeypoints(f));
+    ASSERT_TRUE(result.hand_found) << result.note;
+    EXPECT_EQ(result.record.thickness_mm, tracker.thickness_mm()) << "frame " << f + 1;
+    EXPECT_EQ(result.record.scale, tracker.scale()) << "frame " << f + 1;
+    EXPECT_EQ(fixed.TrackWithKeypoints(depth, static_cast<int>(f) + 1, TrueKeypoints(f)).record.thickness_mm, 1.5);
+  }
+  EXPECT_NEAR(tracker.thickness_mm(), kTrueThickness, 1.5);  // measured: 2.62
+  EXPECT_NEAR(tracker.scale(), 1.0, 0.03);
+  EXPECT_EQ(fixed.thickness_mm(), 1.5);
+
+  options.thickness_mm = 10;
   EXPECT_THROW(options.Check(), Error);
 }
 

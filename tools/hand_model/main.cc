@@ -3,6 +3,7 @@
 //   hand-model overlap --coeffs FILE [--scale S] [--report out.json]
 //   hand-model pose --model FILE --coeffs FILE [--line N] [--scale S] --out mesh.ply [--keypoints out.json]
 //   hand-model decimate --model FILE --triangles N --out model.hand [--report out.json]
+//   hand-model shape --model FILE --shape shape.json --out model.hand
 //   hand-model fit-keypoints --model FILE --labels LABELS [--camera nyu|FILE] [--dof 42|23]
 //                            [--frames N] [--coeffs out.txt] [--report out.json]
 #include <algorithm>
@@ -23,6 +24,8 @@
 #include "handpose/model/hand_model_file.h"
 #include "handpose/model/influence_limit_error.h"
 #include "handpose/model/hand_model.h"
+#include "handpose/model/hand_shape.h"
+#include "handpose/model/hand_shape_file.h"
 #include "handpose/model/nyu_keypoint_targets.h"
 #include "handpose/model/pose_file.h"
 #include "handpose/model/write_ply.h"
@@ -102,6 +105,16 @@ int main(int argc, char** argv) {
   decimate->add_option("--out", out_path, "Decimated model, handpose .hand file")->required();
   decimate->add_option("--report", report_path, "Write counts and the geometric error as JSON");
 
+  std::string shape_path;
+  CLI::App* shape = app.add_subcommand(
+      "shape", "Makes a user's model: the base model with a hand shape file's finger lengths and thickness (its "
+               "scale is the trackers' and fitters' own: they estimate it, or take --scale)");
+  shape->add_option("--model", model_path, "Base hand model (default: the embedded default hand)")->check(CLI::ExistingFile);
+  shape->add_option("--shape", shape_path, "Hand shape file (fit-dataset's fit/shape_<frame>.json, docs/formats.md)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  shape->add_option("--out", out_path, "The user's model, handpose .hand file")->required();
+
   CLI::App* fit = app.add_subcommand("fit-keypoints", "Fits coefficients and a per-user scale to 14-joint labels");
   fit->add_option("--model", model_path, "Hand model (default: the embedded default hand)")->check(CLI::ExistingFile);
   fit->add_option("--labels", labels_path, "14-joint uvd labels (text format)")->required()->check(CLI::ExistingFile);
@@ -122,6 +135,7 @@ int main(int argc, char** argv) {
     }
     if (*overlap) handpose::CheckOutputs({{"--report", report_path}}, {{"--model", model_path}, {"--coeffs", coeffs_path}});
     if (*decimate) handpose::CheckOutputs({{"--out", out_path}, {"--report", report_path}}, {{"--model", model_path}});
+    if (*shape) handpose::CheckOutputs({{"--out", out_path}}, {{"--model", model_path}, {"--shape", shape_path}});
     if (*fit) {
       handpose::CheckOutputs({{"--coeffs", coeffs_path}, {"--report", report_path}},
                              {{"--model", model_path}, {"--labels", labels_path}, {"--camera", camera_name}});
@@ -182,6 +196,11 @@ int main(int argc, char** argv) {
                                    {"max_error_mm", report.max_error_mm},         {"mean_error_mm", report.mean_error_mm}};
       std::cout << json.dump(2) << std::endl;
       if (!report_path.empty()) handpose::WriteFileAtomically(report_path, json.dump(2) + "\n");
+    } else if (*shape) {
+      const handpose::HandShape hand_shape = handpose::ReadHandShapeFile(shape_path);
+      handpose::WriteHandModelFile(out_path, handpose::ApplyHandShape(model, hand_shape));
+      std::printf("%s: finger lengths and thickness of %s applied (its scale %.4f is left to the tools' --scale)\n",
+                  out_path.c_str(), shape_path.c_str(), hand_shape.scale);
     } else {
       const handpose::Camera camera = handpose::LoadCamera(camera_name);
       handpose::JointFrames labels = handpose::ReadJointsText(labels_path);

@@ -36,7 +36,9 @@
 #include "handpose/eval/load_joint_file.h"
 #include "handpose/forest/decision_forest.h"
 #include "handpose/model/hand_model.h"
+#include "handpose/model/thicken_hand_mesh.h"
 #include "handpose/track/depth_agreement_scorer.h"
+#include "handpose/track/draw_depth_agreement.h"
 #include "handpose/track/depth_directory_source.h"
 #include "handpose/track/draw_tracked_frame.h"
 #include "handpose/track/hand_tracker.h"
@@ -100,7 +102,10 @@ int main(int argc, char** argv) {
   app.add_option("--model", model_path, "Hand model (default: the default hand; LibHand .dae works)");
   app.add_option("--camera", camera_name, "Camera preset (nyu, sr305) or camera file")->capture_default_str();
   app.add_option("--out", out, "poses.jsonl to write")->required();
-  app.add_option("--viz", viz, "Write a picture of every frame into this folder (Figure 14)");
+  app.add_option("--viz", viz,
+                 "Write a picture of every frame into this folder (Figure 14), and with --report the depth "
+                 "agreement's picture (agreement_<frame>.png: green explained, orange off, red missed, blue "
+                 "model outside the mask)");
   app.add_option("--report", report_path,
                  "Write a JSON summary (frames, hands found, stage timings and, unless --no-depth-agreement, how "
                  "well the fitted model explains each frame's depth)");
@@ -139,8 +144,21 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--scale", fixed_scale, "Fix the hand's scale instead of estimating it over the first frames")
       ->check(handpose::FiniteRange(0, 10, handpose::RangeEnd::kOpen, handpose::RangeEnd::kClosed));
+  std::optional<double> fixed_thickness;
+  app.add_option("--thickness", fixed_thickness,
+                 "Fix the hand's surface thickness (mm along the normals at scale 1, as a hand shape file's "
+                 "thickness_offset_mm) instead of estimating it with the scale")
+      ->check(handpose::FiniteRange(-10, 10, handpose::RangeEnd::kOpen, handpose::RangeEnd::kOpen));
+  app.add_flag("--thickness-estimate,!--no-thickness-estimate", options.estimate_thickness,
+               "Estimate the surface thickness with the scale from depth (the default), or keep the model's own")
+      ->capture_default_str();
   app.add_option("--scale-frames", options.scale_frames, "Frames with a hand the scale is estimated over")
       ->check(handpose::Count(1, handpose::kMaxFrames))->capture_default_str();
+  app.add_option("--scale-fit-rounds", options.scale_fit_rounds,
+                 "Each frame's depth fit of the scale (and thickness): rounds of matching")
+      ->check(handpose::Count(1, handpose::kMaxSteps))->capture_default_str();
+  app.add_option("--scale-fit-iterations", options.scale_fit_iterations, "LM iterations a round of that fit")
+      ->check(handpose::Count(1, handpose::kMaxSteps))->capture_default_str();
   app.add_flag("--scale-from-depth,!--scale-from-keypoints", options.scale_from_depth,
                "Estimate the scale by fitting the depth pixels and silhouette (with the depth refinement; the "
                "default), or the keypoint targets alone")
@@ -295,6 +313,10 @@ int main(int argc, char** argv) {
       options.estimate_scale = false;
       options.scale = fixed_scale;
     }
+    if (fixed_thickness) {
+      options.estimate_thickness = false;
+      options.thickness_mm = *fixed_thickness;
+    }
     options.Check();
     forest_path = handpose::FindModelFile(handpose::kDefaultForestFile, "forest", forest_path).string();
     if (convnet_paths.empty()) {
@@ -352,6 +374,8 @@ int main(int argc, char** argv) {
     };
     handpose::TrackingSummary summary;
     Eigen::Matrix3Xf mesh;
+    std::optional<handpose::HandModel> thickened;  // the model at the records' thickness, for --viz
+    double thickened_mm = 0;
     int frames_seen = 0, unreadable = 0;
     std::string first_unreadable;
     while (const std::optional<handpose::DepthFrame> frame = source->Next()) {
@@ -396,13 +420,24 @@ int main(int argc, char** argv) {
         overlay.heatmaps = tracked.heatmaps;
         if (tracked.hand_found) {
           overlay.keypoints = handpose::PoseRecordUvd(tracked.record);
-          model.PoseMesh(tracked.record.coefficients, tracked.record.scale, mesh);  // the reported pose
+          if (tracked.record.thickness_mm != 0 &&
+              (!thickened || thickened_mm != tracked.record.thickness_mm)) {
+            thickened.emplace(handpose::ThickenHandMesh(model, tracked.record.thickness_mm));
+            thickened_mm = tracked.record.thickness_mm;
+          }
+          const handpose::HandModel& posed = tracked.record.thickness_mm != 0 ? *thickened : model;
+          posed.PoseMesh(tracked.record.coefficients, tracked.record.scale, mesh);  // the reported pose
           overlay.mesh_positions = mesh;
           overlay.triangles = handpose::Triangles(model.mesh());
         }
         char name[64];
         std::snprintf(name, sizeof(name), "track_%07d.png", frame->number);
         handpose::WriteColorPng(std::filesystem::path(viz) / name, handpose::DrawTrackedFrame(frame->depth, tracked.mask, camera.intrinsics, overlay));
+        if (scorer && tracked.hand_found) {
+          std::snprintf(name, sizeof(name), "agreement_%07d.png", frame->number);
+          handpose::WriteColorPng(std::filesystem::path(viz) / name,
+                                  handpose::DrawDepthAgreement(frame->depth, tracked.mask, scorer->rendered(), scorer->options()));
+        }
       }
     }
     // A stream none of whose frames could be read is a bad input, not a run without a hand.
@@ -411,7 +446,7 @@ int main(int argc, char** argv) {
     if (!lines) throw handpose::Error(out + ": write failed: " + std::strerror(errno != 0 ? errno : EIO));
     handpose::MoveFileOver(partial, out);
     staging.moved = true;
-    const nlohmann::json report = summary.ToJson(tracker.scale());
+    const nlohmann::json report = summary.ToJson(tracker.scale(), tracker.thickness_mm());
     std::printf("%s\n", summary.Describe().c_str());
     if (!report_path.empty()) handpose::WriteFileAtomically(report_path, report.dump(2) + "\n");
   });

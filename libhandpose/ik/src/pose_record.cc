@@ -82,6 +82,8 @@ std::string PoseRecordToJsonLine(const PoseRecord& record) {
   const std::string frame = "frame " + std::to_string(record.frame);
   CheckPoseCoefficients(record.coefficients, "PoseRecord " + frame);
   CheckFinite(record.scale, frame + " scale");
+  CheckInput(std::isfinite(record.thickness_mm) && std::abs(record.thickness_mm) < 10, "PoseRecord",
+             frame + " thickness_offset_mm must lie in (-10, 10)");
   CheckFinite(record.objective, frame + " objective");
   CheckFinite(record.residual_px, frame + " residual_px");
   nlohmann::ordered_json keypoints = nlohmann::ordered_json::array();
@@ -94,13 +96,14 @@ std::string PoseRecordToJsonLine(const PoseRecord& record) {
   nlohmann::ordered_json timings = nlohmann::ordered_json::object();
   for (const auto& [stage, ms] : record.timings_ms) timings[stage] = ms;
   nlohmann::ordered_json json = {{"frame", record.frame},
-                         {"coefficients", Array(record.coefficients)},
-                         {"scale", record.scale},
-                         {"keypoints", keypoints},
-                         {"objective", record.objective},
-                         {"residual_px", record.residual_px},
-                         {"residual_mm", nullptr},
-                         {"timings_ms", timings}};
+                                 {"coefficients", Array(record.coefficients)},
+                                 {"scale", record.scale}};
+  if (record.thickness_mm != 0) json["thickness_offset_mm"] = record.thickness_mm;
+  json["keypoints"] = keypoints;
+  json["objective"] = record.objective;
+  json["residual_px"] = record.residual_px;
+  json["residual_mm"] = nullptr;
+  json["timings_ms"] = timings;
   if (std::isfinite(record.residual_mm)) json["residual_mm"] = record.residual_mm;
   return json.dump();
 }
@@ -134,6 +137,10 @@ PoseRecord ParsePoseRecordLine(const std::string& line, const std::filesystem::p
   NumberArray(Field(json, "coefficients", fail), "coefficients", record.coefficients, fail);
   record.scale = Number(Field(json, "scale", fail), "scale", fail);
   if (record.scale <= 0 || record.scale > 100) fail("'scale' must be positive and at most 100");
+  if (const auto thickness = json.find("thickness_offset_mm"); thickness != json.end()) {
+    record.thickness_mm = Number(*thickness, "thickness_offset_mm", fail);
+    if (!(std::abs(record.thickness_mm) < 10)) fail("'thickness_offset_mm' must lie in (-10, 10)");
+  }
   const nlohmann::ordered_json& keypoints = Field(json, "keypoints", fail);
   if (!keypoints.is_array() || keypoints.size() != static_cast<std::size_t>(kPoseRecordKeypointCount)) {
     fail("'keypoints' must hold 14 keypoints");

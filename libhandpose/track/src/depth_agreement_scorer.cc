@@ -1,5 +1,8 @@
 #include "handpose/track/depth_agreement_scorer.h"
 
+#include <optional>
+
+#include "handpose/model/thicken_hand_mesh.h"
 #include "handpose/render/depth_renderer.h"
 #include "handpose/render/egl_context.h"
 
@@ -19,9 +22,13 @@ DepthRendererOptions HandOnly(const HandModel& model) {
 
 struct DepthAgreementScorer::State {
   State(const HandModel& model, const CameraIntrinsics& intrinsics, const DepthAgreementOptions& agreement)
-      : renderer(context, model, HandOnly(model)), camera(intrinsics), options(agreement) {}
+      : model(model), renderer(context, model, HandOnly(model)), camera(intrinsics), options(agreement) {}
+  const HandModel& model;
   EglContext context;
   DepthRenderer renderer;
+  // The model the renderer draws when a record's thickness is not 0, and that thickness.
+  std::optional<HandModel> thickened;
+  double thickness_mm = 0;
   CameraIntrinsics camera;
   DepthAgreementOptions options;
   cv::Mat rendered;
@@ -37,6 +44,16 @@ DepthAgreementScorer::~DepthAgreementScorer() = default;
 
 DepthAgreement DepthAgreementScorer::Score(const cv::Mat& depth, const cv::Mat& mask, const PoseRecord& record) {
   state_->context.MakeCurrent();
+  if (record.thickness_mm != state_->thickness_mm) {  // a new shape: one vertex upload
+    if (record.thickness_mm == 0) {
+      state_->renderer.SetModel(state_->model);
+    } else {
+      state_->thickened.reset();  // the renderer points at it, but draws only after SetModel below
+      state_->thickened.emplace(ThickenHandMesh(state_->model, record.thickness_mm));
+      state_->renderer.SetModel(*state_->thickened);
+    }
+    state_->thickness_mm = record.thickness_mm;
+  }
   state_->rendered = state_->renderer.Render(record.coefficients, record.scale, state_->camera);
   return MeasureDepthAgreement(depth, mask, state_->rendered, state_->options);
 }

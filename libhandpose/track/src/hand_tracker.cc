@@ -42,10 +42,14 @@ DepthRefinementOptions RigidRefinementOptions(DepthRefinementOptions options) {
   return options;
 }
 
-// The refinement's weights, the scale free, the scale estimate's own rounds (scale_from_depth).
+// The refinement's weights, the scale (and the thickness) free, the scale estimate's own rounds
+// (scale_from_depth).
 DepthRefinementOptions ScaleRefinementOptions(const HandTrackerOptions& tracker) {
   DepthRefinementOptions options = tracker.refine;
   options.fit_scale = true;
+  options.fit_thickness = tracker.estimate_thickness;
+  options.outline_weight = tracker.scale_fit_outline_weight;
+  options.outline_slack_px = tracker.forest.stride;  // the mask's edge is known to a block
   options.rounds = tracker.scale_fit_rounds;
   options.iterations_per_round = tracker.scale_fit_iterations;
   return options;
@@ -123,6 +127,10 @@ void HandTrackerOptions::Check() const {
   CheckInput(scale_fit_rounds >= 1 && scale_fit_iterations >= 1, "HandTrackerOptions",
              "scale_fit_rounds and scale_fit_iterations must be >= 1");
   CheckInput(std::isfinite(scale) && scale > 0, "HandTrackerOptions", "scale must be positive");
+  CheckInput(std::isfinite(thickness_mm) && std::abs(thickness_mm) < 10, "HandTrackerOptions",
+             "thickness_mm must lie in (-10, 10)");
+  CheckInput(std::isfinite(scale_fit_outline_weight) && scale_fit_outline_weight >= 0, "HandTrackerOptions",
+             "scale_fit_outline_weight must be >= 0");
   CheckInput(std::isfinite(restart_residual_px) && restart_residual_px > 0, "HandTrackerOptions",
              "restart_residual_px must be positive");
   CheckInput(std::isfinite(restart_residual_mm) && restart_residual_mm > 0, "HandTrackerOptions",
@@ -162,7 +170,8 @@ HandTracker::HandTracker(const DecisionForest& forest, std::span<const ConvNetMo
       weighted_uv_(keypoints_.size()),
       confidence_sum_(keypoints_.size()),
       levels_(static_cast<std::size_t>(networks_.preprocessing().levels)),
-      scale_(options.scale) {
+      scale_(options.scale),
+      thickness_(options.thickness_mm) {
   options_.Check();
   camera_.Check();
   // Frames arrive in millimetres (the camera's unit was applied when they were read), so the depth
@@ -308,13 +317,13 @@ bool HandTracker::Coast(double residual_mm, const TrackedFrame& out, IkResult& r
   PoseCoefficients held = from_coasted ? coast_pose_ : good_;
   held.head<3>() += center_xyz - (from_coasted ? coast_center_xyz_ : good_center_xyz_);  // mm
   if (follow_depth) {
-    held = coast_refiner_.Refine(out.targets, points_, silhouette_distance_, held, scale_).coefficients;
+    held = coast_refiner_.Refine(out.targets, points_, silhouette_distance_, held, scale_, thickness_).coefficients;
     // The fit's residual may be large because its targets are wrong (hidden keypoints read the depth
     // in front of them), not the fit: the observed surface, which both poses can be held against,
     // decides.
     if (options_.coast_surface_check &&
-        refiner_.SurfaceCost(points_, silhouette_distance_, out.ik.coefficients, scale_) <=
-            refiner_.SurfaceCost(points_, silhouette_distance_, held, scale_)) {
+        refiner_.SurfaceCost(points_, silhouette_distance_, out.ik.coefficients, scale_, thickness_) <=
+            refiner_.SurfaceCost(points_, silhouette_distance_, held, scale_, thickness_)) {
       return keep_fit();
     }
     coast_pose_ = held;
@@ -425,27 +434,41 @@ void HandTracker::SolvePose(const cv::Mat& depth, TrackedFrame& out) {
       cv::distanceTransform(not_hand_, near_distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
     }
     out.ik.coefficients =
-        refiner_.Refine(out.targets, points_, silhouette_distance_, out.ik.coefficients, scale_).coefficients;
+        refiner_.Refine(out.targets, points_, silhouette_distance_, out.ik.coefficients, scale_, thickness_)
+            .coefficients;
     refine_ms = MillisecondsSince(stage);
   }
   objective_.ClearArticulationPrior();
-  // The reported objective: the targets' and Phi's, without the prior.
-  out.ik.value = objective_.Value(out.ik.coefficients, scale_, out.targets, value_joints_);
   stage = Clock::now();
 
   if (options_.estimate_scale && !scale_fixed_) {
     if (options_.scale_from_depth && options_.refine.enabled()) {
-      // The scale in use is the median of the depth fits so far, so the next frames' fits start nearer.
-      depth_scales_.push_back(
-          scale_refiner_.Refine(out.targets, points_, silhouette_distance_, out.ik.coefficients, scale_).scale);
-      // (Their order does not matter, so the median may reorder them in place.)
-      const auto middle = depth_scales_.begin() + static_cast<std::ptrdiff_t>(depth_scales_.size() / 2);
-      std::nth_element(depth_scales_.begin(), middle, depth_scales_.end());
-      scale_ = *middle;
+      // The scale (and thickness) in use is the median of the depth fits so far, so the next frames'
+      // fits start nearer. (Their order does not matter, so the median may reorder them in place.)
+      const DepthRefinementResult fit =
+          scale_refiner_.Refine(out.targets, points_, silhouette_distance_, out.ik.coefficients, scale_, thickness_);
+      const auto median = [](std::vector<double>& values) {
+        const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+        std::nth_element(values.begin(), middle, values.end());
+        return *middle;
+      };
+      depth_scales_.push_back(fit.scale);
+      scale_ = median(depth_scales_);
+      if (options_.estimate_thickness) {
+        depth_thicknesses_.push_back(fit.thickness_mm);
+        thickness_ = median(depth_thicknesses_);
+      }
       if (static_cast<int>(depth_scales_.size()) >= options_.scale_frames) {
         scale_fixed_ = true;
         depth_scales_ = {};
+        depth_thicknesses_ = {};
       }
+      // This frame is reported at the shape now in use: its pose refined once more at it (while the
+      // shape is estimated only; on a single frame, the frame's own estimate).
+      out.ik.coefficients =
+          refiner_.Refine(out.targets, points_, silhouette_distance_, out.ik.coefficients, scale_, thickness_)
+              .coefficients;
+      out.ik.scale = scale_;
     } else {
       scale_frames_.push_back(out.targets);
       if (static_cast<int>(scale_frames_.size()) >= options_.scale_frames) {
@@ -458,9 +481,12 @@ void HandTracker::SolvePose(const cv::Mat& depth, TrackedFrame& out) {
       }
     }
   }
+  // The reported objective: the targets' and Phi's, without the prior.
+  out.ik.value = objective_.Value(out.ik.coefficients, out.ik.scale, out.targets, value_joints_);
 
   const auto stage_timings = std::move(out.record.timings_ms);
   out.record = MakePoseRecord(objective_, out.frame, out.ik, out.targets);  // the fit's
+  out.record.thickness_mm = thickness_;  // the scale and thickness the pose is of
   IkResult reported = out.ik;
   ik_ms += MillisecondsSince(stage);
   double coast_ms = -1;
@@ -476,7 +502,10 @@ void HandTracker::SolvePose(const cv::Mat& depth, TrackedFrame& out) {
     filter_.Update(measured, reported.coefficients);
   }
   // The record is of the reported pose: the fit's, unless it coasted or was filtered.
-  if (coasting || options_.filter) out.record = MakePoseRecord(objective_, out.frame, reported, out.targets);
+  if (coasting || options_.filter) {
+    out.record = MakePoseRecord(objective_, out.frame, reported, out.targets);
+    out.record.thickness_mm = thickness_;
+  }
   auto solver_timings = std::move(out.record.timings_ms);
   out.record.timings_ms = stage_timings;
   out.record.timings_ms.insert(out.record.timings_ms.end(), solver_timings.begin(), solver_timings.end());

@@ -28,8 +28,9 @@ void TrackingSummary::AddTracked(const PoseRecord& record) {
 
 void TrackingSummary::AddMissing(int frame, const std::string& reason) { missing_.emplace_back(frame, reason); }
 
-nlohmann::json TrackingSummary::ToJson(double scale) const {
-  nlohmann::json json = {{"frames", frames()}, {"tracked", tracked_}, {"scale", scale}};
+nlohmann::json TrackingSummary::ToJson(double scale, double thickness_mm) const {
+  nlohmann::json json = {
+      {"frames", frames()}, {"tracked", tracked_}, {"scale", scale}, {"thickness_offset_mm", thickness_mm}};
   json["missing"] = nlohmann::json::array();
   for (const auto& [frame, reason] : missing_) json["missing"].push_back({{"frame", frame}, {"reason", reason}});
   nlohmann::json timings = nlohmann::json::object();

@@ -1,13 +1,15 @@
 // poses.jsonl: the poses the IK (fit-keypoints) and the real-time pipeline (track) write, one JSON
 // object a line, one line a frame (docs/formats.md "poses.jsonl"):
-//   {"frame": 1, "coefficients": [42 numbers], "scale": 1.03,
+//   {"frame": 1, "coefficients": [42 numbers], "scale": 1.03, "thickness_offset_mm": 2.5,
 //    "keypoints": [{"name": "F1_KNU3_A", "uvd": [u, v, d], "xyz": [x, y, z], "confidence": 0.9}, ...],
 //    "objective": 12.5, "residual_px": 0.8, "residual_mm": 1.1, "timings_ms": {"swarm": 0.9, ...}}
 // A frame without a pose is {"frame": 7, "has_pose": false, "note": "no hand: ..."}.
 // keypoints are the 14 NYU evaluation joints in the label order (xyz in handpose's camera frame, y
 // down, mm; uvd in pixels and mm); residual_mm is null where the frame had no 3D target. A line is a
 // complete record or the file is bad: readers throw Error naming the file and line of a truncated
-// line, a missing field, a wrong count or a non-finite number. Writing is atomic.
+// line, a missing field, a wrong count or a non-finite number. "thickness_offset_mm" (the surface's
+// thickness, hand_shape.h) is written where it is not 0 and read as 0 where it is missing. Writing is
+// atomic.
 #pragma once
 
 #include <filesystem>
@@ -39,6 +41,9 @@ struct PoseRecord {
   std::string note;
   PoseCoefficients coefficients = PoseCoefficients::Zero();
   double scale = 1.0;
+  // The hand's surface moved this far along its normals (mm at scale 1, hand_shape.h): the shape the
+  // pose was fitted with. Within (-10, 10).
+  double thickness_mm = 0;
   std::vector<PoseRecordKeypoint> keypoints;
   // The IK objective at the pose, the mean image distance (px) of the fitted keypoints to all their
   // targets and the mean 3D distance (mm) to the 3D targets (NaN: none; null in the file), both

@@ -27,7 +27,8 @@ class DepthAgreementScorer {
   DepthAgreementScorer(const DepthAgreementScorer&) = delete;
   DepthAgreementScorer& operator=(const DepthAgreementScorer&) = delete;
 
-  // record's pose and scale against depth (CV_16UC1 mm) and mask (CV_8UC1), both of the camera's size.
+  // record's pose, scale and thickness against depth (CV_16UC1 mm) and mask (CV_8UC1), both of the
+  // camera's size.
   DepthAgreement Score(const cv::Mat& depth, const cv::Mat& mask, const PoseRecord& record);
   // The model depth of the last Score (CV_32FC1 mm, 0 = no model).
   const cv::Mat& rendered() const;

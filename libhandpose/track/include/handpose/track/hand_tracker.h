@@ -2,7 +2,8 @@
 // the hand's pixels, the mask is cleaned up, the hand's centre picks the crop, the crop becomes the
 // ConvNet's input pyramid, the network gives 14 heat maps, their peaks (with the depth at each) become
 // IK targets and the IK fits the 42-coefficient model to them, starting from the previous frame's pose.
-// Each stage is timed. The per-user scale is estimated over the first frames with a hand, then fixed.
+// Each stage is timed. The per-user scale and surface thickness are estimated over the first frames
+// with a hand, then fixed.
 //
 // Frames go in in order and each result comes out before the next frame is taken, so the latency is
 // the frame itself. A frame without a hand (or with fewer than 3 confident heat maps) gives a result
@@ -109,9 +110,24 @@ struct HandTrackerOptions {
   // sequences within 2.7 % (one run 6.4 %) where the keypoint fits were up to 19 % off
   // (docs/results.md, "Tracking"). false: the median of free-scale 42-DOF fits to the frames' keypoint
   // targets (ik/solve_ik_sequence.h), made once at scale_frames, `scale` until then.
+  // 10 LM iterations a round, not 5: for the surface facing the camera the thickness and the hand's
+  // depth are nearly one direction, and at 5 the thickness stops short (docs/results.md, "Tracking").
   bool scale_from_depth = true;
   int scale_fit_rounds = 5;
-  int scale_fit_iterations = 5;
+  int scale_fit_iterations = 10;
+  // The hand's surface thickness (hand_shape.h: mm along the normals at scale 1), which the
+  // refinement and the record use: while the scale is estimated
+  // from depth (estimate_scale, scale_from_depth, the refinement on), fitted beside it in the same
+  // depth fits and fixed with it; else thickness_mm throughout. The default hand is slimmer than
+  // many (NYU's test subject among them). The depth look-up's sphere radii stay the model's: with
+  // the thickness added to them, the targets move back as it grows and the estimate runs away.
+  bool estimate_thickness = true;
+  double thickness_mm = 0;
+  // The weight of the outline term in those depth fits (DepthRefinementOptions::outline_weight, its
+  // slack one block of the forest's stride): the model's rim stays inside the mask, so that the
+  // thickness follows the hand's width and not a depth offset or a misplaced finger (without it,
+  // synth-heldout-sequence's thickness came out 6.4 mm for a true 0: docs/results.md, "Tracking").
+  double scale_fit_outline_weight = 200;
   // Start from the previous frame's pose (the paper); false solves every frame cold.
   bool temporal_start = true;
   // A fit whose mean image distance to its targets exceeds this (px) is not used as the next start
@@ -201,6 +217,7 @@ class HandTracker {
   void ResetTemporalState();
 
   double scale() const { return scale_; }
+  double thickness_mm() const { return thickness_; }
   bool scale_fixed() const { return scale_fixed_; }
   const HandModel& model() const { return *model_; }
   const CameraIntrinsics& camera() const { return camera_; }
@@ -266,6 +283,8 @@ class HandTracker {
   bool scale_fixed_ = false;
   std::vector<std::vector<IkTarget>> scale_frames_;  // the estimate's frames: their targets,
   std::vector<double> depth_scales_;                 // or their depth fits' scales (scale_from_depth)
+  double thickness_ = 0;
+  std::vector<double> depth_thicknesses_;            // and thicknesses (estimate_thickness)
   TrackedFrame result_;
 };
 

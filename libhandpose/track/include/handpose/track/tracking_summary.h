@@ -26,11 +26,12 @@ class TrackingSummary {
   int frames() const { return tracked_ + static_cast<int>(missing_.size()); }
   int tracked() const { return tracked_; }
 
-  // {"frames", "tracked", "missing": [{"frame", "reason"}], "scale",
+  // {"frames", "tracked", "missing": [{"frame", "reason"}], "scale", "thickness_offset_mm" (the
+  //  hand's shape the tracker ended with),
   //  "timings_ms": {stage: {"mean", "median", "p95"}}} with the stages in pipeline order; with
   //  agreements also "depth_agreement": {"tolerance_mm", "renderer", "frames", "mean": {...},
   //  "per_frame": [{"frame", ...DepthAgreement::ToJson}]}, the mean over the frames scored.
-  nlohmann::json ToJson(double scale) const;
+  nlohmann::json ToJson(double scale, double thickness_mm = 0) const;
   // Two lines for the terminal: frames and hands found, then the mean time of each stage; a third with
   // the mean depth agreement when there is one.
   std::string Describe() const;

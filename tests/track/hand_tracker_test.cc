@@ -578,6 +578,48 @@ TEST_F(HandTrackerTest, MeasuresTheHandsThicknessFromItsDepth) {
   EXPECT_THROW(options.Check(), Error);
 }
 
+// new_user_after_frames: after that many frames without a hand the next hand's scale is estimated
+// anew (another user, 10 % larger, here); without it the first user's scale stays.
+TEST_F(HandTrackerTest, AHandAfterLongWithoutOneStartsANewShapeEstimate) {
+  constexpr double kNewScale = 1.1;
+  HandTrackerOptions options = SmallOptions();
+  options.estimate_thickness = false;
+  options.new_user_after_frames = 2;
+  HandTrackerOptions never = options;
+  never.new_user_after_frames = 0;
+  HandTracker tracker(forest_, network_, testing::DefaultHandModel(), camera_, options);
+  HandTracker keeps(forest_, network_, testing::DefaultHandModel(), camera_, never);
+  const cv::Mat empty = cv::Mat::zeros(frames_[0].size(), CV_16UC1);
+  int frame = 0;
+  for (HandTracker* t : {&tracker, &keeps}) {
+    frame = 0;
+    for (std::size_t f = 0; f < 2; ++f) ASSERT_TRUE(t->TrackWithKeypoints(frames_[f], ++frame, TrueKeypoints(f)).hand_found);
+    ASSERT_TRUE(t->scale_fixed());
+    // One frame without a hand is not enough; two are.
+    EXPECT_FALSE(t->Track(empty, ++frame).hand_found);
+    ASSERT_TRUE(t->TrackWithKeypoints(frames_[0], ++frame, TrueKeypoints(0)).hand_found);
+    EXPECT_TRUE(t->scale_fixed());
+    EXPECT_FALSE(t->Track(empty, ++frame).hand_found);
+    EXPECT_FALSE(t->Track(empty, ++frame).hand_found);
+  }
+  const double first_scale = keeps.scale();
+  EXPECT_NEAR(tracker.scale(), first_scale, 1e-12);
+  for (std::size_t f = 0; f < 2; ++f) {
+    cv::Mat depth;
+    renderer_.Render(HandPose(4.0 * static_cast<double>(f)), kNewScale, camera_).convertTo(depth, CV_16UC1);
+    ASSERT_TRUE(tracker.TrackWithKeypoints(depth, frame + 1, TrueKeypoints(f, kNewScale)).hand_found);
+    ASSERT_TRUE(keeps.TrackWithKeypoints(depth, frame + 1, TrueKeypoints(f, kNewScale)).hand_found);
+    ++frame;
+    EXPECT_EQ(tracker.scale_fixed(), f == 1) << "the new estimate's frame " << f + 1;
+  }
+  EXPECT_NEAR(tracker.scale(), kNewScale, 0.03 * kNewScale);
+  EXPECT_EQ(keeps.scale(), first_scale);
+  EXPECT_NEAR(first_scale, 1.0, 0.03);
+
+  options.new_user_after_frames = -1;
+  EXPECT_THROW(options.Check(), Error);
+}
+
 // recenter_while_tracking: on a warm frame the kept crop is centred on the peaks of a first pass
 // whose crop is the one tracking alone would use (the previous pose's keypoint mean).
 TEST_F(HandTrackerTest, WhileTrackingTheCropIsCentredOnTheFirstPassesPeaks) {

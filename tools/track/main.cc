@@ -154,6 +154,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--scale-frames", options.scale_frames, "Frames with a hand the scale is estimated over")
       ->check(handpose::Count(1, handpose::kMaxFrames))->capture_default_str();
+  app.add_option("--new-user-after", options.new_user_after_frames,
+                 "Frames in a row without a hand after which the next hand's scale and thickness are estimated "
+                 "anew (0: never)")
+      ->check(handpose::Count(0, handpose::kMaxFrames))->capture_default_str();
   app.add_option("--scale-fit-rounds", options.scale_fit_rounds,
                  "Each frame's depth fit of the scale (and thickness): rounds of matching")
       ->check(handpose::Count(1, handpose::kMaxSteps))->capture_default_str();

@@ -131,6 +131,7 @@ void HandTrackerOptions::Check() const {
              "thickness_mm must lie in (-10, 10)");
   CheckInput(std::isfinite(scale_fit_outline_weight) && scale_fit_outline_weight >= 0, "HandTrackerOptions",
              "scale_fit_outline_weight must be >= 0");
+  CheckInput(new_user_after_frames >= 0, "HandTrackerOptions", "new_user_after_frames must be >= 0");
   CheckInput(std::isfinite(restart_residual_px) && restart_residual_px > 0, "HandTrackerOptions",
              "restart_residual_px must be positive");
   CheckInput(std::isfinite(restart_residual_mm) && restart_residual_mm > 0, "HandTrackerOptions",
@@ -182,6 +183,13 @@ HandTracker::HandTracker(const DecisionForest& forest, std::span<const ConvNetMo
 }
 
 HandTracker::~HandTracker() = default;
+
+void HandTracker::RestartShapeEstimate() {
+  scale_fixed_ = false;
+  depth_scales_.clear();
+  depth_thicknesses_.clear();
+  scale_frames_.clear();
+}
 
 void HandTracker::ResetTemporalState() {
   have_previous_ = false;
@@ -235,6 +243,7 @@ const TrackedFrame& HandTracker::TrackFrame(const cv::Mat& depth, int frame,
   if (!center) {
     out.note = "no hand: the forest found no hand-sized region with depth";
     ResetTemporalState();
+    ++frames_without_hand_;
     timings.emplace_back("total", MillisecondsSince(start));
     return out;
   }
@@ -290,10 +299,15 @@ const TrackedFrame& HandTracker::TrackFrame(const cv::Mat& depth, int frame,
   if (out.targets.size() < 3) {
     out.note = "no pose: fewer than 3 heat maps with a confident peak";
     ResetTemporalState();
+    ++frames_without_hand_;
     timings.emplace_back("total", MillisecondsSince(start));
     return out;
   }
 
+  if (options_.new_user_after_frames > 0 && frames_without_hand_ >= options_.new_user_after_frames) {
+    RestartShapeEstimate();
+  }
+  frames_without_hand_ = 0;
   stage = Clock::now();
   SolvePose(depth, out);
   timings.emplace_back("total", MillisecondsSince(start));

@@ -128,6 +128,10 @@ struct HandTrackerOptions {
   // thickness follows the hand's width and not a depth offset or a misplaced finger (without it,
   // synth-heldout-sequence's thickness came out 6.4 mm for a true 0: docs/results.md, "Tracking").
   double scale_fit_outline_weight = 200;
+  // After this many frames in a row without a hand, the next hand's scale and thickness are estimated
+  // anew (another user may have stepped in), over scale_frames frames from the ones in use, so that
+  // the same user's come back close. 0: never (RestartShapeEstimate still does).
+  int new_user_after_frames = 90;
   // Start from the previous frame's pose (the paper); false solves every frame cold.
   bool temporal_start = true;
   // A fit whose mean image distance to its targets exceeds this (px) is not used as the next start
@@ -213,6 +217,9 @@ class HandTracker {
   // (keypoint_refiner.h) before they become targets; refiner must outlive the tracker. Throws Error
   // when it does not output the 14 NYU evaluation keypoints.
   void UseKeypointRefiner(const ConvNetModel& refiner, const KeypointRefinerOptions& options = {});
+  // The scale and thickness are estimated again from the next frames with a hand (a new user), from
+  // the ones in use.
+  void RestartShapeEstimate();
   // Forgets the previous pose (the next frame starts cold); the estimated scale is kept.
   void ResetTemporalState();
 
@@ -285,6 +292,7 @@ class HandTracker {
   std::vector<double> depth_scales_;                 // or their depth fits' scales (scale_from_depth)
   double thickness_ = 0;
   std::vector<double> depth_thicknesses_;            // and thicknesses (estimate_thickness)
+  int frames_without_hand_ = 0;                      // in a row, up to this frame
   TrackedFrame result_;
 };
 

@@ -10,6 +10,7 @@ handpose_add_module(NAME ik
     src/make_ik_targets.cc
     src/make_pose_record.cc
     src/pose_record.cc
+    src/find_person_scales.cc
     src/solve_ik_sequence.cc
   PUBLIC_DEPS handpose::core handpose::optim handpose::model
   PRIVATE_DEPS Ceres::ceres)

@@ -4,6 +4,7 @@
 
 #include "handpose/core/camera_presets.h"
 #include "handpose/core/error.h"
+#include "handpose/ik/find_person_scales.h"
 #include "handpose/ik/initial_ik_pose.h"
 #include "handpose/ik/make_pose_record.h"
 #include "handpose/ik/solve_ik_sequence.h"
@@ -248,6 +249,48 @@ TEST(SolveIkSequence, EstimatesTheUserScaleAndTracks) {
   }
   frames[3].resize(2);
   EXPECT_THROW(SolveIkSequence(objective, frames, options), Error);
+}
+
+// Two people in one sequence (hands of scale 1.0, then 0.88, as NYU's test set holds two): the change
+// is found at its frame and each person fitted at its own scale; one person stays one.
+TEST(FindPersonScales, FindsWhereTheHandsSizeChanges) {
+  const HandModel& model = testing::DefaultHandModel();
+  const IkObjective objective(model, NyuCameraIntrinsics());
+  std::vector<std::vector<IkTarget>> frames;
+  for (int f = 0; f < 550; ++f) frames.push_back(TargetsOf(objective, KnownPose((f % 50) / 49.0), f < 300 ? 1.0 : 0.88, false));
+  IkSequenceOptions options;
+  options.people.min_person_frames = 100;
+  const std::vector<PersonScale> people = FindPersonScales(objective, frames, options);
+  ASSERT_EQ(people.size(), 2u);
+  EXPECT_EQ(people[0].first_frame, 0);
+  EXPECT_EQ(people[1].first_frame, 300);
+  EXPECT_NEAR(people[0].scale, 1.0, 0.01);
+  EXPECT_NEAR(people[1].scale, 0.88, 0.01);
+
+  options.solver.swarm_size = 8;
+  options.solver.generations = 4;
+  const IkSequenceResult result = SolveIkSequence(objective, frames, options);
+  ASSERT_EQ(result.people.size(), 2u);
+  EXPECT_EQ(result.scale, result.people[0].scale);
+  EXPECT_EQ(result.frames[299].scale, result.people[0].scale);
+  EXPECT_EQ(result.frames[300].scale, result.people[1].scale);
+  // One scale for both, the first person's: the second's frames fit worse.
+  options.per_person_scale = false;
+  const IkSequenceResult one = SolveIkSequence(objective, frames, options);
+  ASSERT_EQ(one.people.size(), 1u);
+  EXPECT_EQ(one.frames[300].scale, one.scale);
+  EXPECT_GT(one.frames[400].value, 10 * result.frames[400].value + 1);
+
+  // The same person throughout, or a change too small or too short: one person.
+  std::vector<std::vector<IkTarget>> same(frames.begin(), frames.begin() + 300);
+  EXPECT_EQ(FindPersonScales(objective, same, options).size(), 1u);
+  options.people.min_scale_change = 0.2;
+  EXPECT_EQ(FindPersonScales(objective, frames, options).size(), 1u);
+  options.people.min_scale_change = 0.04;
+  options.people.min_person_frames = 300;
+  EXPECT_EQ(FindPersonScales(objective, frames, options).size(), 1u);
+  options.people.sample_step = 0;
+  EXPECT_THROW(FindPersonScales(objective, frames, options), Error);
 }
 
 }  // namespace

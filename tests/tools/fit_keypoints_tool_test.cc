@@ -37,6 +37,10 @@ TEST(FitKeypointsTool, FitsNyuLabelsAndEvaluateReadsThePoses) {
   const nlohmann::json report = nlohmann::json::parse(ReadFileText(dir / "report.json"));
   EXPECT_EQ(report["frames"], 5);
   EXPECT_LT(report["mean_residual_mm"].get<double>(), 2.5);
+  ASSERT_EQ(report["people"].size(), 1u) << "five frames of one person";
+  EXPECT_EQ(report["people"][0]["first_frame"], 1);
+  EXPECT_EQ(report["people"][0]["last_frame"], 5);
+  EXPECT_EQ(report["people"][0]["scale"], report["scale"]);
 
   // evaluate joints takes poses.jsonl as --pred; the truth is cut to the 5 frames fitted.
   const std::string text = ReadFileText(*labels);

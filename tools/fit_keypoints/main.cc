@@ -93,6 +93,17 @@ int main(int argc, char** argv) {
   app.add_option("--scale-frames", options.scale_frames, "Frames the per-user scale is estimated on")
       ->check(handpose::Count(1, handpose::kMaxFrames))
       ->capture_default_str();
+  app.add_flag("--per-person,!--one-person", options.per_person_scale,
+               "A scale for each person, found where the hand's size changes (the default), or one for all")
+      ->capture_default_str();
+  app.add_option("--min-person-frames", options.people.min_person_frames,
+                 "Frames each person holds at least, for a change of person to be found")
+      ->check(handpose::Count(1, handpose::kMaxFrames))
+      ->capture_default_str();
+  app.add_option("--min-scale-change", options.people.min_scale_change,
+                 "Share by which two people's hand scales differ at least, for a change to be found")
+      ->check(handpose::FiniteRange(0, 1, handpose::RangeEnd::kOpen, handpose::RangeEnd::kClosed))
+      ->capture_default_str();
   app.add_option("--seed", options.solver.seed, "Seed of the swarm")
       ->check(handpose::Seed())
       ->capture_default_str();
@@ -184,10 +195,20 @@ int main(int argc, char** argv) {
                 "objective %.3f, %.3f ms a frame (swarm %.3f, lm %.3f)\n",
                 records.size(), dof, method.c_str(), result.scale, count_mm ? sum_mm / count_mm : 0.0, sum_px / n,
                 sum_objective / n, 1000 * total_s / n, sum_swarm_ms / n, sum_lm_ms / n);
+    nlohmann::json people = nlohmann::json::array();
+    for (std::size_t p = 0; p < result.people.size(); ++p) {
+      const int last = p + 1 < result.people.size() ? result.people[p + 1].first_frame : static_cast<int>(records.size());
+      people.push_back({{"first_frame", result.people[p].first_frame + 1}, {"last_frame", last},
+                        {"scale", result.people[p].scale}});
+      if (result.people.size() > 1) {
+        std::printf("person %zu: frames %d-%d, scale %.4f\n", p + 1, result.people[p].first_frame + 1, last,
+                    result.people[p].scale);
+      }
+    }
     if (!report_path.empty()) {
       const nlohmann::json report = {
           {"frames", records.size()}, {"dof", dof}, {"method", method}, {"targets", targets_kind},
-          {"temporal_start", !independent}, {"filter", filter}, {"scale", result.scale},
+          {"temporal_start", !independent}, {"filter", filter}, {"scale", result.scale}, {"people", people},
           {"mean_residual_mm", count_mm ? nlohmann::json(sum_mm / count_mm) : nlohmann::json(nullptr)},
           {"mean_residual_px", sum_px / n}, {"mean_objective", sum_objective / n},
           {"ms_per_frame", 1000 * total_s / n}, {"swarm_ms", sum_swarm_ms / n}, {"lm_ms", sum_lm_ms / n},

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "handpose/core/error.h"
+#include "handpose/ik/find_person_scales.h"
 #include "handpose/ik/initial_ik_pose.h"
 
 namespace handpose {
@@ -23,6 +24,7 @@ void IkSequenceOptions::Check() const {
   filter_options.Check();
   CheckInput(scale_frames >= 1, "IkSequenceOptions", "scale_frames must be >= 1");
   CheckInput(std::isfinite(scale) && scale > 0, "IkSequenceOptions", "scale must be positive");
+  people.Check();
 }
 
 double EstimateIkScale(const IkObjective& objective, const std::vector<std::vector<IkTarget>>& frames,
@@ -56,7 +58,16 @@ IkSequenceResult SolveIkSequence(const IkObjective& objective, const std::vector
   options.Check();
   CheckInput(!frames.empty(), "SolveIkSequence", "no frames");
   IkSequenceResult result;
-  result.scale = options.estimate_scale ? EstimateIkScale(objective, frames, options) : options.scale;
+  for (std::size_t f = 0; f < frames.size(); ++f) CheckFrame(frames[f], f);
+  if (!options.estimate_scale) {
+    result.people = {{0, options.scale}};
+  } else if (options.per_person_scale) {
+    result.people = FindPersonScales(objective, frames, options);
+  } else {
+    result.people = {{0, EstimateIkScale(objective, frames, options)}};
+  }
+  result.scale = result.people.front().scale;
+  std::size_t person = 0;
   IkSolver solver(objective, options.solver);
   ConstantVelocityFilter filter(kPoseCoefficientCount, options.filter_options);
   result.frames.resize(frames.size());
@@ -64,9 +75,15 @@ IkSequenceResult SolveIkSequence(const IkObjective& objective, const std::vector
   for (std::size_t f = 0; f < frames.size(); ++f) {
     const std::vector<IkTarget>& targets = frames[f];
     CheckFrame(targets, f);
+    bool new_person = false;
+    while (person + 1 < result.people.size() && static_cast<std::size_t>(result.people[person + 1].first_frame) <= f) {
+      ++person;
+      new_person = true;
+    }
+    const double scale = result.people[person].scale;
     const PoseCoefficients start =
-        options.temporal_start && f > 0 ? previous : InitialIkPose(objective, targets, result.scale);
-    IkResult frame = solver.Solve(targets, start, result.scale, f);
+        options.temporal_start && f > 0 && !new_person ? previous : InitialIkPose(objective, targets, scale);
+    IkResult frame = solver.Solve(targets, start, scale, f);
     previous = frame.coefficients;
     if (options.filter) {
       filter.Update(frame.coefficients, frame.coefficients);

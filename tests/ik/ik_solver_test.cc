@@ -257,37 +257,40 @@ TEST(FindPersonScales, FindsWhereTheHandsSizeChanges) {
   const HandModel& model = testing::DefaultHandModel();
   const IkObjective objective(model, NyuCameraIntrinsics());
   std::vector<std::vector<IkTarget>> frames;
-  for (int f = 0; f < 550; ++f) frames.push_back(TargetsOf(objective, KnownPose((f % 50) / 49.0), f < 300 ? 1.0 : 0.88, false));
+  for (int f = 0; f < 230; ++f) frames.push_back(TargetsOf(objective, KnownPose((f % 25) / 24.0), f < 130 ? 1.0 : 0.88, false));
   IkSequenceOptions options;
-  options.people.min_person_frames = 100;
+  options.scale_frames = 6;
+  options.people.min_person_frames = 60;
+  // The small dense LM throughout: the test is of the people found, and runs under the sanitizers too.
+  options.scale_fit.backend = IkLevenbergMarquardtBackend::kDense;
+  options.solver.lm.backend = IkLevenbergMarquardtBackend::kDense;
   const std::vector<PersonScale> people = FindPersonScales(objective, frames, options);
   ASSERT_EQ(people.size(), 2u);
   EXPECT_EQ(people[0].first_frame, 0);
-  EXPECT_EQ(people[1].first_frame, 300);
+  EXPECT_EQ(people[1].first_frame, 130);
   EXPECT_NEAR(people[0].scale, 1.0, 0.01);
   EXPECT_NEAR(people[1].scale, 0.88, 0.01);
 
-  options.solver.swarm_size = 8;
-  options.solver.generations = 4;
+  options.solver.method = IkMethod::kLevenbergMarquardt;
   const IkSequenceResult result = SolveIkSequence(objective, frames, options);
   ASSERT_EQ(result.people.size(), 2u);
   EXPECT_EQ(result.scale, result.people[0].scale);
-  EXPECT_EQ(result.frames[299].scale, result.people[0].scale);
-  EXPECT_EQ(result.frames[300].scale, result.people[1].scale);
+  EXPECT_EQ(result.frames[129].scale, result.people[0].scale);
+  EXPECT_EQ(result.frames[130].scale, result.people[1].scale);
   // One scale for both, the first person's: the second's frames fit worse.
   options.per_person_scale = false;
   const IkSequenceResult one = SolveIkSequence(objective, frames, options);
   ASSERT_EQ(one.people.size(), 1u);
-  EXPECT_EQ(one.frames[300].scale, one.scale);
-  EXPECT_GT(one.frames[400].value, 10 * result.frames[400].value + 1);
+  EXPECT_EQ(one.frames[130].scale, one.scale);
+  EXPECT_GT(one.frames[200].value, 10 * result.frames[200].value + 1);
 
   // The same person throughout, or a change too small or too short: one person.
-  std::vector<std::vector<IkTarget>> same(frames.begin(), frames.begin() + 300);
+  std::vector<std::vector<IkTarget>> same(frames.begin(), frames.begin() + 130);
   EXPECT_EQ(FindPersonScales(objective, same, options).size(), 1u);
   options.people.min_scale_change = 0.2;
   EXPECT_EQ(FindPersonScales(objective, frames, options).size(), 1u);
   options.people.min_scale_change = 0.04;
-  options.people.min_person_frames = 300;
+  options.people.min_person_frames = 120;
   EXPECT_EQ(FindPersonScales(objective, frames, options).size(), 1u);
   options.people.sample_step = 0;
   EXPECT_THROW(FindPersonScales(objective, frames, options), Error);

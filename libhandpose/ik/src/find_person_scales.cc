@@ -5,7 +5,6 @@
 #include <limits>
 
 #include "handpose/core/error.h"
-#include "handpose/ik/initial_ik_pose.h"
 
 namespace handpose {
 namespace {
@@ -14,16 +13,6 @@ double Median(std::vector<double> values) {
   const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
   std::nth_element(values.begin(), middle, values.end());
   return *middle;
-}
-
-// The free-scale fit of one frame (EstimateIkScale's).
-double FreeScale(const IkObjective& objective, const std::vector<IkTarget>& targets, const IkSequenceOptions& options) {
-  IkLevenbergMarquardtOptions fit = options.scale_fit;
-  fit.fit_scale = true;
-  fit.reduced = false;
-  const double start_scale = std::clamp(options.scale, fit.min_scale, fit.max_scale);
-  const PoseCoefficients start = InitialIkPose(objective, targets, start_scale);
-  return MinimizeIkLevenbergMarquardt(objective, targets, start, start_scale, fit).scale;
 }
 
 // Splits samples [begin, end) of the log scales where the two sides' squared deviations are least, if
@@ -85,7 +74,7 @@ std::vector<PersonScale> FindPersonScales(const IkObjective& objective, const st
         for (std::int64_t s = begin; s < end; ++s) {
           const std::size_t f = static_cast<std::size_t>(s) * step;
           CheckInput(frames[f].size() >= 3, "FindPersonScales", "frame " + std::to_string(f + 1) + " has under 3 targets");
-          log_scales[static_cast<std::size_t>(s)] = std::log(FreeScale(objective, frames[f], options));
+          log_scales[static_cast<std::size_t>(s)] = std::log(FitFreeIkScale(objective, frames[f], options));
         }
       },
       options.solver.parallel);
@@ -110,7 +99,7 @@ std::vector<PersonScale> FindPersonScales(const IkObjective& objective, const st
     std::size_t first = s * step;
     for (std::size_t f = (s - 1) * step + 1; f < s * step; ++f) {
       if (frames[f].size() < 3) continue;
-      const double log_scale = std::log(FreeScale(objective, frames[f], options));
+      const double log_scale = std::log(FitFreeIkScale(objective, frames[f], options));
       if (std::abs(log_scale - after) < std::abs(log_scale - before)) {
         first = f;
         break;

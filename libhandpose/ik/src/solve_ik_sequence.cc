@@ -27,14 +27,20 @@ void IkSequenceOptions::Check() const {
   people.Check();
 }
 
-double EstimateIkScale(const IkObjective& objective, const std::vector<std::vector<IkTarget>>& frames,
-                       const IkSequenceOptions& options) {
-  options.Check();
-  CheckInput(!frames.empty(), "EstimateIkScale", "no frames");
+double FitFreeIkScale(const IkObjective& objective, const std::vector<IkTarget>& targets,
+                      const IkSequenceOptions& options) {
   IkLevenbergMarquardtOptions fit = options.scale_fit;
   fit.fit_scale = true;
   fit.reduced = false;
   const double start_scale = std::clamp(options.scale, fit.min_scale, fit.max_scale);
+  const PoseCoefficients start = InitialIkPose(objective, targets, start_scale);
+  return MinimizeIkLevenbergMarquardt(objective, targets, start, start_scale, fit).scale;
+}
+
+double EstimateIkScale(const IkObjective& objective, const std::vector<std::vector<IkTarget>>& frames,
+                       const IkSequenceOptions& options) {
+  options.Check();
+  CheckInput(!frames.empty(), "EstimateIkScale", "no frames");
   const std::size_t count = std::min(frames.size(), static_cast<std::size_t>(options.scale_frames));
   std::vector<double> scales(count);
   ParallelFor(
@@ -43,9 +49,7 @@ double EstimateIkScale(const IkObjective& objective, const std::vector<std::vect
         for (std::int64_t f = begin; f < end; ++f) {
           const std::vector<IkTarget>& targets = frames[static_cast<std::size_t>(f)];
           CheckFrame(targets, static_cast<std::size_t>(f));
-          const PoseCoefficients start = InitialIkPose(objective, targets, start_scale);
-          scales[static_cast<std::size_t>(f)] =
-              MinimizeIkLevenbergMarquardt(objective, targets, start, start_scale, fit).scale;
+          scales[static_cast<std::size_t>(f)] = FitFreeIkScale(objective, targets, options);
         }
       },
       options.solver.parallel);

@@ -20,13 +20,18 @@ nlohmann::json DepthAgreement::ToJson(const DepthAgreementOptions& options) cons
           {"silhouette_iou", silhouette_iou}};
 }
 
+void CheckDepthAgreementImages(const cv::Mat& depth, const cv::Mat& mask, const cv::Mat& rendered,
+                               const char* context) {
+  CheckInput(depth.type() == CV_16UC1 && mask.type() == CV_8UC1 && rendered.type() == CV_32FC1, context,
+             "needs CV_16UC1 depth, a CV_8UC1 mask and CV_32FC1 rendered depth");
+  CheckInput(depth.size() == mask.size() && depth.size() == rendered.size(), context,
+             "the depth, the mask and the rendered depth differ in size");
+}
+
 DepthAgreement MeasureDepthAgreement(const cv::Mat& depth, const cv::Mat& mask, const cv::Mat& rendered,
                                      const DepthAgreementOptions& options) {
   options.Check();
-  CheckInput(depth.type() == CV_16UC1 && mask.type() == CV_8UC1 && rendered.type() == CV_32FC1, "MeasureDepthAgreement",
-             "needs CV_16UC1 depth, a CV_8UC1 mask and CV_32FC1 rendered depth");
-  CheckInput(depth.size() == mask.size() && depth.size() == rendered.size(), "MeasureDepthAgreement",
-             "the depth, the mask and the rendered depth differ in size");
+  CheckDepthAgreementImages(depth, mask, rendered, "MeasureDepthAgreement");
   std::int64_t with_reading = 0, within = 0, covered = 0, both = 0, either = 0;
   double difference_sum = 0;
   for (int y = 0; y < depth.rows; ++y) {

@@ -11,10 +11,7 @@ namespace handpose {
 cv::Mat DrawDepthAgreement(const cv::Mat& depth, const cv::Mat& mask, const cv::Mat& rendered,
                            const DepthAgreementOptions& options) {
   options.Check();
-  CheckInput(depth.type() == CV_16UC1 && mask.type() == CV_8UC1 && rendered.type() == CV_32FC1, "DrawDepthAgreement",
-             "needs CV_16UC1 depth, a CV_8UC1 mask and CV_32FC1 rendered depth");
-  CheckInput(depth.size() == mask.size() && depth.size() == rendered.size(), "DrawDepthAgreement",
-             "the depth, the mask and the rendered depth differ in size");
+  CheckDepthAgreementImages(depth, mask, rendered, "DrawDepthAgreement");
   cv::Mat picture = DrawDepthPreview(depth, cv::Mat(), JointFrame(0, 3));
   // BGR; three quarters colour over a quarter of the depth's grey, so the depth's shape still shows.
   const cv::Vec3b explained(60, 200, 60), off(0, 150, 255), missed(40, 40, 230), outside(230, 120, 30);

@@ -62,7 +62,12 @@ struct IkSequenceResult {
   std::vector<IkResult> frames;
 };
 
-// The median scale of LM fits with a free scale to the first options.scale_frames frames.
+// One frame's LM fit of all 42 coefficients with a free scale, from a rigid alignment of the rest
+// pose (options.scale_fit; at options.scale to begin): its scale.
+double FitFreeIkScale(const IkObjective& objective, const std::vector<IkTarget>& targets,
+                      const IkSequenceOptions& options);
+
+// The median scale of FitFreeIkScale over the first options.scale_frames frames.
 double EstimateIkScale(const IkObjective& objective, const std::vector<std::vector<IkTarget>>& frames,
                        const IkSequenceOptions& options);
 

@@ -40,4 +40,8 @@ struct DepthAgreement {
 DepthAgreement MeasureDepthAgreement(const cv::Mat& depth, const cv::Mat& mask, const cv::Mat& rendered,
                                      const DepthAgreementOptions& options = {});
 
+// The checks of those three images' types and sizes; context names the caller in the Error.
+void CheckDepthAgreementImages(const cv::Mat& depth, const cv::Mat& mask, const cv::Mat& rendered,
+                               const char* context);
+
 }  // namespace handpose

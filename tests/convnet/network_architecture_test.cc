@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "handpose/convnet/network_parameters.h"
 #include "handpose/core/error.h"
 #include "testing/temp_dir.h"
@@ -111,6 +113,28 @@ TEST(NetworkArchitecture, JsonRoundTripAndBadJson) {
   json = SmallArchitecture().ToJson();
   json["fc"] = {20, 47};
   EXPECT_THROW(NetworkArchitecture::FromJson(json), Error);
+  // Sizes that are not integers of int's range are refused, not converted (a fuzz finding: 5.6e35).
+  const auto message = [](const nlohmann::json& bad) {
+    try {
+      NetworkArchitecture::FromJson(bad);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  json = SmallArchitecture().ToJson();
+  json["banks"][0]["input"] = 5.6e35;
+  EXPECT_EQ(message(json), "ConvNet architecture JSON: 'input' must hold integers within int's range");
+  json["banks"][0]["input"] = 16.5;
+  EXPECT_EQ(message(json), "ConvNet architecture JSON: 'input' must hold integers within int's range");
+  json = SmallArchitecture().ToJson();
+  json["fc"] = {20, 4294967344ULL};
+  EXPECT_EQ(message(json), "ConvNet architecture JSON: 'fc' must hold integers within int's range");
+  json["fc"] = 20;
+  EXPECT_EQ(message(json), "ConvNet architecture JSON: 'fc' must be an array");
+  json = SmallArchitecture().ToJson();
+  json["heatmaps"] = -3000000000LL;
+  EXPECT_EQ(message(json), "ConvNet architecture JSON: 'heatmaps' must hold integers within int's range");
 }
 
 // Every layer within its bounds can still add up to more weights than any memory holds: Check counts

@@ -1,5 +1,10 @@
 #include "handpose/convnet/network_architecture.h"
 
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
 #include "handpose/core/error.h"
 #include "handpose/core/file_io.h"
 #include "handpose/core/json_error_text.h"
@@ -120,21 +125,47 @@ nlohmann::json NetworkArchitecture::ToJson() const {
   return json;
 }
 
+namespace {
+
+// An integer field: JSON's get<int> would convert a float or a larger integer unchecked (undefined
+// for one beyond int's range).
+int IntegerField(const nlohmann::json& value, const char* name) {
+  bool in_range = false;
+  if (value.is_number_unsigned()) {
+    in_range = value.get<std::uint64_t>() <= static_cast<std::uint64_t>(std::numeric_limits<int>::max());
+  } else if (value.is_number_integer()) {
+    const std::int64_t integer = value.get<std::int64_t>();
+    in_range = integer >= std::numeric_limits<int>::min() && integer <= std::numeric_limits<int>::max();
+  }
+  if (!in_range) throw Error(std::string("ConvNet architecture JSON: '") + name + "' must hold integers within int's range");
+  return static_cast<int>(value.get<std::int64_t>());
+}
+
+std::vector<int> IntegerArray(const nlohmann::json& value, const char* name) {
+  if (!value.is_array()) throw Error(std::string("ConvNet architecture JSON: '") + name + "' must be an array");
+  std::vector<int> values;
+  for (const nlohmann::json& entry : value) values.push_back(IntegerField(entry, name));
+  return values;
+}
+
+}  // namespace
+
 NetworkArchitecture NetworkArchitecture::FromJson(const nlohmann::json& json) {
   NetworkArchitecture arch;
   try {
     for (const nlohmann::json& b : json.at("banks")) {
       BankArchitecture bank;
-      bank.input_size = b.at("input").get<int>();
+      bank.input_size = IntegerField(b.at("input"), "input");
       for (const nlohmann::json& s : b.at("stages")) {
-        bank.stages.push_back({s.at("filter").get<int>(), s.at("maps").get<int>(), s.at("pool").get<int>()});
+        bank.stages.push_back({IntegerField(s.at("filter"), "filter"), IntegerField(s.at("maps"), "maps"),
+                               IntegerField(s.at("pool"), "pool")});
       }
       arch.banks.push_back(bank);
     }
-    arch.fc_sizes = json.at("fc").get<std::vector<int>>();
-    arch.heatmaps = json.at("heatmaps").get<int>();
-    arch.heatmap_size = json.at("heatmap_size").get<int>();
-    if (json.contains("head")) arch.head_sizes = json.at("head").get<std::vector<int>>();
+    arch.fc_sizes = IntegerArray(json.at("fc"), "fc");
+    arch.heatmaps = IntegerField(json.at("heatmaps"), "heatmaps");
+    arch.heatmap_size = IntegerField(json.at("heatmap_size"), "heatmap_size");
+    if (json.contains("head")) arch.head_sizes = IntegerArray(json.at("head"), "head");
   } catch (const nlohmann::json::exception& e) {
     throw Error(std::string("ConvNet architecture JSON: ") + JsonErrorText(e));
   }

@@ -84,13 +84,25 @@ void DepthRefiner::MatchPoints(const std::vector<Eigen::Vector3f>& points, const
     // The camera sits at the origin: a vertex faces it when its outward normal points against its position.
     if (outward * normals_.col(v).dot(posed_.col(v)) < 0) facing_.push_back(static_cast<int>(v));
   }
+  // Vertex v, fixed in its strongest bone's frame at this pose (point left zero).
+  const auto in_bone = [&](int v) {
+    const int joint = strongest_joint_[static_cast<std::size_t>(v)];
+    const RigidTransform<double>& bone = workspace_.joints[static_cast<std::size_t>(joint)];
+    PointMatch vertex;
+    vertex.point.setZero();
+    vertex.joint = joint;
+    vertex.local_position = bone.linear.inverse() * (posed_.col(v).cast<double>() - bone.translation);
+    vertex.local_normal = (bone.linear.transpose() * (outward * normals_.col(v)).cast<double>()).normalized();
+    return vertex;
+  };
   // The surface the points are matched to: the posed mesh, each vertex moved by the thickness along
   // its outward normal.
-  surface_ = posed_;
   if (thickness_mm != 0) {
+    surface_ = posed_;
     const float offset = static_cast<float>(scale * thickness_mm) * outward;
     for (int v : facing_) surface_.col(v) += offset * normals_.col(v).normalized();
   }
+  const Eigen::Matrix3Xf& surface = thickness_mm != 0 ? surface_ : posed_;
 
   // The outline term's rim: facing vertices whose normal is within 60 degrees of square to their
   // line of sight, evenly thinned to at most outline_vertices.
@@ -103,17 +115,7 @@ void DepthRefiner::MatchPoints(const std::vector<Eigen::Vector3f>& points, const
     }
     const std::size_t step = std::max<std::size_t>(1, (rim_.size() + options_.outline_vertices - 1) /
                                                           static_cast<std::size_t>(options_.outline_vertices));
-    for (std::size_t i = 0; i < rim_.size(); i += step) {
-      const int v = rim_[i];
-      const int joint = strongest_joint_[static_cast<std::size_t>(v)];
-      const RigidTransform<double>& bone = workspace_.joints[static_cast<std::size_t>(joint)];
-      PointMatch vertex;
-      vertex.point.setZero();  // unused
-      vertex.joint = joint;
-      vertex.local_position = bone.linear.inverse() * (posed_.col(v).cast<double>() - bone.translation);
-      vertex.local_normal = (bone.linear.transpose() * (outward * normals_.col(v)).cast<double>()).normalized();
-      outline_.push_back(vertex);
-    }
+    for (std::size_t i = 0; i < rim_.size(); i += step) outline_.push_back(in_bone(rim_[i]));
   }
 
   matches_.clear();
@@ -122,20 +124,15 @@ void DepthRefiner::MatchPoints(const std::vector<Eigen::Vector3f>& points, const
     float best = max_squared;
     int nearest = -1;
     for (int v : facing_) {
-      const float squared = (surface_.col(v) - point).squaredNorm();
+      const float squared = (surface.col(v) - point).squaredNorm();
       if (squared < best) {
         best = squared;
         nearest = v;
       }
     }
     if (nearest < 0) continue;
-    const int joint = strongest_joint_[static_cast<std::size_t>(nearest)];
-    const RigidTransform<double>& bone = workspace_.joints[static_cast<std::size_t>(joint)];
-    PointMatch match;
+    PointMatch match = in_bone(nearest);
     match.point = point.cast<double>();
-    match.joint = joint;
-    match.local_position = bone.linear.inverse() * (posed_.col(nearest).cast<double>() - bone.translation);
-    match.local_normal = (bone.linear.transpose() * (outward * normals_.col(nearest)).cast<double>()).normalized();
     matches_.push_back(match);
   }
 }

@@ -1,5 +1,5 @@
 # One thin executable a tool: parse options, call the library, write files.
-add_library(handpose_tool_common STATIC common/option_checks.cc common/output_checks.cc common/run_tool.cc)
+add_library(handpose_tool_common STATIC common/option_checks.cc common/output_checks.cc common/run_tool.cc common/shard_flags.cc)
 target_include_directories(handpose_tool_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(handpose_tool_common PUBLIC handpose::core CLI11::CLI11)
 handpose_set_warnings(handpose_tool_common)

@@ -6,6 +6,7 @@ handpose_add_module(NAME forest
     src/learning_curve.cc
     src/median_filter_mask.cc
     src/flood_fill_depth.cc
+    src/forest_shards.cc
     src/forest_training_set.cc
     src/hand_color_distance.cc
     src/keep_largest_blobs.cc

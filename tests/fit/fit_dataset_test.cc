@@ -143,9 +143,24 @@ TEST_F(FitDatasetTest, ShardsTogetherGiveWhatOneRunGives) {
   const FitDatasetReport second = FitDataset(testing::DefaultHandModel(), shard);
   EXPECT_EQ(second.frames_fitted, 2);  // the second user's sequence
   EXPECT_FALSE(second.complete);
+  // The merge refuses while shard 1's sequence is missing, naming it.
+  FitDatasetOptions merge = shard;
+  merge.merge_shards = true;
+  try {
+    FitDataset(testing::DefaultHandModel(), merge);
+    ADD_FAILURE() << "a merge without shard 1 went through";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("shard 1/2 lacks 2 frames, the first 1"), std::string::npos) << e.what();
+  }
   shard.shard = 1;
-  EXPECT_TRUE(FitDataset(testing::DefaultHandModel(), shard).complete);
-  EXPECT_EQ(ReadPoseFile(shard.out / "coefficients.txt"), ReadPoseFile(whole.out / "coefficients.txt"));
+  EXPECT_FALSE(FitDataset(testing::DefaultHandModel(), shard).complete);  // the summary is the merge's
+  EXPECT_FALSE(std::filesystem::exists(shard.out / "coefficients.txt"));
+  const FitDatasetReport merged = FitDataset(testing::DefaultHandModel(), merge);
+  EXPECT_TRUE(merged.complete);
+  EXPECT_EQ(merged.frames_fitted, 0);
+  for (const char* name : {"coefficients.txt", "joint_data.mat", "cameras.json"}) {
+    EXPECT_EQ(ReadFileText(shard.out / name), ReadFileText(whole.out / name)) << name;
+  }
 }
 
 // The frame's record in a fitted dataset.

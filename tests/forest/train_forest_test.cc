@@ -9,6 +9,7 @@
 
 #include "handpose/core/error.h"
 #include "handpose/core/file_io.h"
+#include "handpose/forest/forest_shards.h"
 #include "handpose/forest/learning_curve.h"
 #include "testing/temp_dir.h"
 
@@ -224,6 +225,53 @@ TEST(TrainForest, AFinishedForestGrowsByMoreTreesAsIfTrainedWithThemAtOnce) {
   ASSERT_EQ(grown.trees().size(), 3u);
   const cv::Mat depth = ToyImages(1, 6)[0].depth;
   EXPECT_EQ(cv::norm(grown.HandProbability(depth), at_once.HandProbability(depth), cv::NORM_INF), 0.0);
+}
+
+TEST(ForestShards, ShardsJoinIntoTheFileOfOneRunAndTheMergeNamesWhatIsMissing) {
+  testing::TempDir dir;
+  const auto images = ToyImages(8, 4);
+  ForestTrainingOptions options = SmallOptions();
+  options.trees = 5;
+  TrainDecisionForest(images, options, dir / "one.bin");
+  const std::filesystem::path forest = dir / "forest.bin";
+  EXPECT_EQ(ForestShardPath(forest, {2, 3}).filename(), "forest.bin.shard-2-of-3");
+  EXPECT_EQ(ForestShardTrees(5, {1, 3}).end, 1);
+  EXPECT_EQ(ForestShardTrees(5, {2, 3}).first, 1);
+  EXPECT_EQ(ForestShardTrees(5, {3, 3}).end, 5);
+  EXPECT_EQ(TrainForestShard(images, options, {3, 3}, forest).trees().size(), 2u);
+  const auto merge_error = [&](const ForestTrainingOptions& merge_options) -> std::string {
+    try {
+      MergeForestShards(forest, merge_options, 3);
+    } catch (const Error& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_NE(merge_error(options).find("shard 1/3 is missing"), std::string::npos);
+  EXPECT_NE(merge_error(options).find("shard 2/3 is missing"), std::string::npos);
+  TrainForestShard(images, options, {1, 3}, forest);
+  // Shard 2 interrupted after its first tree: the merge says so, and a rerun finishes it.
+  nlohmann::json settings;
+  const DecisionForest shard2 = TrainForestShard(images, options, {2, 3}, forest);
+  WriteForestFile(ForestShardPath(forest, {2, 3}), DecisionForest({shard2.trees()[0]}), ForestShardSettings(options, {2, 3}, images.size()));
+  EXPECT_NE(merge_error(options).find("shard 2/3 is not finished (" + ForestShardPath(forest, {2, 3}).string() + " holds 1 of its 2 trees)"),
+            std::string::npos) << merge_error(options);
+  TrainForestShard(images, options, {2, 3}, forest);
+  WriteForestFile(forest, MergeForestShards(forest, options, 3).forest, options.ToJson());
+  EXPECT_EQ(ReadFileText(forest), ReadFileText(dir / "one.bin"));
+  EXPECT_EQ(MergeForestShards(forest, options, 3).training_images, images.size());
+  // Other settings than the shards': a merge refuses to mix them.
+  ForestTrainingOptions other = options;
+  other.candidates = 50;
+  EXPECT_NE(merge_error(other).find("shard 1/3 was trained with other settings"), std::string::npos);
+  // Shards of a training on other images.
+  const auto fewer = ToyImages(7, 4);
+  std::filesystem::remove(ForestShardPath(forest, {1, 3}));
+  TrainForestShard(fewer, options, {1, 3}, forest);
+  EXPECT_NE(merge_error(options).find("shard 2/3 was trained on 8 images, shard 1/3 on 7"), std::string::npos)
+      << merge_error(options);
+  EXPECT_THROW(ForestShardTrees(2, {1, 3}), Error);
+  EXPECT_THROW(ForestShardTrees(5, {4, 3}), Error);
 }
 
 TEST(TrainForest, RejectsBadInput) {

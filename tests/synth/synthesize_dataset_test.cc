@@ -111,6 +111,56 @@ TEST(SynthesizeDataset, TheSameSeedGivesIdenticalFilesAndAResumeFillsTheGap) {
   EXPECT_NE(ReadFileText(other.out / "coefficients.txt"), ReadFileText(a.out / "coefficients.txt"));
 }
 
+TEST(SynthesizeDataset, ShardsThenTheirMergeGiveTheFilesOfOneRun) {
+  testing::TempDir dir;
+  SynthOptions whole = TinyOptions(dir / "whole");
+  whole.users = 2;
+  whole.color = true;
+  const SynthReport one = SynthesizeDataset(testing::DefaultHandModel(), whole);
+  SynthOptions shard = whole;
+  shard.out = dir / "sharded";
+  shard.shards = 3;
+  EXPECT_EQ(SynthShardFrames(5, 1, 3).end, 1);
+  EXPECT_EQ(SynthShardFrames(5, 2, 3).first, 1);
+  EXPECT_EQ(SynthShardFrames(5, 3, 3).end, 5);
+  for (int k : {3, 1}) {
+    shard.shard = k;
+    const SynthReport part = SynthesizeDataset(testing::DefaultHandModel(), shard);
+    EXPECT_FALSE(part.complete);
+    EXPECT_EQ(part.frames_written, 2 * (SynthShardFrames(5, k, 3).end - SynthShardFrames(5, k, 3).first));
+  }
+  EXPECT_FALSE(std::filesystem::exists(shard.out / "manifest.json"));  // the merge's
+  SynthOptions merge = shard;
+  merge.merge_shards = true;
+  try {
+    SynthesizeDataset(testing::DefaultHandModel(), merge);
+    ADD_FAILURE() << "a merge without shard 2 went through";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("shard 2/3 (frames 2-3) lacks 2 frames, the first 2"), std::string::npos) << e.what();
+  }
+  shard.shard = 2;
+  SynthesizeDataset(testing::DefaultHandModel(), shard);
+  const SynthReport merged = SynthesizeDataset(testing::DefaultHandModel(), merge);
+  EXPECT_TRUE(merged.complete);
+  EXPECT_EQ(merged.frames_written, 0);
+  EXPECT_EQ(merged.mean_hand_pixels, one.mean_hand_pixels);
+  std::size_t files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(whole.out)) {
+    EXPECT_EQ(ReadFileText(entry.path()), ReadFileText(shard.out / entry.path().filename())) << entry.path().filename();
+    ++files;
+  }
+  EXPECT_EQ(files, 5u * 2 * 3 + 5);  // depth, mask and colour; the summary files and the recipe
+  // A damaged frame is named too.
+  testing::WriteTruncatedCopy(whole.out / DatasetFrameFileName(FrameKind::kRgb, 2, 5),
+                              shard.out / DatasetFrameFileName(FrameKind::kRgb, 2, 5), 60);
+  try {
+    SynthesizeDataset(testing::DefaultHandModel(), merge);
+    ADD_FAILURE() << "a merge with a damaged frame went through";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("shard 3/3 (frames 4-5) lacks 1 frame, the first 5"), std::string::npos) << e.what();
+  }
+}
+
 // The report of a resumed run is the uninterrupted run's, but for the frames it wrote: the hand
 // pixels are counted over the frames it kept too (a run killed and rerun, or rerun when done).
 TEST(SynthesizeDataset, AResumedRunReportsTheHandPixelsOfEveryFrame) {

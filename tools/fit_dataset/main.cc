@@ -1,7 +1,8 @@
 // fit-dataset: labels a depth dataset by fitting the hand model to every frame (PrPSO + Nelder-Mead
 // against depth rendered with EGL), resumable and shardable.
 //   fit-dataset --data DIR --out DIR --init FILE [--cameras 1,2,3] [--model FILE] [--forest forest.bin]
-//               [--scale S | --shape shape.json | --no-shape-estimate] [--shard k/N] [--seed S] [--report out.json]
+//               [--scale S | --shape shape.json | --no-shape-estimate] [--shard k/N | --merge-shards N] [--seed S]
+//               [--report out.json]
 // Nothing a real capture lacks is read unless asked for by name: the masks come from the forest (the
 // shipped one by default) unless --dataset-masks, and synth's true shapes only with --oracle-shape.
 // Each sequence's hand shape is estimated from its frames unless --scale or --shape gives it.
@@ -13,6 +14,7 @@
 #include "common/option_checks.h"
 #include "common/output_checks.h"
 #include "common/run_tool.h"
+#include "common/shard_flags.h"
 #include "handpose/core/error.h"
 #include "handpose/core/file_io.h"
 #include "handpose/core/find_model_file.h"
@@ -23,7 +25,7 @@
 int main(int argc, char** argv) {
   CLI::App app{"Fits the hand model to every frame of a depth dataset (labels like NYU's).", "fit-dataset"};
   handpose::FitDatasetOptions options;
-  std::string data, out, init, model_path, forest_path, shape_path, shard = "1/1", report_path;
+  std::string data, out, init, model_path, forest_path, shape_path, report_path;
   app.add_option("--data", data, "Dataset folder (depth_<camera>_<frame>.png; mask_<camera>_<frame>.png with --dataset-masks)")->required()
       ->check(CLI::ExistingDirectory);
   app.add_option("--out", out, "Output folder (resumable: rerun with the same arguments)")->required();
@@ -74,7 +76,9 @@ int main(int argc, char** argv) {
       ->excludes(no_estimate_option);
   app.add_flag("--dataset-masks", options.dataset_masks,
                "Take the hand masks from the dataset's mask files (synth's true masks, or masks of your own) instead of the forest");
-  app.add_option("--shard", shard, "Part k of N of the sequences, as k/N")->capture_default_str();
+  const handpose::ShardOptions shard_options(app, "Fit part k of N of the sequences (k, k + N, ...), as k/N; no summary files",
+                                             "Fit nothing: once every frame of all N shards is fitted, write the summary "
+                                             "files (same flags otherwise), or name the shards that are not");
   app.add_option("--frames", options.max_frames, "Fit only the first N frames (0: all)")
       ->check(handpose::Count(0, handpose::kMaxFrames))
       ->capture_default_str();
@@ -180,11 +184,10 @@ int main(int argc, char** argv) {
     options.data = data;
     options.out = out;
     options.init = init;
-    int parsed = 0;
-    if (std::sscanf(shard.c_str(), "%d/%d%n", &options.shard, &options.shards, &parsed) != 2 ||
-        parsed != static_cast<int>(shard.size()) || options.shard < 1 || options.shard > options.shards) {
-      throw handpose::Error("--shard must be k/N with 1 <= k <= N, e.g. 2/4, not \"" + shard + "\"");
-    }
+    const handpose::ShardFlags shard = shard_options.Parse();
+    options.shard = shard.shard;
+    options.shards = shard.shards;
+    options.merge_shards = shard.merge;
     const handpose::HandModel model =
         handpose::LoadHandModel(model_path.empty() ? handpose::DefaultHandModelPath() : std::filesystem::path(model_path));
     if (!shape_path.empty()) options.shape = handpose::ReadHandShapeFile(shape_path);

@@ -10,6 +10,7 @@
 #include "common/option_checks.h"
 #include "common/output_checks.h"
 #include "common/run_tool.h"
+#include "common/shard_flags.h"
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -105,9 +106,13 @@ int main(int argc, char** argv) {
   app.add_flag("--sequence", options.sequence, "Smooth motion (for fitting) instead of independent poses (for training)");
   app.add_flag("--zero-background", options.sensor.zero_background, "Zero every non-hand pixel");
   app.add_flag("--color", options.color, "Also write rgb_<k>_<f>.png with the hand painted red (for label-hands)");
-  app.add_option("--report", report_path, "Write a JSON summary");
+  app.add_option("--report", report_path, "Write a JSON summary (by a run that covers every frame: not a shard's)");
   std::string preview_path;
-  app.add_option("--preview", preview_path, "Also write a PNG of frame 1 (every camera side by side) with its keypoints");
+  app.add_option("--preview", preview_path,
+                 "Also write a PNG of frame 1 (every camera side by side) with its keypoints (not by a shard)");
+  const handpose::ShardOptions shard_options(app, "Render part k of N of the frames (a contiguous block), as k/N; no summary files",
+                                             "Render nothing: check that the frames of all N shards are there and whole, "
+                                             "then write the summary files (same flags otherwise)");
   return handpose::RunTool(app, argc, argv, [&] {
     const std::vector<handpose::FlagPath> inputs = {{"--camera", camera_name}, {"--model", model_path},
                                                     {"--named-poses", poses_dir}, {"--example-poses", examples_path}};
@@ -116,6 +121,10 @@ int main(int argc, char** argv) {
     handpose::CheckOutputFolders({{"--out", out}});
     handpose::RemoveDeadWritersTemporariesBeside({{"--report", report_path}, {"--preview", preview_path}});
     options.out = out;
+    const handpose::ShardFlags shard = shard_options.Parse();
+    options.shard = shard.shard;
+    options.shards = shard.shards;
+    options.merge_shards = shard.merge;
     options.camera = handpose::LoadCamera(camera_name).intrinsics;
     options.camera.depth_unit_mm = 1;
     options.hand_in_every_view = !camera_1_view_only;
@@ -144,6 +153,14 @@ int main(int argc, char** argv) {
     handpose::ProgressPrinter progress("synth", std::cerr, handpose::StandardErrorIsTerminal());
     const handpose::SynthReport report = handpose::SynthesizeDataset(model, options, progress.Callback());
     progress.Finish();
+    if (!report.complete) {
+      const handpose::FrameRange range = handpose::SynthShardFrames(options.frames, options.shard, options.shards);
+      std::printf("%s: shard %d/%d, frames %d-%d x %d cameras (%d written), %.0f hand pixels a frame; "
+                  "the summary files come with --merge-shards %d\n",
+                  out.c_str(), options.shard, options.shards, range.first + 1, range.end, report.cameras, report.frames_written,
+                  report.mean_hand_pixels, options.shards);
+      return;
+    }
     std::printf("%s: %d frames x %d cameras (%d written), %zu user(s), first user's scale %.3f, %.0f hand pixels a frame\n",
                 out.c_str(), report.frames, report.cameras, report.frames_written, report.users.size(), report.users[0].scale,
                 report.mean_hand_pixels);

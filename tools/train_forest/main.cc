@@ -3,8 +3,10 @@
 // validation error per tree count.
 //   train-forest --data DIR [--data DIR ...] --out forest.bin [--trees 4] [--height 25]
 //                [--candidates 10000] [--pixels-per-image N] [--validation DIR] [--seed S] [--report out.json]
-//                [--memory-budget-mb MB] [--cache-dir DIR]
+//                [--memory-budget-mb MB] [--cache-dir DIR] [--shard k/N | --merge-shards N]
 // A training set larger than the memory budget is paged from a cache file (forest_training_set.h).
+// A shard trains its block of the trees into <out>.shard-k-of-N; the merge joins them into --out and
+// then validates (forest_shards.h).
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -14,7 +16,10 @@
 #include "common/option_checks.h"
 #include "common/output_checks.h"
 #include "common/run_tool.h"
+#include "common/shard_flags.h"
+#include "handpose/core/error.h"
 #include "handpose/core/file_io.h"
+#include "handpose/forest/forest_shards.h"
 #include "handpose/forest/forest_training_set.h"
 #include "handpose/forest/learning_curve.h"
 
@@ -24,7 +29,8 @@ int main(int argc, char** argv) {
   std::string out, report_path;
   handpose::ForestTrainingOptions options;
   int pixels_per_image = 1000;
-  app.add_option("--data", data, "Training dataset folder (repeatable)")->required()->check(CLI::ExistingDirectory);
+  auto* data_option = app.add_option("--data", data, "Training dataset folder (repeatable; not read by --merge-shards)")
+                          ->check(CLI::ExistingDirectory);
   app.add_option("--out", out, "Forest file (also the checkpoint)")->required();
   app.add_option("--trees", options.trees, "Trees")
       ->check(handpose::Count(1, 1000))
@@ -80,7 +86,12 @@ int main(int argc, char** argv) {
   std::string curve_path, plot_path;
   app.add_option("--curve", curve_path, "Write the learning curve (trees x height) as CSV (needs --validation)");
   app.add_option("--curve-plot", plot_path, "Write the learning curve as a PNG plot (needs --validation)");
+  const handpose::ShardOptions shard_options(
+      app, "Train part k of N of the trees (a contiguous block) into <out>.shard-k-of-N, as k/N; no validation",
+      "Join the N shards' files into --out (same flags otherwise), then validate");
   return handpose::RunTool(app, argc, argv, [&] {
+    const handpose::ShardFlags shard = shard_options.Parse();
+    if (!shard.merge && data_option->count() == 0) throw handpose::Error("--data is required (but with --merge-shards)");
     // --out is also the checkpoint, read back on a rerun: an existing file there is resumed, not an input.
     std::vector<handpose::FlagPath> inputs;
     for (const std::string& dir : data) inputs.push_back({"--data", dir});
@@ -98,16 +109,35 @@ int main(int argc, char** argv) {
     const std::vector<std::filesystem::path> folders(data.begin(), data.end());
     handpose::DecisionForest forest;
     std::size_t training_images = 0;
-    {  // the training images are let go before the validation images are loaded
+    if (shard.merge) {
+      handpose::MergedForest merged = handpose::MergeForestShards(out, options, shard.shards);
+      forest = std::move(merged.forest);
+      training_images = merged.training_images;
+      handpose::WriteForestFile(out, forest, options.ToJson());
+      std::printf("%s: %zu trees joined from %d shards\n", out.c_str(), forest.trees().size(), shard.shards);
+    } else {  // the training images are let go before the validation images are loaded
       const handpose::ForestTrainingSet training_set = handpose::ForestTrainingSet::Load(folders, set_options);
       training_images = training_set.images().size();
       std::printf("training on %zu images (%.0f MB, %s)\n", training_images, training_set.raw_bytes() / 1e6,
                   training_set.is_mapped() ? ("paged from a cache file in " + set_options.cache_directory.string()).c_str()
                                            : "held in memory");
       handpose::ProgressPrinter progress("training trees", std::cerr, handpose::StandardErrorIsTerminal());
-      forest = handpose::TrainDecisionForest(training_set.images(), training_set.FitToMemoryBudget(options), out,
-                                             progress.Callback());
+      if (shard.covers_all()) {
+        forest = handpose::TrainDecisionForest(training_set.images(), training_set.FitToMemoryBudget(options), out,
+                                               progress.Callback());
+      } else {
+        const handpose::ForestShard part{shard.shard, shard.shards};
+        forest = handpose::TrainForestShard(training_set.images(), training_set.FitToMemoryBudget(options), part, out,
+                                            progress.Callback());
+      }
       progress.Finish();
+    }
+    if (!shard.covers_all()) {
+      const handpose::TreeRange range = handpose::ForestShardTrees(options.trees, {shard.shard, shard.shards});
+      std::printf("%s: shard %d/%d, trees %d-%d of %d trained; join the shards with --merge-shards %d\n",
+                  handpose::ForestShardPath(out, {shard.shard, shard.shards}).c_str(), shard.shard, shard.shards,
+                  range.first + 1, range.end, options.trees, shard.shards);
+      return;
     }
     nlohmann::json report = {{"trees", forest.trees().size()}, {"training_images", training_images}};
     if (!validation.empty()) {

@@ -194,6 +194,36 @@ void LoadFrame(const FitDatasetOptions& options, const std::vector<Camera>& came
   }
 }
 
+// Whether this run fits sequence s (0-based): its shard's, and none in a merge.
+bool FitsSequence(const FitDatasetOptions& options, std::size_t s) {
+  return !options.merge_shards && static_cast<int>(s % static_cast<std::size_t>(options.shards)) == options.shard - 1;
+}
+
+// Refuses the merge while frames are missing, naming the shards that have not finished them.
+void CheckEveryShardFinished(const FitDatasetOptions& options, const std::vector<Sequence>& sequences) {
+  std::vector<int> missing(static_cast<std::size_t>(options.shards), 0), first(missing);
+  std::error_code ec;
+  for (std::size_t s = 0; s < sequences.size(); ++s) {
+    const std::size_t k = s % static_cast<std::size_t>(options.shards);
+    for (int f = sequences[s].first; f <= sequences[s].last; ++f) {
+      if (std::filesystem::exists(FrameResultPath(options.out, f), ec)) continue;
+      if (missing[k]++ == 0) first[k] = f;
+    }
+  }
+  std::string text;
+  int unfinished = 0;
+  for (std::size_t k = 0; k < missing.size(); ++k) {
+    if (missing[k] == 0) continue;
+    ++unfinished;
+    text += (text.empty() ? "" : "; ") + std::string("shard ") + std::to_string(k + 1) + "/" + std::to_string(options.shards) +
+            " lacks " + std::to_string(missing[k]) + (missing[k] == 1 ? " frame" : " frames") + ", the first " +
+            std::to_string(first[k]);
+  }
+  if (unfinished == 0) return;
+  ThrowFileError(options.out, "cannot be merged: " + text + " (no fit/frame_*.json; rerun " +
+                                  (unfinished == 1 ? "that shard" : "those shards") + ", then the merge)");
+}
+
 }  // namespace
 
 FitFrameOptions SequenceFrameOptions() {
@@ -255,7 +285,7 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
   // Progress counts frames: those to fit, and those a shape estimate fits first.
   int total_to_fit = 0;
   for (std::size_t s = 0; s < sequences.size(); ++s) {
-    if (static_cast<int>(s) % options.shards != options.shard - 1) continue;
+    if (!FitsSequence(options, s)) continue;
     const int length = sequences[s].last - sequences[s].first + 1;
     total_to_fit += length;
     if (EstimatesShape(options) && !std::filesystem::exists(SequenceShapePath(options.out, sequences[s].first), ec)) {
@@ -269,7 +299,7 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
   std::vector<PoseCoefficients> guesses;
   guesses.reserve(1);
   for (std::size_t s = 0; s < sequences.size(); ++s) {
-    if (static_cast<int>(s) % options.shards != options.shard - 1) continue;
+    if (!FitsSequence(options, s)) continue;
     const Sequence& sequence = sequences[s];
     FitObjective objective(context, base_model, cameras, options.objective);
     DepthRenderer full_renderer(context, base_model, FullFrameRendererOptions());
@@ -507,7 +537,8 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
     }
   }
   report.frames_done = static_cast<int>(poses.size());
-  if (report.frames_done < report.frames) return report;
+  if (options.merge_shards) CheckEveryShardFinished(options, sequences);
+  if (report.frames_done < report.frames || (options.shards > 1 && !options.merge_shards)) return report;
   // Each sequence's shape: given, the truth's, or estimated (and kept beside its frames).
   std::vector<HandShape> shapes;
   for (const Sequence& sequence : sequences) {

@@ -437,32 +437,35 @@ DecisionTree TrainDecisionTree(const std::vector<ForestTrainingImage>& images, c
   return InDepthFirstLayout(tree);
 }
 
-DecisionForest TrainDecisionForest(const std::vector<ForestTrainingImage>& images, const ForestTrainingOptions& options,
-                                   const std::filesystem::path& checkpoint, const ProgressCallback& progress) {
+DecisionForest TrainDecisionTrees(const std::vector<ForestTrainingImage>& images, const ForestTrainingOptions& options, int first,
+                                  int end, const nlohmann::json& settings, const std::filesystem::path& checkpoint,
+                                  const ProgressCallback& progress) {
   options.Check();
+  CheckInput(first >= 0 && first <= end && end <= options.trees, "train-forest", "the trees must lie within the forest");
   DecisionForest forest;
   std::error_code ec;
   if (!checkpoint.empty() && std::filesystem::exists(checkpoint, ec)) {
-    nlohmann::json settings;
-    DecisionForest previous = ReadForestFile(checkpoint, &settings);
-    nlohmann::json expected = options.ToJson();
-    settings.erase("height");
-    const int done = settings.value("trees", 0);
-    settings["trees"] = options.trees;
-    if (settings != expected) {
+    nlohmann::json stored;
+    const DecisionForest previous = ReadForestFile(checkpoint, &stored);
+    stored.erase("height");
+    const int done = stored.value("trees", 0);
+    stored["trees"] = options.trees;
+    if (stored != settings) {
       ThrowFileError(checkpoint, "is a checkpoint of a training with other settings; remove it or use the same options");
     }
-    for (int t = 0; t < std::min(done, options.trees); ++t) forest.AddTree(previous.trees()[static_cast<std::size_t>(t)]);
+    for (int t = 0; t < std::min(done, end - first); ++t) forest.AddTree(previous.trees()[static_cast<std::size_t>(t)]);
   }
-  for (int t = static_cast<int>(forest.trees().size()); t < options.trees; ++t) {
+  for (int t = first + static_cast<int>(forest.trees().size()); t < end; ++t) {
     forest.AddTree(TrainDecisionTree(images, options, t));
-    if (!checkpoint.empty()) {
-      nlohmann::json settings = options.ToJson();
-      WriteForestFile(checkpoint, forest, settings);
-    }
-    if (progress) progress(t + 1, options.trees);
+    if (!checkpoint.empty()) WriteForestFile(checkpoint, forest, settings);
+    if (progress) progress(t + 1 - first, end - first);
   }
   return forest;
+}
+
+DecisionForest TrainDecisionForest(const std::vector<ForestTrainingImage>& images, const ForestTrainingOptions& options,
+                                   const std::filesystem::path& checkpoint, const ProgressCallback& progress) {
+  return TrainDecisionTrees(images, options, 0, options.trees, options.ToJson(), checkpoint, progress);
 }
 
 }  // namespace handpose

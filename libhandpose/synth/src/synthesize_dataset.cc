@@ -1,5 +1,6 @@
 #include "handpose/synth/synthesize_dataset.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -129,12 +130,34 @@ void ClaimOutputFolder(const std::filesystem::path& folder, const nlohmann::json
   }
   for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
     const std::string name = entry.path().filename().string();
-    if (name.rfind("depth_", 0) == 0 || name.rfind("mask_", 0) == 0) {
+    // Another shard may have claimed the folder and written frames since the look above.
+    if ((name.rfind("depth_", 0) == 0 || name.rfind("mask_", 0) == 0) && !std::filesystem::exists(recipe_path, ec)) {
       ThrowFileError(folder, "holds frames without a synth_recipe.json (their settings are unknown): "
                              "use another folder, or empty this one");
     }
   }
+  if (std::filesystem::exists(recipe_path, ec)) return ClaimOutputFolder(folder, recipe);
+  // Shards claiming the folder at once write the same recipe.
   WriteFileAtomically(recipe_path, recipe.dump(2) + "\n");
+}
+
+// Refuses the merge of a folder in which frames are missing or damaged, naming their shards.
+void CheckEveryShardFinished(const std::filesystem::path& folder, const std::vector<int>& missing, int frames, int shards) {
+  if (missing.empty()) return;
+  std::string text;
+  int unfinished = 0;
+  for (int k = 1; k <= shards; ++k) {
+    const FrameRange range = SynthShardFrames(frames, k, shards);
+    const auto first = std::lower_bound(missing.begin(), missing.end(), range.first);
+    const auto end = std::lower_bound(missing.begin(), missing.end(), range.end);
+    if (first == end) continue;
+    ++unfinished;
+    text += (text.empty() ? "" : "; ") + std::string("shard ") + std::to_string(k) + "/" + std::to_string(shards) + " (frames " +
+            std::to_string(range.first + 1) + "-" + std::to_string(range.end) + ") lacks " + std::to_string(end - first) +
+            (end - first == 1 ? " frame" : " frames") + ", the first " + std::to_string(*first + 1);
+  }
+  ThrowFileError(folder, "cannot be merged: " + text + " (missing or damaged files; rerun " +
+                             (unfinished == 1 ? "that shard" : "those shards") + ", then the merge)");
 }
 
 cv::Mat RenderHand(DepthRenderer& renderer, const PoseCoefficients& pose, double scale, const Camera& camera,
@@ -187,6 +210,8 @@ void SynthOptions::Check() const {
   CheckInput(cameras >= 1 && cameras <= 3, "synth", "cameras must be 1, 2 or 3");
   CheckInput(wrist_margin_mm >= 0 && wrist_margin_mm <= 100, "synth", "wrist_margin_mm must lie in [0, 100]");
   CheckInput(users >= 1 && users <= frames, "synth", "users must lie in [1, frames]");
+  CheckInput(shards >= 1 && shards <= frames && shard >= 1 && shard <= shards, "synth",
+             "the shard must be k/n with 1 <= k <= n <= frames");
   user_shape.Check();
   camera.Check();
   poses.Check();
@@ -197,6 +222,11 @@ void SynthOptions::Check() const {
 
 int SynthUserOfFrame(int frame, int frames, int users) {
   return static_cast<int>(static_cast<std::int64_t>(frame) * users / frames);
+}
+
+FrameRange SynthShardFrames(int frames, int shard, int shards) {
+  return {static_cast<int>(static_cast<std::int64_t>(shard - 1) * frames / shards),
+          static_cast<int>(static_cast<std::int64_t>(shard) * frames / shards)};
 }
 
 Camera SynthCamera(const CameraIntrinsics& intrinsics, int k, double distance_mm) {
@@ -286,7 +316,11 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
   joints.joint_xyz.assign(static_cast<std::size_t>(options.cameras), JointFrames());
   std::vector<RigidTransform<double>> pose_joints;
   double hand_pixels = 0;
+  // The frames this run renders (none in a merge), and those a merge finds missing or damaged.
+  const FrameRange rendered = options.merge_shards ? FrameRange{} : SynthShardFrames(options.frames, options.shard, options.shards);
+  std::vector<int> missing;
   for (int f = 0; f < options.frames; ++f) {
+    const bool renders = f >= rendered.first && f < rendered.end;
     const int user_index = SynthUserOfFrame(f, options.frames, options.users);
     const SynthUser& user = report.users[static_cast<std::size_t>(user_index)];
     if (user_index != current_user) {
@@ -294,7 +328,6 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
       renderer.reset();
       model = ScaleFingerLengths(base_model, user.finger_lengths);
       if (user.thickness_offset_mm != 0) model = ThickenHandMesh(model, user.thickness_offset_mm);
-      renderer = std::make_unique<DepthRenderer>(context, model, FullFrameRendererOptions());
     }
     const double scale = user.scale;
     const PoseCoefficients& pose = poses[static_cast<std::size_t>(f)];
@@ -330,6 +363,7 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
       const std::filesystem::path depth_path = options.out / DatasetFrameFileName(FrameKind::kDepth, k, f + 1);
       const std::filesystem::path mask_path = options.out / DatasetFrameFileName(FrameKind::kMask, k, f + 1);
       const std::filesystem::path rgb_path = options.out / DatasetFrameFileName(FrameKind::kRgb, k, f + 1);
+      if (!renders && !options.merge_shards) continue;  // another shard's
       const std::optional<cv::Mat> kept_mask = ReadWholeFrameFile(mask_path, camera.intrinsics);
       if (kept_mask && ReadWholeFrameFile(depth_path, camera.intrinsics) &&
           (!options.color || ReadWholeFrameFile(rgb_path, camera.intrinsics))) {
@@ -337,6 +371,11 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
         hand_pixels += cv::countNonZero(*kept_mask);
         continue;
       }
+      if (!renders) {
+        if (missing.empty() || missing.back() != f) missing.push_back(f);
+        continue;
+      }
+      if (!renderer) renderer = std::make_unique<DepthRenderer>(context, model, FullFrameRendererOptions());
 
       cv::Mat hand_mask;
       const cv::Mat truth = Composite(RenderHand(*renderer, pose, scale, camera, camera_from_world),
@@ -362,8 +401,16 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
       WritePng(mask_path, hand_mask);
       ++report.frames_written;
     }
-    if (progress) progress(f + 1, options.frames);
+    if (progress && (options.merge_shards || renders)) {
+      progress(options.merge_shards ? f + 1 : f + 1 - rendered.first,
+               options.merge_shards ? options.frames : rendered.end - rendered.first);
+    }
   }
+  if (!options.merge_shards && options.shards > 1) {  // the summary files are the merge's
+    report.mean_hand_pixels = hand_pixels / (static_cast<double>(rendered.end - rendered.first) * options.cameras);
+    return report;
+  }
+  CheckEveryShardFinished(options.out, missing, options.frames, options.shards);
   WriteNyuJointData(options.out / kJointDataFileName, joints);
   WritePoseFile(options.out / "coefficients.txt", poses);
   WriteCameraRigFile(options.out / "cameras.json", cameras);
@@ -393,6 +440,7 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
   WriteFileAtomically(options.out / "manifest.json", manifest.dump(2) + "\n");
   // Over every frame, kept or made: a resumed dataset reports what an uninterrupted run would.
   report.mean_hand_pixels = hand_pixels / (static_cast<double>(options.frames) * options.cameras);
+  report.complete = true;
   return report;
 }
 

@@ -20,8 +20,11 @@
 // fit/shape_<first frame:07d>.json (a hand shape file) before the sequence's first frame, and read
 // back on a resume. When every frame is done, coefficients.txt,
 // joint_data.mat (the 36 keypoints in every camera, NYU's layout) and fit_report.json are written.
-// Sharding: sequences are dealt round-robin to N shards; every frame's random stream derives from
-// (seed, frame), so shards give exactly the frames one run gives.
+// Sharding: sequences are dealt round-robin to N shards, which write into one folder (every file
+// of its own, atomically); every frame's random stream derives from (seed, frame), so shards give
+// exactly the frames one run gives. The summary files are written by a run that covers every
+// sequence: one without shards, or the merge (merge_shards), which fits nothing, and refuses, naming
+// the shards, while frames are missing (docs/cluster.md runs it as a cluster's dependent job).
 #pragma once
 
 #include <cstdint>
@@ -76,9 +79,12 @@ struct FitDatasetOptions {
   // synthetic set's truth, which a real capture does not have, so only for comparisons
   // (fit-dataset --oracle-shape).
   bool oracle_shape = false;
-  // Shard k of n (1-based): sequences k, k + n, ...
+  // Shard k of n (1-based): sequences k, k + n, ...; no summary files unless n is 1.
   int shard = 1;
   int shards = 1;
+  // Fit nothing: write the summary files once all `shards` shards' frames are there, or throw naming
+  // the shards that are not finished (fit-dataset --merge-shards).
+  bool merge_shards = false;
   // Last frame to fit (0: all), for trying settings on the start of a dataset.
   int max_frames = 0;
   std::uint64_t seed = 1;

@@ -79,6 +79,13 @@ double InformationGain(const std::array<double, 2>& left, const std::array<doubl
 DecisionTree TrainDecisionTree(const std::vector<ForestTrainingImage>& images, const ForestTrainingOptions& options,
                                int tree_index);
 
+// Trees [first, end) of a forest trained with options. With a checkpoint path, they are written there
+// (atomically, `settings` as the file's metadata, "trees" set to the count written) after every tree,
+// and a run that finds a checkpoint with the same settings continues after its trees.
+DecisionForest TrainDecisionTrees(const std::vector<ForestTrainingImage>& images, const ForestTrainingOptions& options, int first,
+                                  int end, const nlohmann::json& settings, const std::filesystem::path& checkpoint = {},
+                                  const ProgressCallback& progress = {});
+
 // The whole forest. With a checkpoint path, the forest is written there (atomically) after every tree,
 // and a run that finds a checkpoint trained with the same settings continues from it.
 DecisionForest TrainDecisionForest(const std::vector<ForestTrainingImage>& images, const ForestTrainingOptions& options,

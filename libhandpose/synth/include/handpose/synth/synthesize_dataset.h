@@ -9,6 +9,14 @@
 // (scene.h), seen by 1-3 cameras 45 degrees apart around the hand's working volume, each with the
 // structured-light sensor model (sensor_model.h). Every random step derives from the seed, so a seed
 // gives byte-identical files; frames already written are kept when a run is repeated (resume).
+//
+// Shards: a large set is made in parts, e.g. as the tasks of a cluster's array job (docs/cluster.md).
+// Every shard draws all the poses and users (cheap) and renders its own contiguous block of frames
+// into the shared folder; the frames' random streams derive from (seed, frame), so the blocks are
+// the frames one run makes. The summary files (joint_data.mat, coefficients.txt, cameras.json,
+// manifest.json, which marks a finished set) are written by a run that covers every frame: one
+// without shards, or the merge, which renders nothing, checks that every frame of every shard is
+// there and whole, and names the shards that are not.
 #pragma once
 
 #include <cstdint>
@@ -55,6 +63,13 @@ struct SynthOptions {
   // label making from colour.
   bool color = false;
   ColorFrameOptions color_frame;
+  // Render frames SynthShardFrames(frames, shard, shards) only (1-based shard of `shards`), and no
+  // summary files unless shards is 1.
+  int shard = 1;
+  int shards = 1;
+  // Render nothing: check the frames of all `shards` shards and write the summary files (synth
+  // --merge-shards).
+  bool merge_shards = false;
 
   SynthOptions();
   void Check() const;
@@ -66,7 +81,15 @@ struct SynthReport {
   int frames_written = 0;   // the others were already there (resume)
   std::vector<SynthUser> users;
   double mean_hand_pixels = 0;  // per frame and camera, after the sensor model; kept frames count too
+  bool complete = false;        // every frame is there and the summary files are written
 };
+
+// The frames [first, end) (0-based) of shard k (1-based) of n: contiguous blocks of near-equal size.
+struct FrameRange {
+  int first = 0;
+  int end = 0;
+};
+FrameRange SynthShardFrames(int frames, int shard, int shards);
 
 // The user of frame f (0-based) in a dataset of `frames` frames and `users` users.
 int SynthUserOfFrame(int frame, int frames, int users);

@@ -70,8 +70,9 @@ function(handpose_add_tool)
   install(TARGETS ${ARG_NAME} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endfunction()
 
+# RESOURCE_LOCK names what the suite's tests hold one at a time (e.g. the local Slurm cluster).
 function(handpose_add_test)
-  cmake_parse_arguments(ARG "" "NAME" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "NAME;RESOURCE_LOCK" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${ARG_NAME} ${ARG_SOURCES})
   target_link_libraries(${ARG_NAME} PRIVATE ${ARG_DEPS} handpose::testing GTest::gtest GTest::gtest_main)
   handpose_set_warnings(${ARG_NAME})
@@ -80,8 +81,11 @@ function(handpose_add_test)
   # name), so several labels become one, joined by "-": ctest's -L and -LE regular expressions match
   # each part (the sanitized run's label filters, scripts/run-sanitized-tests.sh).
   list(JOIN ARG_LABELS "-" labels)
-  gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60
-                       PROPERTIES LABELS "${labels}")
+  set(properties LABELS "${labels}")
+  if(ARG_RESOURCE_LOCK)
+    list(APPEND properties RESOURCE_LOCK ${ARG_RESOURCE_LOCK})
+  endif()
+  gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
 endfunction()
 
 function(handpose_add_fuzzer)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs, with apt-get, exactly the Debian 12 packages handpose needs that are not yet installed.
 # Run as root (or with sudo). Safe to run again: it does nothing when everything is present. clang and
-# its runtimes build the sanitized tests and the fuzz harnesses (scripts/run-sanitized-tests.sh).
+# its runtimes build the sanitized tests and the fuzz harnesses (scripts/run-sanitized-tests.sh); munge
+# and slurm-wlm run the one-node cluster of the Slurm tests (scripts/slurm/local-cluster.sh).
 set -euo pipefail
 
 packages=(
@@ -13,6 +14,7 @@ packages=(
   libopenni2-dev
   clang libclang-rt-14-dev
   jq
+  munge slurm-wlm
 )
 
 missing=()

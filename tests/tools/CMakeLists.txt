@@ -8,3 +8,13 @@ handpose_add_test(NAME tool_tests
 target_compile_definitions(tool_tests PRIVATE HANDPOSE_TOOL_DIR="$<TARGET_FILE_DIR:evaluate>")
 add_dependencies(tool_tests calibrate convert-convnet evaluate fit-dataset fit-keypoints hand-model label-hands
                  make-hand-model segment synth track train-convnet train-forest)
+
+# The long jobs as array jobs on a real one-node Slurm cluster (started by the suite as root; the tests
+# skip where it cannot start). One test at a time holds the cluster.
+handpose_add_test(NAME slurm_tests
+  SOURCES slurm_tool_test.cc long_jobs.cc run_command.cc
+  DEPS handpose::forest handpose::ik handpose::convnet nlohmann_json::nlohmann_json
+  LABELS "tools;slurm"
+  RESOURCE_LOCK slurm_cluster)
+target_compile_definitions(slurm_tests PRIVATE HANDPOSE_TOOL_DIR="$<TARGET_FILE_DIR:evaluate>")
+add_dependencies(slurm_tests evaluate fit-dataset synth train-forest)

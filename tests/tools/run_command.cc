@@ -17,9 +17,13 @@
 namespace handpose::testing {
 
 CommandResult RunTool(const std::string& tool, const std::string& arguments) {
+  return RunShell(std::string(HANDPOSE_TOOL_DIR) + "/" + tool + " " + arguments);
+}
+
+CommandResult RunShell(const std::string& command_line) {
   TempDir dir;
-  const std::string command = std::string(HANDPOSE_TOOL_DIR) + "/" + tool + " " + arguments + " >" +
-                              (dir / "out").string() + " 2>" + (dir / "err").string() + " </dev/null";
+  const std::string command =
+      "{ " + command_line + "\n} >" + (dir / "out").string() + " 2>" + (dir / "err").string() + " </dev/null";
   const int status = std::system(command.c_str());
   CommandResult result;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -18,6 +18,9 @@ struct CommandResult {
 // Runs `<tool dir>/<tool> <arguments>` through the shell (arguments are passed as written).
 CommandResult RunTool(const std::string& tool, const std::string& arguments);
 
+// Runs a shell command line, its stdin from /dev/null.
+CommandResult RunShell(const std::string& command);
+
 // Starts `<tool dir>/<tool>` with these arguments (no shell), its stdout and stderr into log and its
 // stdin from /dev/null, and returns its process id at once (to be stopped with a signal, say).
 pid_t StartTool(const std::string& tool, const std::vector<std::string>& arguments, const std::filesystem::path& log);

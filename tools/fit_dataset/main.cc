@@ -169,7 +169,7 @@ int main(int argc, char** argv) {
   app.add_option("--seed", options.seed, "Seed")
       ->check(handpose::Seed())
       ->capture_default_str();
-  app.add_option("--report", report_path, "Write a JSON summary of this run");
+  app.add_option("--report", report_path, "Write a JSON summary of this run (a shard's: to REPORT.shard-k-of-N)");
   return handpose::RunTool(app, argc, argv, [&] {
     // --out is a folder of fitted files (joint_data.mat, coefficients.txt: a dataset's names), so it
     // may not be the dataset itself, nor a file given as an input.
@@ -220,7 +220,11 @@ int main(int argc, char** argv) {
                                    {"mean_objective", report.mean_objective},
                                    {"restarts", report.restarts},
                                    {"complete", report.complete}};
-      handpose::WriteFileAtomically(report_path, json.dump(2) + "\n");
+      // Every shard's report is a file of its own: no two tasks of an array job write one file.
+      handpose::WriteFileAtomically(shard.covers_all() ? report_path
+                                                       : report_path + ".shard-" + std::to_string(shard.shard) + "-of-" +
+                                                             std::to_string(shard.shards),
+                                    json.dump(2) + "\n");
     }
   });
 }

@@ -68,7 +68,13 @@ MergedForest MergeForestShards(const std::filesystem::path& forest, const Forest
     settings.erase("height");
     const int done = settings.value("trees", 0);
     settings["trees"] = options.trees;
-    const std::size_t images = settings.contains("shard") ? settings["shard"].value("training_images", std::size_t{0}) : 0;
+    // The images' count as the file says it (any other shape of "shard" fails the comparison below).
+    std::size_t images = 0;
+    const auto shard_json = settings.find("shard");
+    if (shard_json != settings.end() && shard_json->is_object()) {
+      const auto count = shard_json->find("training_images");
+      if (count != shard_json->end() && count->is_number_unsigned()) images = count->get<std::size_t>();
+    }
     if (!have_images) {
       merged.training_images = images;
       have_images = true;

@@ -5,7 +5,8 @@
 #   scripts/slurm/local-cluster.sh stop [DIR]     stop its daemons (DIR is kept, with the logs)
 #   scripts/slurm/local-cluster.sh status [DIR]   sinfo, or exit 1 when it does not answer
 # Everything lives in DIR (default /tmp/handpose-slurm): a generated slurm.conf, a munge key and
-# socket of its own, the daemons' state, spool, logs and pid files; nothing under /etc is changed, so
+# socket of its own, the daemons' state, spool, logs and pid files (the sockets' folders in /tmp when
+# DIR's path is long); nothing under /etc is changed, so
 # it runs beside a machine's own Slurm. One partition, "handpose", with the machine's CPUs (at least 2)
 # and nodes of 1 CPU a task by default. The daemons run as root, so start needs root; it exits 2 with
 # one line saying why when it cannot start (not root, a package missing), which the tests read as
@@ -53,13 +54,18 @@ case "$command" in
     dir=$(realpath "$dir")
     conf=$dir/slurm.conf
     stop
-    rm -rf "$dir/state" "$dir/spool" "$dir/munge"
-    mkdir -p "$dir/state" "$dir/spool" "$dir/munge"
-    chmod 700 "$dir/munge"
-    mungekey --create --keyfile="$dir/munge/munge.key" --force >/dev/null
+    # munged's and slurmd's sockets live in the munge and spool folders, and a socket's path may not
+    # exceed 107 bytes: under a deep DIR those two folders go to one in /tmp named after DIR.
+    sockets=$dir
+    if [ ${#dir} -gt 60 ]; then sockets=/tmp/handpose-slurm-$(printf '%s' "$dir" | md5sum | cut -c1-12); fi
+    munge=$sockets/munge
+    rm -rf "$dir/state" "$sockets/spool" "$munge"
+    mkdir -p "$dir/state" "$sockets/spool" "$munge"
+    chmod 700 "$munge"
+    mungekey --create --keyfile="$munge/munge.key" --force >/dev/null
     # --force: munged as root, in a folder of the caller's.
-    munged --force --socket="$dir/munge/munge.socket" --key-file="$dir/munge/munge.key" \
-      --pid-file="$dir/munged.pid" --log-file="$dir/munged.log" --seed-file="$dir/munge/munged.seed" \
+    munged --force --socket="$munge/munge.socket" --key-file="$munge/munge.key" \
+      --pid-file="$dir/munged.pid" --log-file="$dir/munged.log" --seed-file="$munge/munged.seed" \
       || cannot_start "munged did not start ($dir/munged.log)"
     node=$(hostname -s)
     cpus=$(nproc)
@@ -75,9 +81,9 @@ SlurmUser=root
 SlurmdUser=root
 AuthType=auth/munge
 CredType=cred/munge
-AuthInfo=socket=$dir/munge/munge.socket
+AuthInfo=socket=$munge/munge.socket
 StateSaveLocation=$dir/state
-SlurmdSpoolDir=$dir/spool/slurmd-%n
+SlurmdSpoolDir=$sockets/spool/slurmd-%n
 SlurmctldPidFile=$dir/slurmctld.pid
 SlurmdPidFile=$dir/slurmd.pid
 SlurmctldLogFile=$dir/slurmctld.log

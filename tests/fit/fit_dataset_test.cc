@@ -20,6 +20,7 @@
 #include "handpose/model/hand_shape_file.h"
 #include "handpose/model/pose_file.h"
 #include "handpose/synth/synthesize_dataset.h"
+#include "testing/error_of.h"
 #include "testing/libhand_model.h"
 #include "testing/small_camera.h"
 #include "testing/temp_dir.h"
@@ -146,12 +147,8 @@ TEST_F(FitDatasetTest, ShardsTogetherGiveWhatOneRunGives) {
   // The merge refuses while shard 1's sequence is missing, naming it.
   FitDatasetOptions merge = shard;
   merge.merge_shards = true;
-  try {
-    FitDataset(testing::DefaultHandModel(), merge);
-    ADD_FAILURE() << "a merge without shard 1 went through";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("shard 1/2 lacks 2 frames, the first 1"), std::string::npos) << e.what();
-  }
+  const std::string refused = testing::ErrorOf([&] { FitDataset(testing::DefaultHandModel(), merge); });
+  EXPECT_NE(refused.find("shard 1/2 lacks 2 frames, the first 1"), std::string::npos) << refused;
   shard.shard = 1;
   EXPECT_FALSE(FitDataset(testing::DefaultHandModel(), shard).complete);  // the summary is the merge's
   EXPECT_FALSE(std::filesystem::exists(shard.out / "coefficients.txt"));

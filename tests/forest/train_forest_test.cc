@@ -11,6 +11,7 @@
 #include "handpose/core/file_io.h"
 #include "handpose/forest/forest_shards.h"
 #include "handpose/forest/learning_curve.h"
+#include "testing/error_of.h"
 #include "testing/temp_dir.h"
 
 namespace handpose {
@@ -239,19 +240,13 @@ TEST(ForestShards, ShardsJoinIntoTheFileOfOneRunAndTheMergeNamesWhatIsMissing) {
   EXPECT_EQ(ForestShardTrees(5, {2, 3}).first, 1);
   EXPECT_EQ(ForestShardTrees(5, {3, 3}).end, 5);
   EXPECT_EQ(TrainForestShard(images, options, {3, 3}, forest).trees().size(), 2u);
-  const auto merge_error = [&](const ForestTrainingOptions& merge_options) -> std::string {
-    try {
-      MergeForestShards(forest, merge_options, 3);
-    } catch (const Error& e) {
-      return e.what();
-    }
-    return "";
+  const auto merge_error = [&](const ForestTrainingOptions& merge_options) {
+    return testing::ErrorOf([&] { MergeForestShards(forest, merge_options, 3); });
   };
   EXPECT_NE(merge_error(options).find("shard 1/3 is missing"), std::string::npos);
   EXPECT_NE(merge_error(options).find("shard 2/3 is missing"), std::string::npos);
   TrainForestShard(images, options, {1, 3}, forest);
   // Shard 2 interrupted after its first tree: the merge says so, and a rerun finishes it.
-  nlohmann::json settings;
   const DecisionForest shard2 = TrainForestShard(images, options, {2, 3}, forest);
   WriteForestFile(ForestShardPath(forest, {2, 3}), DecisionForest({shard2.trees()[0]}), ForestShardSettings(options, {2, 3}, images.size()));
   EXPECT_NE(merge_error(options).find("shard 2/3 is not finished (" + ForestShardPath(forest, {2, 3}).string() + " holds 1 of its 2 trees)"),

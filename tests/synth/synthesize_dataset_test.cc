@@ -16,6 +16,7 @@
 #include "handpose/core/png_io.h"
 #include "handpose/model/pose_file.h"
 #include "handpose/model/scale_finger_lengths.h"
+#include "testing/error_of.h"
 #include "testing/libhand_model.h"
 #include "testing/small_camera.h"
 #include "testing/temp_dir.h"
@@ -132,12 +133,8 @@ TEST(SynthesizeDataset, ShardsThenTheirMergeGiveTheFilesOfOneRun) {
   EXPECT_FALSE(std::filesystem::exists(shard.out / "manifest.json"));  // the merge's
   SynthOptions merge = shard;
   merge.merge_shards = true;
-  try {
-    SynthesizeDataset(testing::DefaultHandModel(), merge);
-    ADD_FAILURE() << "a merge without shard 2 went through";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("shard 2/3 (frames 2-3) lacks 2 frames, the first 2"), std::string::npos) << e.what();
-  }
+  const auto merge_error = [&] { return testing::ErrorOf([&] { SynthesizeDataset(testing::DefaultHandModel(), merge); }); };
+  EXPECT_NE(merge_error().find("shard 2/3 (frames 2-3) lacks 2 frames, the first 2"), std::string::npos) << merge_error();
   shard.shard = 2;
   SynthesizeDataset(testing::DefaultHandModel(), shard);
   const SynthReport merged = SynthesizeDataset(testing::DefaultHandModel(), merge);
@@ -153,12 +150,7 @@ TEST(SynthesizeDataset, ShardsThenTheirMergeGiveTheFilesOfOneRun) {
   // A damaged frame is named too.
   testing::WriteTruncatedCopy(whole.out / DatasetFrameFileName(FrameKind::kRgb, 2, 5),
                               shard.out / DatasetFrameFileName(FrameKind::kRgb, 2, 5), 60);
-  try {
-    SynthesizeDataset(testing::DefaultHandModel(), merge);
-    ADD_FAILURE() << "a merge with a damaged frame went through";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("shard 3/3 (frames 4-5) lacks 1 frame, the first 5"), std::string::npos) << e.what();
-  }
+  EXPECT_NE(merge_error().find("shard 3/3 (frames 4-5) lacks 1 frame, the first 5"), std::string::npos) << merge_error();
 }
 
 // The report of a resumed run is the uninterrupted run's, but for the frames it wrote: the hand

@@ -25,6 +25,7 @@
 #   --sbatch-option OPT   passed on to every sbatch (repeatable), e.g. --sbatch-option=--account=lab
 #   --parsable            print only the job ids: "ARRAY MERGE" (MERGE absent without a merge)
 #   --wait                wait for the merge (or, without one, the array) to end; exit 1 if it failed
+#   --dry-run             print the sbatch command lines, one a job, and submit nothing
 # HANDPOSE_TOOLS names the tools' folder (default: this checkout's build/tools, else where TOOL is
 # on PATH); it must be readable from every node.
 set -euo pipefail
@@ -48,7 +49,7 @@ case "$tool" in
   *) fail "TOOL must be synth, train-forest or fit-dataset, not \"$tool\"" ;;
 esac
 shards="" partition="" time_limit=4:00:00 merge_time=1:00:00 cpus=2 memory=4G gpus=0 max_running="" tasks=""
-merge=1 requeue=1 logs=slurm-logs parsable=0 wait=0
+merge=1 requeue=1 logs=slurm-logs parsable=0 wait=0 dry_run=0
 extra=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -69,6 +70,7 @@ while [ $# -gt 0 ]; do
     --sbatch-option) extra+=("${2:?--sbatch-option needs a value}"); shift 2 ;;
     --parsable) parsable=1; shift ;;
     --wait) wait=1; shift ;;
+    --dry-run) dry_run=1; shift ;;
     -h | --help) usage ;;
     *) fail "unknown option \"$1\" (the tool's arguments come after --)" ;;
   esac
@@ -83,7 +85,7 @@ for argument in "$@"; do
     --shard | --shard=* | --merge-shards | --merge-shards=*) fail "the tool's arguments may not hold $argument: submit.sh adds it" ;;
   esac
 done
-command -v sbatch >/dev/null || fail "sbatch is not on PATH (is this a Slurm login node?)"
+[ "$dry_run" -eq 1 ] || command -v sbatch >/dev/null || fail "sbatch is not on PATH (is this a Slurm login node?)"
 
 tools=${HANDPOSE_TOOLS:-}
 if [ -z "$tools" ]; then
@@ -98,8 +100,7 @@ fi
 tools=$(cd "$tools" && pwd)
 [ -x "$tools/$tool" ] || fail "$tools/$tool is missing or not executable (HANDPOSE_TOOLS)"
 export HANDPOSE_TOOLS=$tools
-mkdir -p "$logs"
-logs=$(cd "$logs" && pwd)
+logs=$(realpath -m "$logs")
 
 common=(--parsable --chdir="$PWD" --mem="$memory")
 [ -z "$partition" ] || common+=(--partition="$partition")
@@ -109,12 +110,20 @@ array=${tasks:-1-$shards}
 task_options=(--array="$array" --cpus-per-task="$cpus" --time="$time_limit" --output="$logs/$tool-%A_%a.out")
 [ "$gpus" -eq 0 ] || task_options+=(--gres="gpu:$gpus")
 [ "$requeue" -eq 1 ] || task_options+=(--no-requeue)
-array_job=$(sbatch "${common[@]}" "${task_options[@]}" --job-name="handpose-$tool" "$here/shard.sbatch" "$tool" "$shards" "$@")
+array_command=(sbatch "${common[@]}" "${task_options[@]}" --job-name="handpose-$tool" "$here/shard.sbatch" "$tool" "$shards" "$@")
+merge_command=(sbatch "${common[@]}" --cpus-per-task="$cpus" --time="$merge_time" --dependency="afterok:ARRAY_JOB"
+               --output="$logs/$tool-merge-%j.out" --job-name="handpose-$tool-merge" "$here/merge.sbatch" "$tool" "$shards" "$@")
+if [ "$dry_run" -eq 1 ]; then
+  echo "HANDPOSE_TOOLS=$tools ${array_command[*]@Q}"
+  [ "$merge" -eq 0 ] || echo "HANDPOSE_TOOLS=$tools ${merge_command[*]@Q}"
+  exit 0
+fi
+mkdir -p "$logs"
+array_job=$("${array_command[@]}")
 array_job=${array_job%%;*}
 merge_job=""
 if [ "$merge" -eq 1 ]; then
-  merge_job=$(sbatch "${common[@]}" --cpus-per-task="$cpus" --time="$merge_time" --dependency="afterok:$array_job" \
-    --output="$logs/$tool-merge-%j.out" --job-name="handpose-$tool-merge" "$here/merge.sbatch" "$tool" "$shards" "$@")
+  merge_job=$("${merge_command[@]/afterok:ARRAY_JOB/afterok:$array_job}")
   merge_job=${merge_job%%;*}
 fi
 if [ "$parsable" -eq 1 ]; then

@@ -151,6 +151,30 @@ TEST(SubmitScript, BadOptionsAreOneLineAndSubmitNothing) {
   }
 }
 
+// submit.sh --dry-run: the two sbatch command lines it would run (no cluster needed).
+TEST(SubmitScript, ADryRunPrintsTheArrayAndTheMergeItWouldSubmit) {
+  TempDir dir;
+  const CommandResult dry = RunShell("cd " + Quoted(dir.path()) + " && HANDPOSE_TOOLS=" + Quoted(HANDPOSE_TOOL_DIR) + " bash " +
+                                     Quoted(SourceDir() / "scripts/slurm/submit.sh") +
+                                     " fit-dataset --shards 8 --max-running 4 --gpus 1 --partition gpu --logs logs "
+                                     "--sbatch-option=--account=lab --dry-run -- --data 'my capture' --out labels");
+  ASSERT_EQ(dry.exit_code, 0) << dry.stderr_text;
+  std::istringstream lines(dry.stdout_text);
+  std::string array, merge, extra;
+  std::getline(lines, array);
+  std::getline(lines, merge);
+  EXPECT_FALSE(std::getline(lines, extra)) << dry.stdout_text;
+  for (const char* part : {"'--array=1-8%4'", "'--gres=gpu:1'", "'--partition=gpu'", "'--account=lab'",
+                                  "'--cpus-per-task=2'", "shard.sbatch' 'fit-dataset' '8' '--data' 'my capture' '--out' 'labels'"}) {
+    EXPECT_NE(array.find(part), std::string::npos) << part << " not in " << array;
+  }
+  for (const char* part : {"'--dependency=afterok:ARRAY_JOB'", "merge.sbatch' 'fit-dataset' '8' '--data' 'my capture'"}) {
+    EXPECT_NE(merge.find(part), std::string::npos) << part << " not in " << merge;
+  }
+  EXPECT_EQ(merge.find("--array"), std::string::npos) << merge;
+  EXPECT_FALSE(std::filesystem::exists(dir / "logs")) << "a dry run makes nothing";
+}
+
 TEST_F(SlurmTest, SynthShardsAndTheirMergeGiveTheFilesOfOneProcess) {
   RunOneProcess("synth", LongJobArguments("synth", {}, dir_ / "one"));
   const auto started = std::chrono::steady_clock::now();

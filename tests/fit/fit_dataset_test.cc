@@ -166,6 +166,57 @@ nlohmann::json FrameRecord(const std::filesystem::path& out, int frame) {
   return nlohmann::json::parse(in);
 }
 
+// A copy of the data in which no camera sees the hand in the given frames (their masks emptied, as
+// a hand that left the view, or that the forest missed, leaves them).
+std::filesystem::path WithoutTheHand(const std::filesystem::path& data, const std::filesystem::path& copy,
+                                     const std::vector<int>& frames) {
+  std::filesystem::copy(data, copy, std::filesystem::copy_options::recursive);
+  for (int f : frames) {
+    for (int camera : {1, 2}) {
+      const std::filesystem::path mask = copy / DatasetFrameFileName(FrameKind::kMask, camera, f);
+      WritePng(mask, cv::Mat::zeros(ReadPng(mask).size(), CV_8UC1));
+    }
+  }
+  return copy;
+}
+
+TEST_F(FitDatasetTest, AFrameWithoutTheHandKeepsItsStartAndTheSequenceGoesOnAlikeWhenResumed) {
+  // Frame 3 opens the second sequence: it keeps its start pose, and frame 4 is fitted from there.
+  const std::filesystem::path data = WithoutTheHand(*data_, *dir_ / "no_hand_3", {3});
+  FitDatasetOptions options = QuickOptions(data, *dir_ / "no_hand_3_fit");
+  const FitDatasetReport report = FitDataset(testing::DefaultHandModel(), options);
+  ASSERT_TRUE(report.complete);
+  EXPECT_EQ(report.frames_without_hand, 1);
+  const nlohmann::json frame3 = FrameRecord(options.out, 3), frame4 = FrameRecord(options.out, 4);
+  EXPECT_FALSE(frame3.at("hand_seen").get<bool>());
+  EXPECT_TRUE(frame4.at("hand_seen").get<bool>());
+  const std::vector<PoseCoefficients> poses = ReadPoseFile(options.out / "coefficients.txt");
+  EXPECT_EQ(poses[2], ReadPoseFile(data / "coefficients.txt")[2]);
+  std::ifstream summary(options.out / "fit_report.json");
+  EXPECT_FALSE(nlohmann::json::parse(summary).at("per_frame")[2].at("hand_seen").get<bool>());
+  // Resumed after the frame without the hand: the same pose for frame 4.
+  std::filesystem::remove(options.out / "fit" / "frame_0000004.json");
+  EXPECT_EQ(FitDataset(testing::DefaultHandModel(), options).frames_fitted, 1);
+  EXPECT_EQ(ReadPoseFile(options.out / "coefficients.txt"), poses);
+
+  // A sequence that never shows the hand, its shape estimated: the start shape is kept for it.
+  const std::filesystem::path unseen = WithoutTheHand(*data_, *dir_ / "no_hand_3_4", {3, 4});
+  FitDatasetOptions estimate = QuickOptions(unseen, *dir_ / "no_hand_3_4_fit");
+  estimate.oracle_shape = false;
+  estimate.calibration_candidates = 2;
+  estimate.calibration_frames = 2;
+  estimate.calibration.shape_evaluations = 8;
+  estimate.scale_search = {0.9, 1.0, 1.1};
+  estimate.scale_search_frames = 1;
+  const FitDatasetReport estimated = FitDataset(testing::DefaultHandModel(), estimate);
+  ASSERT_TRUE(estimated.complete);
+  EXPECT_EQ(estimated.frames_without_hand, 2);
+  const HandShape kept = ReadHandShapeFile(estimate.out / "fit" / "shape_0000003.json");
+  EXPECT_EQ(kept.scale, 1.0);
+  EXPECT_EQ(kept.finger_lengths.factor, HandShape().finger_lengths.factor);
+  EXPECT_EQ(kept.thickness_offset_mm, 0.0);
+}
+
 TEST_F(FitDatasetTest, FingersAreNotRestartedWhereSomethingHidesTheHand) {
   // A copy of the data in which a bar 150 mm in front of the hand hides its upper half in frame 2
   // (both cameras), the mask cut where the bar lies, as a forest would leave it.

@@ -203,15 +203,17 @@ int main(int argc, char** argv) {
     // The shape estimates' time is the frames' too.
     const double seconds = report.seconds + report.calibration_seconds;
     const double per_frame = report.frames_fitted > 0 ? seconds / report.frames_fitted : 0;
-    std::printf("%s: %d of %d frames fitted by this run (%d done), %.2f s a frame (%d shapes estimated in %.1f s), "
-                "%.0f poses/s, mean objective %.3f, %d restarts%s\n",
-                out.c_str(), report.frames_fitted, report.frames, report.frames_done, per_frame, report.shapes_estimated,
+    std::printf("%s: %d of %d frames fitted by this run (%d done; %d without a hand), %.2f s a frame "
+                "(%d shapes estimated in %.1f s), %.0f poses/s, mean objective %.3f, %d restarts%s\n",
+                out.c_str(), report.frames_fitted, report.frames, report.frames_done, report.frames_without_hand, per_frame,
+                report.shapes_estimated,
                 report.calibration_seconds, report.seconds > 0 ? report.evaluations / report.seconds : 0.0,
                 report.mean_objective, report.restarts, report.complete ? "; summary written" : "");
     if (!report_path.empty()) {
       const nlohmann::json json = {{"frames", report.frames},
                                    {"frames_fitted", report.frames_fitted},
                                    {"frames_done", report.frames_done},
+                                   {"frames_without_hand", report.frames_without_hand},
                                    {"seconds_per_frame", per_frame},
                                    {"shapes_estimated", report.shapes_estimated},
                                    {"calibration_seconds", report.calibration_seconds},

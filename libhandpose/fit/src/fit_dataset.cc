@@ -97,6 +97,9 @@ struct SequenceState {
 // One frame's fit in a sequence.
 struct FrameFit {
   FitFrameResult result;
+  // No camera saw the hand (every mask empty: it left the view, or the forest missed it): the frame
+  // keeps the start pose unfitted, and the sequence goes on from it.
+  bool hand_seen = true;
   bool restarted = false;
   double start_hidden = 0;  // the start pose's hidden share
   double seconds = 0;
@@ -340,7 +343,18 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
       const std::optional<Eigen::Vector3d> center =
           options.follow_hand ? HandPointsCenter(depth, masks, cameras) : std::nullopt;
       const auto began = std::chrono::steady_clock::now();
-      objective.SetFrame(depth, masks);
+      const std::vector<ObservedHand> observed = objective.ObserveFrame(depth, masks);
+      fit.hand_seen = std::any_of(observed.begin(), observed.end(),
+                                  [](const ObservedHand& view) { return view.hand_pixels > 0 && !view.region.empty(); });
+      if (!fit.hand_seen) {
+        fit.result.pose = state.previous;
+        fit.start_hidden = 0;
+        state.before_previous = state.previous;
+        state.have_velocity = false;
+        state.have_previous_center = false;
+        return fit;
+      }
+      objective.SetFrame(observed);
       if (f > sequence.first) {
         objective.SetTemporalAnchor(state.previous);
       } else {
@@ -410,6 +424,7 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
           double scale = 1;
           SequenceState state;
           std::vector<PoseCoefficients> poses;
+          std::vector<bool> seen;  // whether a camera saw the hand in each frame
           double value = 0;
         };
         const auto fit_first_frames = [&](double scale) {
@@ -422,6 +437,7 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
           for (int f = sequence.first; f <= last_scale_frame; ++f) {
             const FrameFit frame = fit_frame(f, fit.state);
             fit.poses.push_back(frame.result.pose);
+            fit.seen.push_back(frame.hand_seen);
             fit.value += frame.result.terms.total;
           }
           return fit;
@@ -438,8 +454,10 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
                    return a.value < b.value;
                  }) - fits.begin());
         };
+        // Where no first frame shows the hand every scale scores 0: the start's is kept.
+        const bool any_seen = std::find(fits.front().seen.begin(), fits.front().seen.end(), true) != fits.front().seen.end();
         std::size_t best = lowest();
-        if (best > 0 && best + 1 < options.scale_search.size()) {
+        if (any_seen && best > 0 && best + 1 < options.scale_search.size()) {
           const std::optional<double> vertex =
               ParabolaVertex(fits[best].scale, 0.5 * (fits[best + 1].scale - fits[best - 1].scale), fits[best - 1].value,
                              fits[best].value, fits[best + 1].value);
@@ -449,29 +467,44 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
           }
         }
         HandShape start_shape = sequence.shape;
-        start_shape.scale = fits[best].scale;
+        if (any_seen) start_shape.scale = fits[best].scale;
         set_shape(start_shape);
         SequenceState state = fits[best].state;
-        std::vector<PoseCoefficients> fitted = fits[best].poses;
+        // The candidates that show the hand, by their frame's offset in the sequence.
+        std::vector<PoseCoefficients> fitted;
+        std::vector<int> offsets;
+        for (std::size_t i = 0; i < fits[best].poses.size(); ++i) {
+          if (!fits[best].seen[i]) continue;
+          fitted.push_back(fits[best].poses[i]);
+          offsets.push_back(static_cast<int>(i));
+        }
         visited += last_scale_frame - sequence.first + 1;
         for (int f = last_scale_frame + 1; f <= last_candidate; ++f, ++visited) {
-          fitted.push_back(fit_frame(f, state).result.pose);
+          const FrameFit frame = fit_frame(f, state);
+          if (frame.hand_seen) {
+            fitted.push_back(frame.result.pose);
+            offsets.push_back(f - sequence.first);
+          }
           if (progress) progress(visited + 1, total_to_fit);
         }
         std::vector<CalibrationFrame> frames;
-        for (int index : ChooseCalibrationFrames(fitted, options.calibration_frames)) {
-          CalibrationFrame frame;
-          frame.depth.resize(cameras.size());
-          frame.masks.resize(cameras.size());
-          LoadFrame(options, cameras, forest, sequence.first + index, frame.depth, frame.masks);
-          frame.pose = fitted[static_cast<std::size_t>(index)];
-          frames.push_back(std::move(frame));
+        if (!fitted.empty()) {
+          for (int index : ChooseCalibrationFrames(fitted, options.calibration_frames)) {
+            CalibrationFrame frame;
+            frame.depth.resize(cameras.size());
+            frame.masks.resize(cameras.size());
+            LoadFrame(options, cameras, forest, sequence.first + offsets[static_cast<std::size_t>(index)], frame.depth, frame.masks);
+            frame.pose = fitted[static_cast<std::size_t>(index)];
+            frames.push_back(std::move(frame));
+          }
         }
         HandShapeCalibrationOptions calibration = options.calibration;
         calibration.pose_step.swarm.seed = FrameSeed(options.seed, sequence.first) ^ 0x2545f4914f6cdd1dull;
-        const HandShapeCalibrationResult calibrated = CalibrateHandShape(objective, frames, start_shape, calibration);
-        set_shape(calibrated.shape);
-        WriteHandShapeFile(shape_path, calibrated.shape);
+        // No candidate showing the hand: the start shape, unestimated.
+        const HandShape estimated =
+            frames.empty() ? start_shape : CalibrateHandShape(objective, frames, start_shape, calibration).shape;
+        set_shape(estimated);
+        WriteHandShapeFile(shape_path, estimated);
         report.calibration_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
         ++report.shapes_estimated;
       }
@@ -481,10 +514,14 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
     state.previous = state.before_previous = first_pose;
     for (int f = sequence.first; f <= sequence.last; ++f, ++visited) {
       const std::filesystem::path result_path = FrameResultPath(options.out, f);
-      if (std::filesystem::exists(result_path, ec)) {  // resume
+      if (std::filesystem::exists(result_path, ec)) {  // resume, the state moved on as fit_frame moves it
+        const nlohmann::json done = ReadJsonFile(result_path);
+        const bool seen = done.value("hand_seen", true);
+        double value = 0;
         state.before_previous = state.previous;
-        state.have_velocity = f > sequence.first;
-        state.previous = FramePose(ReadJsonFile(result_path), result_path, &state.previous_value);
+        state.have_velocity = seen && f > sequence.first;
+        state.previous = FramePose(done, result_path, &value);
+        if (seen) state.previous_value = value;
         state.have_previous_center = false;
         continue;
       }
@@ -510,15 +547,21 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
                                          {"restarted", fit.restarted},
                                          {"fingers_moved", result.fingers_moved},
                                          {"start_hidden_fraction", fit.start_hidden},
-                                         {"hidden_fraction", hidden_fraction(result.pose)}};
+                                         {"hidden_fraction", hidden_fraction(result.pose)},
+                                         {"hand_seen", fit.hand_seen}};
       // Written last: its presence means the frame and its pictures are complete.
       WriteFileAtomically(result_path, frame_json.dump(1) + "\n");
-      objective_sum += result.terms.total;
+      if (fit.hand_seen) {
+        objective_sum += result.terms.total;
+      } else {
+        ++report.frames_without_hand;
+      }
       ++report.frames_fitted;
       if (progress) progress(visited + 1, total_to_fit);
     }
   }
-  report.mean_objective = report.frames_fitted > 0 ? objective_sum / report.frames_fitted : 0;
+  const int frames_seen = report.frames_fitted - report.frames_without_hand;
+  report.mean_objective = frames_seen > 0 ? objective_sum / frames_seen : 0;
 
   // The summary files, once every frame (of every shard) is there.
   std::vector<PoseCoefficients> poses;
@@ -533,7 +576,8 @@ FitDatasetReport FitDataset(const HandModel& base_model, const FitDatasetOptions
       per_frame.push_back({{"frame", f},
                            {"objective", total},
                            {"seconds", frame_json.value("seconds", 0.0)},
-                           {"restarted", frame_json.value("restarted", false)}});
+                           {"restarted", frame_json.value("restarted", false)},
+                           {"hand_seen", frame_json.value("hand_seen", true)}});
     }
   }
   report.frames_done = static_cast<int>(poses.size());

@@ -2,7 +2,9 @@
 // sequence is fitted frame by frame, frame t starting from frame t-1's result (the first from an
 // initial pose, which the paper posed by hand; with predict_motion, from t-1 moved on by its last
 // step), by FitFrame (PrPSO, then Nelder-Mead) against 1-3
-// cameras. A frame whose objective jumps (fast motion, a dropped frame) is fitted again from a wider
+// cameras. A frame in which no camera sees the hand (all masks empty: it left the view, or the forest
+// missed it) keeps the pose it would start from, unfitted and marked, and the sequence goes on from
+// it. A frame whose objective jumps (fast motion, a dropped frame) is fitted again from a wider
 // swarm, and the better result is kept. Where the hand is seen (little of the start pose hidden
 // behind something else, hand_visibility.h), every finger also gets a restart of its own, which
 // brings back fingers the sequence lost while the forearm hid them or drifted off slowly.
@@ -138,12 +140,13 @@ struct FitDatasetReport {
   int frames = 0;           // in the dataset (or max_frames)
   int frames_fitted = 0;    // by this run
   int frames_done = 0;      // finished, by this or earlier runs or other shards
+  int frames_without_hand = 0;  // of this run's: no camera saw the hand, so the start pose was kept
   int restarts = 0;
   double seconds = 0;       // fitting time of this run's frames
   double calibration_seconds = 0;  // this run's shape estimates, fitting their first frames included
   int shapes_estimated = 0;
   std::int64_t evaluations = 0;
-  double mean_objective = 0;  // over the frames of this run
+  double mean_objective = 0;  // over the frames of this run that show the hand
   bool complete = false;      // the summary files were written
 };
 

@@ -98,7 +98,7 @@ struct SequenceState {
 struct FrameFit {
   FitFrameResult result;
   // No camera saw the hand (every mask empty: it left the view, or the forest missed it): the frame
-  // keeps the start pose unfitted, and the sequence goes on from it.
+  // keeps the previous frame's pose unfitted, and the sequence goes on from it.
   bool hand_seen = true;
   bool restarted = false;
   double start_hidden = 0;  // the start pose's hidden share

@@ -1,10 +1,10 @@
 // Labels a depth dataset by model fitting (paper section 4), the way the NYU labels were made: every
 // sequence is fitted frame by frame, frame t starting from frame t-1's result (the first from an
 // initial pose, which the paper posed by hand; with predict_motion, from t-1 moved on by its last
-// step), by FitFrame (PrPSO, then Nelder-Mead) against 1-3
-// cameras. A frame in which no camera sees the hand (all masks empty: it left the view, or the forest
-// missed it) keeps the pose it would start from, unfitted and marked, and the sequence goes on from
-// it. A frame whose objective jumps (fast motion, a dropped frame) is fitted again from a wider
+// step), by FitFrame (PrPSO, then Nelder-Mead) against 1-3 cameras. A frame in which no camera sees
+// the hand (all masks empty: it left the view, or the forest missed it) keeps the previous frame's
+// pose (its sequence's start pose in a first frame), unfitted and marked, and the sequence goes on
+// from it. A frame whose objective jumps (fast motion, a dropped frame) is fitted again from a wider
 // swarm, and the better result is kept. Where the hand is seen (little of the start pose hidden
 // behind something else, hand_visibility.h), every finger also gets a restart of its own, which
 // brings back fingers the sequence lost while the forearm hid them or drifted off slowly.

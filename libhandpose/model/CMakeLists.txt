@@ -6,6 +6,7 @@ handpose_add_module(NAME model
     src/hand_model_file.cc
     src/hand_rig.cc
     src/hand_shape.cc
+    src/hand_side.cc
     src/hand_shape_file.cc
     src/influence_limit_error.cc
     src/libhand_pose.cc
@@ -16,6 +17,8 @@ handpose_add_module(NAME model
     src/fit_keypoint_sequence.cc
     src/fit_keypoints.cc
     src/load_skinned_mesh.cc
+    src/mirror_hand_model.cc
+    src/mirror_pose_coefficients.cc
     src/nyu_keypoint_targets.cc
     src/pose_coefficients.cc
     src/pose_file.cc

@@ -8,7 +8,9 @@ set(track_sources
     src/find_hand_center.cc
     src/hand_tracker.cc
     src/keypoint_refiner.cc
+    src/multi_hand_tracker.cc
     src/sample_hand_points.cc
+    src/side_deciding_tracker.cc
     src/tracker_models.cc
     src/tracking_summary.cc)
 set(track_private_deps opencv_imgproc handpose::render)

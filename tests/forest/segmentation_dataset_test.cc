@@ -100,6 +100,11 @@ TEST(CleanHandMask, WithARegionKeepsTheLargestBlobNearTheTrackedHand) {
   BlobRegion too_small{cv::Point2d(24, 22), 5};  // 5.1 px from the hand's centroid
   EXPECT_EQ(cleaner.Clean(probability, depth, options, &too_small).at<std::uint8_t>(55, 85), 255)
       << "no blob within the region: the largest, as without one";
+  BlobRegion strict{cv::Point2d(24, 22), 5, true};
+  EXPECT_EQ(cv::countNonZero(cleaner.Clean(probability, depth, options, &strict)), 0)
+      << "no blob within a strict region: none";
+  strict.radius_px = 10;
+  EXPECT_EQ(cv::countNonZero(cleaner.Clean(probability, depth, options, &strict)), 20 * 20);
   options.min_blob_pixels = 500;
   EXPECT_EQ(cleaner.Clean(probability, depth, options, &near_hand).at<std::uint8_t>(55, 85), 255)
       << "a blob under min_blob_pixels does not count as within";

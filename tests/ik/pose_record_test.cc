@@ -96,6 +96,28 @@ TEST(PoseRecord, TheThicknessIsWrittenWhereItIsNotZero) {
   EXPECT_NE(ReadError(dir, bad + "\n").find("line 1: 'thickness_offset_mm'"), std::string::npos);
 }
 
+TEST(PoseRecord, TheSideIsWrittenAndReadAsRightWhereItIsMissing) {
+  testing::TempDir dir;
+  PoseRecord left = Record(2);
+  left.side = HandSide::kLeft;
+  EXPECT_NE(PoseRecordToJsonLine(Record(1)).find("\"side\":\"right\""), std::string::npos);
+  std::string old = PoseRecordToJsonLine(Record(3));
+  old.erase(old.find("\"side\":\"right\","), std::string("\"side\":\"right\",").size());
+  WriteFileAtomically(dir / "poses.jsonl",
+                      PoseRecordToJsonLine(Record(1)) + "\n" + PoseRecordToJsonLine(left) + "\n" + old + "\n");
+  const std::vector<PoseRecord> read = ReadPoseRecords(dir / "poses.jsonl");
+  ASSERT_EQ(read.size(), 3u);
+  EXPECT_EQ(read[0].side, HandSide::kRight);
+  EXPECT_EQ(read[1].side, HandSide::kLeft);
+  EXPECT_EQ(read[2].side, HandSide::kRight) << "files written before sides were are right hands";
+  for (const char* side : {"\"Left\"", "3", "null"}) {
+    std::string bad = PoseRecordToJsonLine(Record(1));
+    bad.replace(bad.find("\"right\""), std::string("\"right\"").size(), side);
+    EXPECT_NE(ReadError(dir, bad + "\n").find("line 1: 'side' must be \"right\" or \"left\""), std::string::npos)
+        << side;
+  }
+}
+
 TEST(PoseRecord, AFrameWithoutAPoseIsALineOfItsOwn) {
   testing::TempDir dir;
   const std::vector<PoseRecord> records = {Record(1), MissingPoseRecord(2, "no hand: nothing found"), Record(3)};

@@ -9,6 +9,7 @@ handpose_add_test(NAME model_tests
     hand_rig_test.cc
     hand_shape_test.cc
     libhand_pose_test.cc
+    mirror_hand_model_test.cc
     load_skinned_mesh_test.cc
     pose_coefficients_test.cc
     pose_file_test.cc

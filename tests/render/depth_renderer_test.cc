@@ -10,6 +10,8 @@
 #include "handpose/core/random.h"
 #include "handpose/model/decimate_skinned_mesh.h"
 #include "handpose/model/hand_shape.h"
+#include "handpose/model/mirror_hand_model.h"
+#include "handpose/model/mirror_pose_coefficients.h"
 #include "testing/libhand_model.h"
 #include "testing/reference_rasterizer.h"
 #include "testing/test_data.h"
@@ -57,6 +59,34 @@ TEST(DepthRenderer, AgreesWithTheCpuReferenceWithinAMillimetre) {
     // Silhouettes agree too, up to edge pixels.
     const int gpu_pixels = cv::countNonZero(gpu > 0), cpu_pixels = cv::countNonZero(cpu > 0);
     EXPECT_NEAR(gpu_pixels, cpu_pixels, 0.02 * cpu_pixels);
+  }
+}
+
+TEST(DepthRenderer, RendersALeftHandAsTheRightOnesMirrorImage) {
+  const EglContext context;
+  const HandModel& right = testing::DefaultHandModel();
+  const HandModel left = MirrorHandModel(right);
+  // With the principal point mid-image, the mirror through x = 0 flips the image's columns.
+  CameraIntrinsics camera = NyuCameraIntrinsics();
+  camera.cx = (camera.width - 1) / 2.0;
+  for (SkinningPath path : {SkinningPath::kCpu, SkinningPath::kGpu}) {
+    DepthRendererOptions options;
+    options.skinning = path;
+    DepthRenderer renderer(context, right, options);
+    const PoseCoefficients pose = SomePose(600, 1);
+    cv::Mat mirrored;
+    cv::flip(renderer.Render(pose, 1.0, camera), mirrored, 1);
+    renderer.SetModel(left);
+    const cv::Mat rendered = renderer.Render(MirrorPoseCoefficients(pose), 1.0, camera);
+    const cv::Mat interior = Interior(rendered, mirrored);
+    ASSERT_GT(cv::countNonZero(interior), 2000) << "the hand must be in view";
+    cv::Mat difference;
+    cv::absdiff(rendered, mirrored, difference);
+    double worst = 0;
+    cv::minMaxLoc(difference, nullptr, &worst, nullptr, nullptr, interior);
+    // Culling the wrong faces would show the hand's far side, centimetres deeper.
+    EXPECT_LT(worst, 1.0) << (path == SkinningPath::kCpu ? "CPU" : "GPU") << " skinning";
+    EXPECT_NEAR(cv::countNonZero(rendered > 0), cv::countNonZero(mirrored > 0), 0.01 * cv::countNonZero(mirrored > 0));
   }
 }
 

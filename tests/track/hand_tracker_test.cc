@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include <opencv2/imgproc.hpp>
@@ -14,9 +15,13 @@
 #include "handpose/convnet/make_convnet_model.h"
 #include "handpose/core/error.h"
 #include "handpose/ik/make_pose_record.h"
+#include "handpose/model/mirror_hand_model.h"
+#include "handpose/model/mirror_pose_coefficients.h"
 #include "handpose/model/thicken_hand_mesh.h"
 #include "handpose/render/depth_renderer.h"
 #include "handpose/render/egl_context.h"
+#include "handpose/track/multi_hand_tracker.h"
+#include "handpose/track/side_deciding_tracker.h"
 #include "testing/libhand_model.h"
 #include "testing/small_camera.h"
 
@@ -647,6 +652,193 @@ TEST_F(HandTrackerTest, WhileTrackingTheCropIsCentredOnTheFirstPassesPeaks) {
   EXPECT_EQ(two_passes.crop.center_depth_mm, one_pass.crop.center_depth_mm);
   EXPECT_GT(std::hypot(two_passes.crop.center_u - one_pass.crop.center_u,
                        two_passes.crop.center_v - one_pass.crop.center_v), 1.0);
+}
+
+// Left hands: the frames of the fixture seen in a mirror, the left hand posed by the mirrored poses.
+class LeftHandTrackerTest : public HandTrackerTest {
+ protected:
+  LeftHandTrackerTest() : left_model_(MirrorHandModel(testing::DefaultHandModel())) {
+    DepthRenderer left_renderer(context_, left_model_, HiddenForearm());
+    for (double x : {0.0, 4.0, 8.0}) {
+      cv::Mat depth;
+      left_renderer.Render(MirrorPoseCoefficients(HandPose(x)), 1.0, camera_).convertTo(depth, CV_16UC1);
+      left_frames_.push_back(depth);
+    }
+  }
+  // The true image positions of the left hand's 14 evaluation keypoints in frame f (0-based).
+  std::vector<KeypointObservation> TrueLeftKeypoints(std::size_t f) const {
+    const std::vector<int> evaluation = NyuEvaluationKeypoints(left_model_);
+    const std::vector<Eigen::Vector3d> positions =
+        left_model_.KeypointPositions(MirrorPoseCoefficients(HandPose(4.0 * static_cast<double>(f))), 1.0);
+    std::vector<KeypointObservation> given(evaluation.size());
+    for (std::size_t k = 0; k < evaluation.size(); ++k) {
+      given[k].uv = XyzToUvd(camera_, positions[static_cast<std::size_t>(evaluation[k])]).head<2>();
+    }
+    return given;
+  }
+
+  const HandModel left_model_;
+  std::vector<cv::Mat> left_frames_;
+};
+
+TEST_F(LeftHandTrackerTest, TheNetworkSeesALeftHandsCropMirroredAndItsHeatMapsAreMirroredBack) {
+  HandTrackerOptions options = SmallOptions();
+  options.recenter_crop = false;
+  const ConvNetModel blob = FixedBlobNetwork();  // every heat map peaks at grid (1.4, 1.7)
+  HandTracker right(forest_, blob, testing::DefaultHandModel(), camera_, options);
+  HandTracker left(forest_, blob, left_model_, camera_, options);
+  const int size = blob.architecture.heatmap_size;
+  const TrackedFrame& a = right.Track(frames_[0], 1);
+  ASSERT_EQ(a.peaks.size(), 14u);
+  EXPECT_NEAR(a.peaks[0].uv.x(), 1.4, 0.05);
+  const TrackedFrame& b = left.Track(frames_[0], 1);
+  ASSERT_EQ(b.peaks.size(), 14u);
+  for (const HeatmapPeak& peak : b.peaks) {
+    EXPECT_NEAR(peak.uv.x(), size - 1 - 1.4, 0.05) << "mirrored about the crop's centre";
+    EXPECT_NEAR(peak.uv.y(), 1.7, 0.05);
+  }
+  ASSERT_TRUE(b.hand_found) << b.note;
+  EXPECT_EQ(b.record.side, HandSide::kLeft);
+  EXPECT_EQ(a.record.side, HandSide::kRight);
+  EXPECT_NE(PoseRecordToJsonLine(b.record).find("\"side\":\"left\""), std::string::npos);
+}
+
+TEST_F(LeftHandTrackerTest, FitsALeftHandWithTheMirroredModelWhereTheRightOneCannot) {
+  HandTrackerOptions options = SmallOptions();
+  options.estimate_scale = false;
+  options.ik.swarm_size = 16;
+  options.ik.generations = 20;
+  HandTracker left(forest_, network_, left_model_, camera_, options);
+  HandTracker right(forest_, network_, testing::DefaultHandModel(), camera_, options);
+  for (std::size_t f = 0; f < left_frames_.size(); ++f) {
+    const std::vector<KeypointObservation> given = TrueLeftKeypoints(f);
+    const int frame = static_cast<int>(f) + 1;
+    const TrackedFrame& fit = left.TrackWithKeypoints(left_frames_[f], frame, given);
+    ASSERT_TRUE(fit.hand_found) << fit.note;
+    const std::vector<Eigen::Vector3d> truth =
+        left_model_.KeypointPositions(MirrorPoseCoefficients(HandPose(4.0 * static_cast<double>(f))), 1.0);
+    const std::vector<int> evaluation = NyuEvaluationKeypoints(left_model_);
+    double error_mm = 0;
+    for (std::size_t k = 0; k < evaluation.size(); ++k) {
+      error_mm += (fit.record.keypoints[k].xyz - truth[static_cast<std::size_t>(evaluation[k])]).norm() / 14;
+    }
+    EXPECT_LT(error_mm, 8.0) << "frame " << frame << ", as a right hand's fit to its own keypoints";
+    const double left_residual = fit.record.residual_px;
+    const TrackedFrame& wrong = right.TrackWithKeypoints(left_frames_[f], frame, given);
+    ASSERT_TRUE(wrong.hand_found) << wrong.note;
+    EXPECT_GT(wrong.record.residual_px, 2 * left_residual + 1) << "frame " << frame;
+  }
+}
+
+TEST_F(LeftHandTrackerTest, ASideDecidingTrackerKeepsTheSideWhoseFitsLieNearerAndDecidesANewTrackAnew) {
+  HandTrackerOptions options = SmallOptions();
+  options.estimate_scale = false;
+  SideDecisionOptions decision;
+  decision.frames = 2;
+  decision.new_track_after_frames = 2;
+  const std::array<const ConvNetModel*, 1> networks = {&network_};
+  SideDecidingTracker tracker(forest_, networks, testing::DefaultHandModel(), camera_, options, decision);
+  EXPECT_FALSE(tracker.decided());
+  for (std::size_t f = 0; f < 3; ++f) {
+    const TrackedFrame& out = tracker.TrackWithKeypoints(left_frames_[f], static_cast<int>(f) + 1, TrueLeftKeypoints(f));
+    ASSERT_TRUE(out.hand_found) << out.note;
+    EXPECT_EQ(out.record.side, HandSide::kLeft) << "frame " << f + 1;
+    EXPECT_EQ(tracker.decided(), f >= 1) << "decided over 2 frames";
+  }
+  EXPECT_EQ(tracker.side(), HandSide::kLeft);
+  EXPECT_EQ(tracker.model().side(), HandSide::kLeft);
+  // Two frames without a hand end the track; a right hand then takes the next one.
+  const cv::Mat empty(camera_.height, camera_.width, CV_16UC1, cv::Scalar(0));
+  EXPECT_FALSE(tracker.Track(empty, 4).hand_found);
+  EXPECT_TRUE(tracker.decided());
+  EXPECT_FALSE(tracker.Track(empty, 5).hand_found);
+  EXPECT_FALSE(tracker.decided());
+  for (std::size_t f = 0; f < 2; ++f) {
+    const TrackedFrame& out = tracker.TrackWithKeypoints(frames_[f], static_cast<int>(f) + 6, TrueKeypoints(f));
+    ASSERT_TRUE(out.hand_found) << out.note;
+    EXPECT_EQ(out.record.side, HandSide::kRight);
+  }
+  EXPECT_TRUE(tracker.decided());
+  EXPECT_EQ(tracker.side(), HandSide::kRight);
+  decision.frames = 0;
+  EXPECT_THROW(SideDecidingTracker(forest_, networks, testing::DefaultHandModel(), camera_, options, decision), Error);
+}
+
+// Two hands apart in one frame: a right hand left of the image's centre and a left hand, its mirror
+// image, right of it, moving 4 mm a frame towards each other; either may be left out.
+class TwoHandTrackerTest : public LeftHandTrackerTest {
+ protected:
+  cv::Mat TwoHands(int f, bool right_hand = true, bool left_hand = true) {
+    DepthRenderer left_renderer(context_, left_model_, HiddenForearm());
+    const PoseCoefficients pose = HandPose(-100.0 + 4.0 * f);
+    cv::Mat right = renderer_.Render(pose, 1.0, camera_);
+    cv::Mat left = left_renderer.Render(MirrorPoseCoefficients(pose), 1.0, camera_);
+    if (!right_hand) right.setTo(0);
+    if (!left_hand) left.setTo(0);
+    cv::Mat both = right + left;  // the hands do not overlap
+    cv::Mat depth;
+    both.convertTo(depth, CV_16UC1);
+    return depth;
+  }
+  // The image column of a hand's centre.
+  static double CentreU(const TrackedHand& hand) { return hand.frame->hand_center.x(); }
+};
+
+TEST_F(TwoHandTrackerTest, FollowsEachHandWithItsOwnIdAndGivesAReturningHandANewOne) {
+  HandTrackerOptions options = SmallOptions();
+  options.recenter_crop = false;
+  MultiHandOptions multi;
+  multi.end_after_frames = 2;
+  const std::array<const ConvNetModel*, 1> networks = {&network_};
+  MultiHandTracker tracker(forest_, networks, testing::DefaultHandModel(), camera_, options, multi);
+  // A new hand a frame: the first frame finds one, the second both.
+  const std::vector<TrackedHand>& first = tracker.Track(TwoHands(0), 1);
+  ASSERT_EQ(first.size(), 1u);
+  EXPECT_EQ(first[0].id, 1);
+  const bool first_is_on_the_left = CentreU(first[0]) < camera_.cx;
+  for (int f = 1; f < 4; ++f) {
+    const std::vector<TrackedHand>& hands = tracker.Track(TwoHands(f), f + 1);
+    ASSERT_EQ(hands.size(), 2u) << "frame " << f + 1;
+    EXPECT_EQ(hands[0].id, 1);
+    EXPECT_EQ(hands[1].id, 2);
+    EXPECT_EQ(CentreU(hands[0]) < camera_.cx, first_is_on_the_left) << "hand 1 stays the hand it was";
+    EXPECT_NE(CentreU(hands[1]) < camera_.cx, first_is_on_the_left);
+    EXPECT_EQ(cv::countNonZero(hands[0].frame->mask & hands[1].frame->mask), 0) << "each hand its own blob";
+    EXPECT_GT(cv::countNonZero(hands[0].frame->mask), 200);
+    EXPECT_GT(cv::countNonZero(hands[1].frame->mask), 200);
+  }
+  // Hand 1 leaves for two frames: its track ends, and hand 2 keeps its id and its hand.
+  const bool keep_right = !first_is_on_the_left;
+  for (int f = 4; f < 6; ++f) {
+    const std::vector<TrackedHand>& hands = tracker.Track(TwoHands(f, keep_right, !keep_right), f + 1);
+    ASSERT_EQ(hands.size(), 1u) << "frame " << f + 1 << ": hand 2 is not taken for hand 1";
+    EXPECT_EQ(hands[0].id, 2);
+  }
+  const std::vector<TrackedHand>& back = tracker.Track(TwoHands(6), 7);
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[0].id, 2);
+  EXPECT_EQ(back[1].id, 3) << "a hand that comes back is a new track";
+  EXPECT_EQ(CentreU(back[1]) < camera_.cx, first_is_on_the_left);
+  EXPECT_THROW(tracker.TrackerOf(1), Error);
+  EXPECT_NO_THROW(tracker.TrackerOf(3));
+}
+
+TEST_F(TwoHandTrackerTest, OneHandIsTrackedAsByAOneHandTracker) {
+  HandTrackerOptions options = SmallOptions();
+  MultiHandOptions multi;
+  multi.max_hands = 1;
+  const std::array<const ConvNetModel*, 1> networks = {&network_};
+  MultiHandTracker multiple(forest_, networks, testing::DefaultHandModel(), camera_, options, multi);
+  HandTracker single(forest_, networks, testing::DefaultHandModel(), camera_, options);
+  for (std::size_t f = 0; f < frames_.size(); ++f) {
+    const std::vector<TrackedHand>& hands = multiple.Track(frames_[f], static_cast<int>(f) + 1);
+    const TrackedFrame& alone = single.Track(frames_[f], static_cast<int>(f) + 1);
+    ASSERT_TRUE(alone.hand_found) << alone.note;
+    ASSERT_EQ(hands.size(), 1u);
+    EXPECT_EQ(hands[0].frame->record.coefficients, alone.record.coefficients) << "frame " << f + 1;
+  }
+  multi.max_hands = 0;
+  EXPECT_THROW(MultiHandTracker(forest_, networks, testing::DefaultHandModel(), camera_, options, multi), Error);
 }
 
 }  // namespace

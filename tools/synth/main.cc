@@ -24,6 +24,7 @@
 #include "handpose/core/error.h"
 #include "handpose/ik/pose_record.h"
 #include "handpose/model/hand_model.h"
+#include "handpose/model/hand_side.h"
 #include "handpose/model/libhand_pose.h"
 #include "handpose/model/pose_file.h"
 #include "handpose/synth/synthesize_dataset.h"
@@ -88,6 +89,12 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--users", options.users, "Users (hand and arm shapes), each a contiguous block of frames")
       ->check(handpose::Count(1, 10000))->capture_default_str();
+  std::string side = "right";
+  app.add_option("--side", side,
+                 "The hand shown: right, or left (the model's mirror image, every pose mirrored: NYU's poses "
+                 "become a left hand's)")
+      ->check(CLI::IsMember({"right", "left"}))
+      ->capture_default_str();
   app.add_option("--wrist-margin-mm", options.wrist_margin_mm,
                  "Hand masks end this far past the wrist crease, towards the elbow (mm)")
       ->check(handpose::FiniteRange(0, 100))
@@ -114,6 +121,7 @@ int main(int argc, char** argv) {
                                              "Render nothing: check that the frames of all N shards are there and whole, "
                                              "then write the summary files (same flags otherwise)");
   return handpose::RunTool(app, argc, argv, [&] {
+    options.side = handpose::ParseHandSide(side, "--side");
     const std::vector<handpose::FlagPath> inputs = {{"--camera", camera_name}, {"--model", model_path},
                                                     {"--named-poses", poses_dir}, {"--example-poses", examples_path}};
     handpose::CheckOutputsAreNotInputs({{"--out", out}}, inputs);

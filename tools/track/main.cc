@@ -14,6 +14,7 @@
 // file is renamed to <out> at the end. --keypoints replaces the ConvNet's keypoints by those of a file (joint
 // text, test_predictions.mat or joint_data.mat; entry n for frame n): IK from another detector, or
 // from the truth to see what the depth look-up and the IK alone achieve.
+#include <array>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -36,12 +37,14 @@
 #include "handpose/eval/load_joint_file.h"
 #include "handpose/forest/decision_forest.h"
 #include "handpose/model/hand_model.h"
+#include "handpose/model/mirror_hand_model.h"
 #include "handpose/model/thicken_hand_mesh.h"
 #include "handpose/track/depth_agreement_scorer.h"
 #include "handpose/track/draw_depth_agreement.h"
 #include "handpose/track/depth_directory_source.h"
 #include "handpose/track/draw_tracked_frame.h"
 #include "handpose/track/hand_tracker.h"
+#include "handpose/track/side_deciding_tracker.h"
 #include "handpose/track/tracking_summary.h"
 #ifdef HANDPOSE_HAVE_OPENNI2
 #include "handpose/track/openni2_source.h"
@@ -100,6 +103,17 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--input", input, "Folder of depth PNGs or NYU dataset, one depth PNG, an .oni recording, or 'openni'")->required();
   app.add_option("--model", model_path, "Hand model (default: the default hand; LibHand .dae works)");
+  std::string side = "right";
+  app.add_option("--side", side,
+                 "Which hand is tracked: right, left (the model's mirror image; the network sees the crop mirrored), "
+                 "or either (both sides track a track's first frames, and the one whose fits lie nearer their "
+                 "keypoints keeps it)")
+      ->check(CLI::IsMember({"right", "left", "either"}))
+      ->capture_default_str();
+  handpose::SideDecisionOptions decision;
+  app.add_option("--side-frames", decision.frames, "--side either: frames with a hand a track's side is decided over")
+      ->check(handpose::Count(1, 1000))
+      ->capture_default_str();
   app.add_option("--camera", camera_name, "Camera preset (nyu, sr305) or camera file")->capture_default_str();
   app.add_option("--out", out, "poses.jsonl to write")->required();
   app.add_option("--viz", viz,
@@ -332,18 +346,38 @@ int main(int argc, char** argv) {
     for (const std::string& path : convnet_paths) convnets.push_back(handpose::ReadConvNetFile(path));
     std::vector<const handpose::ConvNetModel*> networks;
     for (const handpose::ConvNetModel& convnet : convnets) networks.push_back(&convnet);
-    const handpose::HandModel model =
+    const bool either_side = side == "either";
+    const handpose::HandModel loaded =
         handpose::LoadHandModel(model_path.empty() ? handpose::DefaultHandModelPath() : std::filesystem::path(model_path));
+    // Both sides' models (the right one and its mirror image), whichever is tracked.
+    const std::array<handpose::HandModel, 2> models = {handpose::HandModelForSide(loaded, handpose::HandSide::kRight),
+                                                       handpose::HandModelForSide(loaded, handpose::HandSide::kLeft)};
+    const auto model_of = [&](handpose::HandSide hand) -> const handpose::HandModel& {
+      return models[hand == handpose::HandSide::kRight ? 0 : 1];
+    };
     const handpose::Camera camera = handpose::LoadCamera(camera_name);
     const std::unique_ptr<handpose::DepthFrameSource> source = OpenSource(input, camera, directory);
-    handpose::HandTracker tracker(forest, networks, model, camera.intrinsics, options);
-    std::unique_ptr<handpose::DepthAgreementScorer> scorer;
+    std::optional<handpose::HandTracker> one_side;
+    std::optional<handpose::SideDecidingTracker> both_sides;
+    if (either_side) {
+      both_sides.emplace(forest, networks, loaded, camera.intrinsics, options, decision);
+    } else {
+      one_side.emplace(forest, networks, model_of(handpose::ParseHandSide(side, "--side")), camera.intrinsics, options);
+    }
+    const auto reset = [&] { one_side ? one_side->ResetTemporalState() : both_sides->ResetTemporalState(); };
+    const auto tracker = [&]() -> const handpose::HandTracker& { return one_side ? *one_side : both_sides->tracker(); };
+    // The depth agreement renders each frame's pose with its side's model.
+    std::array<std::unique_ptr<handpose::DepthAgreementScorer>, 2> scorers;
     if (!report_path.empty() && !no_depth_agreement) {
       try {
-        scorer = std::make_unique<handpose::DepthAgreementScorer>(model, camera.intrinsics, agreement_options);
-        std::fprintf(stderr, "track: depth agreement rendered by %s\n", scorer->renderer().c_str());
+        for (int i = 0; i < 2; ++i) {
+          if (!either_side && &models[i] != &tracker().model()) continue;
+          scorers[i] = std::make_unique<handpose::DepthAgreementScorer>(models[i], camera.intrinsics, agreement_options);
+          std::fprintf(stderr, "track: depth agreement rendered by %s\n", scorers[i]->renderer().c_str());
+        }
       } catch (const handpose::Error& e) {
         std::fprintf(stderr, "track: no depth agreement in the report: %s\n", e.what());
+        scorers = {};
       }
     }
     std::optional<handpose::ConvNetModel> refiner;
@@ -351,7 +385,8 @@ int main(int argc, char** argv) {
       refiner = handpose::ReadConvNetFile(refiner_path);
       refiner_options.inference = options.convnet;
       refiner_options.depth_lookup = options.depth_lookup;
-      tracker.UseKeypointRefiner(*refiner, refiner_options);
+      if (!one_side) throw handpose::Error("--refiner: the keypoint refiner needs one side (--side right)");
+      one_side->UseKeypointRefiner(*refiner, refiner_options);
     }
     const handpose::JointFile given =
         keypoints_path.empty() ? handpose::JointFile() : handpose::LoadJointFile(keypoints_path, keypoint_view);
@@ -378,8 +413,9 @@ int main(int argc, char** argv) {
     };
     handpose::TrackingSummary summary;
     Eigen::Matrix3Xf mesh;
-    std::optional<handpose::HandModel> thickened;  // the model at the records' thickness, for --viz
+    std::optional<handpose::HandModel> thickened;  // the model at the records' thickness and side, for --viz
     double thickened_mm = 0;
+    handpose::HandSide thickened_side = handpose::HandSide::kRight;
     int frames_seen = 0, unreadable = 0;
     std::string first_unreadable;
     while (const std::optional<handpose::DepthFrame> frame = source->Next()) {
@@ -389,7 +425,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "track: frame %d skipped: %s\n", frame->number, frame->error.c_str());
         write_line(handpose::PoseRecordToJsonLine(handpose::MissingPoseRecord(frame->number, frame->error)));
         summary.AddMissing(frame->number, frame->error);
-        tracker.ResetTemporalState();
+        reset();
         continue;
       }
       std::optional<std::vector<handpose::KeypointObservation>> keypoints;
@@ -400,12 +436,17 @@ int main(int argc, char** argv) {
           std::fprintf(stderr, "track: frame %d skipped: %s\n", frame->number, why.c_str());
           write_line(handpose::PoseRecordToJsonLine(handpose::MissingPoseRecord(frame->number, why)));
           summary.AddMissing(frame->number, why);
-          tracker.ResetTemporalState();
+          reset();
           continue;
         }
       }
-      const handpose::TrackedFrame& tracked = keypoints ? tracker.TrackWithKeypoints(frame->depth, frame->number, *keypoints)
-                                                        : tracker.Track(frame->depth, frame->number);
+      const handpose::TrackedFrame& tracked =
+          one_side ? (keypoints ? one_side->TrackWithKeypoints(frame->depth, frame->number, *keypoints)
+                                : one_side->Track(frame->depth, frame->number))
+                   : (keypoints ? both_sides->TrackWithKeypoints(frame->depth, frame->number, *keypoints)
+                                : both_sides->Track(frame->depth, frame->number));
+      const handpose::HandModel& model = model_of(tracked.record.side);
+      handpose::DepthAgreementScorer* scorer = scorers[tracked.record.side == handpose::HandSide::kRight ? 0 : 1].get();
       if (tracked.hand_found) {
         write_line(handpose::PoseRecordToJsonLine(tracked.record));
         summary.AddTracked(tracked.record);
@@ -425,9 +466,10 @@ int main(int argc, char** argv) {
         if (tracked.hand_found) {
           overlay.keypoints = handpose::PoseRecordUvd(tracked.record);
           if (tracked.record.thickness_mm != 0 &&
-              (!thickened || thickened_mm != tracked.record.thickness_mm)) {
+              (!thickened || thickened_mm != tracked.record.thickness_mm || thickened_side != tracked.record.side)) {
             thickened.emplace(handpose::ThickenHandMesh(model, tracked.record.thickness_mm));
             thickened_mm = tracked.record.thickness_mm;
+            thickened_side = tracked.record.side;
           }
           const handpose::HandModel& posed = tracked.record.thickness_mm != 0 ? *thickened : model;
           posed.PoseMesh(tracked.record.coefficients, tracked.record.scale, mesh);  // the reported pose
@@ -450,7 +492,7 @@ int main(int argc, char** argv) {
     if (!lines) throw handpose::Error(out + ": write failed: " + std::strerror(errno != 0 ? errno : EIO));
     handpose::MoveFileOver(partial, out);
     staging.moved = true;
-    const nlohmann::json report = summary.ToJson(tracker.scale(), tracker.thickness_mm());
+    const nlohmann::json report = summary.ToJson(tracker().scale(), tracker().thickness_mm());
     std::printf("%s\n", summary.Describe().c_str());
     if (!report_path.empty()) handpose::WriteFileAtomically(report_path, report.dump(2) + "\n");
   });

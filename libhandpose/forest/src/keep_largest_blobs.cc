@@ -34,8 +34,9 @@ void KeepLargestBlobs(const cv::Mat& mask, int max_blobs, int min_blob_pixels, c
       const cv::Point2d centroid(buffers.centroids.at<double>(label, 0), buffers.centroids.at<double>(label, 1));
       return area(label) >= min_blob_pixels && cv::norm(centroid - region->center) <= region->radius_px;
     };
-    // Only the blobs within the region, still largest first; with none within, all of them.
-    if (std::any_of(buffers.by_size.begin(), buffers.by_size.end(), within)) {
+    // Only the blobs within the region, still largest first; with none within, all of them (none
+    // for a strict region).
+    if (region->strict || std::any_of(buffers.by_size.begin(), buffers.by_size.end(), within)) {
       std::erase_if(buffers.by_size, [&](int label) { return !within(label); });
     }
   }

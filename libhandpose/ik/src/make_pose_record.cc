@@ -24,6 +24,7 @@ PoseRecord MakePoseRecord(const IkObjective& objective, int frame, const IkResul
   const std::vector<Eigen::Vector3d> positions = model.KeypointPositions(result.coefficients, result.scale);
   PoseRecord record;
   record.frame = frame;
+  record.side = model.side();
   record.coefficients = result.coefficients;
   record.scale = result.scale;
   record.objective = result.value;

@@ -96,6 +96,7 @@ std::string PoseRecordToJsonLine(const PoseRecord& record) {
   nlohmann::ordered_json timings = nlohmann::ordered_json::object();
   for (const auto& [stage, ms] : record.timings_ms) timings[stage] = ms;
   nlohmann::ordered_json json = {{"frame", record.frame},
+                                 {"side", HandSideName(record.side)},
                                  {"coefficients", Array(record.coefficients)},
                                  {"scale", record.scale}};
   if (record.thickness_mm != 0) json["thickness_offset_mm"] = record.thickness_mm;
@@ -133,6 +134,10 @@ PoseRecord ParsePoseRecordLine(const std::string& line, const std::filesystem::p
       if (note != json.end() && note->is_string()) record.note = note->get<std::string>();
       return record;
     }
+  }
+  if (const auto side = json.find("side"); side != json.end()) {
+    if (!side->is_string() || (*side != "right" && *side != "left")) fail("'side' must be \"right\" or \"left\"");
+    record.side = *side == "left" ? HandSide::kLeft : HandSide::kRight;
   }
   NumberArray(Field(json, "coefficients", fail), "coefficients", record.coefficients, fail);
   record.scale = Number(Field(json, "scale", fail), "scale", fail);

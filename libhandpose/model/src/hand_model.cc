@@ -13,8 +13,8 @@ void HandModelOptions::Check() const {
              "millimetres_per_unit must be >= 0 (0 = automatic)");
 }
 
-HandModel::HandModel(SkinnedMesh mesh, std::vector<Keypoint> keypoints, HandModelSource source)
-    : mesh_(std::move(mesh)), source_(source), rig_(mesh_.skeleton), keypoints_(std::move(keypoints)), skinning_(mesh_) {
+HandModel::HandModel(SkinnedMesh mesh, std::vector<Keypoint> keypoints, HandModelSource source, HandSide side)
+    : mesh_(std::move(mesh)), source_(source), rig_(mesh_.skeleton, side), keypoints_(std::move(keypoints)), skinning_(mesh_) {
   mesh_.Check("hand model");
   for (const Keypoint& keypoint : keypoints_) {
     CheckInput(keypoint.joint >= 0 && keypoint.joint < mesh_.skeleton.size(), "hand model",

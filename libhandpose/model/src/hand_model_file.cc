@@ -33,6 +33,8 @@ std::uint64_t ReadCount(BinaryReader& reader, const std::string& field, const st
 }  // namespace
 
 void WriteHandModelFile(const std::filesystem::path& path, const HandModel& model) {
+  CheckInput(model.side() == HandSide::kRight, path.string(),
+             "a hand model file holds a right hand; a left hand is its mirror image (MirrorHandModel)");
   const SkinnedMesh& mesh = model.mesh();
   BinaryWriter writer;
   writer.Write<std::uint64_t>(static_cast<std::uint64_t>(mesh.skeleton.size()));

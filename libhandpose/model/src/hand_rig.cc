@@ -19,7 +19,8 @@ int FindJoint(const Skeleton& skeleton, const std::string& name) {
 
 }  // namespace
 
-HandRig::HandRig(const Skeleton& skeleton) : skeleton_(skeleton), rotations_(static_cast<std::size_t>(skeleton.size())) {
+HandRig::HandRig(const Skeleton& skeleton, HandSide side)
+    : skeleton_(skeleton), side_(side), base_(Base(side)), rotations_(static_cast<std::size_t>(skeleton.size())) {
   using Rotations = std::vector<JointRotation>;
   const auto drive = [&](const std::string& joint, Rotations rotations) {
     rotations_[static_cast<std::size_t>(FindJoint(skeleton_, joint))] = std::move(rotations);
@@ -52,12 +53,13 @@ int HandRig::DrivenJoint(int coefficient) const {
   return -1;
 }
 
-Eigen::Matrix3d HandRig::Base() {
+Eigen::Matrix3d HandRig::Base(HandSide side) {
   // Derived from the NYU fitting code: its camera frame has y up, its hand base is Rx(180 deg) after
   // assimp's up-axis correction, and its rest orientation is Euler (pi, -pi/2, 0). Expressed in
   // handpose's y-down frame, all of that is this fixed matrix (docs/model.md).
   Eigen::Matrix3d base;
   base << 0, 1, 0, 1, 0, 0, 0, 0, 1;
+  if (side == HandSide::kLeft) base.row(0) *= -1;  // M B
   return base;
 }
 

@@ -27,7 +27,7 @@ HandModel ScaleFingerLengths(const HandModel& model, const FingerLengths& length
   }
   SkinnedMesh mesh = model.mesh();
   mesh.skeleton = Skeleton(std::move(joints));
-  return HandModel(std::move(mesh), std::move(keypoints), model.source());
+  return HandModel(std::move(mesh), std::move(keypoints), model.source(), model.side());
 }
 
 }  // namespace handpose

@@ -20,7 +20,7 @@ HandModel ThickenHandMesh(const HandModel& model, double offset_mm) {
   for (const auto vertex : surface.vertices()) moved.push_back(surface.point(vertex) + offset * surface.normal(vertex));
   for (const auto vertex : surface.vertices()) surface.set_point(vertex, moved[static_cast<std::size_t>(vertex.idx())]);
   surface.update_normals();
-  return HandModel(std::move(mesh), model.keypoints(), model.source());
+  return HandModel(std::move(mesh), model.keypoints(), model.source(), model.side());
 }
 
 }  // namespace handpose

@@ -224,7 +224,7 @@ struct DepthRenderer::State {
   // buffer; the CPU skinning path keeps limited as a model of its own.
   void UploadVertices(const SkinnedMesh& limited_mesh, const HandModel& hand) {
     model = &hand;
-    limited = std::make_unique<HandModel>(limited_mesh, hand.keypoints(), hand.source());
+    limited = std::make_unique<HandModel>(limited_mesh, hand.keypoints(), hand.source(), hand.side());
     const Eigen::Matrix3Xf rest = RestPositions(limited_mesh);
     std::vector<float> vertices;
     vertices.reserve(static_cast<std::size_t>(rest.cols()) * kVertexFloats);
@@ -490,10 +490,11 @@ void DepthRenderer::RenderTiles(std::span<const PoseCoefficients> poses, double 
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   // Only the faces towards the camera can be seen: culling the others halves the rasterisation.
-  // Meshes face outwards (counter-clockwise from outside), and the projection keeps that winding.
+  // Meshes face outwards (counter-clockwise from outside), and the projection keeps that winding; a
+  // left hand's posing mirrors the mesh (hand_rig.h), which turns its winding clockwise.
   glEnable(GL_CULL_FACE);
   glCullFace(GL_BACK);
-  glFrontFace(GL_CCW);
+  glFrontFace(s.model->side() == HandSide::kLeft ? GL_CW : GL_CCW);
   glUseProgram(s.program);
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, s.bone_texture);

@@ -19,6 +19,8 @@
 #include "handpose/core/nyu_joints.h"
 #include "handpose/core/nyu_mat_files.h"
 #include "handpose/core/png_io.h"
+#include "handpose/model/mirror_hand_model.h"
+#include "handpose/model/mirror_pose_coefficients.h"
 #include "handpose/model/pose_file.h"
 #include "handpose/model/scale_finger_lengths.h"
 #include "handpose/model/thicken_hand_mesh.h"
@@ -96,14 +98,16 @@ nlohmann::json SynthRecipe(const HandModel& model, const SynthOptions& options, 
   for (const SynthUser& user : users) users_json.push_back(SynthUserToJson(user));
   const std::string users_text = users_json.dump();
   fingerprint.Add(users_text.data(), users_text.size());
-  const std::string switches = nlohmann::json{{"cameras", options.cameras},
+  nlohmann::json switches_json{{"cameras", options.cameras},
                                               {"hand_in_every_view", options.hand_in_every_view},
                                               {"seed", options.seed},
                                               {"zero_background", options.sensor.zero_background},
                                               {"body", options.scene.body},
                                               {"color", options.color},
-                                              {"wrist_margin_mm", options.wrist_margin_mm}}
-                                   .dump();
+                                              {"wrist_margin_mm", options.wrist_margin_mm}};
+  // Named only for a left hand, so that right-hand folders made before sides existed still resume.
+  if (options.side == HandSide::kLeft) switches_json["side"] = "left";
+  const std::string switches = switches_json.dump();
   fingerprint.Add(switches.data(), switches.size());
   return {{"frames", options.frames}, {"cameras", options.cameras}, {"seed", options.seed},
           {"users", options.users},   {"sequence", options.sequence}, {"model_vertices", mesh.vertex_count()},
@@ -297,13 +301,20 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
     }
   }
 
+  // A left hand's poses are the right hand's drawn as above, mirrored (mirror_pose_coefficients.h):
+  // the same distribution seen in a mirror, the checks above being mirror-symmetric.
+  const HandModel sided_model = HandModelForSide(base_model, options.side);
+  if (options.side != base_model.side()) {
+    for (PoseCoefficients& pose : poses) pose = MirrorPoseCoefficients(pose);
+  }
+
   ClaimOutputFolder(options.out, SynthRecipe(base_model, options, poses, report.users));
   const int carpals = base_model.mesh().skeleton.Require("carpals", "synth");
 
   // The model and its renderer follow the user (frames of a user are contiguous).
   const EglContext context;
   int current_user = -1;
-  HandModel model = base_model;
+  HandModel model = sided_model;
   std::unique_ptr<DepthRenderer> renderer;
   const Eigen::Isometry3d projector_offset(Eigen::Translation3d(-options.sensor.baseline_mm, 0, 0));
   Rng scene_rng(options.seed, kSceneStream);
@@ -326,7 +337,7 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
     if (user_index != current_user) {
       current_user = user_index;
       renderer.reset();
-      model = ScaleFingerLengths(base_model, user.finger_lengths);
+      model = ScaleFingerLengths(sided_model, user.finger_lengths);
       if (user.thickness_offset_mm != 0) model = ThickenHandMesh(model, user.thickness_offset_mm);
     }
     const double scale = user.scale;
@@ -431,6 +442,7 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
   nlohmann::json manifest = {
       {"format", "handpose-synth"}, {"version", 2},          {"frames", options.frames},
       {"cameras", options.cameras}, {"seed", options.seed},  {"sequence", options.sequence},
+      {"side", HandSideName(options.side)},
       {"wrist_margin_mm", options.wrist_margin_mm},
       {"users", users_json},        {"camera_file", "cameras.json"},
       {"depth", "depth_<camera>_<frame:07d>.png (NYU packed RGB, mm)"},

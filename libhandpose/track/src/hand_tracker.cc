@@ -171,6 +171,7 @@ HandTracker::HandTracker(const DecisionForest& forest, std::span<const ConvNetMo
       weighted_uv_(keypoints_.size()),
       confidence_sum_(keypoints_.size()),
       levels_(static_cast<std::size_t>(networks_.preprocessing().levels)),
+      mirrored_levels_(levels_.size()),
       scale_(options.scale),
       thickness_(options.thickness_mm) {
   options_.Check();
@@ -208,8 +209,17 @@ const TrackedFrame& HandTracker::TrackWithKeypoints(const cv::Mat& depth, int fr
   return TrackFrame(depth, frame, &keypoints);
 }
 
+const TrackedFrame& HandTracker::TrackWithProbability(const cv::Mat& depth, int frame,
+                                                      const SharedHandProbability& shared) {
+  CheckInput(shared.probability != nullptr && shared.probability->type() == CV_32FC1 &&
+                 shared.probability->size() == depth.size(),
+             "frame " + std::to_string(frame), "the shared P(hand) must be CV_32FC1 of the frame's size");
+  return TrackFrame(depth, frame, nullptr, &shared);
+}
+
 const TrackedFrame& HandTracker::TrackFrame(const cv::Mat& depth, int frame,
-                                            const std::vector<KeypointObservation>* given) {
+                                            const std::vector<KeypointObservation>* given,
+                                            const SharedHandProbability* shared) {
   const Clock::time_point start = Clock::now();
   CheckDepthImage(depth, "frame " + std::to_string(frame));
   CheckInput(depth.cols == camera_.width && depth.rows == camera_.height, "frame " + std::to_string(frame),
@@ -221,13 +231,18 @@ const TrackedFrame& HandTracker::TrackFrame(const cv::Mat& depth, int frame,
   out.note.clear();
   out.targets.clear();
   out.peaks.clear();
+  out.has_hand_center = false;
   out.record = PoseRecord();
   out.record.frame = frame;
   auto& timings = out.record.timings_ms;
 
   Clock::time_point stage = Clock::now();
-  forest_->HandProbability(depth, options_.forest, probability_);
-  timings.emplace_back("forest", MillisecondsSince(stage));
+  if (shared) {
+    timings.emplace_back("forest", shared->forest_ms);
+  } else {
+    forest_->HandProbability(depth, options_.forest, probability_);
+    timings.emplace_back("forest", MillisecondsSince(stage));
+  }
 
   stage = Clock::now();
   const bool warm = options_.temporal_start && have_previous_;
@@ -237,7 +252,8 @@ const TrackedFrame& HandTracker::TrackFrame(const cv::Mat& depth, int frame,
     region.center = cv::Point2d(previous_mask_center_.x(), previous_mask_center_.y());
     region.radius_px = options_.mask_region_mm * camera_.fx / previous_mask_center_.z();
   }
-  out.mask = mask_cleaner_.Clean(probability_, depth, options_.mask, near_previous ? &region : nullptr);
+  const BlobRegion* kept_region = shared && shared->region ? shared->region : near_previous ? &region : nullptr;
+  out.mask = mask_cleaner_.Clean(shared ? *shared->probability : probability_, depth, options_.mask, kept_region);
   const std::optional<Eigen::Vector3d> center = center_finder_.Find(out.mask, depth);
   timings.emplace_back("mask", MillisecondsSince(stage));
   if (!center) {
@@ -248,6 +264,8 @@ const TrackedFrame& HandTracker::TrackFrame(const cv::Mat& depth, int frame,
     return out;
   }
 
+  out.hand_center = *center;
+  out.has_hand_center = true;
   // The crop's centre. The network was trained on crops centred on the mean of the 14 keypoints,
   // which the mask's centroid only approximates (the mask holds part of the wrist, misses occluded
   // fingers); so while tracking, the first pass is centred on the previous pose's keypoint mean moved
@@ -353,6 +371,7 @@ void HandTracker::UseKeypointRefiner(const ConvNetModel& refiner, const Keypoint
   CheckInput(refiner.architecture.heatmaps == kPoseRecordKeypointCount, "HandTracker",
              "the keypoint refiner outputs " + std::to_string(refiner.architecture.heatmaps) +
                  " heat maps; tracking needs the 14 NYU evaluation keypoints");
+  CheckInput(model_->side() == HandSide::kRight, "HandTracker", "the keypoint refiner knows right hands only");
   keypoint_refiner_ = std::make_unique<KeypointRefiner>(refiner, camera_, options);
 }
 
@@ -361,7 +380,13 @@ void HandTracker::RunNetwork(const cv::Mat& depth, const Eigen::Vector3d& crop_c
   Clock::time_point stage = Clock::now();
   const HandInput input = PreprocessHand(depth, camera_, crop_center, networks_.preprocessing());
   out.crop = input.crop;
-  for (std::size_t level = 0; level < input.pyramid.size(); ++level) levels_[level] = input.pyramid[level].ptr<float>();
+  // The network knows right hands: a left hand's crop is mirrored into a right hand's, and its heat
+  // maps mirrored back (the crop's grid is symmetric about its centre, hand_crop.h).
+  const bool mirror = model_->side() == HandSide::kLeft;
+  for (std::size_t level = 0; level < input.pyramid.size(); ++level) {
+    if (mirror) cv::flip(input.pyramid[level], mirrored_levels_[level], 1);
+    levels_[level] = (mirror ? mirrored_levels_[level] : input.pyramid[level]).ptr<float>();
+  }
   preprocess_ms += MillisecondsSince(stage);
 
   stage = Clock::now();
@@ -371,6 +396,9 @@ void HandTracker::RunNetwork(const cv::Mat& depth, const Eigen::Vector3d& crop_c
 
   stage = Clock::now();
   const int size = networks_.architecture().heatmap_size;
+  if (mirror) {
+    for (auto row = out.heatmaps.begin(); row != out.heatmaps.end(); row += size) std::reverse(row, row + size);
+  }
   out.peaks = FitHeatmapPeaks(out.heatmaps, networks_.architecture().heatmaps, size, options_.peaks);
   for (std::size_t k = 0; k < out.peaks.size(); ++k) {
     observations_[k].uv = out.crop.GridToImage(out.peaks[k].uv, size);

@@ -17,10 +17,12 @@ cv::Mat KeepLargestBlobs(const cv::Mat& mask, int max_blobs, int min_blob_pixels
 // Where a tracker expects the hand: the previous frame's mask centre and how far (pixels) the hand can
 // have moved since. Blobs whose centroid lies farther than radius_px from center are passed over
 // while a blob of at least min_blob_pixels lies within it; with none within, the largest are kept as
-// without a region (the hand left it, or the tracker followed the wrong blob).
+// without a region (the hand left it, or the tracker followed the wrong blob), unless the region is
+// strict: then none is (a tracker of several hands, whose track must not take another hand's blob).
 struct BlobRegion {
   cv::Point2d center;
   double radius_px = 0;
+  bool strict = false;
 };
 
 // What the components are found and sorted in.

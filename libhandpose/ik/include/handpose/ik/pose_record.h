@@ -1,6 +1,6 @@
 // poses.jsonl: the poses the IK (fit-keypoints) and the real-time pipeline (track) write, one JSON
 // object a line, one line a frame (docs/formats.md "poses.jsonl"):
-//   {"frame": 1, "coefficients": [42 numbers], "scale": 1.03, "thickness_offset_mm": 2.5,
+//   {"frame": 1, "side": "right", "coefficients": [42 numbers], "scale": 1.03, "thickness_offset_mm": 2.5,
 //    "keypoints": [{"name": "F1_KNU3_A", "uvd": [u, v, d], "xyz": [x, y, z], "confidence": 0.9}, ...],
 //    "objective": 12.5, "residual_px": 0.8, "residual_mm": 1.1, "timings_ms": {"swarm": 0.9, ...}}
 // A frame without a pose is {"frame": 7, "has_pose": false, "note": "no hand: ..."}.
@@ -8,8 +8,9 @@
 // down, mm; uvd in pixels and mm); residual_mm is null where the frame had no 3D target. A line is a
 // complete record or the file is bad: readers throw Error naming the file and line of a truncated
 // line, a missing field, a wrong count or a non-finite number. "thickness_offset_mm" (the surface's
-// thickness, hand_shape.h) is written where it is not 0 and read as 0 where it is missing. Writing is
-// atomic.
+// thickness, hand_shape.h) is written where it is not 0 and read as 0 where it is missing; "side" (the
+// hand the coefficients pose, "right" or "left": model/mirror_hand_model.h) is read as "right" where
+// it is missing. Writing is atomic.
 #pragma once
 
 #include <filesystem>
@@ -21,6 +22,7 @@
 #include <Eigen/Core>
 
 #include "handpose/core/joint_frames.h"
+#include "handpose/model/hand_side.h"
 #include "handpose/model/pose_coefficients.h"
 
 namespace handpose {
@@ -39,6 +41,8 @@ struct PoseRecord {
   // holds only frame, "has_pose": false and note, and the fields below are unset.
   bool has_pose = true;
   std::string note;
+  // The hand the coefficients pose (a left hand's are the mirrored model's, hand_rig.h).
+  HandSide side = HandSide::kRight;
   PoseCoefficients coefficients = PoseCoefficients::Zero();
   double scale = 1.0;
   // The hand's surface moved this far along its normals (mm at scale 1, hand_shape.h): the shape the

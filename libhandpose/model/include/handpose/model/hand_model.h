@@ -1,6 +1,8 @@
 // HandModel: everything the later stages need to pose a hand from the 42 coefficients: the skinned
 // mesh, the rig (which coefficient turns which joint), the 36 keypoints with their bounding spheres,
-// and posing functions for keypoints (templated, for solvers) and for the whole mesh (LBS).
+// and posing functions for keypoints (templated, for solvers) and for the whole mesh (LBS). A model is
+// a right or a left hand (hand_rig.h: the left is the right's mirror image); MirrorHandModel makes one
+// from the other.
 #pragma once
 
 #include <filesystem>
@@ -8,6 +10,7 @@
 
 #include "handpose/model/hand_keypoints.h"
 #include "handpose/model/hand_rig.h"
+#include "handpose/model/hand_side.h"
 #include "handpose/model/linear_blend_skinning.h"
 #include "handpose/model/load_skinned_mesh.h"
 
@@ -36,13 +39,15 @@ struct HandModelSource {
 
 class HandModel {
  public:
-  HandModel(SkinnedMesh mesh, std::vector<Keypoint> keypoints, HandModelSource source);
+  HandModel(SkinnedMesh mesh, std::vector<Keypoint> keypoints, HandModelSource source,
+            HandSide side = HandSide::kRight);
   // An imported mesh with keypoints placed from their definitions.
   HandModel(const ImportedSkinnedMesh& mesh, const std::vector<KeypointDefinition>& keypoints);
 
   const SkinnedMesh& mesh() const { return mesh_; }
   const HandModelSource& source() const { return source_; }
   const HandRig& rig() const { return rig_; }
+  HandSide side() const { return rig_.side(); }
   const std::vector<Keypoint>& keypoints() const { return keypoints_; }
   // Index of a keypoint by name, or -1.
   int FindKeypoint(const std::string& name) const;

@@ -13,6 +13,7 @@ namespace handpose {
 
 inline constexpr int kHandModelFileVersion = 1;
 
+// Files hold right hands: a left hand's model (MirrorHandModel) is an Error, and is made on loading.
 void WriteHandModelFile(const std::filesystem::path& path, const HandModel& model);
 HandModel ReadHandModelFile(const std::filesystem::path& path);
 

@@ -10,6 +10,12 @@
 // wrist and the knuckles. A rotation vector moves smoothly in every direction for |omega| < pi, which
 // Euler angles do not near their singularities: that is what a swarm needs.
 //
+// A left hand is the right hand's mirror image: its base is M B with M = diag(-1, 1, 1), the mirror
+// of the camera's x axis, and nothing else changes. So the left hand posed by C is exactly the mirror
+// image, through the camera's x = 0 plane, of the right hand posed by MirrorPoseCoefficients(C)
+// (mirror_pose_coefficients.h), and a mesh whose triangles wind outwards for the right hand winds
+// inwards once posed as a left one (the renderer culls accordingly).
+//
 // Below the root every driven joint's local transform is its rest transform times rotations about its
 // own axes (Blender bones: y along the bone, x flexion, z spread), in the NYU fitting code's order:
 //   carpals              Rx(WRIST_PHI) Rz(WRIST_THETA)
@@ -30,6 +36,7 @@
 
 #include <Eigen/Core>
 
+#include "handpose/model/hand_side.h"
 #include "handpose/model/pose_coefficients.h"
 #include "handpose/model/skeleton.h"
 
@@ -59,16 +66,17 @@ class HandRig {
   // Builds the rig for a skeleton with LibHand's joint names (finger{1..5}joint{1..3}, carpals,
   // metacarpals, Bone, Bone.001..003; assimp may spell the dots as underscores). Throws Error naming
   // the first missing joint.
-  explicit HandRig(const Skeleton& skeleton);
+  explicit HandRig(const Skeleton& skeleton, HandSide side = HandSide::kRight);
 
   const Skeleton& skeleton() const { return skeleton_; }
+  HandSide side() const { return side_; }
   // The rotations applied to joint j, in order (empty for undriven joints).
   const std::vector<JointRotation>& rotations(int joint) const { return rotations_[static_cast<std::size_t>(joint)]; }
   // Joints whose transform a coefficient changes directly.
   int DrivenJoint(int coefficient) const;
 
-  // The fixed base B of the hand's frame (see above).
-  static Eigen::Matrix3d Base();
+  // The fixed base B of the hand's frame (see above): the right hand's, or the left hand's M B.
+  static Eigen::Matrix3d Base(HandSide side = HandSide::kRight);
 
   // Camera-from-joint transforms of every joint for the coefficients (kPoseCoefficientCount values)
   // and the per-user scale. global is resized once and then reused.
@@ -77,6 +85,8 @@ class HandRig {
 
  private:
   Skeleton skeleton_;
+  HandSide side_ = HandSide::kRight;
+  Eigen::Matrix3d base_;
   std::vector<std::vector<JointRotation>> rotations_;
   std::vector<RigidTransform<double>> rest_;
 };
@@ -123,7 +133,7 @@ void HandRig::Pose(const T* coefficients, const T& scale, std::vector<RigidTrans
                                         coefficients[coeff::kPositionZ]);
   const Eigen::Matrix<T, 3, 1> omega(coefficients[coeff::kOrientationX], coefficients[coeff::kOrientationY],
                                      coefficients[coeff::kOrientationZ]);
-  const RigidTransform<T> root{RotationVectorToMatrix(omega) * Base().cast<T>() * scale, position};
+  const RigidTransform<T> root{RotationVectorToMatrix(omega) * base_.cast<T>() * scale, position};
   global.resize(rest_.size());
   for (std::size_t j = 0; j < rest_.size(); ++j) {
     RigidTransform<T> local{rest_[j].linear.cast<T>(), rest_[j].translation.cast<T>()};

@@ -56,6 +56,9 @@ struct SynthOptions {
   // forest and the ConvNet must generalise across hands), a fitting sequence usually one.
   int users = 1;
   UserShapeOptions user_shape;
+  // The hand shown: the model's own side, or its mirror image with every pose mirrored (a left hand
+  // from a right-hand model, NYU's right-hand poses becoming a left hand's).
+  HandSide side = HandSide::kRight;
   PoseGeneratorOptions poses;
   SceneOptions scene;
   SensorModelOptions sensor;

@@ -10,6 +10,10 @@
 // with hand_found = false and a reason, and the next frame starts cold; so does the frame after a fit
 // whose image residual exceeds restart_residual_px or whose 3D residual exceeds restart_residual_mm,
 // although that fit is still reported.
+//
+// The tracker follows the hand its model is: a right hand, or with MirrorHandModel's model a left one,
+// for which the network (which knows right hands) sees the crop mirrored and its heat maps are mirrored
+// back; everything else runs on the frame as it is.
 #pragma once
 
 #include <memory>
@@ -172,6 +176,14 @@ struct HandTrackerOptions {
   void Check() const;
 };
 
+// What a tracker of several hands (multi_hand_tracker.h) gives each hand's tracker: the frame's
+// P(hand), computed once for all hands, the time that took, and the blobs the hand's mask may take.
+struct SharedHandProbability {
+  const cv::Mat* probability = nullptr;  // CV_32FC1 of the frame's size
+  double forest_ms = 0;
+  const BlobRegion* region = nullptr;  // null: the tracker's own (mask_region_mm while tracking)
+};
+
 struct TrackedFrame {
   int frame = 0;
   // Whether a pose was recovered; otherwise `note` says why.
@@ -181,6 +193,9 @@ struct TrackedFrame {
   // network saw.
   cv::Mat mask;
   HandCrop crop;
+  // The mask's centre (u, v in pixels, depth in mm: HandCenterFinder) where the mask held a hand.
+  Eigen::Vector3d hand_center = Eigen::Vector3d::Zero();
+  bool has_hand_center = false;
   // The heat maps (valid until the next Track), their peaks and the targets made from them.
   std::vector<float> heatmaps;
   std::vector<HeatmapPeak> peaks;
@@ -213,6 +228,9 @@ class HandTracker {
   // the order of the network's maps (NYU evaluation order); a confidence of 0 drops one.
   const TrackedFrame& TrackWithKeypoints(const cv::Mat& depth, int frame,
                                          const std::vector<KeypointObservation>& keypoints);
+  // The same as Track with the forest's P(hand) given (the forest does not run) and, where given,
+  // the region the mask's blobs must lie in.
+  const TrackedFrame& TrackWithProbability(const cv::Mat& depth, int frame, const SharedHandProbability& shared);
   // From the next frame on, the ConvNet's keypoints are refined by this second network
   // (keypoint_refiner.h) before they become targets; refiner must outlive the tracker. Throws Error
   // when it does not output the 14 NYU evaluation keypoints.
@@ -231,7 +249,8 @@ class HandTracker {
 
  private:
   // Both entries: the network runs when given is null.
-  const TrackedFrame& TrackFrame(const cv::Mat& depth, int frame, const std::vector<KeypointObservation>* given);
+  const TrackedFrame& TrackFrame(const cv::Mat& depth, int frame, const std::vector<KeypointObservation>* given,
+                                 const SharedHandProbability* shared = nullptr);
   // Preprocessing, network and peak fits for a crop centred at crop_center (u, v, d); the peaks'
   // image positions go to observations_; the stage times are added to the three totals.
   void RunNetwork(const cv::Mat& depth, const Eigen::Vector3d& crop_center, TrackedFrame& out, double& preprocess_ms,
@@ -270,6 +289,7 @@ class HandTracker {
   std::vector<Eigen::Vector2d> weighted_uv_;  // the test-time crops' sums, reused
   std::vector<double> confidence_sum_;
   std::vector<const float*> levels_;  // the pyramid's levels, the network's inputs
+  std::vector<cv::Mat> mirrored_levels_;  // a left hand's levels, mirrored (reused)
   cv::Mat probability_;               // the forest's P(hand), reused frame to frame
   HandMaskCleaner mask_cleaner_;      // and the clean-up's buffers
   // Temporal state.

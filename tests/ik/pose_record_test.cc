@@ -7,10 +7,13 @@
 
 #include "handpose/core/error.h"
 #include "handpose/core/file_io.h"
+#include "testing/error_of.h"
 #include "testing/temp_dir.h"
 
 namespace handpose {
 namespace {
+
+using testing::ErrorOf;
 
 PoseRecord Record(int frame) {
   PoseRecord record;
@@ -118,6 +121,48 @@ TEST(PoseRecord, TheSideIsWrittenAndReadAsRightWhereItIsMissing) {
   }
 }
 
+TEST(PoseRecord, AFrameOfSeveralHandsHasALinePerHandInIncreasingId) {
+  testing::TempDir dir;
+  const auto hand = [](int frame, int id, HandSide side) {
+    PoseRecord record = Record(frame);
+    record.hand = id;
+    record.side = side;
+    return record;
+  };
+  const std::vector<PoseRecord> records = {hand(1, 1, HandSide::kRight), hand(2, 1, HandSide::kRight),
+                                           hand(2, 2, HandSide::kLeft), MissingPoseRecord(3, "no hand"),
+                                           hand(4, 2, HandSide::kLeft)};
+  WritePoseRecords(dir / "poses.jsonl", records);
+  const std::vector<PoseRecord> read = ReadPoseRecords(dir / "poses.jsonl");
+  ASSERT_EQ(read.size(), 5u);
+  EXPECT_EQ(read[2].hand, 2);
+  EXPECT_EQ(read[2].side, HandSide::kLeft);
+  // The evaluation takes one hand: by id or by side; a frame without it has no pose.
+  EXPECT_NE(ErrorOf([&] { PoseRecordsUvd(read); }).find("frame 2 has several hands"), std::string::npos);
+  const std::vector<PoseRecord> left = SelectPoseRecords(read, std::nullopt, HandSide::kLeft);
+  ASSERT_EQ(left.size(), 4u);
+  EXPECT_FALSE(left[0].has_pose) << "frame 1 holds only the right hand";
+  EXPECT_EQ(left[1].frame, 2);
+  EXPECT_EQ(left[1].hand, 2);
+  EXPECT_FALSE(left[2].has_pose);
+  EXPECT_EQ(left[3].frame, 4);
+  const JointFrames uvd = PoseRecordsUvd(left);
+  ASSERT_EQ(uvd.size(), 4u);
+  EXPECT_TRUE(uvd[0].array().isNaN().all());
+  EXPECT_FALSE(uvd[1].array().isNaN().any());
+  EXPECT_EQ(SelectPoseRecords(read, 1, std::nullopt).size(), 4u);
+  EXPECT_EQ(SelectPoseRecords(read, 1, HandSide::kLeft)[1].has_pose, false);
+  // Out of order: a hand id that does not rise, a hand line after a frame without a pose.
+  const std::string one = PoseRecordToJsonLine(hand(2, 1, HandSide::kRight));
+  const std::string two = PoseRecordToJsonLine(hand(2, 2, HandSide::kLeft));
+  EXPECT_NE(ReadError(dir, two + "\n" + one + "\n").find("line 2: frame 2, hand 1 does not follow hand 2"), std::string::npos);
+  EXPECT_NE(ReadError(dir, PoseRecordToJsonLine(MissingPoseRecord(2, "none")) + "\n" + one + "\n").find("line 2: frame 2"),
+            std::string::npos);
+  std::string bad = one;
+  bad.replace(bad.find("\"hand\":1"), 8, "\"hand\":0");
+  EXPECT_NE(ReadError(dir, bad + "\n").find("line 1: 'hand' must be an integer from 1 to 1000000"), std::string::npos);
+}
+
 TEST(PoseRecord, AFrameWithoutAPoseIsALineOfItsOwn) {
   testing::TempDir dir;
   const std::vector<PoseRecord> records = {Record(1), MissingPoseRecord(2, "no hand: nothing found"), Record(3)};
@@ -166,7 +211,7 @@ TEST(PoseRecord, BadFilesGiveOneLineErrorsNamingFileAndLine) {
       {good + far_frame + "\n", "line 2: 'frame' must be an integer from 1 to 1000000000"},
       {good + missing + "\n", "line 2: missing field 'objective'"},
       {good + thirteen + "\n", "line 2: 'keypoints' must hold 14 keypoints"},
-      {good + good, "line 2: frame 1 does not follow frame 1"},
+      {good + good, "line 2: frame 1, hand 1 does not follow hand 1"},
       {"\n", "holds no pose records"},
   };
   for (const Case& c : cases) {

@@ -5,12 +5,15 @@
 
 #include <cstdlib>
 #include <memory>
+#include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "handpose/core/file_io.h"
 #include "handpose/ik/pose_record.h"
+#include "handpose/model/mirror_pose_coefficients.h"
+#include "handpose/model/pose_file.h"
 #include "testing/temp_dir.h"
 #include "tools/run_command.h"
 
@@ -264,6 +267,57 @@ TEST_F(TrackToolTest, OutputsAreCheckedFirstAndLinksAndDevicesAreWrittenThrough)
   EXPECT_TRUE(std::filesystem::is_symlink(*dir_ / "link.jsonl"));
   EXPECT_EQ(ReadPoseRecords(Path("real.jsonl")).size(), 4u);
   EXPECT_TRUE(std::filesystem::is_character_file("/dev/null"));
+}
+
+// A left hand: synth --side left mirrors the model and every pose; track --side left tracks it with
+// the mirrored model; --hands 2 gives each hand an id and the report a summary per hand, and evaluate
+// scores one hand of such a file.
+TEST_F(TrackToolTest, LeftHandsAndSeveralHandsCarryTheirSideAndIdIntoThePosesTheReportAndTheEvaluation) {
+  const auto left = RunTool("synth", "--out " + Path("left") + " --frames 4 --sequence --seed 2 --side left");
+  ASSERT_EQ(left.exit_code, 0) << left.stderr_text;
+  EXPECT_EQ(nlohmann::json::parse(ReadFileText(Path("left/manifest.json"))).at("side"), "left");
+  const std::vector<PoseCoefficients> right_poses = ReadPoseFile(Path("sequence/coefficients.txt"));
+  const std::vector<PoseCoefficients> left_poses = ReadPoseFile(Path("left/coefficients.txt"));
+  ASSERT_EQ(left_poses.size(), 4u);
+  for (std::size_t f = 0; f < 4; ++f) EXPECT_EQ(left_poses[f], MirrorPoseCoefficients(right_poses[f])) << f;
+
+  const auto tracked = RunTool("track", Models() + "--input " + Path("left") + " --side left --out " + Path("left.jsonl"));
+  ASSERT_EQ(tracked.exit_code, 0) << tracked.stderr_text;
+  int poses = 0;
+  for (const PoseRecord& record : ReadPoseRecords(Path("left.jsonl"))) {
+    if (!record.has_pose) continue;
+    ++poses;
+    EXPECT_EQ(record.side, HandSide::kLeft) << "frame " << record.frame;
+  }
+  EXPECT_GT(poses, 0);
+
+  const auto two = RunTool("track", Models() + "--input " + Path("sequence") + " --hands 2 --out " + Path("two.jsonl") +
+                                        " --report " + Path("two.json") + " --viz " + Path("two-viz"));
+  ASSERT_EQ(two.exit_code, 0) << two.stderr_text;
+  const std::vector<PoseRecord> records = ReadPoseRecords(Path("two.jsonl"));
+  std::set<int> ids;
+  for (const PoseRecord& record : records) {
+    if (record.has_pose) ids.insert(record.hand);
+  }
+  ASSERT_FALSE(ids.empty());
+  EXPECT_EQ(*ids.begin(), 1) << "the first hand seen is hand 1";
+  const nlohmann::json report = nlohmann::json::parse(ReadFileText(Path("two.json")));
+  ASSERT_EQ(report.at("hands").size(), ids.size());
+  EXPECT_EQ(report.at("hands")[0].at("hand"), 1);
+  EXPECT_EQ(report.at("hands")[0].at("side"), "right");
+  EXPECT_TRUE(std::filesystem::exists(*dir_ / "two-viz" / "track_0000001.png"));
+  const auto one_hand = RunTool("evaluate", "joints --truth " + Path("sequence/joint_data.mat") + " --pred " +
+                                                Path("two.jsonl") + " --pred-hand 1 --report " + Path("hand1.json"));
+  ASSERT_EQ(one_hand.exit_code, 0) << one_hand.stderr_text;
+  const auto no_left = RunTool("evaluate", "joints --truth " + Path("sequence/joint_data.mat") + " --pred " +
+                                               Path("two.jsonl") + " --pred-side left --report " + Path("left.json"));
+  ASSERT_EQ(no_left.exit_code, 0) << no_left.stderr_text;
+  EXPECT_EQ(nlohmann::json::parse(ReadFileText(Path("left.json"))).at("predictions")[0].at("missing_frames"), 4)
+      << "the right hand's file has no left hand";
+  const auto keypoints = RunTool("track", Models() + "--input " + Path("sequence") + " --hands 2 --keypoints " +
+                                              Path("sequence/joint_data.mat") + " --out " + Path("x.jsonl"));
+  EXPECT_NE(keypoints.exit_code, 0);
+  EXPECT_NE(keypoints.stderr_text.find("--keypoints"), std::string::npos) << keypoints.stderr_text;
 }
 
 }  // namespace

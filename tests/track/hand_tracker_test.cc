@@ -801,6 +801,8 @@ TEST_F(TwoHandTrackerTest, FollowsEachHandWithItsOwnIdAndGivesAReturningHandANew
     ASSERT_EQ(hands.size(), 2u) << "frame " << f + 1;
     EXPECT_EQ(hands[0].id, 1);
     EXPECT_EQ(hands[1].id, 2);
+    EXPECT_EQ(hands[0].frame->record.hand, 1) << "the records carry the ids";
+    EXPECT_EQ(hands[1].frame->record.hand, 2);
     EXPECT_EQ(CentreU(hands[0]) < camera_.cx, first_is_on_the_left) << "hand 1 stays the hand it was";
     EXPECT_NE(CentreU(hands[1]) < camera_.cx, first_is_on_the_left);
     EXPECT_EQ(cv::countNonZero(hands[0].frame->mask & hands[1].frame->mask), 0) << "each hand its own blob";

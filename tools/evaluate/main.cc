@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <iostream>
 #include <numeric>
+#include <optional>
 
 #include <opencv2/core.hpp>
 
@@ -77,6 +78,12 @@ int main(int argc, char** argv) {
   joints->add_option("--pred", prediction_paths,
                      "Predictions: 14-joint uvd text file, test_predictions.mat, joint_data.mat or poses.jsonl (repeatable)")
       ->required()->check(CLI::ExistingFile);
+  int pred_hand = 0;
+  joints->add_option("--pred-hand", pred_hand, "poses.jsonl of several hands (track --hands 2): score the hand of this id")
+      ->check(handpose::Count(1, 1000000));
+  std::string pred_side;
+  joints->add_option("--pred-side", pred_side, "poses.jsonl of several hands: score the hand of this side")
+      ->check(CLI::IsMember({"right", "left"}));
   joints->add_option("--camera", camera_name, "Camera preset (nyu, sr305) or camera file for uvd -> xyz")
       ->capture_default_str();
   joints->add_option("--view", view, "Camera of a joint_data.mat to evaluate (1-based)")
@@ -234,7 +241,17 @@ int main(int argc, char** argv) {
       handpose::JointFile prediction;
       if (std::filesystem::path(path).extension() == ".jsonl") {  // poses.jsonl of fit-keypoints or track
         prediction.name = std::filesystem::path(path).stem().string();
-        prediction.uvd = handpose::PoseRecordsUvd(handpose::ReadPoseRecords(path), static_cast<int>(truth.uvd.size()));
+        std::vector<handpose::PoseRecord> records = handpose::ReadPoseRecords(path);
+        if (pred_hand > 0 || !pred_side.empty()) {
+          records = handpose::SelectPoseRecords(
+              records, pred_hand > 0 ? std::optional<int>(pred_hand) : std::nullopt,
+              pred_side.empty() ? std::nullopt : std::optional(handpose::ParseHandSide(pred_side, "--pred-side")));
+        }
+        try {
+          prediction.uvd = handpose::PoseRecordsUvd(records, static_cast<int>(truth.uvd.size()));
+        } catch (const handpose::Error& e) {
+          throw handpose::Error(path + ": " + e.what() + " (--pred-hand or --pred-side)");
+        }
         prediction.has_depth = true;
       } else {
         prediction = handpose::LoadJointFile(path, view);

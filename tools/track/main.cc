@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <optional>
 
@@ -44,6 +45,7 @@
 #include "handpose/track/depth_directory_source.h"
 #include "handpose/track/draw_tracked_frame.h"
 #include "handpose/track/hand_tracker.h"
+#include "handpose/track/multi_hand_tracker.h"
 #include "handpose/track/side_deciding_tracker.h"
 #include "handpose/track/tracking_summary.h"
 #ifdef HANDPOSE_HAVE_OPENNI2
@@ -109,6 +111,12 @@ int main(int argc, char** argv) {
                  "or either (both sides track a track's first frames, and the one whose fits lie nearer their "
                  "keypoints keeps it)")
       ->check(CLI::IsMember({"right", "left", "either"}))
+      ->capture_default_str();
+  int hand_count = 1;
+  app.add_option("--hands", hand_count,
+                 "Hands tracked at most: 1, or 2 (hands apart: one forest pass, each hand its own tracker and "
+                 "id, \"hand\" in poses.jsonl)")
+      ->check(CLI::IsMember({1, 2}))
       ->capture_default_str();
   handpose::SideDecisionOptions decision;
   app.add_option("--side-frames", decision.frames, "--side either: frames with a hand a track's side is decided over")
@@ -357,27 +365,36 @@ int main(int argc, char** argv) {
     };
     const handpose::Camera camera = handpose::LoadCamera(camera_name);
     const std::unique_ptr<handpose::DepthFrameSource> source = OpenSource(input, camera, directory);
+    const std::optional<handpose::HandSide> fixed_side =
+        either_side ? std::nullopt : std::optional(handpose::ParseHandSide(side, "--side"));
     std::optional<handpose::HandTracker> one_side;
     std::optional<handpose::SideDecidingTracker> both_sides;
-    if (either_side) {
+    std::optional<handpose::MultiHandTracker> several;
+    if (hand_count > 1) {
+      if (!keypoints_path.empty()) throw handpose::Error("--keypoints: given keypoints are one hand's (--hands 1)");
+      handpose::MultiHandOptions multi;
+      multi.max_hands = hand_count;
+      multi.side = fixed_side;
+      multi.decision = decision;
+      several.emplace(forest, networks, loaded, camera.intrinsics, options, multi);
+    } else if (either_side) {
       both_sides.emplace(forest, networks, loaded, camera.intrinsics, options, decision);
     } else {
-      one_side.emplace(forest, networks, model_of(handpose::ParseHandSide(side, "--side")), camera.intrinsics, options);
+      one_side.emplace(forest, networks, model_of(*fixed_side), camera.intrinsics, options);
     }
-    const auto reset = [&] { one_side ? one_side->ResetTemporalState() : both_sides->ResetTemporalState(); };
+    const auto reset = [&] {
+      if (one_side) one_side->ResetTemporalState();
+      if (both_sides) both_sides->ResetTemporalState();
+    };
     const auto tracker = [&]() -> const handpose::HandTracker& { return one_side ? *one_side : both_sides->tracker(); };
     // The depth agreement renders each frame's pose with its side's model.
-    std::array<std::unique_ptr<handpose::DepthAgreementScorer>, 2> scorers;
+    std::unique_ptr<handpose::DepthAgreementScorer> scorer;
     if (!report_path.empty() && !no_depth_agreement) {
       try {
-        for (int i = 0; i < 2; ++i) {
-          if (!either_side && &models[i] != &tracker().model()) continue;
-          scorers[i] = std::make_unique<handpose::DepthAgreementScorer>(models[i], camera.intrinsics, agreement_options);
-          std::fprintf(stderr, "track: depth agreement rendered by %s\n", scorers[i]->renderer().c_str());
-        }
+        scorer = std::make_unique<handpose::DepthAgreementScorer>(models[0], camera.intrinsics, agreement_options);
+        std::fprintf(stderr, "track: depth agreement rendered by %s\n", scorer->renderer().c_str());
       } catch (const handpose::Error& e) {
         std::fprintf(stderr, "track: no depth agreement in the report: %s\n", e.what());
-        scorers = {};
       }
     }
     std::optional<handpose::ConvNetModel> refiner;
@@ -385,7 +402,7 @@ int main(int argc, char** argv) {
       refiner = handpose::ReadConvNetFile(refiner_path);
       refiner_options.inference = options.convnet;
       refiner_options.depth_lookup = options.depth_lookup;
-      if (!one_side) throw handpose::Error("--refiner: the keypoint refiner needs one side (--side right)");
+      if (!one_side) throw handpose::Error("--refiner: the keypoint refiner needs one hand of one side (--side right)");
       one_side->UseKeypointRefiner(*refiner, refiner_options);
     }
     const handpose::JointFile given =
@@ -412,6 +429,8 @@ int main(int argc, char** argv) {
       if (!lines) throw handpose::Error(out + ": write failed: " + std::strerror(errno != 0 ? errno : EIO));
     };
     handpose::TrackingSummary summary;
+    std::map<int, handpose::TrackingSummary> per_hand;  // --hands 2: each hand's
+    std::map<int, handpose::PoseRecord> last_record;
     Eigen::Matrix3Xf mesh;
     std::optional<handpose::HandModel> thickened;  // the model at the records' thickness and side, for --viz
     double thickened_mm = 0;
@@ -440,50 +459,80 @@ int main(int argc, char** argv) {
           continue;
         }
       }
-      const handpose::TrackedFrame& tracked =
-          one_side ? (keypoints ? one_side->TrackWithKeypoints(frame->depth, frame->number, *keypoints)
-                                : one_side->Track(frame->depth, frame->number))
-                   : (keypoints ? both_sides->TrackWithKeypoints(frame->depth, frame->number, *keypoints)
-                                : both_sides->Track(frame->depth, frame->number));
-      const handpose::HandModel& model = model_of(tracked.record.side);
-      handpose::DepthAgreementScorer* scorer = scorers[tracked.record.side == handpose::HandSide::kRight ? 0 : 1].get();
-      if (tracked.hand_found) {
-        write_line(handpose::PoseRecordToJsonLine(tracked.record));
-        summary.AddTracked(tracked.record);
-        if (scorer) {
-          summary.AddDepthAgreement(frame->number, scorer->Score(frame->depth, tracked.mask, tracked.record),
-                                    scorer->options(), scorer->renderer());
+      // The frame's hands: one tracker's result, or every hand a multi-hand tracker follows.
+      std::vector<std::pair<int, const handpose::TrackedFrame*>> hands;
+      const handpose::TrackedFrame* single = nullptr;
+      if (several) {
+        for (const handpose::TrackedHand& hand : several->Track(frame->depth, frame->number)) {
+          hands.emplace_back(hand.id, hand.frame);
         }
       } else {
-        write_line(handpose::PoseRecordToJsonLine(handpose::MissingPoseRecord(frame->number, tracked.note)));
-        summary.AddMissing(frame->number, tracked.note);
+        single = one_side ? &(keypoints ? one_side->TrackWithKeypoints(frame->depth, frame->number, *keypoints)
+                                        : one_side->Track(frame->depth, frame->number))
+                          : &(keypoints ? both_sides->TrackWithKeypoints(frame->depth, frame->number, *keypoints)
+                                        : both_sides->Track(frame->depth, frame->number));
+        if (single->hand_found) hands.emplace_back(1, single);
+      }
+      if (hands.empty()) {
+        const std::string note = single ? single->note : "no hand: the forest found no hand-sized region with a pose";
+        write_line(handpose::PoseRecordToJsonLine(handpose::MissingPoseRecord(frame->number, note)));
+        summary.AddMissing(frame->number, note);
+      }
+      std::vector<handpose::TrackedFrameOverlay> overlays;
+      cv::Mat masks = single ? single->mask.clone() : cv::Mat::zeros(frame->depth.size(), CV_8UC1);
+      for (const auto& [id, tracked] : hands) {
+        const handpose::PoseRecord& record = tracked->record;
+        write_line(handpose::PoseRecordToJsonLine(record));
+        if (id == hands.front().first) summary.AddTracked(record);  // the frame's timings: its first hand's
+        if (several) {
+          per_hand[id].AddTracked(record);
+          last_record[id] = record;
+        }
+        if (scorer) {
+          const handpose::DepthAgreement agreement = scorer->Score(frame->depth, tracked->mask, record);
+          if (id == hands.front().first) summary.AddDepthAgreement(frame->number, agreement, scorer->options(), scorer->renderer());
+          if (several) per_hand[id].AddDepthAgreement(frame->number, agreement, scorer->options(), scorer->renderer());
+          if (!viz.empty()) {
+            char name[64];
+            if (several) {
+              std::snprintf(name, sizeof(name), "agreement_%07d_hand%d.png", frame->number, id);
+            } else {
+              std::snprintf(name, sizeof(name), "agreement_%07d.png", frame->number);
+            }
+            handpose::WriteColorPng(std::filesystem::path(viz) / name,
+                                    handpose::DrawDepthAgreement(frame->depth, tracked->mask, scorer->rendered(), scorer->options()));
+          }
+        }
+        if (viz.empty()) continue;
+        if (several) masks |= tracked->mask;
+        const handpose::HandModel& model = model_of(record.side);
+        handpose::TrackedFrameOverlay& overlay = overlays.emplace_back();
+        overlay.crop = tracked->crop;
+        overlay.heatmap_size = convnets.front().architecture.heatmap_size;
+        overlay.heatmaps = tracked->heatmaps;
+        overlay.keypoints = handpose::PoseRecordUvd(record);
+        if (record.thickness_mm != 0 &&
+            (!thickened || thickened_mm != record.thickness_mm || thickened_side != record.side)) {
+          thickened.emplace(handpose::ThickenHandMesh(model, record.thickness_mm));
+          thickened_mm = record.thickness_mm;
+          thickened_side = record.side;
+        }
+        const handpose::HandModel& posed = record.thickness_mm != 0 ? *thickened : model;
+        posed.PoseMesh(record.coefficients, record.scale, mesh);  // the reported pose
+        overlay.mesh_positions = mesh;
+        overlay.triangles = handpose::Triangles(model.mesh());
       }
       if (!viz.empty()) {
-        handpose::TrackedFrameOverlay overlay;
-        overlay.crop = tracked.crop;
-        overlay.heatmap_size = convnets.front().architecture.heatmap_size;
-        overlay.heatmaps = tracked.heatmaps;
-        if (tracked.hand_found) {
-          overlay.keypoints = handpose::PoseRecordUvd(tracked.record);
-          if (tracked.record.thickness_mm != 0 &&
-              (!thickened || thickened_mm != tracked.record.thickness_mm || thickened_side != tracked.record.side)) {
-            thickened.emplace(handpose::ThickenHandMesh(model, tracked.record.thickness_mm));
-            thickened_mm = tracked.record.thickness_mm;
-            thickened_side = tracked.record.side;
-          }
-          const handpose::HandModel& posed = tracked.record.thickness_mm != 0 ? *thickened : model;
-          posed.PoseMesh(tracked.record.coefficients, tracked.record.scale, mesh);  // the reported pose
-          overlay.mesh_positions = mesh;
-          overlay.triangles = handpose::Triangles(model.mesh());
+        if (single && !single->hand_found) {  // the crop and heat maps of a frame without a pose
+          handpose::TrackedFrameOverlay& overlay = overlays.emplace_back();
+          overlay.crop = single->crop;
+          overlay.heatmap_size = convnets.front().architecture.heatmap_size;
+          overlay.heatmaps = single->heatmaps;
         }
         char name[64];
         std::snprintf(name, sizeof(name), "track_%07d.png", frame->number);
-        handpose::WriteColorPng(std::filesystem::path(viz) / name, handpose::DrawTrackedFrame(frame->depth, tracked.mask, camera.intrinsics, overlay));
-        if (scorer && tracked.hand_found) {
-          std::snprintf(name, sizeof(name), "agreement_%07d.png", frame->number);
-          handpose::WriteColorPng(std::filesystem::path(viz) / name,
-                                  handpose::DrawDepthAgreement(frame->depth, tracked.mask, scorer->rendered(), scorer->options()));
-        }
+        handpose::WriteColorPng(std::filesystem::path(viz) / name,
+                                handpose::DrawTrackedFrame(frame->depth, masks, camera.intrinsics, overlays));
       }
     }
     // A stream none of whose frames could be read is a bad input, not a run without a hand.
@@ -492,7 +541,21 @@ int main(int argc, char** argv) {
     if (!lines) throw handpose::Error(out + ": write failed: " + std::strerror(errno != 0 ? errno : EIO));
     handpose::MoveFileOver(partial, out);
     staging.moved = true;
-    const nlohmann::json report = summary.ToJson(tracker().scale(), tracker().thickness_mm());
+    nlohmann::json report = several ? summary.ToJson(1.0) : summary.ToJson(tracker().scale(), tracker().thickness_mm());
+    if (several) {
+      // Each hand's own summary, at the shape its last frame was fitted with.
+      report.erase("scale");
+      report.erase("thickness_offset_mm");
+      report["hands"] = nlohmann::json::array();
+      for (const auto& [id, hand_summary] : per_hand) {
+        const handpose::PoseRecord& last = last_record.at(id);
+        nlohmann::json hand = {{"hand", id}, {"side", handpose::HandSideName(last.side)}};
+        hand.update(hand_summary.ToJson(last.scale, last.thickness_mm));
+        hand.erase("frames");
+        hand.erase("missing");
+        report["hands"].push_back(hand);
+      }
+    }
     std::printf("%s\n", summary.Describe().c_str());
     if (!report_path.empty()) handpose::WriteFileAtomically(report_path, report.dump(2) + "\n");
   });

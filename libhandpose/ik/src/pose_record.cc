@@ -96,6 +96,7 @@ std::string PoseRecordToJsonLine(const PoseRecord& record) {
   nlohmann::ordered_json timings = nlohmann::ordered_json::object();
   for (const auto& [stage, ms] : record.timings_ms) timings[stage] = ms;
   nlohmann::ordered_json json = {{"frame", record.frame},
+                                 {"hand", record.hand},
                                  {"side", HandSideName(record.side)},
                                  {"coefficients", Array(record.coefficients)},
                                  {"scale", record.scale}};
@@ -134,6 +135,12 @@ PoseRecord ParsePoseRecordLine(const std::string& line, const std::filesystem::p
       if (note != json.end() && note->is_string()) record.note = note->get<std::string>();
       return record;
     }
+  }
+  if (const auto hand = json.find("hand"); hand != json.end()) {
+    if (!hand->is_number_integer() || hand->get<long long>() < 1 || hand->get<long long>() > 1'000'000) {
+      fail("'hand' must be an integer from 1 to 1000000");
+    }
+    record.hand = hand->get<int>();
   }
   if (const auto side = json.find("side"); side != json.end()) {
     if (!side->is_string() || (*side != "right" && *side != "left")) fail("'side' must be \"right\" or \"left\"");
@@ -194,9 +201,16 @@ std::vector<PoseRecord> ReadPoseRecords(const std::filesystem::path& path) {
     ++number;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     PoseRecord record = ParsePoseRecordLine(line, path, number);
-    if (!records.empty() && record.frame <= records.back().frame) {
-      ThrowFileError(path, "line " + std::to_string(number) + ": frame " + std::to_string(record.frame) +
-                               " does not follow frame " + std::to_string(records.back().frame));
+    if (!records.empty()) {
+      // Frames in order; a frame's hands, each with a pose, in increasing id.
+      const PoseRecord& last = records.back();
+      const bool next_hand = record.frame == last.frame && record.has_pose && last.has_pose && record.hand > last.hand;
+      if (record.frame < last.frame || (record.frame == last.frame && !next_hand)) {
+        ThrowFileError(path, "line " + std::to_string(number) + ": frame " + std::to_string(record.frame) +
+                                 (record.frame == last.frame ? ", hand " + std::to_string(record.hand) +
+                                                                   " does not follow hand " + std::to_string(last.hand)
+                                                             : " does not follow frame " + std::to_string(last.frame)));
+      }
     }
     records.push_back(std::move(record));
   }
@@ -221,8 +235,29 @@ JointFrames PoseRecordsUvd(const std::vector<PoseRecord>& records, int frames) {
   for (const PoseRecord& record : records) last = std::max(last, record.frame);
   const PoseRecord missing = MissingPoseRecord(1, "");
   JointFrames uvd(static_cast<std::size_t>(last), PoseRecordUvd(missing));
-  for (const PoseRecord& record : records) uvd[static_cast<std::size_t>(record.frame - 1)] = PoseRecordUvd(record);
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    const PoseRecord& record = records[i];
+    CheckInput(i == 0 || records[i - 1].frame != record.frame, "PoseRecordsUvd",
+               "frame " + std::to_string(record.frame) + " has several hands; choose one (its id or its side)");
+    uvd[static_cast<std::size_t>(record.frame - 1)] = PoseRecordUvd(record);
+  }
   return uvd;
+}
+
+std::vector<PoseRecord> SelectPoseRecords(const std::vector<PoseRecord>& records, std::optional<int> hand,
+                                          std::optional<HandSide> side) {
+  std::vector<PoseRecord> kept;
+  for (const PoseRecord& record : records) {
+    const bool chosen = !record.has_pose || ((!hand || record.hand == *hand) && (!side || record.side == *side));
+    const bool frame_seen = !kept.empty() && kept.back().frame == record.frame;
+    if (chosen && record.has_pose && frame_seen && !kept.back().has_pose) kept.pop_back();  // a left-out hand's stand-in
+    if (chosen && (record.has_pose || !frame_seen)) {
+      kept.push_back(record);
+    } else if (!chosen && !frame_seen) {
+      kept.push_back(MissingPoseRecord(record.frame, "no hand of the chosen id or side"));
+    }
+  }
+  return kept;
 }
 
 }  // namespace handpose

@@ -2,6 +2,7 @@
 
 #include <optional>
 
+#include "handpose/model/mirror_hand_model.h"
 #include "handpose/model/thicken_hand_mesh.h"
 #include "handpose/render/depth_renderer.h"
 #include "handpose/render/egl_context.h"
@@ -22,12 +23,19 @@ DepthRendererOptions HandOnly(const HandModel& model) {
 
 struct DepthAgreementScorer::State {
   State(const HandModel& model, const CameraIntrinsics& intrinsics, const DepthAgreementOptions& agreement)
-      : model(model), renderer(context, model, HandOnly(model)), camera(intrinsics), options(agreement) {}
+      : model(model),
+        mirrored(MirrorHandModel(model)),
+        renderer(context, model, HandOnly(model)),
+        side(model.side()),
+        camera(intrinsics),
+        options(agreement) {}
   const HandModel& model;
+  const HandModel mirrored;  // the other side's
   EglContext context;
   DepthRenderer renderer;
-  // The model the renderer draws when a record's thickness is not 0, and that thickness.
+  // The model the renderer draws when a record's thickness is not 0, and the side and thickness drawn.
   std::optional<HandModel> thickened;
+  HandSide side;
   double thickness_mm = 0;
   CameraIntrinsics camera;
   DepthAgreementOptions options;
@@ -44,15 +52,17 @@ DepthAgreementScorer::~DepthAgreementScorer() = default;
 
 DepthAgreement DepthAgreementScorer::Score(const cv::Mat& depth, const cv::Mat& mask, const PoseRecord& record) {
   state_->context.MakeCurrent();
-  if (record.thickness_mm != state_->thickness_mm) {  // a new shape: one vertex upload
+  if (record.thickness_mm != state_->thickness_mm || record.side != state_->side) {  // one vertex upload
+    const HandModel& base = record.side == state_->model.side() ? state_->model : state_->mirrored;
     if (record.thickness_mm == 0) {
-      state_->renderer.SetModel(state_->model);
+      state_->renderer.SetModel(base);
     } else {
       state_->thickened.reset();  // the renderer points at it, but draws only after SetModel below
-      state_->thickened.emplace(ThickenHandMesh(state_->model, record.thickness_mm));
+      state_->thickened.emplace(ThickenHandMesh(base, record.thickness_mm));
       state_->renderer.SetModel(*state_->thickened);
     }
     state_->thickness_mm = record.thickness_mm;
+    state_->side = record.side;
   }
   state_->rendered = state_->renderer.Render(record.coefficients, record.scale, state_->camera);
   return MeasureDepthAgreement(depth, mask, state_->rendered, state_->options);

@@ -97,13 +97,22 @@ void DrawMesh(const TrackedFrameOverlay& overlay, const CameraIntrinsics& camera
 
 cv::Mat DrawTrackedFrame(const cv::Mat& depth, const cv::Mat& mask, const CameraIntrinsics& camera,
                          const TrackedFrameOverlay& overlay) {
+  return DrawTrackedFrame(depth, mask, camera, std::span<const TrackedFrameOverlay>(&overlay, 1));
+}
+
+cv::Mat DrawTrackedFrame(const cv::Mat& depth, const cv::Mat& mask, const CameraIntrinsics& camera,
+                         std::span<const TrackedFrameOverlay> overlays) {
   cv::Mat picture = DrawDepthPreview(depth, mask, JointFrame(0, 3));
-  if (!overlay.heatmaps.empty()) DrawHeatmaps(overlay, picture);
-  if (overlay.triangles.cols() > 0) DrawMesh(overlay, camera, picture);
-  for (Eigen::Index j = 0; j < overlay.keypoints.rows(); ++j) {
-    const cv::Point2d point(overlay.keypoints(j, 0), overlay.keypoints(j, 1));
-    cv::circle(picture, point, 3, cv::Scalar(255, 255, 255), -1, cv::LINE_AA);
-    cv::circle(picture, point, 2, cv::Scalar(40, 40, 230), -1, cv::LINE_AA);
+  for (const TrackedFrameOverlay& overlay : overlays) {
+    if (!overlay.heatmaps.empty()) DrawHeatmaps(overlay, picture);
+  }
+  for (const TrackedFrameOverlay& overlay : overlays) {
+    if (overlay.triangles.cols() > 0) DrawMesh(overlay, camera, picture);
+    for (Eigen::Index j = 0; j < overlay.keypoints.rows(); ++j) {
+      const cv::Point2d point(overlay.keypoints(j, 0), overlay.keypoints(j, 1));
+      cv::circle(picture, point, 3, cv::Scalar(255, 255, 255), -1, cv::LINE_AA);
+      cv::circle(picture, point, 2, cv::Scalar(40, 40, 230), -1, cv::LINE_AA);
+    }
   }
   return picture;
 }

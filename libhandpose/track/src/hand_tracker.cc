@@ -185,6 +185,11 @@ HandTracker::HandTracker(const DecisionForest& forest, std::span<const ConvNetMo
 
 HandTracker::~HandTracker() = default;
 
+void HandTracker::SetHandId(int id) {
+  CheckInput(id >= 1, "HandTracker", "a hand id must be >= 1");
+  hand_id_ = id;
+}
+
 void HandTracker::RestartShapeEstimate() {
   scale_fixed_ = false;
   depth_scales_.clear();
@@ -234,6 +239,7 @@ const TrackedFrame& HandTracker::TrackFrame(const cv::Mat& depth, int frame,
   out.has_hand_center = false;
   out.record = PoseRecord();
   out.record.frame = frame;
+  out.record.hand = hand_id_;
   auto& timings = out.record.timings_ms;
 
   Clock::time_point stage = Clock::now();
@@ -529,6 +535,7 @@ void HandTracker::SolvePose(const cv::Mat& depth, TrackedFrame& out) {
   const auto stage_timings = std::move(out.record.timings_ms);
   out.record = MakePoseRecord(objective_, out.frame, out.ik, out.targets);  // the fit's
   out.record.thickness_mm = thickness_;  // the scale and thickness the pose is of
+  out.record.hand = hand_id_;
   IkResult reported = out.ik;
   ik_ms += MillisecondsSince(stage);
   double coast_ms = -1;
@@ -547,6 +554,7 @@ void HandTracker::SolvePose(const cv::Mat& depth, TrackedFrame& out) {
   if (coasting || options_.filter) {
     out.record = MakePoseRecord(objective_, out.frame, reported, out.targets);
     out.record.thickness_mm = thickness_;
+    out.record.hand = hand_id_;
   }
   auto solver_timings = std::move(out.record.timings_ms);
   out.record.timings_ms = stage_timings;

@@ -40,8 +40,16 @@ struct MultiHandTracker::Slot {
   const TrackedFrame* result = nullptr;
 
   const HandTracker& tracker() const { return one ? *one : either->tracker(); }
+  void SetId(int track) {
+    id = track;
+    if (one) {
+      one->SetHandId(std::max(track, 1));
+    } else {
+      either->SetHandId(std::max(track, 1));
+    }
+  }
   void Free() {
-    id = 0;
+    SetId(0);
     missed = 0;
     result = nullptr;
     if (one) {
@@ -129,9 +137,10 @@ const std::vector<TrackedHand>& MultiHandTracker::Track(const cv::Mat& depth, in
     }
     Slot& slot = **free;
     const double search_ms = MillisecondsSince(stage);
+    slot.SetId(next_id_);  // its records carry the id it gets if it finds a hand
     TrackSlot(slot, depth, frame, {&cleared_, forest_ms, nullptr});
     if (slot.result->hand_found) {
-      slot.id = next_id_++;
+      ++next_id_;
       followed.push_back(&slot);
     } else {
       slot.Free();

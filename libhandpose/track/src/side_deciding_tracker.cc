@@ -40,6 +40,10 @@ const TrackedFrame& SideDecidingTracker::TrackWithKeypoints(const cv::Mat& depth
   return TrackFrame(depth, frame, &keypoints, nullptr);
 }
 
+void SideDecidingTracker::SetHandId(int id) {
+  for (const std::unique_ptr<HandTracker>& tracker : trackers_) tracker->SetHandId(id);
+}
+
 void SideDecidingTracker::ResetTemporalState() {
   for (const std::unique_ptr<HandTracker>& tracker : trackers_) tracker->ResetTemporalState();
   decided_ = false;

@@ -1,6 +1,6 @@
 // poses.jsonl: the poses the IK (fit-keypoints) and the real-time pipeline (track) write, one JSON
 // object a line, one line a frame (docs/formats.md "poses.jsonl"):
-//   {"frame": 1, "side": "right", "coefficients": [42 numbers], "scale": 1.03, "thickness_offset_mm": 2.5,
+//   {"frame": 1, "hand": 1, "side": "right", "coefficients": [42 numbers], "scale": 1.03, "thickness_offset_mm": 2.5,
 //    "keypoints": [{"name": "F1_KNU3_A", "uvd": [u, v, d], "xyz": [x, y, z], "confidence": 0.9}, ...],
 //    "objective": 12.5, "residual_px": 0.8, "residual_mm": 1.1, "timings_ms": {"swarm": 0.9, ...}}
 // A frame without a pose is {"frame": 7, "has_pose": false, "note": "no hand: ..."}.
@@ -10,11 +10,13 @@
 // line, a missing field, a wrong count or a non-finite number. "thickness_offset_mm" (the surface's
 // thickness, hand_shape.h) is written where it is not 0 and read as 0 where it is missing; "side" (the
 // hand the coefficients pose, "right" or "left": model/mirror_hand_model.h) is read as "right" where
-// it is missing. Writing is atomic.
+// it is missing; "hand" (the hand's track id, track --hands) is read as 1 where it is missing. With
+// several hands a frame has a line per hand, in increasing id. Writing is atomic.
 #pragma once
 
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -41,7 +43,9 @@ struct PoseRecord {
   // holds only frame, "has_pose": false and note, and the fields below are unset.
   bool has_pose = true;
   std::string note;
-  // The hand the coefficients pose (a left hand's are the mirrored model's, hand_rig.h).
+  // The hand's track id (>= 1; one hand: 1) and which hand it is (a left hand's coefficients are the
+  // mirrored model's, hand_rig.h).
+  int hand = 1;
   HandSide side = HandSide::kRight;
   PoseCoefficients coefficients = PoseCoefficients::Zero();
   double scale = 1.0;
@@ -80,7 +84,12 @@ PoseRecord MissingPoseRecord(int frame, const std::string& note);
 JointFrame PoseRecordUvd(const PoseRecord& record);
 // The records' keypoints as (u, v, d) frames for the evaluation, indexed by frame number: entry f - 1
 // is frame f, for frames 1 to max(frames, the last record's frame); frames without a record or
-// without a pose are NaN, which the evaluation counts as missing.
+// without a pose are NaN, which the evaluation counts as missing. Throws Error for a frame with
+// several hands (choose one with SelectPoseRecords).
 JointFrames PoseRecordsUvd(const std::vector<PoseRecord>& records, int frames = 0);
+// The records of one hand, by its track id and/or its side (nullopt: any), and the frames without a
+// pose; a frame whose hands are all left out becomes a frame without a pose.
+std::vector<PoseRecord> SelectPoseRecords(const std::vector<PoseRecord>& records, std::optional<int> hand,
+                                          std::optional<HandSide> side);
 
 }  // namespace handpose

@@ -29,6 +29,7 @@ class DepthAgreementScorer {
 
   // record's pose, scale and thickness against depth (CV_16UC1 mm) and mask (CV_8UC1), both of the
   // camera's size.
+  // A record of the other side (PoseRecord::side) is drawn with the model's mirror image.
   DepthAgreement Score(const cv::Mat& depth, const cv::Mat& mask, const PoseRecord& record);
   // The model depth of the last Score (CV_32FC1 mm, 0 = no model).
   const cv::Mat& rendered() const;

@@ -30,5 +30,8 @@ struct TrackedFrameOverlay {
 // depth: CV_16UC1 mm; mask: CV_8UC1 or empty. Returns 8-bit BGR of the depth's size.
 cv::Mat DrawTrackedFrame(const cv::Mat& depth, const cv::Mat& mask, const CameraIntrinsics& camera,
                          const TrackedFrameOverlay& overlay);
+// Several hands in one picture: mask the union of their masks, every overlay drawn.
+cv::Mat DrawTrackedFrame(const cv::Mat& depth, const cv::Mat& mask, const CameraIntrinsics& camera,
+                         std::span<const TrackedFrameOverlay> overlays);
 
 }  // namespace handpose

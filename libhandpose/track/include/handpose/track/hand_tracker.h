@@ -238,6 +238,9 @@ class HandTracker {
   // The scale and thickness are estimated again from the next frames with a hand (a new user), from
   // the ones in use.
   void RestartShapeEstimate();
+  // The track id its records carry (PoseRecord::hand; 1 unless a tracker of several hands sets it).
+  void SetHandId(int id);
+  int hand_id() const { return hand_id_; }
   // Forgets the previous pose (the next frame starts cold); the estimated scale is kept.
   void ResetTemporalState();
 
@@ -290,6 +293,7 @@ class HandTracker {
   std::vector<double> confidence_sum_;
   std::vector<const float*> levels_;  // the pyramid's levels, the network's inputs
   std::vector<cv::Mat> mirrored_levels_;  // a left hand's levels, mirrored (reused)
+  int hand_id_ = 1;
   cv::Mat probability_;               // the forest's P(hand), reused frame to frame
   HandMaskCleaner mask_cleaner_;      // and the clean-up's buffers
   // Temporal state.

@@ -53,6 +53,8 @@ class SideDecidingTracker {
   // The reported side's tracker (its scale and thickness) and model.
   const HandTracker& tracker() const { return *trackers_[Index(side_)]; }
   const HandModel& model() const { return *models_[Index(side_)]; }
+  // The track id both sides' records carry (HandTracker::SetHandId).
+  void SetHandId(int id);
   // Starts a new track: the next frames decide the side again.
   void ResetTemporalState();
 

@@ -6,7 +6,9 @@
 //                          heatmap_ensemble.h; default: the shipped convnet.bin)
 //   HANDPOSE_TRACK_DATA    a dataset folder (depth_1_<frame>.png ...); default: NYU test frame 1
 //   HANDPOSE_HAND_MODEL    the hand model (default: the default hand)
-// Without models the benchmark reports why and is skipped.
+// Without models the benchmark reports why and is skipped. BM_TrackHands times MultiHandTracker (each
+// track's side decided, track --hands N --side either) at 1 and 2 hands at most on the same frames:
+// on a two-hand set (synth --hands 2) the ratio of the two is what the second hand costs.
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
@@ -26,6 +28,7 @@
 #include "handpose/model/hand_model.h"
 #include "handpose/track/depth_directory_source.h"
 #include "handpose/track/hand_tracker.h"
+#include "handpose/track/multi_hand_tracker.h"
 
 namespace {
 
@@ -121,6 +124,39 @@ BENCHMARK(BM_TrackFrame)
     ->ArgsProduct({{2}, {1}, {1}, {1}, {2}, {0}})
     ->ArgsProduct({{2}, {2}, {1}, {1}, {2}, {1}})
     ->ArgNames({"threads", "refine", "crops", "recentre", "fc", "coast"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// Arguments: threads, hands at most.
+void BM_TrackHands(benchmark::State& state) {
+  const Inputs& inputs = LoadInputs();
+  if (!inputs.missing.empty()) {
+    state.SkipWithError(inputs.missing.c_str());
+    return;
+  }
+  handpose::HandTrackerOptions options;
+  options.forest.parallel.num_threads = static_cast<int>(state.range(0));
+  options.convnet.parallel.num_threads = static_cast<int>(state.range(0));
+  options.ik.parallel.num_threads = static_cast<int>(state.range(0));
+  handpose::MultiHandOptions multi;
+  multi.max_hands = static_cast<int>(state.range(1));
+  multi.side = std::nullopt;
+  handpose::MultiHandTracker tracker(inputs.forest, inputs.networks, *inputs.model, handpose::NyuCameraIntrinsics(),
+                                     options, multi);
+  std::int64_t frames = 0, hands = 0;
+  double shared_ms = 0;
+  for (auto _ : state) {
+    const cv::Mat& depth = inputs.frames[static_cast<std::size_t>(frames) % inputs.frames.size()];
+    hands += static_cast<std::int64_t>(tracker.Track(depth, static_cast<int>(frames) + 1).size());
+    shared_ms += tracker.shared_ms();
+    ++frames;
+  }
+  state.counters["hands"] = static_cast<double>(hands) / static_cast<double>(frames);
+  state.counters["shared_ms"] = shared_ms / static_cast<double>(frames);
+}
+BENCHMARK(BM_TrackHands)
+    ->ArgsProduct({{2, 1}, {1, 2}})
+    ->ArgNames({"threads", "hands"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -283,6 +283,77 @@ TEST(SynthesizeDataset, AMultiCameraSequenceKeepsTheHandInEveryView) {
   EXPECT_GT(FramesWithTheHandOutOfSomeView(options), 0);
 }
 
+TEST(SynthesizeDataset, TwoHandsApartEachWithItsTruthSideAndMask) {
+  testing::TempDir dir;
+  SynthOptions options = TinyOptions(dir / "two");
+  options.cameras = 1;
+  options.frames = 4;
+  options.users = 2;
+  options.hands = 2;
+  options.min_hand_gap_mm = 120;
+  SynthesizeDataset(testing::DefaultHandModel(), options);
+  const nlohmann::json manifest = nlohmann::json::parse(ReadFileText(options.out / "manifest.json"));
+  EXPECT_EQ(manifest.at("hands"), 2);
+  EXPECT_EQ(manifest.at("second_hand").at("side"), "left");
+  const NyuJointData first = ReadNyuJointData(options.out / kJointDataFileName);
+  const NyuJointData second = ReadNyuJointData(options.out / "joint_data_hand2.mat");
+  ASSERT_EQ(second.joint_uvd[0].size(), 4u);
+  const std::vector<PoseCoefficients> second_poses = ReadPoseFile(options.out / "coefficients_hand2.txt");
+  ASSERT_EQ(second_poses.size(), 4u);
+  const std::vector<PoseCoefficients> first_poses = ReadPoseFile(options.out / "coefficients.txt");
+  for (int f = 0; f < 4; ++f) {
+    // The right hand's root left of the camera's axis, the left hand's right of it, 120 mm apart.
+    EXPECT_LT(first_poses[static_cast<std::size_t>(f)][coeff::kPositionX], -60) << f;
+    EXPECT_GT(second_poses[static_cast<std::size_t>(f)][coeff::kPositionX], 60) << f;
+    const cv::Mat mask = ReadPng(options.out / DatasetFrameFileName(FrameKind::kMask, 1, f + 1));
+    // Each hand's palm centre lies in the mask where it is in view: both hands are drawn and masked.
+    int palms_in_mask = 0, palms_in_view = 0;
+    for (const NyuJointData* truth : {&first, &second}) {
+      const JointFrame& uvd = truth->joint_uvd[0][static_cast<std::size_t>(f)];
+      const int palm = NyuEvaluationJointIndices().back();
+      const int u = static_cast<int>(std::lround(uvd(palm, 0))), v = static_cast<int>(std::lround(uvd(palm, 1)));
+      if (u < 2 || v < 2 || u >= 158 || v >= 118) continue;
+      ++palms_in_view;
+      cv::Mat near;
+      cv::dilate(mask, near, cv::Mat::ones(5, 5, CV_8U));
+      palms_in_mask += near.at<std::uint8_t>(v, u) > 0;
+    }
+    EXPECT_EQ(palms_in_mask, palms_in_view) << "frame " << f + 1;
+  }
+  // One hand's recipe is another folder's: a two-hand run does not resume a one-hand one.
+  SynthOptions one = options;
+  one.hands = 1;
+  EXPECT_NE(testing::ErrorOf([&] { SynthesizeDataset(testing::DefaultHandModel(), one); }).find("other settings"),
+            std::string::npos);
+}
+
+TEST(SynthesizeDataset, TheSecondHandLeavesTheViewOnceAndComesBack) {
+  testing::TempDir dir;
+  SynthOptions options = TinyOptions(dir / "away");
+  options.cameras = 1;
+  options.frames = 24;
+  options.sequence = true;
+  options.hands = 2;
+  options.second_hand_away_share = 0.5;
+  SynthesizeDataset(testing::DefaultHandModel(), options);
+  const NyuJointData second = ReadNyuJointData(options.out / "joint_data_hand2.mat");
+  const int palm = NyuEvaluationJointIndices().back();
+  // Out of view: its palm beyond the image's right edge (the left hand leaves away from the right).
+  std::vector<bool> out;
+  for (const JointFrame& uvd : second.joint_uvd[0]) out.push_back(uvd(palm, 0) >= options.camera.width);
+  const int frames_out = static_cast<int>(std::count(out.begin(), out.end(), true));
+  EXPECT_GE(frames_out, 3);
+  EXPECT_LE(frames_out, 12);
+  EXPECT_FALSE(out.front() && out.back()) << "it comes back, or had not left yet";
+  // One absence: the frames out of view are contiguous.
+  const auto first_out = std::find(out.begin(), out.end(), true);
+  const auto last_out = std::find(out.rbegin(), out.rend(), true).base();
+  EXPECT_EQ(std::count(first_out, last_out, false), 0);
+  // The first hand stays.
+  const NyuJointData first = ReadNyuJointData(options.out / kJointDataFileName);
+  for (const JointFrame& uvd : first.joint_uvd[0]) EXPECT_LT(uvd(palm, 0), options.camera.cx);
+}
+
 TEST(SynthesizeDataset, BadOptionsAndUnwritableOutputAreErrors) {
   testing::TempDir dir;
   SynthOptions options = TinyOptions(dir / "x");

@@ -95,6 +95,26 @@ int main(int argc, char** argv) {
                  "become a left hand's)")
       ->check(CLI::IsMember({"right", "left"}))
       ->capture_default_str();
+  app.add_option("--hands", options.hands,
+                 "Hands shown: 1, or 2 (a second hand of the other side, the next user's, apart from the first; "
+                 "its truth in joint_data_hand2.mat and coefficients_hand2.txt)")
+      ->check(CLI::IsMember({1, 2}))
+      ->capture_default_str();
+  app.add_option("--min-hand-gap-mm", options.min_hand_gap_mm,
+                 "--hands 2: the two hands' roots lie on either side of the camera's axis, at least this far apart "
+                 "in x (mm)")
+      ->check(handpose::FiniteRange(0, 1000))
+      ->capture_default_str();
+  app.add_option("--second-hand-away", options.second_hand_away_share,
+                 "--hands 2: the share of each user's frames over which the second hand leaves the view and comes "
+                 "back")
+      ->check(handpose::FiniteRange(0, 1, handpose::RangeEnd::kClosed, handpose::RangeEnd::kOpen))
+      ->capture_default_str();
+  app.add_option("--shown-hand", options.shown_hand,
+                 "--hands 2: draw only this hand (1 or 2; 0: both), the other's truth still written: the same "
+                 "motion as a one-hand set")
+      ->check(CLI::IsMember({0, 1, 2}))
+      ->capture_default_str();
   app.add_option("--wrist-margin-mm", options.wrist_margin_mm,
                  "Hand masks end this far past the wrist crease, towards the elbow (mm)")
       ->check(handpose::FiniteRange(0, 100))

@@ -1,6 +1,7 @@
 #include "handpose/synth/synthesize_dataset.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -48,6 +49,7 @@ std::optional<cv::Mat> ReadWholeFrameFile(const std::filesystem::path& path, con
 constexpr std::uint64_t kPoseStream = 0;
 constexpr std::uint64_t kSceneStream = 1;
 constexpr std::uint64_t kUserStream = 2;
+constexpr std::uint64_t kSecondHandPoseStream = 3;
 constexpr std::uint64_t kFirstSensorStream = 1000;
 constexpr std::uint64_t kColorSubstream = 1;
 
@@ -75,7 +77,7 @@ class Fingerprint {
 // What a folder's frames are made from: the model's rest mesh and skin, every pose, the users, and
 // the switches of the command line. A resumed run must match it, or it would mix two datasets.
 nlohmann::json SynthRecipe(const HandModel& model, const SynthOptions& options, const std::vector<PoseCoefficients>& poses,
-                           const std::vector<SynthUser>& users) {
+                           const std::vector<PoseCoefficients>& second_poses, const std::vector<SynthUser>& users) {
   Fingerprint fingerprint;
   const SkinnedMesh& mesh = model.mesh();
   const Eigen::Matrix3Xf rest = RestPositions(mesh);
@@ -94,6 +96,7 @@ nlohmann::json SynthRecipe(const HandModel& model, const SynthOptions& options, 
     fingerprint.Add(joint.inverse_bind.matrix().data(), sizeof(double) * 16);
   }
   for (const PoseCoefficients& pose : poses) fingerprint.Add(pose.data(), sizeof(double) * pose.size());
+  for (const PoseCoefficients& pose : second_poses) fingerprint.Add(pose.data(), sizeof(double) * pose.size());
   nlohmann::json users_json = nlohmann::json::array();
   for (const SynthUser& user : users) users_json.push_back(SynthUserToJson(user));
   const std::string users_text = users_json.dump();
@@ -105,8 +108,14 @@ nlohmann::json SynthRecipe(const HandModel& model, const SynthOptions& options, 
                                               {"body", options.scene.body},
                                               {"color", options.color},
                                               {"wrist_margin_mm", options.wrist_margin_mm}};
-  // Named only for a left hand, so that right-hand folders made before sides existed still resume.
+  // Named only for a left hand or two hands, so that folders made before those existed still resume.
   if (options.side == HandSide::kLeft) switches_json["side"] = "left";
+  if (options.hands == 2) {
+    switches_json["hands"] = 2;
+    switches_json["min_hand_gap_mm"] = options.min_hand_gap_mm;
+    switches_json["shown_hand"] = options.shown_hand;
+    switches_json["second_hand_away_share"] = options.second_hand_away_share;
+  }
   const std::string switches = switches_json.dump();
   fingerprint.Add(switches.data(), switches.size());
   return {{"frames", options.frames}, {"cameras", options.cameras}, {"seed", options.seed},
@@ -188,6 +197,91 @@ void CutMaskAtWrist(cv::Mat& hand_mask, const cv::Mat& depth, const CameraIntrin
   }
 }
 
+// One hand of a frame: its model at the user's shape, pose and scale, its keypoints, and where its
+// wrist, wrist crease and shoulder are (camera 1's frame).
+struct PlacedHand {
+  const HandModel* model = nullptr;
+  const PoseCoefficients* pose = nullptr;
+  double scale = 1;
+  std::vector<Eigen::Vector3d> keypoints;
+  Eigen::Vector3d wrist, wrist_crease, forearm, shoulder;
+};
+
+PlacedHand PlaceHand(const HandModel& model, const PoseCoefficients& pose, const SynthUser& user, int carpals,
+                     std::vector<RigidTransform<double>>& pose_joints) {
+  PlacedHand hand;
+  hand.model = &model;
+  hand.pose = &pose;
+  hand.scale = user.scale;
+  hand.keypoints = model.KeypointPositions(pose, user.scale);
+  model.rig().Pose(pose.data(), user.scale, pose_joints);
+  hand.wrist = pose_joints[static_cast<std::size_t>(carpals)].translation;
+  hand.forearm = pose_joints[static_cast<std::size_t>(carpals)].linear.col(1).normalized();
+  const Eigen::Vector3d elbow = hand.wrist + user.arm.forearm_length_mm * hand.forearm;
+  // The wrist crease: the plane through the wrist joint halfway between the forearm's axis and the
+  // hand's (wrist to the keypoints' mean), so a flexed wrist does not cut into the palm.
+  Eigen::Vector3d keypoint_mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : hand.keypoints) keypoint_mean += p / static_cast<double>(hand.keypoints.size());
+  hand.wrist_crease = (hand.forearm - (keypoint_mean - hand.wrist).normalized()).normalized();
+  hand.shoulder = elbow + Eigen::Vector3d(elbow.x() > 0 ? 120 : -120, -220, 220);
+  hand.shoulder.z() = std::max(hand.shoulder.z(), hand.wrist.z() + 250);
+  return hand;
+}
+
+// The shown hands of a frame (null: not drawn) rendered into one depth map (0 = nothing), the nearer
+// where they overlap; second_wins marks where the second hand is the one seen.
+cv::Mat RenderHands(const std::array<DepthRenderer*, 2>& renderers, const std::array<const PlacedHand*, 2>& hands,
+                    const Camera& camera, const Eigen::Isometry3d& camera_from_world, cv::Mat& second_wins) {
+  cv::Mat depth(camera.intrinsics.height, camera.intrinsics.width, CV_32FC1, cv::Scalar(0));
+  second_wins = cv::Mat(depth.size(), CV_8UC1, cv::Scalar(0));
+  for (std::size_t i = 0; i < hands.size(); ++i) {
+    if (hands[i] == nullptr) continue;
+    const cv::Mat rendered = RenderHand(*renderers[i], *hands[i]->pose, hands[i]->scale, camera, camera_from_world);
+    for (int v = 0; v < depth.rows; ++v) {
+      for (int u = 0; u < depth.cols; ++u) {
+        const float a = depth.at<float>(v, u), b = rendered.at<float>(v, u);
+        if (b > 0 && (a <= 0 || b < a)) {
+          depth.at<float>(v, u) = b;
+          second_wins.at<std::uint8_t>(v, u) = i == 1 ? 255 : 0;
+        }
+      }
+    }
+  }
+  return depth;
+}
+
+// The second hand's absences (SynthOptions::second_hand_away_share), on its poses as drawn (on the
+// first hand's side of x = 0, mirrored later): its root eases out to 200 mm past the view's edge at
+// its depth, on the side away from the first hand (x falling), stays out for the middle third of
+// the absence and eases back; independent poses are out on their own.
+void SendSecondHandAway(const SynthOptions& options, const std::vector<int>& user_frames, Rng& rng,
+                        std::vector<PoseCoefficients>& poses) {
+  if (options.second_hand_away_share <= 0) return;
+  const auto out_of_view_x = [&](const PoseCoefficients& pose) {
+    return -(pose[coeff::kPositionZ] * options.camera.cx / options.camera.fx + 200);
+  };
+  std::size_t first = 0;
+  for (const int count : user_frames) {
+    if (!options.sequence) {
+      for (int f = 0; f < count; ++f) {
+        PoseCoefficients& pose = poses[first + static_cast<std::size_t>(f)];
+        if (rng.Uniform() < options.second_hand_away_share) pose[coeff::kPositionX] = out_of_view_x(pose);
+      }
+    } else {
+      const int away = static_cast<int>(std::lround(options.second_hand_away_share * count));
+      const int start = away > 0 ? static_cast<int>(rng.UniformIndex(static_cast<std::size_t>(count - away + 1))) : 0;
+      for (int f = 0; f < away; ++f) {
+        const double t = (f + 0.5) / away;  // 0..1 over the absence
+        const double ramp = std::clamp(std::min(t, 1 - t) * 3, 0.0, 1.0);  // out by the first third
+        const double s = ramp * ramp * (3 - 2 * ramp);  // smoothstep
+        PoseCoefficients& pose = poses[first + static_cast<std::size_t>(start + f)];
+        pose[coeff::kPositionX] += s * (out_of_view_x(pose) - pose[coeff::kPositionX]);
+      }
+    }
+    first += static_cast<std::size_t>(count);
+  }
+}
+
 // The nearer of two depth maps (0 = nothing), and where the first one wins.
 cv::Mat Composite(const cv::Mat& hand, const cv::Mat& scene, cv::Mat& hand_mask) {
   cv::Mat depth = scene.clone();
@@ -214,6 +308,13 @@ void SynthOptions::Check() const {
   CheckInput(cameras >= 1 && cameras <= 3, "synth", "cameras must be 1, 2 or 3");
   CheckInput(wrist_margin_mm >= 0 && wrist_margin_mm <= 100, "synth", "wrist_margin_mm must lie in [0, 100]");
   CheckInput(users >= 1 && users <= frames, "synth", "users must lie in [1, frames]");
+  CheckInput(hands == 1 || hands == 2, "synth", "hands must be 1 or 2");
+  CheckInput(second_hand_away_share >= 0 && second_hand_away_share < 1, "synth",
+             "second_hand_away_share must lie in [0, 1)");
+  CheckInput(shown_hand == 0 || (hands == 2 && (shown_hand == 1 || shown_hand == 2)), "synth",
+             "shown_hand must be 0, or with two hands 1 or 2");
+  CheckInput(std::isfinite(min_hand_gap_mm) && min_hand_gap_mm >= 0 && min_hand_gap_mm <= 1000, "synth",
+             "min_hand_gap_mm must lie in [0, 1000]");
   CheckInput(shards >= 1 && shards <= frames && shard >= 1 && shard <= shards, "synth",
              "the shard must be k/n with 1 <= k <= n <= frames");
   user_shape.Check();
@@ -288,7 +389,14 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
       return true;
     };
   }
-  std::vector<PoseCoefficients> poses;
+  if (options.hands == 2) {
+    // Both hands' roots are drawn on one side of x = 0, the second then mirrored over (below).
+    const double limit = -options.min_hand_gap_mm / 2;
+    pose_options.position_allowed = [inner = pose_options.position_allowed, limit](const Eigen::Vector3d& position) {
+      return position.x() < limit && (!inner || inner(position));
+    };
+  }
+  std::vector<PoseCoefficients> poses, second_poses;
   std::vector<int> user_frames(static_cast<std::size_t>(options.users), 0);
   for (int f = 0; f < options.frames; ++f) ++user_frames[static_cast<std::size_t>(SynthUserOfFrame(f, options.frames, options.users))];
   for (int u = 0; u < options.users; ++u) {
@@ -301,21 +409,40 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
     }
   }
 
+  if (options.hands == 2) {
+    Rng second_rng(options.seed, kSecondHandPoseStream);
+    for (int u = 0; u < options.users; ++u) {
+      const int count = user_frames[static_cast<std::size_t>(u)];
+      if (options.sequence) {
+        const std::vector<PoseCoefficients> motion = RandomHandMotion(pose_options, options.camera, count, second_rng);
+        second_poses.insert(second_poses.end(), motion.begin(), motion.end());
+      } else {
+        for (int f = 0; f < count; ++f) second_poses.push_back(RandomHandPose(pose_options, options.camera, second_rng));
+      }
+    }
+    SendSecondHandAway(options, user_frames, second_rng, second_poses);
+  }
+
   // A left hand's poses are the right hand's drawn as above, mirrored (mirror_pose_coefficients.h):
-  // the same distribution seen in a mirror, the checks above being mirror-symmetric.
+  // the same distribution seen in a mirror, the checks above being mirror-symmetric. The second hand
+  // is the other side.
   const HandModel sided_model = HandModelForSide(base_model, options.side);
+  const HandModel second_sided_model = HandModelForSide(base_model, OtherHandSide(options.side));
   if (options.side != base_model.side()) {
     for (PoseCoefficients& pose : poses) pose = MirrorPoseCoefficients(pose);
   }
+  if (second_sided_model.side() != base_model.side()) {
+    for (PoseCoefficients& pose : second_poses) pose = MirrorPoseCoefficients(pose);
+  }
 
-  ClaimOutputFolder(options.out, SynthRecipe(base_model, options, poses, report.users));
+  ClaimOutputFolder(options.out, SynthRecipe(base_model, options, poses, second_poses, report.users));
   const int carpals = base_model.mesh().skeleton.Require("carpals", "synth");
 
   // The model and its renderer follow the user (frames of a user are contiguous).
   const EglContext context;
   int current_user = -1;
-  HandModel model = sided_model;
-  std::unique_ptr<DepthRenderer> renderer;
+  HandModel model = sided_model, second_model = second_sided_model;
+  std::unique_ptr<DepthRenderer> renderer, second_renderer;
   const Eigen::Isometry3d projector_offset(Eigen::Translation3d(-options.sensor.baseline_mm, 0, 0));
   Rng scene_rng(options.seed, kSceneStream);
   // The room stays; the person moves with the hand (shoulder behind the wrist).
@@ -325,6 +452,7 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
   joints.joint_names = NyuJointNames();
   joints.joint_uvd.assign(static_cast<std::size_t>(options.cameras), JointFrames());
   joints.joint_xyz.assign(static_cast<std::size_t>(options.cameras), JointFrames());
+  NyuJointData second_joints = joints;
   std::vector<RigidTransform<double>> pose_joints;
   double hand_pixels = 0;
   // The frames this run renders (none in a merge), and those a merge finds missing or damaged.
@@ -334,42 +462,50 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
     const bool renders = f >= rendered.first && f < rendered.end;
     const int user_index = SynthUserOfFrame(f, options.frames, options.users);
     const SynthUser& user = report.users[static_cast<std::size_t>(user_index)];
+    const SynthUser& second_user = report.users[static_cast<std::size_t>((user_index + 1) % options.users)];
     if (user_index != current_user) {
       current_user = user_index;
       renderer.reset();
+      second_renderer.reset();
       model = ScaleFingerLengths(sided_model, user.finger_lengths);
       if (user.thickness_offset_mm != 0) model = ThickenHandMesh(model, user.thickness_offset_mm);
+      if (options.hands == 2) {
+        second_model = ScaleFingerLengths(second_sided_model, second_user.finger_lengths);
+        if (second_user.thickness_offset_mm != 0) second_model = ThickenHandMesh(second_model, second_user.thickness_offset_mm);
+      }
     }
-    const double scale = user.scale;
-    const PoseCoefficients& pose = poses[static_cast<std::size_t>(f)];
-    const std::vector<Eigen::Vector3d> keypoints = model.KeypointPositions(pose, scale);
-    model.rig().Pose(pose.data(), scale, pose_joints);
-    const Eigen::Vector3d wrist = pose_joints[static_cast<std::size_t>(carpals)].translation;
-    const Eigen::Vector3d forearm = pose_joints[static_cast<std::size_t>(carpals)].linear.col(1).normalized();
-    const Eigen::Vector3d elbow = wrist + user.arm.forearm_length_mm * forearm;
-    // The wrist crease: the plane through the wrist joint halfway between the forearm's axis and the
-    // hand's (wrist to the keypoints' mean), so a flexed wrist does not cut into the palm.
-    Eigen::Vector3d keypoint_mean = Eigen::Vector3d::Zero();
-    for (const Eigen::Vector3d& p : keypoints) keypoint_mean += p / static_cast<double>(keypoints.size());
-    const Eigen::Vector3d wrist_crease = (forearm - (keypoint_mean - wrist).normalized()).normalized();
-    Eigen::Vector3d shoulder = elbow + Eigen::Vector3d(elbow.x() > 0 ? 120 : -120, -220, 220);
-    shoulder.z() = std::max(shoulder.z(), wrist.z() + 250);
+    const PlacedHand first = PlaceHand(model, poses[static_cast<std::size_t>(f)], user, carpals, pose_joints);
+    std::optional<PlacedHand> second;
+    if (options.hands == 2) {
+      second = PlaceHand(second_model, second_poses[static_cast<std::size_t>(f)], second_user, carpals, pose_joints);
+    }
     Scene scene = room;
-    AddArm(scene, wrist, forearm, shoulder, user.arm);
-    if (options.scene.body) AddBody(scene, shoulder);
+    const std::array<const PlacedHand*, 2> hands = {&first, second ? &*second : nullptr};
+    // The hands drawn: both, or with shown_hand the one (the other's truth is still written).
+    const std::array<const PlacedHand*, 2> shown = {options.shown_hand == 2 ? nullptr : hands[0],
+                                                    options.shown_hand == 1 ? nullptr : hands[1]};
+    for (const PlacedHand* hand : shown) {
+      if (hand == nullptr) continue;
+      AddArm(scene, hand->wrist, hand->forearm, hand->shoulder, hand == &first ? user.arm : second_user.arm);
+      if (options.scene.body) AddBody(scene, hand->shoulder);
+    }
 
     for (int k = 1; k <= options.cameras; ++k) {
       const Camera& camera = cameras[static_cast<std::size_t>(k - 1)];
       const Eigen::Isometry3d camera_from_world(camera.camera_to_reference.inverse().matrix());
       // Ground-truth keypoints in this camera.
-      JointFrame uvd(kNyuJointCount, 3), xyz(kNyuJointCount, 3);
-      for (int j = 0; j < kNyuJointCount; ++j) {
-        const Eigen::Vector3d p = camera_from_world * keypoints[static_cast<std::size_t>(j)];
-        xyz.row(j) = NyuXyzFromCameraXyz(p).transpose();
-        uvd.row(j) = XyzToUvd(camera.intrinsics, p).transpose();
+      for (const PlacedHand* hand : hands) {
+        if (hand == nullptr) continue;
+        JointFrame uvd(kNyuJointCount, 3), xyz(kNyuJointCount, 3);
+        for (int j = 0; j < kNyuJointCount; ++j) {
+          const Eigen::Vector3d p = camera_from_world * hand->keypoints[static_cast<std::size_t>(j)];
+          xyz.row(j) = NyuXyzFromCameraXyz(p).transpose();
+          uvd.row(j) = XyzToUvd(camera.intrinsics, p).transpose();
+        }
+        NyuJointData& truth = hand == &first ? joints : second_joints;
+        truth.joint_uvd[static_cast<std::size_t>(k - 1)].push_back(uvd);
+        truth.joint_xyz[static_cast<std::size_t>(k - 1)].push_back(xyz);
       }
-      joints.joint_uvd[static_cast<std::size_t>(k - 1)].push_back(uvd);
-      joints.joint_xyz[static_cast<std::size_t>(k - 1)].push_back(xyz);
 
       const std::filesystem::path depth_path = options.out / DatasetFrameFileName(FrameKind::kDepth, k, f + 1);
       const std::filesystem::path mask_path = options.out / DatasetFrameFileName(FrameKind::kMask, k, f + 1);
@@ -387,15 +523,26 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
         continue;
       }
       if (!renderer) renderer = std::make_unique<DepthRenderer>(context, model, FullFrameRendererOptions());
+      if (second && !second_renderer) {
+        second_renderer = std::make_unique<DepthRenderer>(context, second_model, FullFrameRendererOptions());
+      }
+      const std::array<DepthRenderer*, 2> renderers = {renderer.get(), second_renderer.get()};
 
-      cv::Mat hand_mask;
-      const cv::Mat truth = Composite(RenderHand(*renderer, pose, scale, camera, camera_from_world),
+      cv::Mat hand_mask, second_wins;
+      const cv::Mat truth = Composite(RenderHands(renderers, shown, camera, camera_from_world, second_wins),
                                       RaycastScene(scene, camera.intrinsics, camera_from_world), hand_mask);
-      CutMaskAtWrist(hand_mask, truth, camera.intrinsics, camera_from_world * wrist, camera_from_world.linear() * wrist_crease,
-                     options.wrist_margin_mm);
+      // Each hand's mask ends at its own wrist.
+      cv::Mat second_mask = hand_mask & second_wins;
+      hand_mask.setTo(0, second_wins);
+      for (std::size_t i = 0; i < shown.size(); ++i) {
+        if (shown[i] == nullptr) continue;
+        CutMaskAtWrist(i == 0 ? hand_mask : second_mask, truth, camera.intrinsics, camera_from_world * shown[i]->wrist,
+                       camera_from_world.linear() * shown[i]->wrist_crease, options.wrist_margin_mm);
+      }
+      hand_mask |= second_mask;
       const Eigen::Isometry3d projector_from_world = projector_offset * camera_from_world;
-      cv::Mat unused_mask;
-      const cv::Mat projector = Composite(RenderHand(*renderer, pose, scale, camera, projector_from_world),
+      cv::Mat unused_mask, unused_wins;
+      const cv::Mat projector = Composite(RenderHands(renderers, shown, camera, projector_from_world, unused_wins),
                                           RaycastScene(scene, camera.intrinsics, projector_from_world), unused_mask);
       const cv::Mat shadow = ProjectorShadow(truth, projector, camera.intrinsics, options.sensor.baseline_mm);
       Rng sensor_rng(options.seed, kFirstSensorStream + static_cast<std::uint64_t>(f) * 3 + static_cast<std::uint64_t>(k - 1));
@@ -424,6 +571,10 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
   CheckEveryShardFinished(options.out, missing, options.frames, options.shards);
   WriteNyuJointData(options.out / kJointDataFileName, joints);
   WritePoseFile(options.out / "coefficients.txt", poses);
+  if (options.hands == 2) {
+    WriteNyuJointData(options.out / "joint_data_hand2.mat", second_joints);
+    WritePoseFile(options.out / "coefficients_hand2.txt", second_poses);
+  }
   WriteCameraRigFile(options.out / "cameras.json", cameras);
   // Each user's run of frames (SynthUserOfFrame rises with the frame), in one pass.
   std::vector<int> first_frame(static_cast<std::size_t>(options.users), -1), last_frame(first_frame);
@@ -449,6 +600,15 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
       {"mask", "mask_<camera>_<frame:07d>.png (8-bit, 255 = hand)"},
       {"keypoints", "joint_data.mat"}, {"coefficients", "coefficients.txt"}};
   if (options.color) manifest["color"] = "rgb_<camera>_<frame:07d>.png (8-bit RGB, the hand painted red)";
+  if (options.hands == 2) {
+    manifest["hands"] = 2;
+    manifest["shown_hand"] = options.shown_hand;
+    manifest["second_hand"] = {{"side", HandSideName(OtherHandSide(options.side))},
+                               {"keypoints", "joint_data_hand2.mat"},
+                               {"coefficients", "coefficients_hand2.txt"},
+                               {"away_share", options.second_hand_away_share},
+                               {"users", "the next user's (wrapping around)"}};
+  }
   WriteFileAtomically(options.out / "manifest.json", manifest.dump(2) + "\n");
   // Over every frame, kept or made: a resumed dataset reports what an uninterrupted run would.
   report.mean_hand_pixels = hand_pixels / (static_cast<double>(options.frames) * options.cameras);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include <opencv2/imgproc.hpp>
 
@@ -19,6 +20,13 @@ double MillisecondsSince(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
+// The mean of a record's 14 keypoints (camera frame, mm).
+Eigen::Vector3d KeypointCentre(const PoseRecord& record) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const PoseRecordKeypoint& keypoint : record.keypoints) sum += keypoint.xyz;
+  return sum / static_cast<double>(std::max<std::size_t>(record.keypoints.size(), 1));
+}
+
 }  // namespace
 
 void MultiHandOptions::Check() const {
@@ -26,6 +34,8 @@ void MultiHandOptions::Check() const {
   decision.Check();
   CheckInput(end_after_frames >= 1, "MultiHandOptions", "end_after_frames must be >= 1");
   CheckInput(clear_margin_px >= 0, "MultiHandOptions", "clear_margin_px must be >= 0");
+  CheckInput(std::isfinite(min_hand_distance_mm) && min_hand_distance_mm >= 0, "MultiHandOptions",
+             "min_hand_distance_mm must be >= 0");
 }
 
 // A tracker, free (id 0) or following hand `id`.
@@ -37,6 +47,9 @@ struct MultiHandTracker::Slot {
   int missed = 0;                      // frames in a row without the hand
   Eigen::Vector3d center;              // where the hand last was (u, v in pixels, depth in mm)
   BlobRegion region;                   // where its mask may take blobs this frame
+  cv::Mat probability, depth;          // the frame's P(hand) and depth with the other hands cleared
+  cv::Mat grown_mask;                  // its hand's last mask, grown by clear_margin_px
+  bool has_mask = false;
   const TrackedFrame* result = nullptr;
 
   const HandTracker& tracker() const { return one ? *one : either->tracker(); }
@@ -51,10 +64,12 @@ struct MultiHandTracker::Slot {
   void Free() {
     SetId(0);
     missed = 0;
+    has_mask = false;
     result = nullptr;
+    // The shape estimate stays: a hand back after a short absence is most likely the one that
+    // left, and the tracker starts a new estimate itself after new_user_after_frames without one.
     if (one) {
       one->ResetTemporalState();
-      one->RestartShapeEstimate();
     } else {
       either->ResetTemporalState();
     }
@@ -69,6 +84,8 @@ MultiHandTracker::MultiHandTracker(const DecisionForest& forest, std::span<const
   options_.Check();
   camera_.Check();
   if (options_.forest_offsets_for_camera) options_.forest.offset_scale = ForestOffsetScale(camera_);
+  const int side = 2 * multi_.clear_margin_px + 1;
+  kernel_ = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(side, side));
   for (int i = 0; i < multi_.max_hands; ++i) {
     auto slot = std::make_unique<Slot>();
     if (multi_.side) {
@@ -104,7 +121,9 @@ const std::vector<TrackedHand>& MultiHandTracker::Track(const cv::Mat& depth, in
   forest_->HandProbability(depth, options_.forest, probability_);
   const double forest_ms = MillisecondsSince(stage);
 
-  // The hands followed, one a thread, each on the blobs near where it last was.
+  // The hands followed, one a thread, each on the blobs near where it last was, in a P(hand) cleared
+  // where the other hands were in the last frame: neither the clean-up's fill nor its joining of
+  // linked blobs may carry one hand's mask onto the other.
   std::vector<Slot*> followed;
   for (const std::unique_ptr<Slot>& slot : slots_) {
     if (slot->id == 0) continue;
@@ -113,34 +132,72 @@ const std::vector<TrackedHand>& MultiHandTracker::Track(const cv::Mat& depth, in
     slot->region.strict = true;
     followed.push_back(slot.get());
   }
+  for (Slot* slot : followed) {
+    probability_.copyTo(slot->probability);
+    depth.copyTo(slot->depth);
+    for (const Slot* other : followed) {
+      if (other == slot || !other->has_mask) continue;
+      slot->probability.setTo(0, other->grown_mask);
+      slot->depth.setTo(0, other->grown_mask);
+    }
+  }
   ParallelFor(
       0, static_cast<std::int64_t>(followed.size()),
       [&](std::int64_t begin, std::int64_t end) {
         for (std::int64_t i = begin; i < end; ++i) {
           Slot& slot = *followed[static_cast<std::size_t>(i)];
-          TrackSlot(slot, depth, frame, {&probability_, forest_ms, &slot.region});
+          TrackSlot(slot, slot.depth, frame, {&slot.probability, forest_ms, &slot.region});
         }
       },
       {0, 1});
 
-  // A new hand, in what the followed ones leave.
   stage = Clock::now();
+  const auto grow_mask = [&](Slot& slot) {
+    slot.has_mask = slot.result->has_hand_center;
+    if (slot.has_mask) cv::dilate(slot.result->mask, slot.grown_mask, kernel_);
+  };
+  for (Slot* slot : followed) grow_mask(*slot);
+  // Two tracks on one hand (their fits' keypoint centres within min_hand_distance_mm): the younger
+  // ends.
+  const auto near = [&](const TrackedFrame& a, const TrackedFrame& b) {
+    return a.hand_found && b.hand_found && (KeypointCentre(a.record) - KeypointCentre(b.record)).norm() <
+                                               multi_.min_hand_distance_mm;
+  };
+  for (Slot* slot : followed) {
+    for (const Slot* other : followed) {
+      if (other->id != 0 && other->id < slot->id && near(*slot->result, *other->result)) slot->Free();
+    }
+  }
+  std::erase_if(followed, [](const Slot* slot) { return slot->id == 0; });
+
+  // A new hand, in what the followed ones leave, and not where one of them is.
   const auto free = std::find_if(slots_.begin(), slots_.end(), [](const auto& slot) { return slot->id == 0; });
   if (free != slots_.end()) {
     probability_.copyTo(cleared_);
-    const cv::Mat kernel =
-        cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * multi_.clear_margin_px + 1, 2 * multi_.clear_margin_px + 1));
     for (const Slot* slot : followed) {
-      if (!slot->result->has_hand_center) continue;
-      cv::dilate(slot->result->mask, dilated_, kernel);
-      cleared_.setTo(0, dilated_);
+      if (slot->has_mask) cleared_.setTo(0, slot->grown_mask);
     }
     Slot& slot = **free;
     const double search_ms = MillisecondsSince(stage);
     slot.SetId(next_id_);  // its records carry the id it gets if it finds a hand
+    if (slot.either) {
+      // Beside a hand of a decided side, a new hand is most likely the other one.
+      std::optional<HandSide> hint;
+      for (const Slot* other : followed) {
+        if (other->either->decided()) hint = OtherHandSide(other->either->side());
+      }
+      slot.either->SetSideHint(hint);
+    }
     TrackSlot(slot, depth, frame, {&cleared_, forest_ms, nullptr});
-    if (slot.result->hand_found) {
+    const bool apart = std::none_of(followed.begin(), followed.end(), [&](const Slot* other) {
+      const bool masks_near = other->result->has_hand_center && slot.result->has_hand_center &&
+                              (UvdToXyz(camera_, slot.result->hand_center) - UvdToXyz(camera_, other->result->hand_center))
+                                      .norm() < options_.mask_region_mm;
+      return masks_near || near(*slot.result, *other->result);
+    });
+    if (slot.result->hand_found && apart) {
       ++next_id_;
+      grow_mask(slot);
       followed.push_back(&slot);
     } else {
       slot.Free();

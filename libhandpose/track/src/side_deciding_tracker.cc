@@ -2,10 +2,23 @@
 
 #include <cmath>
 
+#include <opencv2/core.hpp>
+
 #include "handpose/core/error.h"
 #include "handpose/model/mirror_hand_model.h"
 
 namespace handpose {
+namespace {
+
+// Whether a mask (CV_8UC1, or empty) has a pixel on the image's outermost rows or columns.
+bool TouchesEdge(const cv::Mat& mask) {
+  if (mask.empty()) return false;
+  const int w = mask.cols, h = mask.rows;
+  return cv::countNonZero(mask.row(0)) > 0 || cv::countNonZero(mask.row(h - 1)) > 0 ||
+         cv::countNonZero(mask.col(0)) > 0 || cv::countNonZero(mask.col(w - 1)) > 0;
+}
+
+}  // namespace
 
 void SideDecisionOptions::Check() const {
   CheckInput(frames >= 1, "SideDecisionOptions", "frames must be >= 1");
@@ -48,6 +61,7 @@ void SideDecidingTracker::ResetTemporalState() {
   for (const std::unique_ptr<HandTracker>& tracker : trackers_) tracker->ResetTemporalState();
   decided_ = false;
   residual_sum_ = {0, 0};
+  edge_residual_sum_ = {0, 0};
   decision_frames_ = 0;
   frames_without_hand_ = 0;
 }
@@ -69,8 +83,21 @@ const TrackedFrame& SideDecidingTracker::TrackFrame(const cv::Mat& depth, int fr
   const TrackedFrame& left = track(*trackers_[1]);
   if (right.hand_found || left.hand_found) {
     frames_without_hand_ = 0;
-    residual_sum_[0] += right.hand_found ? right.record.residual_px : decision_.no_pose_residual_px;
-    residual_sum_[1] += left.hand_found ? left.record.residual_px : decision_.no_pose_residual_px;
+    const double right_px = right.hand_found ? right.record.residual_px : decision_.no_pose_residual_px;
+    const double left_px = left.hand_found ? left.record.residual_px : decision_.no_pose_residual_px;
+    edge_residual_sum_[0] += right_px;
+    edge_residual_sum_[1] += left_px;
+    // A hand the image's edge cuts off says little about its side (its fits reach what is left of
+    // it either way): such frames do not count towards the decision, and until a whole hand has
+    // been seen the side reported is the one leading over them.
+    if (TouchesEdge(right.mask) || TouchesEdge(left.mask)) {
+      if (decision_frames_ == 0) {
+        side_ = hint_ ? *hint_ : edge_residual_sum_[1] < edge_residual_sum_[0] ? HandSide::kLeft : HandSide::kRight;
+      }
+      return side_ == HandSide::kRight ? right : left;
+    }
+    residual_sum_[0] += right_px;
+    residual_sum_[1] += left_px;
     ++decision_frames_;
     side_ = residual_sum_[1] < residual_sum_[0] ? HandSide::kLeft : HandSide::kRight;
     if (decision_frames_ >= decision_.frames) {

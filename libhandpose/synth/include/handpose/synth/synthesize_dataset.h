@@ -59,6 +59,24 @@ struct SynthOptions {
   // The hand shown: the model's own side, or its mirror image with every pose mirrored (a left hand
   // from a right-hand model, NYU's right-hand poses becoming a left hand's).
   HandSide side = HandSide::kRight;
+  // Hands shown: 1, or 2 (the paper's two hands apart): a second hand, the other side's, of the next
+  // user (users wrap around; with one user, the same person's other hand), with poses of its own (the
+  // same generator on a stream of its own, mirrored), its own arm and body. Both hands' roots are kept
+  // on their own side of the camera's x = 0 plane, at least min_hand_gap_mm apart in x (hand 1 on
+  // the side a right hand's poses keep: x < 0 for a right hand), so they do not touch; its truth is in
+  // joint_data_hand2.mat and coefficients_hand2.txt. At 120 mm the fingers of the two came within a
+  // few centimetres and the tracker's hands apart no longer held; 250 keeps them apart (docs/results.md,
+  // "Left and two hands").
+  int hands = 1;
+  double min_hand_gap_mm = 250;
+  // With two hands, the second leaves the view once in each user's block of frames and comes back:
+  // over this share of the block (independent poses: this share of the frames) its root eases out
+  // sideways, away from the first hand, until it is out of view, and back. Its truth is kept (out of
+  // the image), so a tracker's lost frames count as such. In [0, 1).
+  double second_hand_away_share = 0.15;
+  // With two hands, 0 draws both; 1 or 2 draws that hand alone (with its arm and body), the other's
+  // truth still written: the same motion as a one-hand set, to measure what the second hand costs.
+  int shown_hand = 0;
   PoseGeneratorOptions poses;
   SceneOptions scene;
   SensorModelOptions sensor;

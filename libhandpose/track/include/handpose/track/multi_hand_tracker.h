@@ -6,7 +6,12 @@
 // thread. Then the forest's P(hand) is cleared under every tracked hand's mask and a free tracker
 // looks for a new hand in what is left (the largest blob, as a one-hand tracker starts): it becomes a
 // track with the next id. A track ends after end_after_frames frames in a row without its hand, and
-// its id is not used again, so an id names one hand for as long as it is followed.
+// its id is not used again, so an id names one hand for as long as it is followed. Each followed
+// hand's tracker sees P(hand) and the depth cleared where the other hands were in the last frame, so
+// that the clean-up's fill and its joining of linked blobs do not grow one hand's mask onto the other
+// and the network's crop, the depth look-up and the refinement see this hand alone; a new hand must
+// lie mask_region_mm from every followed one and its fit min_hand_distance_mm from theirs, and of
+// two tracks that end up on one hand the younger ends.
 #pragma once
 
 #include <memory>
@@ -34,6 +39,10 @@ struct MultiHandOptions {
   // P(hand) is cleared this far (pixels) around a tracked hand's mask before a new hand is looked
   // for, so that the rim the clean-up left out is not taken for another hand. >= 0.
   int clear_margin_px = 8;
+  // Two hands apart have their keypoints' centres further apart than this (mm): a new hand nearer a
+  // followed one, or found within mask_region_mm of it, is a part of it (a finger or the forearm cut
+  // off from its mask), and of two tracks whose fits come this near the younger ends. >= 0.
+  double min_hand_distance_mm = 80;
 
   void Check() const;
 };
@@ -74,7 +83,8 @@ class MultiHandTracker {
   MultiHandOptions multi_;
   std::vector<std::unique_ptr<Slot>> slots_;  // max_hands trackers, free or following a hand
   int next_id_ = 1;
-  cv::Mat probability_, cleared_, dilated_;  // the frame's P(hand), and with the tracked hands cleared
+  cv::Mat probability_, cleared_;  // the frame's P(hand), and with the followed hands cleared
+  cv::Mat kernel_;                 // clear_margin_px's disc
   std::vector<TrackedHand> hands_;
   double shared_ms_ = 0;
 };

@@ -32,6 +32,15 @@
 
 namespace {
 
+// The tracker's defaults with the forest, the network and the IK on this many threads.
+handpose::HandTrackerOptions OptionsWithThreads(int threads) {
+  handpose::HandTrackerOptions options;
+  options.forest.parallel.num_threads = threads;
+  options.convnet.parallel.num_threads = threads;
+  options.ik.parallel.num_threads = threads;
+  return options;
+}
+
 struct Inputs {
   handpose::DecisionForest forest;
   std::vector<handpose::ConvNetModel> convnets;
@@ -87,10 +96,7 @@ void BM_TrackFrame(benchmark::State& state) {
     state.SkipWithError(inputs.missing.c_str());
     return;
   }
-  handpose::HandTrackerOptions options;
-  options.forest.parallel.num_threads = static_cast<int>(state.range(0));
-  options.convnet.parallel.num_threads = static_cast<int>(state.range(0));
-  options.ik.parallel.num_threads = static_cast<int>(state.range(0));
+  handpose::HandTrackerOptions options = OptionsWithThreads(static_cast<int>(state.range(0)));
   if (state.range(1) == 0) options.refine.point_weight = 0;
   if (state.range(1) == 2) {
     options.refine.iterations_per_round = 3;
@@ -134,10 +140,7 @@ void BM_TrackHands(benchmark::State& state) {
     state.SkipWithError(inputs.missing.c_str());
     return;
   }
-  handpose::HandTrackerOptions options;
-  options.forest.parallel.num_threads = static_cast<int>(state.range(0));
-  options.convnet.parallel.num_threads = static_cast<int>(state.range(0));
-  options.ik.parallel.num_threads = static_cast<int>(state.range(0));
+  const handpose::HandTrackerOptions options = OptionsWithThreads(static_cast<int>(state.range(0)));
   handpose::MultiHandOptions multi;
   multi.max_hands = static_cast<int>(state.range(1));
   multi.side = std::nullopt;

@@ -396,30 +396,25 @@ SynthReport SynthesizeDataset(const HandModel& base_model, const SynthOptions& o
       return position.x() < limit && (!inner || inner(position));
     };
   }
-  std::vector<PoseCoefficients> poses, second_poses;
   std::vector<int> user_frames(static_cast<std::size_t>(options.users), 0);
   for (int f = 0; f < options.frames; ++f) ++user_frames[static_cast<std::size_t>(SynthUserOfFrame(f, options.frames, options.users))];
-  for (int u = 0; u < options.users; ++u) {
-    const int count = user_frames[static_cast<std::size_t>(u)];
-    if (options.sequence) {
-      const std::vector<PoseCoefficients> motion = RandomHandMotion(pose_options, options.camera, count, pose_rng);
-      poses.insert(poses.end(), motion.begin(), motion.end());
-    } else {
-      for (int f = 0; f < count; ++f) poses.push_back(RandomHandPose(pose_options, options.camera, pose_rng));
-    }
-  }
-
-  if (options.hands == 2) {
-    Rng second_rng(options.seed, kSecondHandPoseStream);
-    for (int u = 0; u < options.users; ++u) {
-      const int count = user_frames[static_cast<std::size_t>(u)];
+  // A hand's poses, user by user: a motion of its own each, or independent poses.
+  const auto draw_poses = [&](Rng& rng) {
+    std::vector<PoseCoefficients> drawn;
+    for (const int count : user_frames) {
       if (options.sequence) {
-        const std::vector<PoseCoefficients> motion = RandomHandMotion(pose_options, options.camera, count, second_rng);
-        second_poses.insert(second_poses.end(), motion.begin(), motion.end());
+        const std::vector<PoseCoefficients> motion = RandomHandMotion(pose_options, options.camera, count, rng);
+        drawn.insert(drawn.end(), motion.begin(), motion.end());
       } else {
-        for (int f = 0; f < count; ++f) second_poses.push_back(RandomHandPose(pose_options, options.camera, second_rng));
+        for (int f = 0; f < count; ++f) drawn.push_back(RandomHandPose(pose_options, options.camera, rng));
       }
     }
+    return drawn;
+  };
+  std::vector<PoseCoefficients> poses = draw_poses(pose_rng), second_poses;
+  if (options.hands == 2) {
+    Rng second_rng(options.seed, kSecondHandPoseStream);
+    second_poses = draw_poses(second_rng);
     SendSecondHandAway(options, user_frames, second_rng, second_poses);
   }
 

@@ -165,7 +165,10 @@ const std::vector<TrackedHand>& MultiHandTracker::Track(const cv::Mat& depth, in
   };
   for (Slot* slot : followed) {
     for (const Slot* other : followed) {
-      if (other->id != 0 && other->id < slot->id && near(*slot->result, *other->result)) slot->Free();
+      if (other->id != 0 && other->id < slot->id && near(*slot->result, *other->result)) {
+        slot->Free();
+        break;
+      }
     }
   }
   std::erase_if(followed, [](const Slot* slot) { return slot->id == 0; });
@@ -174,8 +177,11 @@ const std::vector<TrackedHand>& MultiHandTracker::Track(const cv::Mat& depth, in
   const auto free = std::find_if(slots_.begin(), slots_.end(), [](const auto& slot) { return slot->id == 0; });
   if (free != slots_.end()) {
     probability_.copyTo(cleared_);
+    depth.copyTo(cleared_depth_);
     for (const Slot* slot : followed) {
-      if (slot->has_mask) cleared_.setTo(0, slot->grown_mask);
+      if (!slot->has_mask) continue;
+      cleared_.setTo(0, slot->grown_mask);
+      cleared_depth_.setTo(0, slot->grown_mask);
     }
     Slot& slot = **free;
     const double search_ms = MillisecondsSince(stage);
@@ -188,7 +194,7 @@ const std::vector<TrackedHand>& MultiHandTracker::Track(const cv::Mat& depth, in
       }
       slot.either->SetSideHint(hint);
     }
-    TrackSlot(slot, depth, frame, {&cleared_, forest_ms, nullptr});
+    TrackSlot(slot, cleared_depth_, frame, {&cleared_, forest_ms, nullptr});
     const bool apart = std::none_of(followed.begin(), followed.end(), [&](const Slot* other) {
       const bool masks_near = other->result->has_hand_center && slot.result->has_hand_center &&
                               (UvdToXyz(camera_, slot.result->hand_center) - UvdToXyz(camera_, other->result->hand_center))

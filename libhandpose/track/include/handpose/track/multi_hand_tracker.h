@@ -83,7 +83,7 @@ class MultiHandTracker {
   MultiHandOptions multi_;
   std::vector<std::unique_ptr<Slot>> slots_;  // max_hands trackers, free or following a hand
   int next_id_ = 1;
-  cv::Mat probability_, cleared_;  // the frame's P(hand), and with the followed hands cleared
+  cv::Mat probability_, cleared_, cleared_depth_;  // the frame's P(hand); it and the depth, the followed hands cleared
   cv::Mat kernel_;                 // clear_margin_px's disc
   std::vector<TrackedHand> hands_;
   double shared_ms_ = 0;

@@ -479,7 +479,9 @@ int main(int argc, char** argv) {
         summary.AddMissing(frame->number, note);
       }
       std::vector<handpose::TrackedFrameOverlay> overlays;
-      cv::Mat masks = single ? single->mask.clone() : cv::Mat::zeros(frame->depth.size(), CV_8UC1);
+      // --viz: the frame's mask, with several hands the union of theirs.
+      cv::Mat masks;
+      if (!viz.empty()) masks = single ? single->mask : cv::Mat::zeros(frame->depth.size(), CV_8UC1);
       for (const auto& [id, tracked] : hands) {
         const handpose::PoseRecord& record = tracked->record;
         write_line(handpose::PoseRecordToJsonLine(record));

@@ -96,6 +96,8 @@ MultiHandTracker::MultiHandTracker(const DecisionForest& forest, std::span<const
     }
     slots_.push_back(std::move(slot));
   }
+  followed_.reserve(slots_.size());
+  hands_.reserve(slots_.size());
 }
 
 MultiHandTracker::~MultiHandTracker() = default;
@@ -124,7 +126,8 @@ const std::vector<TrackedHand>& MultiHandTracker::Track(const cv::Mat& depth, in
   // The hands followed, one a thread, each on the blobs near where it last was, in a P(hand) cleared
   // where the other hands were in the last frame: neither the clean-up's fill nor its joining of
   // linked blobs may carry one hand's mask onto the other.
-  std::vector<Slot*> followed;
+  std::vector<Slot*>& followed = followed_;
+  followed.clear();
   for (const std::unique_ptr<Slot>& slot : slots_) {
     if (slot->id == 0) continue;
     slot->region.center = cv::Point2d(slot->center.x(), slot->center.y());

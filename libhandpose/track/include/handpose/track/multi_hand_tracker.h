@@ -85,6 +85,7 @@ class MultiHandTracker {
   int next_id_ = 1;
   cv::Mat probability_, cleared_, cleared_depth_;  // the frame's P(hand); it and the depth, the followed hands cleared
   cv::Mat kernel_;                 // clear_margin_px's disc
+  std::vector<Slot*> followed_;  // this frame's followed hands (reused)
   std::vector<TrackedHand> hands_;
   double shared_ms_ = 0;
 };
